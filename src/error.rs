@@ -1,0 +1,246 @@
+//! The one error type of the library.
+//!
+//! Every variant names the problem and carries enough context (file, line,
+//! column, joint) for the message to tell the user what was expected and
+//! what to do. The binary maps every one of them to exit code 2: they are
+//! all bad input, never a bug.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong in `cgda`.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A file could not be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// What the operating system said.
+        source: std::io::Error,
+    },
+
+    /// A data file holds nothing but blank lines or comments.
+    #[error(
+        "{source_name}: the file is empty; expected a CSV with a header row `t,...` or a YARP dataDumper log"
+    )]
+    EmptyFile {
+        /// The file.
+        source_name: String,
+    },
+
+    /// A CSV file has a header row and no data.
+    #[error(
+        "{source_name}: only a header row, no samples; expected at least one data line after line 1"
+    )]
+    HeaderOnly {
+        /// The file.
+        source_name: String,
+    },
+
+    /// The header row is not what a time series needs.
+    #[error("{source_name}: line {line}: {message}")]
+    BadHeader {
+        /// The file.
+        source_name: String,
+        /// 1-based line number.
+        line: usize,
+        /// What is wrong and what was expected.
+        message: String,
+    },
+
+    /// A row does not have as many fields as the header (or the first row).
+    #[error(
+        "{source_name}: line {line}: {found} fields, expected {expected} like the {reference}; every row needs the same number of fields"
+    )]
+    RaggedRow {
+        /// The file.
+        source_name: String,
+        /// 1-based line number.
+        line: usize,
+        /// Fields expected.
+        expected: usize,
+        /// Fields found.
+        found: usize,
+        /// What set the expectation ("header" or "first line").
+        reference: &'static str,
+    },
+
+    /// A cell is not a number.
+    #[error("{source_name}: line {line}, column `{column}`: `{value}` is not a number")]
+    NotANumber {
+        /// The file.
+        source_name: String,
+        /// 1-based line number.
+        line: usize,
+        /// The column's name.
+        column: String,
+        /// The offending text.
+        value: String,
+    },
+
+    /// A cell is NaN or infinite.
+    #[error(
+        "{source_name}: line {line}, column `{column}`: {value} is not finite; NaN and infinity are not valid samples (drop or interpolate them first)"
+    )]
+    NonFinite {
+        /// The file.
+        source_name: String,
+        /// 1-based line number.
+        line: usize,
+        /// The column's name.
+        column: String,
+        /// The offending value.
+        value: f64,
+    },
+
+    /// Sample times must increase strictly.
+    #[error(
+        "{source_name}: line {line}: time {found} s does not follow {previous} s; sample times must be strictly increasing"
+    )]
+    TimeNotIncreasing {
+        /// The file.
+        source_name: String,
+        /// 1-based line number.
+        line: usize,
+        /// The time on the line before.
+        previous: f64,
+        /// The time on this line.
+        found: f64,
+    },
+
+    /// Two columns share a name.
+    #[error("{source_name}: column `{name}` appears more than once; column names must be unique")]
+    DuplicateColumn {
+        /// The file.
+        source_name: String,
+        /// The repeated name.
+        name: String,
+    },
+
+    /// A column was selected that the series does not have.
+    #[error("{source_name}: no column `{name}`; available: {available}")]
+    UnknownColumn {
+        /// The file.
+        source_name: String,
+        /// The requested name or index.
+        name: String,
+        /// The columns there are, comma-separated.
+        available: String,
+    },
+
+    /// Two things that must have the same length do not.
+    #[error("{what}: expected {expected}, found {found}")]
+    LengthMismatch {
+        /// What was being compared.
+        what: String,
+        /// The expected length.
+        expected: usize,
+        /// The length found.
+        found: usize,
+    },
+
+    /// A URDF could not be parsed.
+    #[error("{source_name}: not a valid URDF: {message}")]
+    MalformedUrdf {
+        /// The file.
+        source_name: String,
+        /// What the parser said.
+        message: String,
+    },
+
+    /// A link name is not in the model.
+    #[error("{source_name}: no link `{link}`; links in this model: {available}")]
+    UnknownLink {
+        /// The file.
+        source_name: String,
+        /// The requested link.
+        link: String,
+        /// The links there are.
+        available: String,
+    },
+
+    /// The tip is not below the base in the kinematic tree.
+    #[error(
+        "{source_name}: no path from base link `{base}` down to tip link `{tip}`; the base must be an ancestor of the tip (the tip's ancestors are: {ancestors})"
+    )]
+    NoPath {
+        /// The file.
+        source_name: String,
+        /// The base link.
+        base: String,
+        /// The tip link.
+        tip: String,
+        /// The tip's ancestors, nearest first.
+        ancestors: String,
+    },
+
+    /// A moving joint's axis has zero length.
+    #[error(
+        "{source_name}: joint `{joint}` has a zero-length axis; give a non-zero `<axis xyz=\"...\"/>`"
+    )]
+    ZeroAxis {
+        /// The file.
+        source_name: String,
+        /// The joint.
+        joint: String,
+    },
+
+    /// A joint type the serial-chain model cannot represent.
+    #[error(
+        "{source_name}: joint `{joint}` is of type `{kind}`; only revolute, continuous, prismatic and fixed joints are supported in a chain"
+    )]
+    UnsupportedJoint {
+        /// The file.
+        source_name: String,
+        /// The joint.
+        joint: String,
+        /// Its URDF type.
+        kind: String,
+    },
+
+    /// A joint name is not in the chain.
+    #[error("{context}: no joint `{name}` in the chain; its joints are: {available}")]
+    UnknownJoint {
+        /// Where the name was found.
+        context: String,
+        /// The requested joint.
+        name: String,
+        /// The chain's joints.
+        available: String,
+    },
+
+    /// A joint value is outside its limits.
+    #[error("joint `{joint}` at {value} is outside its limits [{lower}, {upper}]")]
+    OutOfLimits {
+        /// The joint.
+        joint: String,
+        /// The value.
+        value: f64,
+        /// Lower limit.
+        lower: f64,
+        /// Upper limit.
+        upper: f64,
+    },
+
+    /// A user-supplied value is out of its valid range.
+    #[error("{name}: {message}")]
+    InvalidValue {
+        /// The option or field.
+        name: String,
+        /// What was expected.
+        message: String,
+    },
+}
+
+impl Error {
+    pub(crate) fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        Self::Io {
+            path: path.into(),
+            source,
+        }
+    }
+}
+
+/// `Result` with the library's [`Error`].
+pub type Result<T, E = Error> = std::result::Result<T, E>;

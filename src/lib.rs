@@ -1,0 +1,10 @@
+#![doc = include_str!("../README.md")]
+// Tests compare floats exactly on purpose: bit-for-bit agreement is the claim.
+#![cfg_attr(test, allow(clippy::float_cmp))]
+
+pub mod error;
+pub mod output;
+pub mod robot;
+pub mod series;
+
+pub use error::{Error, Result};

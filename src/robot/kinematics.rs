@@ -1,0 +1,452 @@
+//! Forward kinematics: pure functions of the joint vector.
+//!
+//! The tool point is computed from the tip back to the base: start from the
+//! tool offset, then for each joint, last to first, apply its motion (a
+//! rotation about, or translation along, its axis) and then its constant
+//! origin. Moving a *point* through the chain costs a few products per
+//! joint, where composing 4×4 transforms base-first would cost a matrix
+//! product each. Axis-aligned axes and identity origins (all of TEO's)
+//! take the cheap paths.
+//!
+//! [`tool_points`] is the batched form for the search: configurations come
+//! joint-major (structure of arrays), and each joint is applied to a chunk
+//! of samples in a tight loop the compiler vectorizes. [`tool_point`] runs
+//! the very same per-sample arithmetic, so the two agree bit for bit.
+//!
+//! Sines and cosines come from [`sin_cos`], a branch-free fdlibm-style
+//! polynomial that vectorizes, unlike the platform's `sin`. It is accurate
+//! to about one ulp for |x| < 10⁵ rad, and deterministic across platforms.
+//!
+//! [`pose`] composes full transforms base-first to also give the tool
+//! orientation; its position agrees with [`tool_point`] to rounding.
+//!
+//! ## References
+//! - R. Featherstone, *Rigid Body Dynamics Algorithms*, Springer 2008, ch. 2.
+//! - Sun Microsystems fdlibm, `k_sin.c` and `k_cos.c`: the polynomial
+//!   coefficients of [`sin_cos`].
+
+use super::{Axis, Chain, JointKind};
+
+/// Samples per chunk in [`tool_points`]: the working set stays in L1.
+const CHUNK: usize = 64;
+
+/// `(sin x, cos x)`, branch-free so that loops over it vectorize.
+///
+/// Cody–Waite reduction by π/2 with a three-part constant, then fdlibm's
+/// minimax kernels on [−π/4, π/4]. Accurate to about 1 ulp for
+/// |x| < 10⁵; beyond that the reduction loses precision gradually.
+#[inline]
+#[must_use]
+// The constants are fdlibm's, digit for digit, so they can be checked.
+#[allow(clippy::excessive_precision, clippy::unreadable_literal)]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    const FRAC_2_PI: f64 = std::f64::consts::FRAC_2_PI;
+    // Adding 1.5·2⁵² rounds to an integer held in the low mantissa bits.
+    const ROUND: f64 = 6_755_399_441_055_744.0;
+    const PIO2_1: f64 = 1.570_796_326_734_125_614_17;
+    const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11;
+    const PIO2_3: f64 = 2.022_266_248_711_166_455_80e-21;
+    const S1: f64 = -1.666_666_666_666_663_243_48e-1;
+    const S2: f64 = 8.333_333_333_322_489_461_24e-3;
+    const S3: f64 = -1.984_126_982_985_794_931_34e-4;
+    const S4: f64 = 2.755_731_370_707_006_767_89e-6;
+    const S5: f64 = -2.505_076_025_340_686_341_95e-8;
+    const S6: f64 = 1.589_690_995_211_550_102_21e-10;
+    const C1: f64 = 4.166_666_666_666_660_190_37e-2;
+    const C2: f64 = -1.388_888_888_887_410_957_49e-3;
+    const C3: f64 = 2.480_158_728_947_672_941_78e-5;
+    const C4: f64 = -2.755_731_435_139_066_330_35e-7;
+    const C5: f64 = 2.087_572_321_298_174_827_90e-9;
+    const C6: f64 = -1.135_964_755_778_819_482_65e-11;
+
+    let shifted = x * FRAC_2_PI + ROUND;
+    let quadrant = shifted.to_bits();
+    let k = shifted - ROUND;
+    let r = ((x - k * PIO2_1) - k * PIO2_2) - k * PIO2_3;
+
+    let z = r * r;
+    let sin_poly = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
+    let sin_r = r + z * r * (S1 + z * sin_poly);
+    let cos_poly = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+    let hz = 0.5 * z;
+    let w = 1.0 - hz;
+    let cos_r = w + (((1.0 - w) - hz) + z * cos_poly);
+
+    // Quadrant q = k mod 4: (sin, cos) = (s, c), (c, −s), (−s, −c), (−c, s).
+    let swap = (quadrant & 1).wrapping_neg();
+    let (sb, cb) = (sin_r.to_bits(), cos_r.to_bits());
+    let sin_bits = (cb & swap) | (sb & !swap);
+    let cos_bits = (sb & swap) | (cb & !swap);
+    let sin_sign = (quadrant & 2) << 62;
+    let cos_sign = (quadrant.wrapping_add(1) & 2) << 62;
+    (
+        f64::from_bits(sin_bits ^ sin_sign),
+        f64::from_bits(cos_bits ^ cos_sign),
+    )
+}
+
+#[inline]
+fn rotate_x(c: f64, s: f64, [x, y, z]: [f64; 3]) -> [f64; 3] {
+    [x, c * y - s * z, s * y + c * z]
+}
+
+#[inline]
+fn rotate_y(c: f64, s: f64, [x, y, z]: [f64; 3]) -> [f64; 3] {
+    [c * x + s * z, y, c * z - s * x]
+}
+
+#[inline]
+fn rotate_z(c: f64, s: f64, [x, y, z]: [f64; 3]) -> [f64; 3] {
+    [c * x - s * y, s * x + c * y, z]
+}
+
+/// Rodrigues: p c + (a × p) s + a (a·p)(1 − c).
+#[inline]
+fn rotate_about(a: [f64; 3], c: f64, s: f64, p: [f64; 3]) -> [f64; 3] {
+    let cross = [
+        a[1] * p[2] - a[2] * p[1],
+        a[2] * p[0] - a[0] * p[2],
+        a[0] * p[1] - a[1] * p[0],
+    ];
+    let k = (a[0] * p[0] + a[1] * p[1] + a[2] * p[2]) * (1.0 - c);
+    [
+        p[0] * c + cross[0] * s + a[0] * k,
+        p[1] * c + cross[1] * s + a[1] * k,
+        p[2] * c + cross[2] * s + a[2] * k,
+    ]
+}
+
+/// The tool point in the world (base) frame, metres.
+///
+/// # Panics
+/// If `q.len()` differs from the chain's number of joints.
+#[must_use]
+pub fn tool_point(chain: &Chain, q: &[f64]) -> [f64; 3] {
+    let (mut x, mut y, mut z) = ([0.0], [0.0], [0.0]);
+    tool_points(chain, q, &mut x, &mut y, &mut z);
+    [x[0], y[0], z[0]]
+}
+
+/// Tool points of `n = x.len()` configurations at once.
+///
+/// `q` is joint-major: joint `j` of sample `i` is `q[j * n + i]`. The
+/// results go to `x`, `y`, `z` (world frame, metres). No allocation.
+///
+/// # Panics
+/// If `q.len() != chain.dof() * n` or the output slices differ in length.
+pub fn tool_points(chain: &Chain, q: &[f64], x: &mut [f64], y: &mut [f64], z: &mut [f64]) {
+    let n = x.len();
+    assert!(
+        y.len() == n && z.len() == n && q.len() == chain.dof() * n,
+        "tool_points: q must hold dof × n values and x, y, z n each"
+    );
+    let mut cos = [0.0; CHUNK];
+    let mut sin = [0.0; CHUNK];
+    let start = chain.tip_offset.apply(chain.tool);
+    let mut begin = 0;
+    while begin < n {
+        let len = CHUNK.min(n - begin);
+        let (px, py, pz) = (
+            &mut x[begin..begin + len],
+            &mut y[begin..begin + len],
+            &mut z[begin..begin + len],
+        );
+        px.fill(start[0]);
+        py.fill(start[1]);
+        pz.fill(start[2]);
+        for (j, joint) in chain.joints.iter().enumerate().rev() {
+            let qj = &q[j * n + begin..j * n + begin + len];
+            if joint.kind != JointKind::Prismatic {
+                for ((c, s), &v) in cos.iter_mut().zip(sin.iter_mut()).zip(qj) {
+                    (*s, *c) = sin_cos(v);
+                }
+            }
+            apply_joint(joint, qj, &cos[..len], &sin[..len], px, py, pz);
+        }
+        begin += len;
+    }
+}
+
+/// Applies one joint's motion and origin to a chunk of points, given the
+/// joint values and (for revolute joints) their cosines and sines.
+#[inline]
+fn apply_joint(
+    joint: &super::Joint,
+    q: &[f64],
+    cos: &[f64],
+    sin: &[f64],
+    px: &mut [f64],
+    py: &mut [f64],
+    pz: &mut [f64],
+) {
+    let len = px.len();
+    macro_rules! each {
+        (|$p:ident, $i:ident| $body:expr) => {
+            for $i in 0..len {
+                let $p = [px[$i], py[$i], pz[$i]];
+                let r: [f64; 3] = $body;
+                px[$i] = r[0];
+                py[$i] = r[1];
+                pz[$i] = r[2];
+            }
+        };
+    }
+    match (joint.kind, joint.axis) {
+        (JointKind::Prismatic, axis) => {
+            let a = axis.vector();
+            each!(|p, i| [p[0] + a[0] * q[i], p[1] + a[1] * q[i], p[2] + a[2] * q[i]]);
+        }
+        (_, Axis::X { sign }) => each!(|p, i| rotate_x(cos[i], sign * sin[i], p)),
+        (_, Axis::Y { sign }) => each!(|p, i| rotate_y(cos[i], sign * sin[i], p)),
+        (_, Axis::Z { sign }) => each!(|p, i| rotate_z(cos[i], sign * sin[i], p)),
+        (_, Axis::General(a)) => each!(|p, i| rotate_about(a, cos[i], sin[i], p)),
+    }
+    let o = joint.origin;
+    each!(|p, _i| o.apply(p));
+}
+
+/// A tool pose: position (metres) and rotation matrix, world frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pose {
+    /// Tool point, metres.
+    pub position: [f64; 3],
+    /// Row-major rotation of the tip frame.
+    pub rotation: [[f64; 3]; 3],
+}
+
+impl Pose {
+    /// The rotation as a unit quaternion `[qx, qy, qz, qw]`, with `qw ≥ 0`.
+    #[must_use]
+    pub fn quaternion(&self) -> [f64; 4] {
+        let r = &self.rotation;
+        let m = nalgebra::Matrix3::from_fn(|i, j| r[i][j]);
+        let q = nalgebra::UnitQuaternion::from_matrix(&m);
+        let sign = if q.w < 0.0 { -1.0 } else { 1.0 };
+        [sign * q.i, sign * q.j, sign * q.k, sign * q.w]
+    }
+}
+
+/// The full tool pose, composing transforms from the base outwards.
+///
+/// # Panics
+/// If `q.len()` differs from the chain's number of joints.
+#[must_use]
+pub fn pose(chain: &Chain, q: &[f64]) -> Pose {
+    assert_eq!(q.len(), chain.dof(), "pose: one value per joint");
+    let mut acc = super::Transform {
+        rotation: Some(IDENTITY),
+        translation: [0.0; 3],
+    };
+    for (joint, &v) in chain.joints.iter().zip(q) {
+        acc = acc.compose(&joint.origin);
+        let motion = if joint.kind == JointKind::Prismatic {
+            super::Transform {
+                rotation: None,
+                translation: joint.axis.vector().map(|a| a * v),
+            }
+        } else {
+            let (s, c) = sin_cos(v);
+            let a = joint.axis.vector();
+            // Row i holds R e_i, the i-th column of R: transpose after.
+            let columns = IDENTITY.map(|e| rotate_about(a, c, s, e));
+            super::Transform {
+                rotation: Some(transpose(columns)),
+                translation: [0.0; 3],
+            }
+        };
+        acc = acc.compose(&motion);
+    }
+    acc = acc.compose(&chain.tip_offset);
+    Pose {
+        position: acc.apply(chain.tool),
+        rotation: acc.rotation.unwrap_or(IDENTITY),
+    }
+}
+
+const IDENTITY: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+
+fn transpose(m: [[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    [0, 1, 2].map(|i| [m[0][i], m[1][i], m[2][i]])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robot::{self, parse_chain};
+    use crate::series::parse_table;
+    use proptest::prelude::*;
+
+    /// Checks a Pinocchio fixture (see `tools/fk_golden.py`) to 1e-9.
+    fn check_golden(chain: &Chain, fixture: &str, name: &str) {
+        let table = parse_table(fixture, name).unwrap();
+        assert_eq!(table.len(), 200);
+        let columns: Vec<usize> = chain
+            .joint_names()
+            .map(|j| {
+                table
+                    .position(j)
+                    .unwrap_or_else(|| panic!("{name}: no column {j}"))
+            })
+            .collect();
+        let expected = |row: &[f64], col: &str| row[table.position(col).unwrap()];
+        let mut worst = 0.0f64;
+        for i in 0..table.len() {
+            let row = table.row(i);
+            let q: Vec<f64> = columns.iter().map(|&c| row[c]).collect();
+            let p = tool_point(chain, &q);
+            let pose = pose(chain, &q);
+            let quat = pose.quaternion();
+            for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+                worst = worst.max((p[k] - expected(row, axis)).abs());
+                worst = worst.max((pose.position[k] - expected(row, axis)).abs());
+            }
+            for (k, axis) in ["qx", "qy", "qz", "qw"].iter().enumerate() {
+                worst = worst.max((quat[k] - expected(row, axis)).abs());
+            }
+        }
+        assert!(
+            worst < 1e-9,
+            "{name}: worst deviation {worst:e} from Pinocchio"
+        );
+    }
+
+    #[test]
+    fn teo_matches_pinocchio() {
+        check_golden(
+            &robot::teo(),
+            include_str!("../../tests/fixtures/fk_teo.csv"),
+            "fk_teo.csv",
+        );
+    }
+
+    #[test]
+    fn ur5_with_rotated_origins_matches_pinocchio() {
+        let chain = parse_chain(
+            include_str!("../../tests/fixtures/ur5.urdf"),
+            "ur5.urdf",
+            None,
+            Some("tool0"),
+        )
+        .unwrap()
+        .with_tool([0.01, 0.02, 0.03]);
+        assert_eq!(chain.base, "world");
+        assert!(chain.joints.iter().any(|j| j.origin.rotation.is_some()));
+        check_golden(
+            &chain,
+            include_str!("../../tests/fixtures/fk_ur5.csv"),
+            "fk_ur5.csv",
+        );
+    }
+
+    #[test]
+    fn panda_matches_pinocchio() {
+        let chain = parse_chain(
+            include_str!("../../tests/fixtures/panda.urdf"),
+            "panda.urdf",
+            None,
+            Some("panda_hand"),
+        )
+        .unwrap()
+        .with_tool([0.0, 0.0, 0.1034]);
+        assert_eq!(chain.dof(), 7);
+        check_golden(
+            &chain,
+            include_str!("../../tests/fixtures/fk_panda.csv"),
+            "fk_panda.csv",
+        );
+    }
+
+    #[test]
+    fn sin_cos_matches_std_to_an_ulp_or_two() {
+        let mut worst = 0.0f64;
+        for i in -200_000..=200_000 {
+            let x = f64::from(i) * 1e-4 + 1e-7 * f64::from(i % 7);
+            let (s, c) = sin_cos(x);
+            worst = worst.max((s - x.sin()).abs()).max((c - x.cos()).abs());
+        }
+        assert!(worst < 4.5e-16, "worst {worst:e}");
+        for x in [
+            0.0,
+            -0.0,
+            std::f64::consts::FRAC_PI_2,
+            std::f64::consts::PI,
+            1e5,
+        ] {
+            let (s, c) = sin_cos(x);
+            assert!(
+                (s - x.sin()).abs() < 1e-11 && (c - x.cos()).abs() < 1e-11,
+                "{x}"
+            );
+        }
+    }
+
+    #[test]
+    fn zero_configuration_of_teo_is_the_sum_of_the_origins() {
+        // world→base 0.3, base→waist 0.1932, then the joint origins and the
+        // hand, all without rotation.
+        let p = tool_point(&robot::teo(), &[0.0; 6]);
+        let expected = [
+            0.0,
+            -0.26292 - 0.084 + 0.00892,
+            0.3 + 0.1932 + 0.305 - 0.329 - 0.202 - 0.2672,
+        ];
+        for k in 0..3 {
+            assert!((p[k] - expected[k]).abs() < 1e-15, "{p:?} vs {expected:?}");
+        }
+    }
+
+    fn teo_configuration() -> impl Strategy<Value = Vec<f64>> {
+        let chain = robot::teo();
+        chain
+            .joints
+            .iter()
+            .map(|j| j.lower..=j.upper)
+            .collect::<Vec<_>>()
+    }
+
+    proptest! {
+        #[test]
+        fn batched_equals_scalar_bit_for_bit(qs in prop::collection::vec(teo_configuration(), 1..150)) {
+            let chain = robot::teo();
+            let n = qs.len();
+            let mut soa = vec![0.0; 6 * n];
+            for (i, q) in qs.iter().enumerate() {
+                for (j, v) in q.iter().enumerate() {
+                    soa[j * n + i] = *v;
+                }
+            }
+            let (mut x, mut y, mut z) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+            tool_points(&chain, &soa, &mut x, &mut y, &mut z);
+            for (i, q) in qs.iter().enumerate() {
+                let p = tool_point(&chain, q);
+                prop_assert_eq!([x[i], y[i], z[i]], p);
+                let full = pose(&chain, q).position;
+                for k in 0..3 {
+                    prop_assert!((full[k] - p[k]).abs() < 1e-14);
+                }
+            }
+        }
+
+        #[test]
+        fn configurations_within_limits_pass_and_beyond_fail(
+            q in teo_configuration(), joint in 0usize..6, over in 1e-9f64..1.0, below in any::<bool>()
+        ) {
+            let chain = robot::teo();
+            prop_assert!(chain.check_limits(&q).is_ok());
+            let mut bad = q.clone();
+            let j = &chain.joints[joint];
+            bad[joint] = if below { j.lower - over } else { j.upper + over };
+            let rejected = matches!(chain.check_limits(&bad), Err(crate::Error::OutOfLimits { joint: ref name, .. }) if *name == j.name);
+            prop_assert!(rejected);
+        }
+
+        #[test]
+        fn the_hand_stays_within_the_arm_reach(q in teo_configuration()) {
+            // Shoulder at (0, -0.34692, 0.7982); upper arm 0.329, forearm
+            // 0.202 + hand 0.2672 (and its 0.00892 offset).
+            let p = tool_point(&robot::teo(), &q);
+            let d = ((p[0]).powi(2) + (p[1] + 0.34692).powi(2) + (p[2] - 0.7982).powi(2)).sqrt();
+            prop_assert!(d <= 0.329 + (0.4692f64.powi(2) + 0.00892f64.powi(2)).sqrt() + 1e-12);
+        }
+    }
+}

@@ -1,0 +1,311 @@
+//! URDF → [`Chain`].
+
+use std::collections::HashMap;
+
+use nalgebra::Rotation3;
+
+use super::{Axis, Chain, Joint, JointKind, Transform};
+use crate::error::{Error, Result};
+
+/// Parses URDF text and extracts the chain from `base` down to `tip`.
+///
+/// `base` defaults to the root link and `tip` to the only leaf link.
+/// `source_name` names the text in errors. The tool point is left at the
+/// tip link's origin.
+///
+/// # Errors
+/// [`Error::MalformedUrdf`], [`Error::UnknownLink`], [`Error::NoPath`],
+/// [`Error::ZeroAxis`], [`Error::UnsupportedJoint`], or
+/// [`Error::InvalidValue`] when the defaults are ambiguous or the path has
+/// no moving joint.
+pub fn parse_chain(
+    text: &str,
+    source_name: &str,
+    base: Option<&str>,
+    tip: Option<&str>,
+) -> Result<Chain> {
+    let src = || source_name.to_owned();
+    let robot = urdf_rs::read_from_string(text).map_err(|e| Error::MalformedUrdf {
+        source_name: src(),
+        message: e.to_string(),
+    })?;
+    let links: Vec<&str> = robot.links.iter().map(|l| l.name.as_str()).collect();
+    // child link -> the joint that has it as child
+    let parent_joint: HashMap<&str, &urdf_rs::Joint> = robot
+        .joints
+        .iter()
+        .map(|j| (j.child.link.as_str(), j))
+        .collect();
+    let check_link = |link: &str| {
+        if links.contains(&link) {
+            Ok(())
+        } else {
+            Err(Error::UnknownLink {
+                source_name: src(),
+                link: link.to_owned(),
+                available: links.join(", "),
+            })
+        }
+    };
+    let base = match base {
+        Some(b) => b,
+        None => *links
+            .iter()
+            .find(|l| !parent_joint.contains_key(*l))
+            .ok_or_else(|| Error::MalformedUrdf {
+                source_name: src(),
+                message: "no root link (every link is some joint's child)".into(),
+            })?,
+    };
+    let tip = match tip {
+        Some(t) => t,
+        None => default_tip(&robot, &links, source_name)?,
+    };
+    check_link(base)?;
+    check_link(tip)?;
+
+    let path = path_between(&robot, base, tip, source_name)?;
+    let mut joints = Vec::new();
+    let mut pending = Transform::IDENTITY;
+    for j in path {
+        let origin = pending.compose(&transform_of(&j.origin));
+        match moving_joint(j, origin, source_name)? {
+            Some(joint) => {
+                joints.push(joint);
+                pending = Transform::IDENTITY;
+            }
+            None => pending = origin,
+        }
+    }
+    if joints.is_empty() {
+        return Err(Error::InvalidValue {
+            name: format!("{source_name}: chain `{base}` → `{tip}`"),
+            message: "has no moving joint; pick a tip further from the base".into(),
+        });
+    }
+    Ok(Chain {
+        robot: robot.name.clone(),
+        base: base.to_owned(),
+        tip: tip.to_owned(),
+        joints,
+        tip_offset: pending,
+        tool: [0.0; 3],
+    })
+}
+
+/// The joints from `base` down to `tip`, base first.
+fn path_between<'a>(
+    robot: &'a urdf_rs::Robot,
+    base: &str,
+    tip: &str,
+    source_name: &str,
+) -> Result<Vec<&'a urdf_rs::Joint>> {
+    // child link -> the joint that has it as child
+    let parent_joint: HashMap<&str, &urdf_rs::Joint> = robot
+        .joints
+        .iter()
+        .map(|j| (j.child.link.as_str(), j))
+        .collect();
+    let mut path = Vec::new();
+    let mut ancestors = Vec::new();
+    let mut link = tip;
+    while link != base {
+        let Some(joint) = parent_joint.get(link) else {
+            return Err(Error::NoPath {
+                source_name: source_name.to_owned(),
+                base: base.to_owned(),
+                tip: tip.to_owned(),
+                ancestors: if ancestors.is_empty() {
+                    "none".into()
+                } else {
+                    ancestors.join(", ")
+                },
+            });
+        };
+        path.push(*joint);
+        link = joint.parent.link.as_str();
+        ancestors.push(link);
+        if path.len() > robot.joints.len() {
+            return Err(Error::MalformedUrdf {
+                source_name: source_name.to_owned(),
+                message: format!("the joints above link `{tip}` form a cycle"),
+            });
+        }
+    }
+    path.reverse();
+    Ok(path)
+}
+
+/// The chain joint for a URDF joint, or `None` for a fixed one.
+fn moving_joint(j: &urdf_rs::Joint, origin: Transform, source_name: &str) -> Result<Option<Joint>> {
+    let kind = match j.joint_type {
+        urdf_rs::JointType::Fixed => return Ok(None),
+        urdf_rs::JointType::Revolute => JointKind::Revolute,
+        urdf_rs::JointType::Continuous => JointKind::Continuous,
+        urdf_rs::JointType::Prismatic => JointKind::Prismatic,
+        ref other => {
+            return Err(Error::UnsupportedJoint {
+                source_name: source_name.to_owned(),
+                joint: j.name.clone(),
+                kind: format!("{other:?}").to_lowercase(),
+            });
+        }
+    };
+    let axis = Axis::from_vector(*j.axis.xyz).ok_or_else(|| Error::ZeroAxis {
+        source_name: source_name.to_owned(),
+        joint: j.name.clone(),
+    })?;
+    let (lower, upper) = if kind == JointKind::Continuous {
+        (f64::NEG_INFINITY, f64::INFINITY)
+    } else {
+        (j.limit.lower, j.limit.upper)
+    };
+    if lower > upper {
+        return Err(Error::InvalidValue {
+            name: format!("{source_name}: joint `{}` <limit>", j.name),
+            message: format!("lower {lower} is above upper {upper}"),
+        });
+    }
+    let velocity = if j.limit.velocity > 0.0 {
+        j.limit.velocity
+    } else {
+        f64::INFINITY
+    };
+    Ok(Some(Joint {
+        name: j.name.clone(),
+        kind,
+        axis,
+        origin,
+        lower,
+        upper,
+        velocity,
+    }))
+}
+
+fn default_tip<'a>(
+    robot: &urdf_rs::Robot,
+    links: &[&'a str],
+    source_name: &str,
+) -> Result<&'a str> {
+    let leaves: Vec<&str> = links
+        .iter()
+        .copied()
+        .filter(|l| !robot.joints.iter().any(|j| j.parent.link == *l))
+        .collect();
+    match leaves.as_slice() {
+        [one] => Ok(one),
+        _ => Err(Error::InvalidValue {
+            name: "--tip".into(),
+            message: format!(
+                "{source_name} has several leaf links ({}); say which one is the tip",
+                leaves.join(", ")
+            ),
+        }),
+    }
+}
+
+fn transform_of(pose: &urdf_rs::Pose) -> Transform {
+    let [r, p, y] = *pose.rpy;
+    let rotation = if r == 0.0 && p == 0.0 && y == 0.0 {
+        None
+    } else {
+        // URDF's rpy is extrinsic X, then Y, then Z: R = Rz(y) Ry(p) Rx(r).
+        let m = Rotation3::from_euler_angles(r, p, y).into_inner();
+        Some([0, 1, 2].map(|i| [m[(i, 0)], m[(i, 1)], m[(i, 2)]]))
+    };
+    Transform {
+        rotation,
+        translation: *pose.xyz,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const ARM: &str = r#"<?xml version="1.0"?>
+<robot name="arm">
+  <link name="a"><visual><geometry><mesh filename="package://missing/a.stl"/></geometry></visual></link>
+  <link name="b"/><link name="c"/><link name="d"/><link name="side"/>
+  <joint name="j1" type="revolute"><parent link="a"/><child link="b"/>
+    <origin xyz="0 0 1" rpy="0 0 0.5"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="2"/></joint>
+  <joint name="fixed" type="fixed"><parent link="b"/><child link="c"/><origin xyz="1 0 0"/></joint>
+  <joint name="j2" type="continuous"><parent link="c"/><child link="d"/><axis xyz="1 1 0"/></joint>
+  <joint name="s" type="prismatic"><parent link="a"/><child link="side"/><axis xyz="1 0 0"/>
+    <limit lower="0" upper="0.5" effort="1" velocity="1"/></joint>
+  <transmission name="t"><type>x</type></transmission>
+  <gazebo reference="a"><material>Gazebo/Red</material></gazebo>
+</robot>"#;
+
+    #[test]
+    fn folds_fixed_joints_and_reads_limits() {
+        let chain = parse_chain(ARM, "arm.urdf", None, Some("d")).unwrap();
+        assert_eq!(chain.base, "a");
+        assert_eq!(chain.dof(), 2);
+        let j2 = &chain.joints[1];
+        assert_eq!(j2.kind, JointKind::Continuous);
+        assert_eq!(j2.origin.translation, [1.0, 0.0, 0.0]);
+        assert!(j2.lower.is_infinite() && j2.upper.is_infinite());
+        assert!(matches!(j2.axis, Axis::General(_)));
+        assert_eq!((chain.joints[0].lower, chain.joints[0].upper), (-1.0, 1.0));
+        assert_eq!(chain.joints[0].velocity, 2.0);
+        assert!(chain.joints[0].origin.rotation.is_some());
+    }
+
+    #[test]
+    fn prismatic_branch() {
+        let chain = parse_chain(ARM, "arm.urdf", Some("a"), Some("side")).unwrap();
+        assert_eq!(chain.joints[0].kind, JointKind::Prismatic);
+        assert_eq!(chain.joints[0].upper, 0.5);
+    }
+
+    #[test]
+    fn several_leaves_need_a_tip() {
+        let e = parse_chain(ARM, "arm.urdf", None, None).unwrap_err();
+        assert!(e.to_string().contains("d, side"), "{e}");
+    }
+
+    #[test]
+    fn unknown_link() {
+        let e = parse_chain(ARM, "arm.urdf", None, Some("hand")).unwrap_err();
+        assert!(matches!(e, Error::UnknownLink { .. }), "{e}");
+        assert!(e.to_string().contains("a, b, c, d, side"));
+    }
+
+    #[test]
+    fn no_path_between_branches() {
+        let e = parse_chain(ARM, "arm.urdf", Some("side"), Some("d")).unwrap_err();
+        assert!(matches!(e, Error::NoPath { .. }), "{e}");
+        assert!(e.to_string().contains("c, b, a"), "{e}");
+    }
+
+    #[test]
+    fn malformed_xml() {
+        let e = parse_chain(
+            "<robot name=\"x\"><link name=\"a\">",
+            "bad.urdf",
+            None,
+            None,
+        )
+        .unwrap_err();
+        assert!(matches!(e, Error::MalformedUrdf { .. }), "{e}");
+        assert!(e.to_string().starts_with("bad.urdf"));
+    }
+
+    #[test]
+    fn zero_axis() {
+        let text = ARM.replace(r#"<axis xyz="1 1 0"/>"#, r#"<axis xyz="0 0 0"/>"#);
+        let e = parse_chain(&text, "arm.urdf", None, Some("d")).unwrap_err();
+        assert!(
+            matches!(&e, Error::ZeroAxis { joint, .. } if joint == "j2"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn fixed_only_chain_is_refused() {
+        let e = parse_chain(ARM, "arm.urdf", Some("b"), Some("c")).unwrap_err();
+        assert!(e.to_string().contains("no moving joint"), "{e}");
+    }
+}
