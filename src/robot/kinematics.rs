@@ -13,6 +13,10 @@
 //! of samples in a tight loop the compiler vectorizes. [`tool_point`] runs
 //! the very same per-sample arithmetic, so the two agree bit for bit.
 //!
+//! On x86-64 CPUs with AVX2 the batched kernel runs a copy compiled for
+//! AVX2, chosen at run time; the results are the same bits (IEEE
+//! arithmetic, no fused multiply-add).
+//!
 //! Sines and cosines come from [`sin_cos`], a branch-free fdlibm-style
 //! polynomial that vectorizes, unlike the platform's `sin`. It is accurate
 //! to about one ulp for |x| < 10⁵ rad, and deterministic across platforms.
@@ -25,6 +29,9 @@
 //! - Sun Microsystems fdlibm, `k_sin.c` and `k_cos.c`: the polynomial
 //!   coefficients of [`sin_cos`].
 
+// The kernel is inlined whole into its AVX2 copy, on purpose.
+#![allow(clippy::inline_always)]
+
 use super::{Axis, Chain, JointKind};
 
 /// Samples per chunk in [`tool_points`]: the working set stays in L1.
@@ -35,7 +42,7 @@ const CHUNK: usize = 64;
 /// Cody–Waite reduction by π/2 with a three-part constant, then fdlibm's
 /// minimax kernels on [−π/4, π/4]. Accurate to about 1 ulp for
 /// |x| < 10⁵; beyond that the reduction loses precision gradually.
-#[inline]
+#[inline(always)]
 #[must_use]
 // The constants are fdlibm's, digit for digit, so they can be checked.
 #[allow(clippy::excessive_precision, clippy::unreadable_literal)]
@@ -85,23 +92,23 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     )
 }
 
-#[inline]
+#[inline(always)]
 fn rotate_x(c: f64, s: f64, [x, y, z]: [f64; 3]) -> [f64; 3] {
     [x, c * y - s * z, s * y + c * z]
 }
 
-#[inline]
+#[inline(always)]
 fn rotate_y(c: f64, s: f64, [x, y, z]: [f64; 3]) -> [f64; 3] {
     [c * x + s * z, y, c * z - s * x]
 }
 
-#[inline]
+#[inline(always)]
 fn rotate_z(c: f64, s: f64, [x, y, z]: [f64; 3]) -> [f64; 3] {
     [c * x - s * y, s * x + c * y, z]
 }
 
 /// Rodrigues: p c + (a × p) s + a (a·p)(1 − c).
-#[inline]
+#[inline(always)]
 fn rotate_about(a: [f64; 3], c: f64, s: f64, p: [f64; 3]) -> [f64; 3] {
     let cross = [
         a[1] * p[2] - a[2] * p[1],
@@ -135,74 +142,120 @@ pub fn tool_point(chain: &Chain, q: &[f64]) -> [f64; 3] {
 /// # Panics
 /// If `q.len() != chain.dof() * n` or the output slices differ in length.
 pub fn tool_points(chain: &Chain, q: &[f64], x: &mut [f64], y: &mut [f64], z: &mut [f64]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2, as checked on the line above.
+        #[allow(unsafe_code)]
+        unsafe {
+            points_avx2(chain, q, x, y, z);
+        }
+        return;
+    }
+    points_in_chunks(chain, q, x, y, z);
+}
+
+/// The same code compiled for AVX2: twice the lanes of the SSE2 baseline.
+/// IEEE arithmetic without contraction gives the same bits either way.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn points_avx2(chain: &Chain, q: &[f64], x: &mut [f64], y: &mut [f64], z: &mut [f64]) {
+    points_in_chunks(chain, q, x, y, z);
+}
+
+#[inline(always)]
+fn points_in_chunks(chain: &Chain, q: &[f64], x: &mut [f64], y: &mut [f64], z: &mut [f64]) {
     let n = x.len();
     assert!(
         y.len() == n && z.len() == n && q.len() == chain.dof() * n,
         "tool_points: q must hold dof × n values and x, y, z n each"
     );
-    let mut cos = [0.0; CHUNK];
-    let mut sin = [0.0; CHUNK];
     let start = chain.tip_offset.apply(chain.tool);
     let mut begin = 0;
     while begin < n {
-        let len = CHUNK.min(n - begin);
-        let (px, py, pz) = (
-            &mut x[begin..begin + len],
-            &mut y[begin..begin + len],
-            &mut z[begin..begin + len],
-        );
+        let end = n.min(begin + CHUNK);
+        let (px, py, pz) = (&mut x[begin..end], &mut y[begin..end], &mut z[begin..end]);
         px.fill(start[0]);
         py.fill(start[1]);
         pz.fill(start[2]);
         for (j, joint) in chain.joints.iter().enumerate().rev() {
-            let qj = &q[j * n + begin..j * n + begin + len];
-            if joint.kind != JointKind::Prismatic {
-                for ((c, s), &v) in cos.iter_mut().zip(sin.iter_mut()).zip(qj) {
-                    (*s, *c) = sin_cos(v);
-                }
-            }
-            apply_joint(joint, qj, &cos[..len], &sin[..len], px, py, pz);
+            apply_joint(joint, &q[j * n + begin..j * n + end], px, py, pz);
         }
-        begin += len;
+        begin = end;
     }
 }
 
-/// Applies one joint's motion and origin to a chunk of points, given the
-/// joint values and (for revolute joints) their cosines and sines.
-#[inline]
-fn apply_joint(
+/// Applies one joint's motion, then its origin, to a chunk of points.
+///
+/// Every (axis, origin) combination gets its own monomorphized loop, so
+/// the inner loop has no branch and vectorizes.
+#[inline(always)]
+fn apply_joint(joint: &super::Joint, q: &[f64], px: &mut [f64], py: &mut [f64], pz: &mut [f64]) {
+    let t = joint.origin.translation;
+    match joint.origin.rotation {
+        None => move_points(joint, q, px, py, pz, |[x, y, z]| {
+            [x + t[0], y + t[1], z + t[2]]
+        }),
+        Some(r) => move_points(joint, q, px, py, pz, |p| {
+            [
+                r[0][0] * p[0] + r[0][1] * p[1] + r[0][2] * p[2] + t[0],
+                r[1][0] * p[0] + r[1][1] * p[1] + r[1][2] * p[2] + t[1],
+                r[2][0] * p[0] + r[2][1] * p[1] + r[2][2] * p[2] + t[2],
+            ]
+        }),
+    }
+}
+
+#[inline(always)]
+fn move_points(
     joint: &super::Joint,
     q: &[f64],
-    cos: &[f64],
-    sin: &[f64],
     px: &mut [f64],
     py: &mut [f64],
     pz: &mut [f64],
+    origin: impl Fn([f64; 3]) -> [f64; 3],
 ) {
-    let len = px.len();
-    macro_rules! each {
-        (|$p:ident, $i:ident| $body:expr) => {
-            for $i in 0..len {
-                let $p = [px[$i], py[$i], pz[$i]];
-                let r: [f64; 3] = $body;
-                px[$i] = r[0];
-                py[$i] = r[1];
-                pz[$i] = r[2];
-            }
-        };
-    }
     match (joint.kind, joint.axis) {
         (JointKind::Prismatic, axis) => {
             let a = axis.vector();
-            each!(|p, i| [p[0] + a[0] * q[i], p[1] + a[1] * q[i], p[2] + a[2] * q[i]]);
+            sweep(q, px, py, pz, |v, p| {
+                origin([p[0] + a[0] * v, p[1] + a[1] * v, p[2] + a[2] * v])
+            });
         }
-        (_, Axis::X { sign }) => each!(|p, i| rotate_x(cos[i], sign * sin[i], p)),
-        (_, Axis::Y { sign }) => each!(|p, i| rotate_y(cos[i], sign * sin[i], p)),
-        (_, Axis::Z { sign }) => each!(|p, i| rotate_z(cos[i], sign * sin[i], p)),
-        (_, Axis::General(a)) => each!(|p, i| rotate_about(a, cos[i], sin[i], p)),
+        (_, Axis::X { sign }) => sweep(q, px, py, pz, |v, p| {
+            let (s, c) = sin_cos(v);
+            origin(rotate_x(c, sign * s, p))
+        }),
+        (_, Axis::Y { sign }) => sweep(q, px, py, pz, |v, p| {
+            let (s, c) = sin_cos(v);
+            origin(rotate_y(c, sign * s, p))
+        }),
+        (_, Axis::Z { sign }) => sweep(q, px, py, pz, |v, p| {
+            let (s, c) = sin_cos(v);
+            origin(rotate_z(c, sign * s, p))
+        }),
+        (_, Axis::General(a)) => sweep(q, px, py, pz, |v, p| {
+            let (s, c) = sin_cos(v);
+            origin(rotate_about(a, c, s, p))
+        }),
     }
-    let o = joint.origin;
-    each!(|p, _i| o.apply(p));
+}
+
+#[inline(always)]
+fn sweep(
+    q: &[f64],
+    px: &mut [f64],
+    py: &mut [f64],
+    pz: &mut [f64],
+    f: impl Fn(f64, [f64; 3]) -> [f64; 3],
+) {
+    for (((v, x), y), z) in q
+        .iter()
+        .zip(px.iter_mut())
+        .zip(py.iter_mut())
+        .zip(pz.iter_mut())
+    {
+        [*x, *y, *z] = f(*v, [*x, *y, *z]);
+    }
 }
 
 /// A tool pose: position (metres) and rotation matrix, world frame.
@@ -378,6 +431,26 @@ mod tests {
                 "{x}"
             );
         }
+    }
+
+    #[test]
+    fn dispatched_kernel_equals_baseline_kernel_bit_for_bit() {
+        let chain = parse_chain(
+            include_str!("../../tests/fixtures/ur5.urdf"),
+            "ur5.urdf",
+            None,
+            Some("tool0"),
+        )
+        .unwrap();
+        let n = 301;
+        let q: Vec<f64> = (0..chain.dof() * n)
+            .map(|i| (f64::from(i as u32) * 0.7).sin() * 3.0)
+            .collect();
+        let mut fast = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let mut base = fast.clone();
+        tool_points(&chain, &q, &mut fast.0, &mut fast.1, &mut fast.2);
+        points_in_chunks(&chain, &q, &mut base.0, &mut base.1, &mut base.2);
+        assert_eq!(fast, base);
     }
 
     #[test]
