@@ -223,6 +223,67 @@ pub enum Error {
         upper: f64,
     },
 
+    /// A stage was given no input at all.
+    #[error("no {what} given; {hint}")]
+    NoInput {
+        /// What was missing.
+        what: &'static str,
+        /// What to pass.
+        hint: &'static str,
+    },
+
+    /// A repetition is too short to rescale.
+    #[error(
+        "{source_name}: {found} sample(s); a repetition needs at least 2 samples spanning a positive duration"
+    )]
+    TooFewSamples {
+        /// The file.
+        source_name: String,
+        /// Samples found.
+        found: usize,
+    },
+
+    /// Two inputs that must share their feature columns do not.
+    #[error(
+        "{source_name}: columns {found} differ from {expected} in {reference}; every repetition needs the same feature columns (use --columns to pick them)"
+    )]
+    ColumnMismatch {
+        /// The file that differs.
+        source_name: String,
+        /// Its columns.
+        found: String,
+        /// The expected columns.
+        expected: String,
+        /// Where the expectation came from.
+        reference: String,
+    },
+
+    /// A temporal interval received no sample.
+    #[error(
+        "temporal interval {index} of {count} (rescaled time [{start:.4}, {end:.4}), about {seconds:.3} s long) holds no sample; use a larger --interval (now {interval} s) or denser recordings"
+    )]
+    EmptyInterval {
+        /// 0-based interval index.
+        index: usize,
+        /// Number of intervals.
+        count: usize,
+        /// Start in rescaled time.
+        start: f64,
+        /// End in rescaled time.
+        end: f64,
+        /// Interval length in seconds.
+        seconds: f64,
+        /// The interval option.
+        interval: f64,
+    },
+
+    /// A linear system could not be solved.
+    #[error("{what}: the linear system is singular")]
+    SingularSystem {
+        /// Which system.
+        what: String,
+    },
+
     /// A user-supplied value is out of its valid range.
     #[error("{name}: {message}")]
     InvalidValue {

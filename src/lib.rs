@@ -2,8 +2,12 @@
 // Tests compare floats exactly on purpose: bit-for-bit agreement is the claim.
 #![cfg_attr(test, allow(clippy::float_cmp))]
 
+pub mod demos;
 pub mod error;
+pub mod generalize;
 pub mod output;
+pub mod plot;
+pub mod rng;
 pub mod robot;
 pub mod series;
 

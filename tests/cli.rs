@@ -176,3 +176,80 @@ fn demo_runs_and_says_what_it_is() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stdout(&o).contains("not implemented yet"));
 }
+
+#[test]
+fn demos_then_generalize_writes_trajectory_sidecar_and_plot() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = cgda(
+        &["demos", "clean", "--repetitions", "3", "-o", "demos"],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = cgda(
+        &[
+            "generalize",
+            "demos/clean_0.csv",
+            "demos/clean_1.csv",
+            "demos/clean_2.csv",
+            "--columns",
+            "x_mm,2",
+            "-o",
+            "action.csv",
+            "--plot",
+            "action.svg",
+            "--samples",
+            "50",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(dir.path().join("action.csv")).unwrap();
+    assert!(csv.starts_with("t,x_mm,z_mm\n"), "{csv}");
+    assert_eq!(csv.lines().count(), 51);
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("action.json")).unwrap())
+            .unwrap();
+    assert_eq!(json["format"], 1);
+    assert_eq!(json["features"], serde_json::json!(["x_mm", "z_mm"]));
+    assert!(json["intervals"].as_u64().unwrap() >= 8);
+    let svg = std::fs::read_to_string(dir.path().join("action.svg")).unwrap();
+    assert!(svg.contains("<svg") && svg.contains("x (mm)"));
+    let o = cgda(&["demos", "paint", "-o", "paint"], dir.path());
+    assert!(o.status.success());
+    assert!(stdout(&o).starts_with("4 repetitions"), "{}", stdout(&o));
+}
+
+#[test]
+fn generalize_bad_inputs_exit_2_without_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, text: &str| std::fs::write(dir.path().join(name), text).unwrap();
+    write("good.csv", "t,x_mm\n0,1\n0.5,2\n1,3\n1.5,4\n2,5\n");
+    write("single.csv", "t,x_mm\n0,1\n");
+    write("other.csv", "t,y_mm\n0,1\n1,2\n2,3\n");
+    write("sparse.csv", "t,x_mm\n0,1\n10,2\n");
+    write("flat.csv", "t,x_mm\n3,1\n3,1\n");
+    let out = dir.path().join("action.csv");
+    let cases: &[(&[&str], &[&str])] = &[
+        (&["single.csv"], &["single.csv", "at least 2 samples"]),
+        (&["good.csv", "other.csv"], &["other.csv", "y_mm", "x_mm"]),
+        (&["sparse.csv"], &["interval 1", "--interval"]),
+        (
+            &["flat.csv"],
+            &["flat.csv", "line 3", "strictly increasing"],
+        ),
+        (&["good.csv", "--interval", "0"], &["--interval"]),
+        (&["good.csv", "--columns", "z"], &["no column `z`"]),
+    ];
+    for (args, needles) in cases {
+        let mut all = vec!["generalize"];
+        all.extend_from_slice(args);
+        all.extend_from_slice(&["-o", "action.csv", "--plot", "action.svg"]);
+        let o = cgda(&all, dir.path());
+        assert_bad_input(&o, needles, &out);
+        assert!(
+            !dir.path().join("action.json").exists() && !dir.path().join("action.svg").exists()
+        );
+    }
+    let o = cgda(&["generalize", "-o", "action.csv"], dir.path());
+    assert_bad_input(&o, &["DEMOS"], &out);
+}

@@ -1,0 +1,564 @@
+//! Stage 1: generalize demonstrations into one feature trajectory.
+//!
+//! ## Algorithm
+//! Given R repetitions of an action, each a time series of F features:
+//!
+//! 1. **Time rescaling.** Repetition r's time maps to
+//!    `u = (t − t_first) / (t_last − t_first)` ∈ [0, 1]. A repetition needs at
+//!    least two samples and a positive duration.
+//! 2. **Temporal intervals.** With D the mean duration in seconds and
+//!    `interval` the interval length (1 s by default, as in the paper),
+//!    N = max(2, round(D / interval)). Interval k = 0..N−1 pools the samples
+//!    of all repetitions with k/N ≤ u < (k+1)/N; the last one also takes
+//!    u = 1. In floating point we compute k = min(⌊u·N⌋, N−1). Its
+//!    representative point is the mean feature vector of its samples, at
+//!    the interval centre `t_k = (k + ½)/N · D` seconds. An empty interval is
+//!    an error.
+//! 3. **Linear RBF interpolation.** Per feature, f(t) = Σ_k w_k |t − t_k|,
+//!    with the weights solved (LU) so that f passes through every
+//!    representative point. This is `scipy.interpolate.Rbf` with
+//!    `function='linear'`: no smoothing and no polynomial term. Between the
+//!    first and last node f is the piecewise-linear interpolation of the
+//!    nodes; outside it extrapolates linearly.
+//!
+//! The generalized trajectory is then sampled at M evenly spaced times over
+//! [0, D], ends included ([`Generalization::sample`]).
+//!
+//! ## Our interpretation
+//! The paper pools samples by interval in rescaled time and averages them;
+//! it does not say what time the average stands at. We put it at the
+//! interval centre, in seconds of the mean duration, so the output keeps
+//! the demonstrations' time scale.
+//!
+//! ## References
+//! - S. Morante, J. G. Victores, A. Jardón, C. Balaguer, "Action effect
+//!   generalization, recognition and execution through Continuous
+//!   Goal-Directed Actions", ICRA 2014.
+//! - `scipy.interpolate.Rbf`, SciPy reference guide.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::plot::{Figure, Panel, Series, Style, label_with_unit};
+use crate::series::TimeSeries;
+
+/// Version of the sidecar JSON written by [`Generalization::to_json`].
+pub const FORMAT: u32 = 1;
+
+/// A generalized feature trajectory: the interval averages and the linear
+/// RBF through them. Serialized as the `action.json` sidecar.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Generalization {
+    /// Sidecar format version ([`FORMAT`]).
+    pub format: u32,
+    /// The repetitions' names (files), in input order.
+    pub inputs: Vec<String>,
+    /// Feature column names.
+    pub features: Vec<String>,
+    /// Requested interval length, seconds.
+    pub interval_s: f64,
+    /// Mean duration D of the repetitions, seconds.
+    pub duration_s: f64,
+    /// Number of intervals N.
+    pub intervals: usize,
+    /// Node times t_k, seconds.
+    pub node_times_s: Vec<f64>,
+    /// Interval averages, one row of F features per node.
+    pub averages: Vec<Vec<f64>>,
+    /// Pooled samples per interval.
+    pub samples: Vec<usize>,
+    /// RBF weights, one row of N per feature.
+    pub weights: Vec<Vec<f64>>,
+}
+
+/// Generalizes repetitions of one action (see the module docs).
+///
+/// # Errors
+/// [`Error::NoInput`], [`Error::TooFewSamples`],
+/// [`Error::ColumnMismatch`], [`Error::EmptyInterval`],
+/// [`Error::SingularSystem`], or [`Error::InvalidValue`] for a
+/// non-positive interval.
+pub fn generalize(repetitions: &[TimeSeries], interval: f64) -> Result<Generalization> {
+    if !(interval.is_finite() && interval > 0.0) {
+        return Err(Error::InvalidValue {
+            name: "--interval".into(),
+            message: format!("must be a positive number of seconds, got {interval}"),
+        });
+    }
+    let Some(first) = repetitions.first() else {
+        return Err(Error::NoInput {
+            what: "demonstration",
+            hint: "pass one file per repetition",
+        });
+    };
+    for rep in repetitions {
+        if rep.len() < 2 {
+            return Err(Error::TooFewSamples {
+                source_name: rep.source().to_owned(),
+                found: rep.len(),
+            });
+        }
+        if rep.names() != first.names() {
+            return Err(Error::ColumnMismatch {
+                source_name: rep.source().to_owned(),
+                found: rep.names().join(","),
+                expected: first.names().join(","),
+                reference: first.source().to_owned(),
+            });
+        }
+    }
+    // Times increase strictly (TimeSeries guarantees it), so with two
+    // samples every duration is positive.
+    let durations: Vec<f64> = repetitions.iter().map(duration).collect();
+    let d = durations.iter().sum::<f64>() / durations.len() as f64;
+    let n = ((d / interval).round() as usize).max(2);
+    let width = first.width();
+
+    let mut sums = vec![0.0; n * width];
+    let mut counts = vec![0usize; n];
+    for (rep, dur) in repetitions.iter().zip(&durations) {
+        let t0 = rep.times()[0];
+        for (i, t) in rep.times().iter().enumerate() {
+            let u = (t - t0) / dur;
+            let k = ((u * n as f64) as usize).min(n - 1);
+            counts[k] += 1;
+            for (s, v) in sums[k * width..(k + 1) * width].iter_mut().zip(rep.row(i)) {
+                *s += v;
+            }
+        }
+    }
+    if let Some(k) = counts.iter().position(|c| *c == 0) {
+        return Err(Error::EmptyInterval {
+            index: k,
+            count: n,
+            start: k as f64 / n as f64,
+            end: (k + 1) as f64 / n as f64,
+            seconds: d / n as f64,
+            interval,
+        });
+    }
+    let averages: Vec<Vec<f64>> = (0..n)
+        .map(|k| {
+            sums[k * width..(k + 1) * width]
+                .iter()
+                .map(|s| s / counts[k] as f64)
+                .collect()
+        })
+        .collect();
+    let node_times: Vec<f64> = (0..n).map(|k| (k as f64 + 0.5) / n as f64 * d).collect();
+    let weights = rbf_weights(&node_times, &averages, width)?;
+    Ok(Generalization {
+        format: FORMAT,
+        inputs: repetitions.iter().map(|r| r.source().to_owned()).collect(),
+        features: first.names().to_vec(),
+        interval_s: interval,
+        duration_s: d,
+        intervals: n,
+        node_times_s: node_times,
+        averages,
+        samples: counts,
+        weights,
+    })
+}
+
+fn duration(rep: &TimeSeries) -> f64 {
+    rep.times()[rep.len() - 1] - rep.times()[0]
+}
+
+/// Solves Σ_l w_l |t_k − t_l| = y_k for each feature, with one LU.
+fn rbf_weights(nodes: &[f64], values: &[Vec<f64>], width: usize) -> Result<Vec<Vec<f64>>> {
+    let n = nodes.len();
+    let a = nalgebra::DMatrix::from_fn(n, n, |i, j| (nodes[i] - nodes[j]).abs());
+    let lu = a.lu();
+    let singular = || Error::SingularSystem {
+        what: "linear RBF through the interval averages".into(),
+    };
+    (0..width)
+        .map(|f| {
+            let y = nalgebra::DVector::from_fn(n, |k, _| values[k][f]);
+            let w = lu.solve(&y).ok_or_else(singular)?;
+            if w.iter().all(|v| v.is_finite()) {
+                Ok(w.iter().copied().collect())
+            } else {
+                Err(singular())
+            }
+        })
+        .collect()
+}
+
+impl Generalization {
+    /// Number of features.
+    #[must_use]
+    pub fn width(&self) -> usize {
+        self.features.len()
+    }
+
+    /// The generalized features at time `t` (seconds), into `out`.
+    ///
+    /// # Panics
+    /// If `out.len()` differs from the number of features.
+    pub fn evaluate_into(&self, t: f64, out: &mut [f64]) {
+        assert_eq!(out.len(), self.width(), "one output per feature");
+        for (o, w) in out.iter_mut().zip(&self.weights) {
+            *o = w
+                .iter()
+                .zip(&self.node_times_s)
+                .map(|(w, tk)| w * (t - tk).abs())
+                .sum();
+        }
+    }
+
+    /// The generalized features at time `t` (seconds).
+    #[must_use]
+    pub fn evaluate(&self, t: f64) -> Vec<f64> {
+        let mut out = vec![0.0; self.width()];
+        self.evaluate_into(t, &mut out);
+        out
+    }
+
+    /// The trajectory at `m` evenly spaced times over [0, D], both ends
+    /// included.
+    ///
+    /// # Errors
+    /// [`Error::InvalidValue`] if `m < 2`.
+    pub fn sample(&self, m: usize) -> Result<TimeSeries> {
+        if m < 2 {
+            return Err(Error::InvalidValue {
+                name: "--samples".into(),
+                message: format!("needs at least 2 samples to include both ends, got {m}"),
+            });
+        }
+        let times: Vec<f64> = (0..m)
+            .map(|i| self.duration_s * i as f64 / (m - 1) as f64)
+            .collect();
+        let mut values = vec![0.0; m * self.width()];
+        for (t, row) in times.iter().zip(values.chunks_exact_mut(self.width())) {
+            self.evaluate_into(*t, row);
+        }
+        TimeSeries::new("generalized", self.features.clone(), times, values)
+    }
+
+    /// The sidecar JSON.
+    ///
+    /// # Panics
+    /// Never: every field serializes.
+    #[must_use]
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("plain data serializes")
+    }
+
+    /// Reads a sidecar back; `source_name` names it in errors.
+    ///
+    /// # Errors
+    /// [`Error::InvalidValue`] for malformed JSON, another format version
+    /// or inconsistent sizes.
+    pub fn from_json(text: &str, source_name: &str) -> Result<Self> {
+        let bad = |message: String| Error::InvalidValue {
+            name: source_name.to_owned(),
+            message,
+        };
+        let g: Self = serde_json::from_str(text)
+            .map_err(|e| bad(format!("not a generalization sidecar: {e}")))?;
+        if g.format != FORMAT {
+            return Err(bad(format!(
+                "format {} is not the supported {FORMAT}",
+                g.format
+            )));
+        }
+        let n = g.node_times_s.len();
+        if g.weights.len() != g.width() || g.weights.iter().any(|w| w.len() != n) {
+            return Err(bad(format!("needs {} rows of {n} weights", g.width())));
+        }
+        Ok(g)
+    }
+}
+
+/// The paper's generalization figure: per feature, every repetition
+/// against rescaled time (thin), the interval averages (dots) and the
+/// generalized trajectory (thick); for three features also the X–Y and
+/// X–Z projections.
+///
+/// # Errors
+/// [`Error::InvalidValue`] if `samples < 2`.
+pub fn figure(repetitions: &[TimeSeries], g: &Generalization, samples: usize) -> Result<Figure> {
+    let result = g.sample(samples)?;
+    let rescaled = |rep: &TimeSeries, f: usize| -> Vec<(f64, f64)> {
+        let (t0, d) = (rep.times()[0], duration(rep));
+        rep.times()
+            .iter()
+            .zip(rep.column(f))
+            .map(|(t, v)| ((t - t0) / d * g.duration_s, v))
+            .collect()
+    };
+    let mut panels: Vec<Panel> = (0..g.width())
+        .map(|f| {
+            let mut series: Vec<Series> = repetitions
+                .iter()
+                .enumerate()
+                .map(|(i, rep)| Series {
+                    label: (i == 0).then(|| format!("repetitions ({})", repetitions.len())),
+                    points: rescaled(rep, f),
+                    style: Style::Thin,
+                    color: 7,
+                })
+                .collect();
+            series.push(Series {
+                label: Some(format!("interval averages (N = {})", g.intervals)),
+                points: g
+                    .node_times_s
+                    .iter()
+                    .zip(&g.averages)
+                    .map(|(t, a)| (*t, a[f]))
+                    .collect(),
+                style: Style::Dots,
+                color: 1,
+            });
+            series.push(Series {
+                label: Some("generalized (linear RBF)".into()),
+                points: result
+                    .times()
+                    .iter()
+                    .copied()
+                    .zip(result.column(f))
+                    .collect(),
+                style: Style::Thick,
+                color: 0,
+            });
+            Panel {
+                title: format!("{} against time", label_with_unit(&g.features[f])),
+                x_label: "rescaled time (s of the mean duration)".into(),
+                y_label: label_with_unit(&g.features[f]),
+                series,
+                ..Panel::default()
+            }
+        })
+        .collect();
+    if g.width() == 3 {
+        for (a, b, view) in [(0, 1, "top view"), (0, 2, "side view")] {
+            let mut series: Vec<Series> = repetitions
+                .iter()
+                .map(|rep| Series {
+                    label: None,
+                    points: rep.column(a).zip(rep.column(b)).collect(),
+                    style: Style::Thin,
+                    color: 7,
+                })
+                .collect();
+            series.push(Series {
+                label: None,
+                points: g.averages.iter().map(|v| (v[a], v[b])).collect(),
+                style: Style::Dots,
+                color: 1,
+            });
+            series.push(Series {
+                label: Some("generalized".into()),
+                points: result.column(a).zip(result.column(b)).collect(),
+                style: Style::Thick,
+                color: 0,
+            });
+            panels.push(Panel {
+                title: format!("{} against {} ({view})", g.features[b], g.features[a]),
+                x_label: label_with_unit(&g.features[a]),
+                y_label: label_with_unit(&g.features[b]),
+                series,
+                equal_axes: true,
+                y_range: None,
+            });
+        }
+    }
+    let title = format!(
+        "Generalization of {} repetitions: D = {:.2} s, {} intervals",
+        repetitions.len(),
+        g.duration_s,
+        g.intervals
+    );
+    Ok(Figure::new(title, panels, 2))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::series::{ReadOptions, parse};
+    use proptest::prelude::*;
+
+    fn series(name: &str, times: &[f64], values: &[f64], width: usize) -> TimeSeries {
+        let names = (0..width).map(|i| format!("f{i}")).collect();
+        TimeSeries::new(name, names, times.to_vec(), values.to_vec()).unwrap()
+    }
+
+    /// Golden values from SciPy: see `tools/generalize_golden.py`.
+    fn check_golden(inputs: &[&str], expected: &str, name: &str) {
+        let reps: Vec<TimeSeries> = inputs
+            .iter()
+            .enumerate()
+            .map(|(i, text)| {
+                parse(text, &format!("{name} rep {i}"), &ReadOptions::default()).unwrap()
+            })
+            .collect();
+        let g = generalize(&reps, 1.0).unwrap();
+        let expected: serde_json::Value = serde_json::from_str(expected).unwrap();
+        let averages: Vec<Vec<f64>> = serde_json::from_value(expected["averages"].clone()).unwrap();
+        let times: Vec<f64> = serde_json::from_value(expected["times"].clone()).unwrap();
+        let values: Vec<Vec<f64>> = serde_json::from_value(expected["values"].clone()).unwrap();
+        assert_eq!(g.intervals, averages.len(), "{name}: N");
+        for (a, b) in g.averages.iter().flatten().zip(averages.iter().flatten()) {
+            assert!(
+                (a - b).abs() <= 1e-9 * b.abs().max(1.0),
+                "{name}: average {a} vs {b}"
+            );
+        }
+        let sampled = g.sample(times.len()).unwrap();
+        for (i, (t, row)) in times.iter().zip(&values).enumerate() {
+            assert!((sampled.times()[i] - t).abs() < 1e-12);
+            for (a, b) in sampled.row(i).iter().zip(row) {
+                assert!(
+                    (a - b).abs() <= 1e-9 * b.abs().max(1.0),
+                    "{name} at t={t}: {a} vs {b}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn spatial_matches_scipy() {
+        check_golden(
+            &[
+                include_str!("../tests/fixtures/generalize/clean_0.csv"),
+                include_str!("../tests/fixtures/generalize/clean_1.csv"),
+                include_str!("../tests/fixtures/generalize/clean_2.csv"),
+            ],
+            include_str!("../tests/fixtures/generalize/clean_expected.json"),
+            "clean",
+        );
+    }
+
+    #[test]
+    fn one_feature_matches_scipy() {
+        check_golden(
+            &[
+                include_str!("../tests/fixtures/generalize/paint_0.csv"),
+                include_str!("../tests/fixtures/generalize/paint_1.csv"),
+            ],
+            include_str!("../tests/fixtures/generalize/paint_expected.json"),
+            "paint",
+        );
+    }
+
+    #[test]
+    fn interval_count_and_node_times() {
+        // 10.4 s: N = 10 intervals of 1.04 s.
+        let times: Vec<f64> = (0..=104).map(|i| f64::from(i) * 0.1).collect();
+        let values: Vec<f64> = times.iter().map(|t| t * 2.0).collect();
+        let g = generalize(&[series("a", &times, &values, 1)], 1.0).unwrap();
+        assert_eq!(g.intervals, 10);
+        assert!((g.node_times_s[0] - 0.52).abs() < 1e-12);
+        assert_eq!(g.samples.iter().sum::<usize>(), 105);
+        // Short actions still get two intervals.
+        let g = generalize(
+            &[series("b", &[0.0, 0.1, 0.2, 0.3], &[0.0, 1.0, 2.0, 3.0], 1)],
+            1.0,
+        )
+        .unwrap();
+        assert_eq!(g.intervals, 2);
+    }
+
+    #[test]
+    fn sidecar_round_trips_and_reevaluates() {
+        let times: Vec<f64> = (0..50).map(|i| f64::from(i) * 0.1).collect();
+        let values: Vec<f64> = times.iter().flat_map(|t| [t.sin(), t * t]).collect();
+        let g = generalize(&[series("a", &times, &values, 2)], 0.5).unwrap();
+        let back = Generalization::from_json(&g.to_json(), "a.json").unwrap();
+        assert_eq!(back, g);
+        assert_eq!(back.evaluate(1.234), g.evaluate(1.234));
+        assert!(
+            Generalization::from_json("{}", "x.json")
+                .unwrap_err()
+                .to_string()
+                .contains("x.json")
+        );
+    }
+
+    #[test]
+    fn bad_inputs() {
+        let ok = series("ok.csv", &[0.0, 1.0, 2.0], &[0.0, 1.0, 2.0], 1);
+        assert!(matches!(generalize(&[], 1.0), Err(Error::NoInput { .. })));
+        let single = series("one.csv", &[0.0], &[1.0], 1);
+        let e = generalize(&[ok.clone(), single], 1.0).unwrap_err();
+        assert!(
+            matches!(e, Error::TooFewSamples { .. }) && e.to_string().contains("one.csv"),
+            "{e}"
+        );
+        let other = TimeSeries::new(
+            "other.csv",
+            vec!["g".into()],
+            vec![0.0, 1.0],
+            vec![0.0, 1.0],
+        )
+        .unwrap();
+        let e = generalize(&[ok.clone(), other], 1.0).unwrap_err();
+        assert!(
+            matches!(e, Error::ColumnMismatch { .. }) && e.to_string().contains("other.csv"),
+            "{e}"
+        );
+        // Two samples 10 s apart, 1 s intervals: the middle ones are empty.
+        let sparse = series("sparse.csv", &[0.0, 10.0], &[0.0, 1.0], 1);
+        let e = generalize(&[sparse], 1.0).unwrap_err();
+        assert!(matches!(e, Error::EmptyInterval { index: 1, .. }), "{e}");
+        assert!(e.to_string().contains("--interval"));
+        assert!(generalize(&[ok], 0.0).is_err());
+    }
+
+    fn repetition() -> impl Strategy<Value = (Vec<f64>, Vec<f64>)> {
+        // Times on a 1/64 s grid keep the arithmetic exact under shifts.
+        (60usize..200, prop::collection::vec(-50.0f64..50.0, 200)).prop_map(|(len, v)| {
+            let times = (0..len).map(|i| i as f64 / 16.0).collect();
+            (times, v[..len].to_vec())
+        })
+    }
+
+    proptest! {
+        #[test]
+        fn single_repetition_passes_through_its_averages((times, values) in repetition()) {
+            let g = generalize(&[series("r", &times, &values, 1)], 1.0).unwrap();
+            for (t, a) in g.node_times_s.iter().zip(&g.averages) {
+                let v = g.evaluate(*t)[0];
+                prop_assert!((v - a[0]).abs() < 1e-9 * a[0].abs().max(1.0), "{} vs {}", v, a[0]);
+            }
+        }
+
+        #[test]
+        fn order_of_repetitions_does_not_matter(reps in prop::collection::vec(repetition(), 2..5)) {
+            let mut series_list: Vec<TimeSeries> = reps.iter().enumerate()
+                .map(|(i, (t, v))| series(&format!("r{i}"), t, v, 1)).collect();
+            let a = generalize(&series_list, 1.0).unwrap();
+            series_list.reverse();
+            let b = generalize(&series_list, 1.0).unwrap();
+            prop_assert_eq!(a.intervals, b.intervals);
+            for t in [0.0, 0.3, 1.7, a.duration_s] {
+                let (x, y) = (a.evaluate(t)[0], b.evaluate(t)[0]);
+                prop_assert!((x - y).abs() < 1e-9, "{} vs {}", x, y);
+            }
+        }
+
+        #[test]
+        fn shifting_time_changes_nothing((times, values) in repetition(), shift in -1000i32..1000) {
+            let shifted: Vec<f64> = times.iter().map(|t| t + f64::from(shift)).collect();
+            let a = generalize(&[series("r", &times, &values, 1)], 1.0).unwrap();
+            let b = generalize(&[series("r", &shifted, &values, 1)], 1.0).unwrap();
+            prop_assert_eq!(a.averages, b.averages);
+            prop_assert_eq!(a.weights, b.weights);
+        }
+
+        #[test]
+        fn inside_the_nodes_it_is_piecewise_linear((times, values) in repetition(), u in 0.0f64..1.0) {
+            let g = generalize(&[series("r", &times, &values, 1)], 1.0).unwrap();
+            let nodes = &g.node_times_s;
+            let t = nodes[0] + u * (nodes[nodes.len() - 1] - nodes[0]);
+            let k = nodes.iter().rposition(|n| *n <= t).unwrap().min(nodes.len() - 2);
+            let (t0, t1) = (nodes[k], nodes[k + 1]);
+            let (y0, y1) = (g.averages[k][0], g.averages[k + 1][0]);
+            let linear = y0 + (y1 - y0) * (t - t0) / (t1 - t0);
+            prop_assert!((g.evaluate(t)[0] - linear).abs() < 1e-8, "{} vs {}", g.evaluate(t)[0], linear);
+        }
+    }
+}

@@ -1,0 +1,352 @@
+//! Figures as SVG: a small description of panels and series, drawn with
+//! `plotters`' SVG backend (no system fonts needed: text stays text).
+//!
+//! Every stage's `--plot` builds a [`Figure`] and calls [`Figure::to_svg`];
+//! the demo report inlines the same SVGs.
+
+use plotters::prelude::*;
+
+use crate::error::{Error, Result};
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Style {
+    /// A thin line (repetitions, raw data).
+    Thin,
+    /// A thick line (the result).
+    Thick,
+    /// A dashed-looking thin line of small dots (references).
+    Dotted,
+    /// Filled circles (interval averages, targets).
+    Dots,
+    /// Crosses (achieved values).
+    Crosses,
+    /// Filled squares of 14 px (wall cells).
+    Squares,
+}
+
+/// One series of a panel.
+#[derive(Debug, Clone)]
+pub struct Series {
+    /// Legend entry; `None` keeps it out of the legend.
+    pub label: Option<String>,
+    /// The points, in data units.
+    pub points: Vec<(f64, f64)>,
+    /// How to draw it.
+    pub style: Style,
+    /// Index into the palette.
+    pub color: usize,
+}
+
+/// One chart.
+#[derive(Debug, Clone, Default)]
+pub struct Panel {
+    /// Caption above the chart.
+    pub title: String,
+    /// X axis label, with unit.
+    pub x_label: String,
+    /// Y axis label, with unit.
+    pub y_label: String,
+    /// The data.
+    pub series: Vec<Series>,
+    /// Same scale on both axes (spatial views).
+    pub equal_axes: bool,
+    /// Fixed y range, or `None` to fit the data.
+    pub y_range: Option<(f64, f64)>,
+}
+
+/// Panels on a grid under one title.
+#[derive(Debug, Clone)]
+pub struct Figure {
+    /// Title over the whole figure.
+    pub title: String,
+    /// The charts, row by row.
+    pub panels: Vec<Panel>,
+    /// Charts per row.
+    pub columns: usize,
+    /// Size of one panel in pixels.
+    pub panel_size: (u32, u32),
+}
+
+/// A qualitative palette that stays readable on white.
+const PALETTE: [RGBColor; 10] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+];
+
+/// The palette colour `i` (wrapping).
+#[must_use]
+pub fn color(i: usize) -> RGBColor {
+    PALETTE[i % PALETTE.len()]
+}
+
+/// An axis label from a column name: `x_mm` → `x (mm)`, `painted_pct` →
+/// `painted (%)`; names without a known unit suffix stay as they are.
+#[must_use]
+pub fn label_with_unit(name: &str) -> String {
+    const UNITS: [(&str, &str); 8] = [
+        ("_mm", "mm"),
+        ("_pct", "%"),
+        ("_m", "m"),
+        ("_rad", "rad"),
+        ("_deg", "deg"),
+        ("_s", "s"),
+        ("_cm", "cm"),
+        ("_px", "px"),
+    ];
+    for (suffix, unit) in UNITS {
+        if let Some(base) = name.strip_suffix(suffix)
+            && !base.is_empty()
+        {
+            return format!("{base} ({unit})");
+        }
+    }
+    name.to_owned()
+}
+
+fn plot_error(e: impl std::fmt::Display) -> Error {
+    Error::InvalidValue {
+        name: "plot".into(),
+        message: e.to_string(),
+    }
+}
+
+/// The data range of some values, padded by 5 %, never empty.
+fn padded(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+        (lo.min(v), hi.max(v))
+    });
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    let span = (hi - lo).max(1e-9 * lo.abs().max(1.0));
+    (lo - 0.05 * span, hi + 0.05 * span)
+}
+
+impl Panel {
+    /// `aspect` is the plot area's width over its height, in pixels.
+    fn ranges(&self, aspect: f64) -> ((f64, f64), (f64, f64)) {
+        let xs = || {
+            self.series
+                .iter()
+                .flat_map(|s| s.points.iter().map(|p| p.0))
+        };
+        let ys = || {
+            self.series
+                .iter()
+                .flat_map(|s| s.points.iter().map(|p| p.1))
+        };
+        let (mut x, mut y) = (padded(xs()), padded(ys()));
+        if let Some(r) = self.y_range {
+            y = r;
+        }
+        if self.equal_axes {
+            // One data unit spans as many pixels on both axes.
+            let half_y = ((x.1 - x.0) / aspect).max(y.1 - y.0) / 2.0;
+            let half_x = half_y * aspect;
+            let (cx, cy) = (f64::midpoint(x.0, x.1), f64::midpoint(y.0, y.1));
+            x = (cx - half_x, cx + half_x);
+            y = (cy - half_y, cy + half_y);
+        }
+        (x, y)
+    }
+
+    /// The legend corner that covers the fewest data points.
+    fn legend_corner(&self, x: (f64, f64), y: (f64, f64)) -> SeriesLabelPosition {
+        let corners = [
+            (SeriesLabelPosition::UpperRight, true, true),
+            (SeriesLabelPosition::UpperLeft, false, true),
+            (SeriesLabelPosition::LowerRight, true, false),
+            (SeriesLabelPosition::LowerLeft, false, false),
+        ];
+        let covered = |right: bool, upper: bool| {
+            self.series
+                .iter()
+                .flat_map(|s| &s.points)
+                .filter(|(px, py)| {
+                    let u = (px - x.0) / (x.1 - x.0);
+                    let v = (py - y.0) / (y.1 - y.0);
+                    (if right { u > 0.55 } else { u < 0.45 })
+                        && (if upper { v > 0.65 } else { v < 0.35 })
+                })
+                .count()
+        };
+        corners
+            .into_iter()
+            .min_by_key(|&(_, right, upper)| covered(right, upper))
+            .map_or(SeriesLabelPosition::UpperRight, |c| c.0)
+    }
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, plotters::coord::Shift>,
+    ) -> Result<()> {
+        let (w, h) = area.dim_in_pixel();
+        let aspect = f64::from(w.saturating_sub(62 + 16).max(1))
+            / f64::from(h.saturating_sub(38 + 16 + 24).max(1));
+        let ((x0, x1), (y0, y1)) = self.ranges(aspect);
+        let mut chart = ChartBuilder::on(area)
+            .caption(&self.title, ("sans-serif", 16))
+            .margin(8)
+            .x_label_area_size(38)
+            .y_label_area_size(62)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(plot_error)?;
+        chart
+            .configure_mesh()
+            .x_desc(&self.x_label)
+            .y_desc(&self.y_label)
+            .label_style(("sans-serif", 12))
+            .axis_desc_style(("sans-serif", 13))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()
+            .map_err(plot_error)?;
+        let mut legend = false;
+        for s in &self.series {
+            let c = color(s.color);
+            let pts = s.points.iter().copied();
+            let drawn =
+                match s.style {
+                    Style::Thin => chart.draw_series(LineSeries::new(pts, c.stroke_width(1))),
+                    Style::Thick => chart.draw_series(LineSeries::new(pts, c.stroke_width(3))),
+                    Style::Dotted => chart.draw_series(pts.map(|p| Circle::new(p, 1, c.filled()))),
+                    Style::Dots => chart.draw_series(pts.map(|p| Circle::new(p, 4, c.filled()))),
+                    Style::Crosses => {
+                        chart.draw_series(pts.map(|p| Cross::new(p, 5, c.stroke_width(2))))
+                    }
+                    Style::Squares => chart.draw_series(pts.map(|p| {
+                        EmptyElement::at(p) + Rectangle::new([(-7, -7), (7, 7)], c.filled())
+                    })),
+                }
+                .map_err(plot_error)?;
+            if let Some(label) = &s.label {
+                legend = true;
+                let style = s.style;
+                drawn.label(label).legend(move |(x, y)| match style {
+                    Style::Thin | Style::Thick | Style::Dotted => {
+                        PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)).into_dyn()
+                    }
+                    Style::Crosses => Cross::new((x + 9, y), 4, c.stroke_width(2)).into_dyn(),
+                    Style::Dots | Style::Squares => {
+                        Circle::new((x + 9, y), 4, c.filled()).into_dyn()
+                    }
+                });
+            }
+        }
+        if legend {
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(RGBColor(200, 200, 200))
+                .label_font(("sans-serif", 12))
+                .position(self.legend_corner((x0, x1), (y0, y1)))
+                .draw()
+                .map_err(plot_error)?;
+        }
+        Ok(())
+    }
+}
+
+impl Figure {
+    /// A figure of `panels` in `columns` columns, 460×300 px each (a lone
+    /// panel gets 640×380).
+    #[must_use]
+    pub fn new(title: impl Into<String>, panels: Vec<Panel>, columns: usize) -> Self {
+        let panel_size = if panels.len() == 1 {
+            (640, 380)
+        } else {
+            (460, 300)
+        };
+        Self {
+            title: title.into(),
+            panels,
+            columns: columns.max(1),
+            panel_size,
+        }
+    }
+
+    /// The figure as an SVG document.
+    ///
+    /// # Errors
+    /// [`Error::InvalidValue`] if plotters fails (it does not for finite
+    /// data).
+    pub fn to_svg(&self) -> Result<String> {
+        let columns = self.columns.min(self.panels.len().max(1));
+        let rows = self.panels.len().div_ceil(columns).max(1);
+        let size = (
+            self.panel_size.0 * columns as u32,
+            self.panel_size.1 * rows as u32 + 40,
+        );
+        let mut svg = String::new();
+        {
+            let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+            root.fill(&WHITE).map_err(plot_error)?;
+            let root = root
+                .titled(&self.title, ("sans-serif", 20))
+                .map_err(plot_error)?;
+            let areas = root.split_evenly((rows, columns));
+            for (panel, area) in self.panels.iter().zip(&areas) {
+                panel.draw(area)?;
+            }
+            root.present().map_err(plot_error)?;
+        }
+        Ok(svg)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn units_from_column_names() {
+        assert_eq!(label_with_unit("x_mm"), "x (mm)");
+        assert_eq!(label_with_unit("painted_pct"), "painted (%)");
+        assert_eq!(label_with_unit("v0"), "v0");
+        assert_eq!(label_with_unit("_mm"), "_mm");
+    }
+
+    #[test]
+    fn renders_every_style_to_svg_text() {
+        let styles = [
+            Style::Thin,
+            Style::Thick,
+            Style::Dotted,
+            Style::Dots,
+            Style::Crosses,
+            Style::Squares,
+        ];
+        let panel = Panel {
+            title: "panel".into(),
+            x_label: "t (s)".into(),
+            y_label: "x (mm)".into(),
+            series: styles
+                .iter()
+                .enumerate()
+                .map(|(i, &style)| Series {
+                    label: Some(format!("s{i}")),
+                    points: vec![(0.0, i as f64), (1.0, i as f64 + 1.0)],
+                    style,
+                    color: i,
+                })
+                .collect(),
+            equal_axes: true,
+            y_range: None,
+        };
+        let svg = Figure::new("fig", vec![panel.clone(), Panel::default()], 2)
+            .to_svg()
+            .unwrap();
+        assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+        for text in ["fig", "panel", "t (s)", "x (mm)", "s5"] {
+            assert!(svg.contains(text), "{text} missing");
+        }
+    }
+}
