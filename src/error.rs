@@ -284,6 +284,27 @@ pub enum Error {
         what: String,
     },
 
+    /// A recorded joint value is outside its joint's limits.
+    #[error(
+        "{source_name}: sample {sample} (t = {time} s): joint `{joint}` at {value:.6} rad is outside its limits [{lower:.6}, {upper:.6}]; check the units (--degrees for logs in degrees) or pass --allow-out-of-limits"
+    )]
+    BeyondLimits {
+        /// The file.
+        source_name: String,
+        /// 1-based sample number.
+        sample: usize,
+        /// Its time, seconds.
+        time: f64,
+        /// The joint.
+        joint: String,
+        /// The value, radians.
+        value: f64,
+        /// Lower limit.
+        lower: f64,
+        /// Upper limit.
+        upper: f64,
+    },
+
     /// A user-supplied value is out of its valid range.
     #[error("{name}: {message}")]
     InvalidValue {

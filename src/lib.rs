@@ -5,8 +5,10 @@
 pub mod demos;
 pub mod error;
 pub mod generalize;
+pub mod guide;
 pub mod output;
 pub mod plot;
+pub mod primitives;
 pub mod rng;
 pub mod robot;
 pub mod series;

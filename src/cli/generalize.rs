@@ -1,0 +1,128 @@
+//! `cgda generalize` and `cgda demos`.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use clap::{Args, Subcommand};
+
+use cgda::series::{self, ReadOptions, TimeSeries};
+
+#[derive(Args)]
+pub(crate) struct GeneralizeArgs {
+    /// One file per repetition.
+    #[arg(required = true)]
+    pub(crate) demos: Vec<PathBuf>,
+    /// Feature columns to use, by name or 0-based index (0 = first column
+    /// after time), comma-separated. Default: all.
+    #[arg(long)]
+    pub(crate) columns: Option<String>,
+    /// Names for the value columns of YARP logs, comma-separated.
+    #[arg(long, value_delimiter = ',')]
+    pub(crate) names: Option<Vec<String>>,
+    /// Temporal interval length, seconds of the mean duration.
+    #[arg(long, default_value_t = 1.0)]
+    pub(crate) interval: f64,
+    /// Samples of the generalized trajectory over [0, D], ends included.
+    #[arg(long, default_value_t = 200)]
+    pub(crate) samples: usize,
+    /// The generalized trajectory (CSV).
+    #[arg(short, long)]
+    pub(crate) output: PathBuf,
+    /// Also draw the repetitions, interval averages and result (SVG).
+    #[arg(long)]
+    pub(crate) plot: Option<PathBuf>,
+}
+
+#[derive(Subcommand)]
+pub(crate) enum DemosCommand {
+    /// The 'clean' action: once round a 30 cm horizontal circle centred at
+    /// (0.5, -0.35, 0.35) m, 8-12 s per repetition at 30 Hz. Files
+    /// `clean_<i>.csv` with `t,x_mm,y_mm,z_mm`.
+    Clean(DemosArgs),
+    /// The 'paint' action: the percentage of a 16-cell wall painted, in
+    /// steps of 6.25 %, 14-18 s at 30 Hz. Files `paint_<i>.csv` with
+    /// `t,painted_pct`.
+    Paint(DemosArgs),
+}
+
+#[derive(Args)]
+pub(crate) struct DemosArgs {
+    /// Number of repetitions [default: 7 for clean, 4 for paint].
+    #[arg(long)]
+    pub(crate) repetitions: Option<usize>,
+    /// Seed: the same seed gives the same files.
+    #[arg(long, default_value_t = 1)]
+    pub(crate) seed: u64,
+    /// Tracking noise per axis, millimetres (clean only).
+    #[arg(long, default_value_t = 5.0)]
+    pub(crate) noise_mm: f64,
+    /// Output directory (created if missing).
+    #[arg(short, long)]
+    pub(crate) output: PathBuf,
+}
+
+pub(crate) fn demos_options(args: &DemosArgs, repetitions: usize) -> cgda::demos::Options {
+    cgda::demos::Options {
+        repetitions: args.repetitions.unwrap_or(repetitions),
+        seed: args.seed,
+        noise_mm: args.noise_mm,
+    }
+}
+
+pub(crate) fn write_demos(reps: &[TimeSeries], dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    for rep in reps {
+        rep.write_csv(&dir.join(rep.source()))?;
+    }
+    println!(
+        "{} repetitions written to {} ({} samples each on average)",
+        reps.len(),
+        dir.display(),
+        reps.iter().map(TimeSeries::len).sum::<usize>() / reps.len().max(1)
+    );
+    Ok(())
+}
+
+pub(crate) fn generalize(args: &GeneralizeArgs) -> Result<()> {
+    let options = ReadOptions {
+        names: args.names.clone(),
+    };
+    let columns = args.columns.as_deref().map(series::Column::parse_list);
+    let reps = args
+        .demos
+        .iter()
+        .map(|path| {
+            let s = series::read(path, &options)?;
+            Ok(match &columns {
+                Some(c) => s.select(c)?,
+                None => s,
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let g = cgda::generalize::generalize(&reps, args.interval)?;
+    let sampled = g.sample(args.samples)?;
+    let svg = match &args.plot {
+        Some(_) => Some(cgda::generalize::figure(&reps, &g, args.samples)?.to_svg()?),
+        None => None,
+    };
+    // Everything is computed: now write, so bad input leaves no file.
+    let sidecar = args.output.with_extension("json");
+    sampled.write_csv(&args.output)?;
+    cgda::output::write_atomic(&sidecar, g.to_json().as_bytes())?;
+    if let (Some(path), Some(svg)) = (&args.plot, svg) {
+        cgda::output::write_atomic(path, svg.as_bytes())?;
+    }
+    println!(
+        "{} repetitions, D = {:.3} s, N = {} intervals of {:.3} s; {} features ({}) at {} samples -> {} (+ {})",
+        reps.len(),
+        g.duration_s,
+        g.intervals,
+        g.duration_s / g.intervals as f64,
+        g.width(),
+        g.features.join(","),
+        args.samples,
+        args.output.display(),
+        sidecar.display()
+    );
+    Ok(())
+}

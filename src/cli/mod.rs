@@ -1,0 +1,5 @@
+//! The subcommands, one module each.
+
+pub(crate) mod demo;
+pub(crate) mod generalize;
+pub(crate) mod robot;

@@ -1,0 +1,211 @@
+//! `cgda robot`: inspect a chain, forward kinematics.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use clap::{Args, Subcommand};
+
+use cgda::robot::{self, Chain, JointKind, RobotSource, kinematics};
+use cgda::series::{self, ReadOptions, Table, TimeSeries};
+
+#[derive(Subcommand)]
+pub(crate) enum RobotCommand {
+    /// Print the chain: joint names, types, axes, limits (degrees and
+    /// radians) and speed limits.
+    Info(RobotArgs),
+    /// Forward kinematics of configurations read from a file.
+    ///
+    /// INPUT is a CSV with a header: an optional `t` column (seconds) and
+    /// columns named after the chain's joints, in radians (metres for
+    /// prismatic joints). Joints without a column are held at 0. A YARP
+    /// log works too, with `--names` naming its value columns.
+    ///
+    /// OUTPUT gets `t` (when the input has it), the tool point `x,y,z` in
+    /// metres in the base (world) frame, and the tip orientation as a unit
+    /// quaternion `qx,qy,qz,qw` (qw ≥ 0).
+    Fk(FkArgs),
+}
+
+#[derive(Args)]
+pub(crate) struct RobotArgs {
+    /// `teo` for the embedded TEO right arm, or the path of a URDF file.
+    #[arg(long, default_value = "teo")]
+    pub(crate) robot: String,
+    /// Base link; its frame is the world. Default: TEO's `world`, or the
+    /// URDF's root link.
+    #[arg(long)]
+    pub(crate) base: Option<String>,
+    /// Tip link. Default: TEO's last wrist link, or the URDF's only leaf.
+    #[arg(long)]
+    pub(crate) tip: Option<String>,
+    /// Tool point in the tip frame, metres, as `x,y,z`. Default: TEO's
+    /// hand-held object (0,0.00892,-0.2672), or the tip origin for a URDF.
+    #[arg(long, value_parser = parse_xyz, allow_hyphen_values = true)]
+    pub(crate) tool: Option<[f64; 3]>,
+}
+
+#[derive(Args)]
+pub(crate) struct FkArgs {
+    #[command(flatten)]
+    pub(crate) robot: RobotArgs,
+    /// Configurations, one per row (see above).
+    pub(crate) input: PathBuf,
+    /// Where to write the poses (CSV).
+    #[arg(short, long)]
+    pub(crate) output: PathBuf,
+    /// Joint names for a YARP log's value columns, comma-separated.
+    #[arg(long, value_delimiter = ',')]
+    names: Option<Vec<String>>,
+}
+
+pub(crate) fn parse_xyz(text: &str) -> Result<[f64; 3], String> {
+    let values: Vec<f64> = text
+        .split(',')
+        .map(|v| {
+            v.trim()
+                .parse::<f64>()
+                .map_err(|_| format!("`{v}` is not a number"))
+        })
+        .collect::<Result<_, _>>()?;
+    match values.as_slice() {
+        [x, y, z] if values.iter().all(|v| v.is_finite()) => Ok([*x, *y, *z]),
+        _ => Err(format!(
+            "expected three finite numbers `x,y,z` in metres, got `{text}`"
+        )),
+    }
+}
+
+pub(crate) fn load_chain(args: &RobotArgs) -> Result<Chain> {
+    Ok(robot::load(
+        &RobotSource::parse(&args.robot),
+        args.base.as_deref(),
+        args.tip.as_deref(),
+        args.tool,
+    )?)
+}
+
+pub(crate) fn info(args: &RobotArgs) -> Result<()> {
+    let chain = load_chain(args)?;
+    println!(
+        "robot `{}`: chain `{}` → `{}`, {} moving joints; tool point ({}, {}, {}) m in the tip frame",
+        chain.robot,
+        chain.base,
+        chain.tip,
+        chain.dof(),
+        chain.tool[0],
+        chain.tool[1],
+        chain.tool[2]
+    );
+    println!(
+        "{:<3} {:<24} {:<10} {:<22} {:>22} {:>22} {:>12}",
+        "#", "joint", "type", "axis", "limits (deg or m)", "limits (rad or m)", "max speed"
+    );
+    for (i, j) in chain.joints.iter().enumerate() {
+        let a = j.axis.vector();
+        let (kind, scale, unit) = match j.kind {
+            JointKind::Revolute => ("revolute", 1f64.to_degrees(), "deg/s"),
+            JointKind::Continuous => ("continuous", 1f64.to_degrees(), "deg/s"),
+            JointKind::Prismatic => ("prismatic", 1.0, "m/s"),
+        };
+        let limits = |s: f64| {
+            if j.lower.is_finite() {
+                format!("[{:.4}, {:.4}]", j.lower * s, j.upper * s)
+            } else {
+                "unlimited".into()
+            }
+        };
+        println!(
+            "{:<3} {:<24} {:<10} {:<22} {:>22} {:>22} {:>12}",
+            i,
+            j.name,
+            kind,
+            format!("({:.3}, {:.3}, {:.3})", a[0], a[1], a[2]),
+            limits(scale),
+            limits(1.0),
+            if j.velocity.is_finite() {
+                format!("{:.1} {unit}", j.velocity * scale)
+            } else {
+                "-".into()
+            }
+        );
+    }
+    Ok(())
+}
+
+pub(crate) fn fk(args: &FkArgs) -> Result<()> {
+    let chain = load_chain(&args.robot)?;
+    let (times, configs) = read_configurations(&chain, &args.input, args.names.clone())?;
+    let names: Vec<String> = ["x", "y", "z", "qx", "qy", "qz", "qw"]
+        .map(String::from)
+        .to_vec();
+    let mut values = Vec::with_capacity(configs.len() * names.len());
+    for q in &configs {
+        let pose = kinematics::pose(&chain, q);
+        values.extend(pose.position);
+        values.extend(pose.quaternion());
+    }
+    let text = match times {
+        Some(t) => TimeSeries::new(args.input.display().to_string(), names, t, values)?.to_csv(),
+        None => Table::new(args.input.display().to_string(), names, values)?.to_csv(),
+    };
+    cgda::output::write_atomic(&args.output, text.as_bytes())?;
+    println!(
+        "{} poses written to {}",
+        configs.len(),
+        args.output.display()
+    );
+    Ok(())
+}
+
+pub(crate) type Configurations = (Option<Vec<f64>>, Vec<Vec<f64>>);
+
+/// Reads configurations (rows named after joints) with optional times.
+pub(crate) fn read_configurations(
+    chain: &Chain,
+    path: &Path,
+    names: Option<Vec<String>>,
+) -> Result<Configurations> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let source = path.display().to_string();
+    let first_is_header = series::has_header(&text);
+    let (times, columns, rows): (Option<Vec<f64>>, Vec<String>, Vec<Vec<f64>>) = if first_is_header
+    {
+        let table = series::parse_table(&text, &source)?;
+        let times = match table.position("t") {
+            Some(0) => Some(TimeSeries::from_table(table.clone())?.times().to_vec()),
+            Some(_) => bail!("{source}: the `t` column must come first"),
+            None => None,
+        };
+        let rows = (0..table.len()).map(|i| table.row(i).to_vec()).collect();
+        (times, table.names().to_vec(), rows)
+    } else {
+        let s = series::parse(&text, &source, &ReadOptions { names })?;
+        let rows = (0..s.len()).map(|i| s.row(i).to_vec()).collect();
+        (Some(s.times().to_vec()), s.names().to_vec(), rows)
+    };
+    let mut map = Vec::new();
+    for (c, name) in columns.iter().enumerate() {
+        if name == "t" && first_is_header {
+            continue;
+        }
+        map.push((c, chain.joint_index(name, &source)?));
+    }
+    if map.is_empty() {
+        bail!(
+            "{source}: no column is named after a joint of the chain ({})",
+            chain.joint_names().collect::<Vec<_>>().join(", ")
+        );
+    }
+    let configs = rows
+        .iter()
+        .map(|row| {
+            let mut q = vec![0.0; chain.dof()];
+            for &(c, j) in &map {
+                q[j] = row[c];
+            }
+            q
+        })
+        .collect();
+    Ok((times, configs))
+}

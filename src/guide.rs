@@ -1,0 +1,476 @@
+//! The guided joint trajectory: a person moves the robot's arm at random
+//! while its joint encoders are recorded.
+//!
+//! [`Guided`] is that recording on a uniform time grid, restricted to the
+//! joints it moves. [`Guided::from_series`] turns a recorded file into one
+//! (joint names checked against the chain, degrees converted, limits
+//! checked, resampled by linear interpolation to the median rate or a given
+//! one). [`simulate`] makes a stand-in recording, since we have no robot:
+//! random via-points joined by minimum-jerk segments of irregular length,
+//! within the joint limits and speed limits.
+//!
+//! ## Our interpretation
+//! The paper records ~47 s of random guided motion and does not describe it
+//! further. Our simulation pauses briefly at each via-point (rest-to-rest
+//! minimum-jerk segments, so velocity is continuous), moves every selected
+//! joint at once, and keeps each segment's peak speed below 90 % of the
+//! joint's limit (30 deg/s on TEO). For TEO the via-points are drawn from
+//! a box in front of the robot (arm forward, elbow bent); for other robots
+//! from the central 80 % of each joint's range.
+//!
+//! ## References
+//! - T. Flash, N. Hogan, "The coordination of arm movements: an
+//!   experimentally confirmed mathematical model", *J. Neuroscience* 5(7),
+//!   1985 (minimum-jerk profiles).
+
+use crate::demos::minimum_jerk;
+use crate::error::{Error, Result};
+use crate::plot::{Figure, Panel, Series, Style};
+use crate::rng::Rng;
+use crate::robot::Chain;
+use crate::series::TimeSeries;
+
+/// TEO's default guided joints: the three shoulder joints and the elbow,
+/// which place the hand.
+pub const TEO_GUIDED_JOINTS: [&str; 4] = [
+    "FrontalRightShoulder",
+    "SagittalRightShoulder",
+    "AxialRightShoulder",
+    "FrontalRightElbow",
+];
+
+/// Via-point ranges in degrees for TEO's joints: the workspace in front of
+/// the robot (negative frontal = arm forward, negative sagittal = arm out,
+/// negative elbow = forearm forward).
+const TEO_FRONT_DEG: [(&str, f64, f64); 6] = [
+    ("FrontalRightShoulder", -90.0, 10.0),
+    ("SagittalRightShoulder", -50.0, 10.0),
+    ("AxialRightShoulder", -60.0, 45.0),
+    ("FrontalRightElbow", -95.0, 0.0),
+    ("AxialRightWrist", -60.0, 60.0),
+    ("FrontalRightWrist", -60.0, 30.0),
+];
+
+/// A joint trajectory on a uniform time grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Guided {
+    /// Where it came from (file name or "simulated").
+    pub source: String,
+    /// The moving joints, in column order.
+    pub joints: Vec<String>,
+    /// Sampling rate, Hz.
+    pub rate: f64,
+    /// Samples, row-major: `samples[i * joints.len() + j]`, radians (or
+    /// metres for prismatic joints).
+    pub samples: Vec<f64>,
+}
+
+/// How to read a recorded guided trajectory.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ReadOptions {
+    /// Values are in degrees (TEO's YARP logs); convert to radians.
+    pub degrees: bool,
+    /// Resample to this rate (Hz) instead of the file's median rate.
+    pub rate: Option<f64>,
+    /// Warn about values beyond the joint limits instead of refusing them.
+    pub allow_out_of_limits: bool,
+}
+
+impl Guided {
+    /// Number of samples.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.samples.len() / self.joints.len().max(1)
+    }
+
+    /// Whether there are no samples.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.samples.is_empty()
+    }
+
+    /// Duration, seconds.
+    #[must_use]
+    pub fn duration(&self) -> f64 {
+        self.len().saturating_sub(1) as f64 / self.rate
+    }
+
+    /// Sample `i`.
+    #[must_use]
+    pub fn sample(&self, i: usize) -> &[f64] {
+        let d = self.joints.len();
+        &self.samples[i * d..(i + 1) * d]
+    }
+
+    /// Builds a guided trajectory from a recorded series whose columns are
+    /// named after joints of `chain`. Returns it with any warnings.
+    ///
+    /// # Errors
+    /// [`Error::UnknownJoint`] for a column that is no joint of the chain,
+    /// [`Error::BeyondLimits`] for a value outside its joint's limits
+    /// (unless allowed), [`Error::InvalidValue`] for a bad rate.
+    pub fn from_series(
+        series: &TimeSeries,
+        chain: &Chain,
+        options: ReadOptions,
+    ) -> Result<(Self, Vec<String>)> {
+        let source = series.source().to_owned();
+        let index: Vec<usize> = series
+            .names()
+            .iter()
+            .map(|n| chain.joint_index(n, &source))
+            .collect::<Result<_>>()?;
+        if series.len() < 2 {
+            return Err(Error::TooFewSamples {
+                source_name: source,
+                found: series.len(),
+            });
+        }
+        let scale = if options.degrees {
+            1f64.to_radians()
+        } else {
+            1.0
+        };
+        let mut warnings = Vec::new();
+        for i in 0..series.len() {
+            for (k, &v) in series.row(i).iter().enumerate() {
+                let joint = &chain.joints[index[k]];
+                let value = v * scale;
+                if !joint.admits(value) {
+                    let err = Error::BeyondLimits {
+                        source_name: source.clone(),
+                        sample: i + 1,
+                        time: series.times()[i],
+                        joint: joint.name.clone(),
+                        value,
+                        lower: joint.lower,
+                        upper: joint.upper,
+                    };
+                    if !options.allow_out_of_limits {
+                        return Err(err);
+                    }
+                    if warnings.len() < 5 {
+                        warnings.push(err.to_string());
+                    }
+                }
+            }
+        }
+        let rate = match options.rate {
+            Some(r) if r.is_finite() && r > 0.0 => r,
+            Some(r) => {
+                return Err(Error::InvalidValue {
+                    name: "--rate".into(),
+                    message: format!("must be a positive number of Hz, got {r}"),
+                });
+            }
+            None => median_rate(series.times()),
+        };
+        let samples = resample(series, rate, scale);
+        let guided = Self {
+            source,
+            joints: series.names().to_vec(),
+            rate,
+            samples,
+        };
+        Ok((guided, warnings))
+    }
+
+    /// The trajectory as a time series (`t` plus one column per joint).
+    ///
+    /// # Errors
+    /// Never for a well-formed trajectory.
+    pub fn to_series(&self) -> Result<TimeSeries> {
+        let times = (0..self.len()).map(|i| i as f64 / self.rate).collect();
+        TimeSeries::new(
+            self.source.clone(),
+            self.joints.clone(),
+            times,
+            self.samples.clone(),
+        )
+    }
+
+    /// The paper's Fig. 2: every joint against time, in degrees.
+    #[must_use]
+    pub fn figure(&self) -> Figure {
+        let d = self.joints.len();
+        let series = (0..d)
+            .map(|j| Series {
+                label: Some(self.joints[j].clone()),
+                points: (0..self.len())
+                    .map(|i| (i as f64 / self.rate, self.samples[i * d + j].to_degrees()))
+                    .collect(),
+                style: Style::Thin,
+                color: j,
+            })
+            .collect();
+        let panel = Panel {
+            title: format!("{} joints, {:.1} s at {} Hz", d, self.duration(), self.rate),
+            x_label: "t (s)".into(),
+            y_label: "joint angle (deg)".into(),
+            series,
+            ..Panel::default()
+        };
+        Figure::new("Guided joint trajectory", vec![panel], 1)
+    }
+}
+
+fn median_rate(times: &[f64]) -> f64 {
+    let mut dt: Vec<f64> = times.windows(2).map(|w| w[1] - w[0]).collect();
+    dt.sort_by(f64::total_cmp);
+    1.0 / dt[dt.len() / 2]
+}
+
+/// Linear interpolation of every column onto `t0 + i / rate`.
+fn resample(series: &TimeSeries, rate: f64, scale: f64) -> Vec<f64> {
+    let times = series.times();
+    let (t0, t1) = (times[0], times[times.len() - 1]);
+    let n = ((t1 - t0) * rate + 1e-9).floor() as usize + 1;
+    let w = series.width();
+    let mut out = Vec::with_capacity(n * w);
+    let mut k = 0;
+    for i in 0..n {
+        let t = t0 + i as f64 / rate;
+        while k + 2 < times.len() && times[k + 1] <= t {
+            k += 1;
+        }
+        let (a, b) = (series.row(k), series.row(k + 1));
+        let f = ((t - times[k]) / (times[k + 1] - times[k])).clamp(0.0, 1.0);
+        out.extend(a.iter().zip(b).map(|(a, b)| (a + (b - a) * f) * scale));
+    }
+    out
+}
+
+/// Options of [`simulate`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulateOptions {
+    /// Joints to move; `None` for TEO's shoulder and elbow, or every joint
+    /// of another robot.
+    pub joints: Option<Vec<String>>,
+    /// Duration, seconds.
+    pub duration: f64,
+    /// Sampling rate, Hz.
+    pub rate: f64,
+    /// Seed.
+    pub seed: u64,
+}
+
+impl Default for SimulateOptions {
+    fn default() -> Self {
+        Self {
+            joints: None,
+            duration: 47.0,
+            rate: 50.0,
+            seed: 1,
+        }
+    }
+}
+
+/// A stand-in for a person moving the arm at random (see the module docs).
+///
+/// # Errors
+/// [`Error::UnknownJoint`] for a joint not in the chain,
+/// [`Error::InvalidValue`] for a non-positive duration or rate.
+pub fn simulate(chain: &Chain, options: &SimulateOptions) -> Result<Guided> {
+    for (name, v) in [("--duration", options.duration), ("--rate", options.rate)] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(Error::InvalidValue {
+                name: name.into(),
+                message: format!("must be positive, got {v}"),
+            });
+        }
+    }
+    let names: Vec<String> = match &options.joints {
+        Some(j) => j.clone(),
+        None if chain.joint_names().eq(TEO_FRONT_DEG.iter().map(|r| r.0)) => {
+            TEO_GUIDED_JOINTS.map(String::from).to_vec()
+        }
+        None => chain.joint_names().map(String::from).collect(),
+    };
+    let index: Vec<usize> = names
+        .iter()
+        .map(|n| chain.joint_index(n, "--joints"))
+        .collect::<Result<_>>()?;
+    let ranges: Vec<(f64, f64)> = index.iter().map(|&j| via_range(chain, j)).collect();
+    let speed: Vec<f64> = index
+        .iter()
+        .map(|&j| 0.9 * chain.joints[j].velocity.min(std::f64::consts::PI))
+        .collect();
+
+    let mut rng = Rng::new(options.seed);
+    let n = (options.duration * options.rate + 1e-9).floor() as usize + 1;
+    let d = names.len();
+    let mut samples = Vec::with_capacity(n * d);
+    let mut from: Vec<f64> = ranges
+        .iter()
+        .map(|(lo, hi)| f64::midpoint(*lo, *hi))
+        .collect();
+    let mut to = from.clone();
+    let (mut start, mut length) = (0.0, 0.0);
+    for i in 0..n {
+        let t = i as f64 / options.rate;
+        while t >= start + length {
+            start += length;
+            from.clone_from(&to);
+            for (v, (lo, hi)) in to.iter_mut().zip(&ranges) {
+                *v = rng.range(*lo, *hi);
+            }
+            // Minimum jerk peaks at 1.875 Δ/T: keep every joint under its
+            // speed limit, and vary the pace like a person would.
+            let needed = from
+                .iter()
+                .zip(&to)
+                .zip(&speed)
+                .map(|((a, b), v)| 1.875 * (b - a).abs() / v)
+                .fold(0.0, f64::max);
+            length = needed.max(rng.range(0.6, 2.2)) * rng.range(1.0, 1.3);
+        }
+        let s = minimum_jerk(((t - start) / length).clamp(0.0, 1.0));
+        samples.extend(from.iter().zip(&to).map(|(a, b)| a + (b - a) * s));
+    }
+    Ok(Guided {
+        source: "simulated".into(),
+        joints: names,
+        rate: options.rate,
+        samples,
+    })
+}
+
+fn via_range(chain: &Chain, j: usize) -> (f64, f64) {
+    let joint = &chain.joints[j];
+    let (lo, hi) = if joint.lower.is_finite() && joint.upper.is_finite() {
+        let span = joint.upper - joint.lower;
+        (joint.lower + 0.1 * span, joint.upper - 0.1 * span)
+    } else {
+        (-std::f64::consts::PI, std::f64::consts::PI)
+    };
+    match TEO_FRONT_DEG.iter().find(|r| r.0 == joint.name) {
+        Some(&(_, a, b)) => (
+            a.to_radians().max(joint.lower),
+            b.to_radians().min(joint.upper),
+        ),
+        None => (lo, hi),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robot;
+    use crate::series::{ReadOptions as SeriesOptions, parse};
+
+    #[test]
+    fn simulated_teo_guidance_is_smooth_limited_and_wide() {
+        let chain = robot::teo();
+        let g = simulate(&chain, &SimulateOptions::default()).unwrap();
+        assert_eq!(g.joints, TEO_GUIDED_JOINTS);
+        assert_eq!(g.len(), 47 * 50 + 1);
+        let d = g.joints.len();
+        let vmax = 30f64.to_radians();
+        for j in 0..d {
+            let joint = &chain.joints[chain.joint_index(&g.joints[j], "test").unwrap()];
+            let col: Vec<f64> = (0..g.len()).map(|i| g.sample(i)[j]).collect();
+            assert!(
+                col.iter().all(|v| joint.admits(*v)),
+                "{} within limits",
+                joint.name
+            );
+            let speeds: Vec<f64> = col.windows(2).map(|w| (w[1] - w[0]) * g.rate).collect();
+            assert!(
+                speeds.iter().all(|v| v.abs() <= vmax),
+                "{} under 30 deg/s",
+                joint.name
+            );
+            // Continuous velocity: no jump between consecutive speeds.
+            let jumps = speeds
+                .windows(2)
+                .map(|w| (w[1] - w[0]).abs())
+                .fold(0.0, f64::max);
+            assert!(jumps < 0.05, "{}: velocity jump {jumps}", joint.name);
+            let (lo, hi) = col
+                .iter()
+                .fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(*v), b.max(*v)));
+            assert!(
+                hi - lo > 40f64.to_radians(),
+                "{} sweeps only {:.1} deg",
+                joint.name,
+                (hi - lo).to_degrees()
+            );
+        }
+        assert_eq!(
+            simulate(&chain, &SimulateOptions::default()).unwrap(),
+            g,
+            "same seed, same trajectory"
+        );
+        let other = simulate(
+            &chain,
+            &SimulateOptions {
+                seed: 2,
+                ..SimulateOptions::default()
+            },
+        )
+        .unwrap();
+        assert_ne!(other, g);
+    }
+
+    #[test]
+    fn recorded_file_is_checked_converted_and_resampled() {
+        let chain = robot::teo();
+        // Irregular samples in degrees; the median step is 0.1 s.
+        let text = "t,FrontalRightElbow\n0,0\n0.1,-10\n0.2,-20\n0.35,-35\n0.4,-40\n";
+        let s = parse(text, "rec.csv", &SeriesOptions::default()).unwrap();
+        let options = ReadOptions {
+            degrees: true,
+            ..ReadOptions::default()
+        };
+        let (g, warnings) = Guided::from_series(&s, &chain, options).unwrap();
+        assert!(warnings.is_empty());
+        assert!((g.rate - 10.0).abs() < 1e-9);
+        assert_eq!(g.len(), 5);
+        assert!((g.sample(3)[0] - (-30f64).to_radians()).abs() < 1e-12);
+        let (g, _) = Guided::from_series(
+            &s,
+            &chain,
+            ReadOptions {
+                rate: Some(20.0),
+                ..options
+            },
+        )
+        .unwrap();
+        assert_eq!(g.len(), 9);
+    }
+
+    #[test]
+    fn bad_recordings() {
+        let chain = robot::teo();
+        let s = parse("t,Elbow\n0,0\n1,1\n", "rec.csv", &SeriesOptions::default()).unwrap();
+        assert!(matches!(
+            Guided::from_series(&s, &chain, ReadOptions::default()),
+            Err(Error::UnknownJoint { .. })
+        ));
+        let s = parse(
+            "t,FrontalRightElbow\n0,0\n1,-3\n",
+            "rec.csv",
+            &SeriesOptions::default(),
+        )
+        .unwrap();
+        let e = Guided::from_series(&s, &chain, ReadOptions::default()).unwrap_err();
+        assert!(matches!(e, Error::BeyondLimits { sample: 2, .. }), "{e}");
+        assert!(e.to_string().contains("--allow-out-of-limits"));
+        let allowed = ReadOptions {
+            allow_out_of_limits: true,
+            ..ReadOptions::default()
+        };
+        let (_, warnings) = Guided::from_series(&s, &chain, allowed).unwrap();
+        assert_eq!(warnings.len(), 1);
+        assert!(
+            simulate(
+                &chain,
+                &SimulateOptions {
+                    duration: 0.0,
+                    ..SimulateOptions::default()
+                }
+            )
+            .is_err()
+        );
+    }
+}

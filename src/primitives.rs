@@ -1,0 +1,741 @@
+//! Stage 2: guided motor primitives (GMP).
+//!
+//! ## Algorithm (the paper's, exactly)
+//! 1. **Segmentation.** The uniform guided trajectory is cut into
+//!    consecutive, non-overlapping segments of τ seconds: each holds
+//!    m = round(τ·rate) + 1 samples and shares its last sample with the next
+//!    segment's first. A tail shorter than τ is dropped.
+//! 2. **Relative.** Each segment minus its first sample, so every
+//!    primitive starts at the origin of joint space and keeps its shape.
+//! 3. **Discrepancy.** J(a, b) = Σ_k ‖a_k − b_k‖₂ over time-aligned samples,
+//!    in joint space (radians).
+//! 4. **Selection.** In time order: the first segment is kept; each later
+//!    one is kept if J ≥ ξ against every primitive kept so far, and
+//!    discarded otherwise.
+//!
+//! ## Choosing ξ for a count
+//! The count is **not** monotone in ξ: the selection is greedy, so a larger
+//! ξ can discard a segment that would have blocked two others. But the
+//! outcome of every comparison J ≥ ξ only changes when ξ crosses a pairwise
+//! J value, so the count is constant on each interval (v_i, v_{i+1}] between
+//! consecutive distinct pairwise values, and [`xi_for_count`] evaluates it
+//! exactly at each v_{i+1}: the largest ξ of its interval. For a count of
+//! one, every ξ above the largest J works; we report the next float above
+//! it.
+//!
+//! Comparisons stop summing a pair's J once it reaches ξ: the partial sums
+//! only grow, so the outcome is the same as with the full sum.
+//!
+//! ## References
+//! - S. Morante, J. G. Victores, A. Jardón, C. Balaguer, "Humanoid robot
+//!   imitation through continuous goal-directed actions: an evolutionary
+//!   approach", *Advanced Robotics* 29(5), 2015.
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::guide::Guided;
+use crate::plot::{Figure, Panel, Series, Style};
+
+/// Version of the library file.
+pub const FORMAT: u32 = 1;
+
+/// Relative segments of a guided trajectory.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Segments {
+    /// Joint names.
+    pub joints: Vec<String>,
+    /// Sampling rate, Hz.
+    pub rate: f64,
+    /// Segment length τ, seconds.
+    pub tau: f64,
+    /// Samples per segment, m = round(τ·rate) + 1.
+    pub samples: usize,
+    /// Index of each segment's first sample in the guided trajectory.
+    pub starts: Vec<usize>,
+    /// Relative samples, `[segment][sample][joint]` flattened.
+    pub data: Vec<f64>,
+}
+
+impl Segments {
+    /// Number of segments.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.starts.len()
+    }
+
+    /// Whether there are none.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.starts.is_empty()
+    }
+
+    /// Segment `s`, `samples × joints` values.
+    #[must_use]
+    pub fn get(&self, s: usize) -> &[f64] {
+        let size = self.samples * self.joints.len();
+        &self.data[s * size..(s + 1) * size]
+    }
+
+    /// J between segments `a` and `b`.
+    #[must_use]
+    pub fn discrepancy(&self, a: usize, b: usize) -> f64 {
+        discrepancy(self.get(a), self.get(b), self.joints.len(), f64::INFINITY)
+    }
+}
+
+/// Cuts a guided trajectory into relative segments of `tau` seconds.
+///
+/// # Errors
+/// [`Error::InvalidValue`] if τ is not positive, is shorter than one
+/// sample, or is longer than the whole trajectory.
+pub fn segment(guided: &Guided, tau: f64) -> Result<Segments> {
+    if !(tau.is_finite() && tau > 0.0) {
+        return Err(Error::InvalidValue {
+            name: "--tau".into(),
+            message: format!("must be a positive number of seconds, got {tau}"),
+        });
+    }
+    let step = (tau * guided.rate).round() as usize;
+    if step == 0 {
+        return Err(Error::InvalidValue {
+            name: "--tau".into(),
+            message: format!("{tau} s is shorter than one sample at {} Hz", guided.rate),
+        });
+    }
+    let n = guided.len();
+    let count = n.saturating_sub(1) / step;
+    if count == 0 {
+        return Err(Error::InvalidValue {
+            name: "--tau".into(),
+            message: format!(
+                "{}: the trajectory lasts {:.3} s, shorter than one segment of {tau} s",
+                guided.source,
+                guided.duration()
+            ),
+        });
+    }
+    let d = guided.joints.len();
+    let mut data = Vec::with_capacity(count * (step + 1) * d);
+    let starts: Vec<usize> = (0..count).map(|s| s * step).collect();
+    for &start in &starts {
+        let origin = guided.sample(start);
+        for k in 0..=step {
+            data.extend(
+                guided
+                    .sample(start + k)
+                    .iter()
+                    .zip(origin)
+                    .map(|(v, o)| v - o),
+            );
+        }
+    }
+    Ok(Segments {
+        joints: guided.joints.clone(),
+        rate: guided.rate,
+        tau,
+        samples: step + 1,
+        starts,
+        data,
+    })
+}
+
+/// J(a, b) = Σ_k ‖a_k − b_k‖₂ for two segments of `d` joints, summed in
+/// sample order; stops as soon as the partial sum reaches `stop`.
+#[must_use]
+pub fn discrepancy(a: &[f64], b: &[f64], d: usize, stop: f64) -> f64 {
+    let mut j = 0.0;
+    for (x, y) in a.chunks_exact(d).zip(b.chunks_exact(d)) {
+        j += x
+            .iter()
+            .zip(y)
+            .map(|(p, q)| (p - q) * (p - q))
+            .sum::<f64>()
+            .sqrt();
+        if j >= stop {
+            break;
+        }
+    }
+    j
+}
+
+/// The indices of the segments kept at threshold ξ, in time order.
+#[must_use]
+pub fn select(segments: &Segments, xi: f64) -> Vec<usize> {
+    let d = segments.joints.len();
+    let mut kept: Vec<usize> = Vec::new();
+    for s in 0..segments.len() {
+        let a = segments.get(s);
+        if kept
+            .iter()
+            .all(|&k| discrepancy(a, segments.get(k), d, xi) >= xi)
+        {
+            kept.push(s);
+        }
+    }
+    kept
+}
+
+/// Every pairwise J, condensed: entry for (i, j), i < j, at
+/// `i * (2n − i − 1) / 2 + (j − i − 1)`.
+#[must_use]
+pub fn pairwise(segments: &Segments) -> Vec<f64> {
+    let n = segments.len();
+    (0..n)
+        .into_par_iter()
+        .flat_map_iter(|i| (i + 1..n).map(move |j| segments.discrepancy(i, j)))
+        .collect()
+}
+
+fn condensed(n: usize, i: usize, j: usize) -> usize {
+    let (i, j) = if i < j { (i, j) } else { (j, i) };
+    i * (2 * n - i - 1) / 2 + (j - i - 1)
+}
+
+fn count_with(matrix: &[f64], n: usize, xi: f64) -> usize {
+    let mut kept: Vec<usize> = Vec::new();
+    for s in 0..n {
+        if kept.iter().all(|&k| matrix[condensed(n, s, k)] >= xi) {
+            kept.push(s);
+        }
+    }
+    kept.len()
+}
+
+/// The ξ chosen for a requested count.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CountChoice {
+    /// The threshold.
+    pub xi: f64,
+    /// The count it gives.
+    pub count: usize,
+    /// Whether that is the requested count (otherwise the nearest below).
+    pub exact: bool,
+}
+
+/// The largest ξ that keeps exactly `wanted` primitives, or, if none
+/// does, the largest ξ giving the nearest count below (see module docs).
+///
+/// # Errors
+/// [`Error::InvalidValue`] for `wanted == 0` or more than the segments.
+pub fn xi_for_count(segments: &Segments, wanted: usize) -> Result<CountChoice> {
+    let n = segments.len();
+    if wanted == 0 || wanted > n {
+        return Err(Error::InvalidValue {
+            name: "--count".into(),
+            message: format!("must be between 1 and the number of segments, {n}; got {wanted}"),
+        });
+    }
+    Ok(choose_xi(&pairwise(segments), n, wanted))
+}
+
+/// [`xi_for_count`] on a condensed J matrix of `n` segments.
+fn choose_xi(matrix: &[f64], n: usize, wanted: usize) -> CountChoice {
+    let mut candidates = matrix.to_vec();
+    candidates.sort_by(f64::total_cmp);
+    candidates.dedup();
+    // Above the largest J only the first segment stays.
+    candidates.push(candidates.last().map_or(1.0, |top| top.next_up()));
+    let counts: Vec<usize> = candidates
+        .par_iter()
+        .map(|&xi| count_with(matrix, n, xi))
+        .collect();
+    let (xi, count) = candidates
+        .iter()
+        .zip(&counts)
+        .filter(|(_, c)| **c <= wanted)
+        .max_by(|a, b| a.1.cmp(b.1).then(a.0.total_cmp(b.0)))
+        .map(|(xi, c)| (*xi, *c))
+        .expect("the last candidate keeps exactly one segment");
+    CountChoice {
+        xi,
+        count,
+        exact: count == wanted,
+    }
+}
+
+/// Primitive counts for `steps` evenly spaced ξ from the smallest to just
+/// above the largest pairwise J.
+#[must_use]
+pub fn sweep(segments: &Segments, steps: usize) -> Vec<(f64, usize)> {
+    let n = segments.len();
+    let matrix = pairwise(segments);
+    let (lo, hi) = matrix
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(*v), b.max(*v)));
+    if matrix.is_empty() {
+        return vec![(0.0, n)];
+    }
+    let steps = steps.max(2);
+    (0..steps)
+        .into_par_iter()
+        .map(|i| {
+            let xi = lo + (hi * 1.02 - lo) * i as f64 / (steps - 1) as f64;
+            (xi, count_with(&matrix, n, xi))
+        })
+        .collect()
+}
+
+/// One primitive of a library.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Primitive {
+    /// 0-based id: its index in the library.
+    pub id: usize,
+    /// Index of its source segment.
+    pub segment: usize,
+    /// Start time of the source segment in the guided trajectory, seconds.
+    pub start_s: f64,
+    /// Relative joint offsets, one row per sample, radians; the first row
+    /// is zero.
+    pub samples: Vec<Vec<f64>>,
+}
+
+/// A primitive library: the input of execution and search.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Library {
+    /// File format version ([`FORMAT`]).
+    pub format: u32,
+    /// The guided trajectory it came from.
+    pub source: String,
+    /// Segment length τ, seconds.
+    pub tau_s: f64,
+    /// Sampling rate, Hz.
+    pub rate_hz: f64,
+    /// The joints the primitives move, in column order.
+    pub joints: Vec<String>,
+    /// Selection threshold ξ, radians.
+    pub xi_rad: f64,
+    /// Number of segments considered.
+    pub segments: usize,
+    /// Smallest and largest J among the kept primitives' pairs (`null` for
+    /// a single primitive).
+    pub kept_j_range: Option<(f64, f64)>,
+    /// The primitives.
+    pub primitives: Vec<Primitive>,
+}
+
+/// Segments the trajectory and keeps the primitives at threshold ξ.
+///
+/// # Errors
+/// As [`segment`]; [`Error::InvalidValue`] for a non-positive ξ.
+pub fn extract(guided: &Guided, tau: f64, xi: f64) -> Result<Library> {
+    let segments = segment(guided, tau)?;
+    library(&segments, xi, &guided.source)
+}
+
+/// The library of the segments kept at ξ.
+///
+/// # Errors
+/// [`Error::InvalidValue`] for a non-positive ξ.
+pub fn library(segments: &Segments, xi: f64, source: &str) -> Result<Library> {
+    if !(xi.is_finite() && xi > 0.0) {
+        return Err(Error::InvalidValue {
+            name: "--xi".into(),
+            message: format!("must be a positive discrepancy in radians, got {xi}"),
+        });
+    }
+    let kept = select(segments, xi);
+    let d = segments.joints.len();
+    let mut range: Option<(f64, f64)> = None;
+    for (a, &i) in kept.iter().enumerate() {
+        for &j in &kept[a + 1..] {
+            let v = segments.discrepancy(i, j);
+            range = Some(range.map_or((v, v), |(lo, hi)| (lo.min(v), hi.max(v))));
+        }
+    }
+    let primitives = kept
+        .iter()
+        .enumerate()
+        .map(|(id, &s)| Primitive {
+            id,
+            segment: s,
+            start_s: segments.starts[s] as f64 / segments.rate,
+            samples: segments
+                .get(s)
+                .chunks_exact(d)
+                .map(<[f64]>::to_vec)
+                .collect(),
+        })
+        .collect();
+    Ok(Library {
+        format: FORMAT,
+        source: source.to_owned(),
+        tau_s: segments.tau,
+        rate_hz: segments.rate,
+        joints: segments.joints.clone(),
+        xi_rad: xi,
+        segments: segments.len(),
+        kept_j_range: range,
+        primitives,
+    })
+}
+
+impl Library {
+    /// Number of primitives.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.primitives.len()
+    }
+
+    /// Whether the library is empty.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.primitives.is_empty()
+    }
+
+    /// The library as pretty JSON.
+    ///
+    /// # Panics
+    /// Never: every field serializes.
+    #[must_use]
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("plain data serializes")
+    }
+
+    /// Reads and checks a library file's text.
+    ///
+    /// # Errors
+    /// [`Error::InvalidValue`] naming the file and the field at fault.
+    pub fn from_json(text: &str, source_name: &str) -> Result<Self> {
+        let bad = |message: String| Error::InvalidValue {
+            name: source_name.to_owned(),
+            message,
+        };
+        let lib: Self =
+            serde_json::from_str(text).map_err(|e| bad(format!("not a primitive library: {e}")))?;
+        if lib.format != FORMAT {
+            return Err(bad(format!(
+                "format {} is not the supported {FORMAT}",
+                lib.format
+            )));
+        }
+        if !(lib.rate_hz.is_finite() && lib.rate_hz > 0.0) {
+            return Err(bad(format!(
+                "rate_hz must be positive, got {}",
+                lib.rate_hz
+            )));
+        }
+        if lib.joints.is_empty() {
+            return Err(bad("joints is empty".into()));
+        }
+        let d = lib.joints.len();
+        for (i, p) in lib.primitives.iter().enumerate() {
+            let at = |m: &str| bad(format!("primitives[{i}]: {m}"));
+            if p.id != i {
+                return Err(at(&format!("id {} should be {i}", p.id)));
+            }
+            if p.samples.len() < 2 {
+                return Err(at("needs at least 2 samples"));
+            }
+            if let Some(k) = p.samples.iter().position(|s| s.len() != d) {
+                return Err(at(&format!(
+                    "sample {k} has {} values for {d} joints",
+                    p.samples[k].len()
+                )));
+            }
+            if p.samples.iter().flatten().any(|v| !v.is_finite()) {
+                return Err(at("has a non-finite value"));
+            }
+            if p.samples[0].iter().any(|v| *v != 0.0) {
+                return Err(at("is not relative: its first sample must be all zeros"));
+            }
+        }
+        Ok(lib)
+    }
+
+    /// One thin line per primitive, each sample mapped by `point`.
+    fn series_of(&self, point: impl Fn(usize, &[f64]) -> (f64, f64)) -> Vec<Series> {
+        self.primitives
+            .iter()
+            .map(|p| Series {
+                label: None,
+                points: p
+                    .samples
+                    .iter()
+                    .enumerate()
+                    .map(|(k, s)| point(k, s))
+                    .collect(),
+                style: Style::Thin,
+                color: p.id,
+            })
+            .collect()
+    }
+
+    /// The paper's Fig. 4: every primitive against time per joint, in
+    /// degrees, plus an oblique projection of the first three joints.
+    #[must_use]
+    pub fn figure(&self) -> Figure {
+        let dt = 1.0 / self.rate_hz;
+        let mut panels: Vec<Panel> = self
+            .joints
+            .iter()
+            .enumerate()
+            .map(|(j, name)| Panel {
+                title: name.clone(),
+                x_label: "t within the primitive (s)".into(),
+                y_label: "relative angle (deg)".into(),
+                series: self.series_of(|k, s| (k as f64 * dt, s[j].to_degrees())),
+                ..Panel::default()
+            })
+            .collect();
+        if self.joints.len() >= 3 {
+            let (c, s) = (
+                30f64.to_radians().cos() * 0.6,
+                30f64.to_radians().sin() * 0.6,
+            );
+            panels.push(Panel {
+                title: format!(
+                    "{}, {}, {} (oblique view)",
+                    self.joints[0], self.joints[1], self.joints[2]
+                ),
+                x_label: format!("{} + 0.6 cos30° · {} (deg)", self.joints[0], self.joints[2]),
+                y_label: format!("{} + 0.6 sin30° · {} (deg)", self.joints[1], self.joints[2]),
+                series: self.series_of(|_, q| {
+                    let q = [q[0].to_degrees(), q[1].to_degrees(), q[2].to_degrees()];
+                    (q[0] + c * q[2], q[1] + s * q[2])
+                }),
+                equal_axes: true,
+                y_range: None,
+            });
+        }
+        let title = format!(
+            "{} primitives (τ = {} s, ξ = {:.4} rad) from {} segments",
+            self.len(),
+            self.tau_s,
+            self.xi_rad,
+            self.segments
+        );
+        Figure::new(title, panels, 2)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::guide::{SimulateOptions, simulate};
+    use crate::robot;
+    use proptest::prelude::*;
+
+    fn guided(seed: u64, duration: f64) -> Guided {
+        let options = SimulateOptions {
+            duration,
+            seed,
+            ..SimulateOptions::default()
+        };
+        simulate(&robot::teo(), &options).unwrap()
+    }
+
+    #[test]
+    fn forty_seven_seconds_give_94_and_47_segments() {
+        let g = guided(1, 47.0);
+        let half = segment(&g, 0.5).unwrap();
+        assert_eq!((half.len(), half.samples), (94, 26));
+        let one = segment(&g, 1.0).unwrap();
+        assert_eq!((one.len(), one.samples), (47, 51));
+        // Segments share their end sample with the next one's start.
+        assert_eq!(half.starts[1], 25);
+    }
+
+    /// The rule as the paper states it, with nothing clever.
+    fn plain_selection(segments: &Segments, xi: f64) -> Vec<usize> {
+        let mut kept: Vec<usize> = vec![0];
+        for s in 1..segments.len() {
+            let mut keep = true;
+            for &k in &kept {
+                let mut j = 0.0;
+                for t in 0..segments.samples {
+                    let mut sq = 0.0;
+                    for q in 0..segments.joints.len() {
+                        let i = t * segments.joints.len() + q;
+                        sq += (segments.get(s)[i] - segments.get(k)[i]).powi(2);
+                    }
+                    j += sq.sqrt();
+                }
+                if j < xi {
+                    keep = false;
+                }
+            }
+            if keep {
+                kept.push(s);
+            }
+        }
+        kept
+    }
+
+    #[test]
+    fn selection_agrees_with_a_plain_double_loop() {
+        for seed in 1..6 {
+            let segments = segment(&guided(seed, 30.0), 0.5).unwrap();
+            let matrix = pairwise(&segments);
+            let mut sorted = matrix.clone();
+            sorted.sort_by(f64::total_cmp);
+            for q in [0.05, 0.3, 0.5, 0.8] {
+                let xi = sorted[(q * (sorted.len() - 1) as f64) as usize];
+                let fast = select(&segments, xi);
+                assert_eq!(fast, plain_selection(&segments, xi), "seed {seed}, xi {xi}");
+                assert_eq!(fast.len(), count_with(&matrix, segments.len(), xi));
+            }
+        }
+    }
+
+    /// Segments of one joint and two samples: the origin, then `p`.
+    fn toy(points: &[f64]) -> Segments {
+        let data = points.iter().flat_map(|p| [0.0, *p]).collect();
+        Segments {
+            joints: vec!["q".into()],
+            rate: 1.0,
+            tau: 1.0,
+            samples: 2,
+            starts: (0..points.len()).collect(),
+            data,
+        }
+    }
+
+    #[test]
+    fn count_is_not_monotone_in_xi() {
+        // A hand-made J matrix for a, b, c, d:
+        //   (a,b) (a,c) (a,d) (b,c) (b,d) (c,d)
+        let m = vec![1.2, 2.0, 2.0, 0.9, 0.9, 1.6];
+        // ξ = 1: b is kept (J(a,b) = 1.2) and blocks c and d (0.9): 2.
+        // ξ = 1.5: b is out, so c and d (1.6 apart) both get in: 3.
+        assert_eq!(count_with(&m, 4, 1.0), 2);
+        assert_eq!(count_with(&m, 4, 1.5), 3);
+        assert_eq!(
+            choose_xi(&m, 4, 3),
+            CountChoice {
+                xi: 1.6,
+                count: 3,
+                exact: true
+            },
+            "largest ξ giving 3"
+        );
+        assert_eq!(choose_xi(&m, 4, 2).xi, 2.0);
+    }
+
+    #[test]
+    fn count_search_on_points_of_a_line() {
+        // Points 0, 3, 6: J = 3, 6, 3.
+        let s = toy(&[0.0, 3.0, 6.0]);
+        assert_eq!(select(&s, 3.0).len(), 3);
+        assert_eq!(select(&s, 4.0).len(), 2);
+        let c = xi_for_count(&s, 3).unwrap();
+        assert!(c.exact && c.xi == 3.0, "{c:?}");
+        let c = xi_for_count(&s, 2).unwrap();
+        assert!(c.exact && c.xi == 6.0, "{c:?}");
+        let c = xi_for_count(&s, 1).unwrap();
+        assert!(c.exact && c.xi > 6.0);
+        assert!(xi_for_count(&s, 4).is_err());
+        assert!(xi_for_count(&s, 0).is_err());
+    }
+
+    #[test]
+    fn unreachable_count_gives_the_nearest_below() {
+        // Points 0, 1, 2, 3, 4: ξ ≤ 1 keeps all 5, ξ ∈ (1, 2] keeps 0, 2, 4,
+        // ξ ∈ (2, 3] keeps 0, 3, (3, 4] keeps 0, 4: no ξ keeps 4.
+        let s = toy(&[0.0, 1.0, 2.0, 3.0, 4.0]);
+        let c = xi_for_count(&s, 4).unwrap();
+        assert_eq!(
+            c,
+            CountChoice {
+                xi: 2.0,
+                count: 3,
+                exact: false
+            }
+        );
+    }
+
+    #[test]
+    fn library_file_round_trips_and_is_checked() {
+        let lib = extract(&guided(3, 20.0), 0.5, 1.0).unwrap();
+        assert!(lib.len() > 1);
+        let back = Library::from_json(&lib.to_json(), "lib.json").unwrap();
+        assert_eq!(back, lib);
+        let mut broken = lib.clone();
+        broken.primitives[1].samples[0][0] = 0.1;
+        let e = Library::from_json(&broken.to_json(), "lib.json").unwrap_err();
+        assert!(e.to_string().contains("primitives[1]"), "{e}");
+        broken = lib.clone();
+        broken.primitives[0].samples[3].pop();
+        assert!(Library::from_json(&broken.to_json(), "lib.json").is_err());
+        assert!(Library::from_json("{\"format\": 9}", "lib.json").is_err());
+    }
+
+    #[test]
+    fn bad_parameters() {
+        let g = guided(1, 2.0);
+        assert!(segment(&g, 0.0).is_err());
+        assert!(segment(&g, -1.0).is_err());
+        assert!(
+            segment(&g, 5.0)
+                .unwrap_err()
+                .to_string()
+                .contains("shorter than one segment")
+        );
+        assert!(extract(&g, 0.5, 0.0).is_err());
+        assert!(extract(&g, 0.5, -2.0).is_err());
+    }
+
+    fn random_segments() -> impl Strategy<Value = Segments> {
+        (2usize..25, 1usize..4, 2usize..6).prop_flat_map(|(n, d, m)| {
+            prop::collection::vec(-1.0f64..1.0, n * d * (m - 1)).prop_map(move |v| {
+                let mut data = Vec::with_capacity(n * m * d);
+                for s in 0..n {
+                    data.extend(std::iter::repeat_n(0.0, d));
+                    data.extend_from_slice(&v[s * d * (m - 1)..(s + 1) * d * (m - 1)]);
+                }
+                Segments {
+                    joints: (0..d).map(|j| format!("q{j}")).collect(),
+                    rate: 10.0,
+                    tau: 0.1 * (m - 1) as f64,
+                    samples: m,
+                    starts: (0..n).collect(),
+                    data,
+                }
+            })
+        })
+    }
+
+    proptest! {
+        #[test]
+        fn selection_invariants(s in random_segments(), q in 0.0f64..1.0) {
+            let matrix = pairwise(&s);
+            let hi = matrix.iter().copied().fold(0.0, f64::max);
+            let lo = matrix.iter().copied().fold(f64::INFINITY, f64::min);
+            let xi = lo + q * (hi - lo);
+            let kept = select(&s, xi);
+            for (a, &i) in kept.iter().enumerate() {
+                for &j in &kept[a + 1..] {
+                    prop_assert!(s.discrepancy(i, j) >= xi);
+                }
+            }
+            for d in (0..s.len()).filter(|d| !kept.contains(d)) {
+                prop_assert!(kept.iter().any(|&k| k < d && s.discrepancy(d, k) < xi));
+            }
+            prop_assert_eq!(select(&s, hi.next_up()).len(), 1);
+            prop_assert_eq!(select(&s, lo).len(), s.len());
+            for i in 0..s.len() {
+                prop_assert!(s.get(i)[..s.joints.len()].iter().all(|v| *v == 0.0));
+            }
+        }
+
+        #[test]
+        fn count_search_hits_every_reachable_count(s in random_segments()) {
+            let matrix = pairwise(&s);
+            let mut reachable: Vec<usize> = matrix.iter().map(|&xi| count_with(&matrix, s.len(), xi)).collect();
+            reachable.push(1);
+            reachable.sort_unstable();
+            reachable.dedup();
+            for n in 1..=s.len() {
+                let c = xi_for_count(&s, n).unwrap();
+                prop_assert_eq!(select(&s, c.xi).len(), c.count);
+                prop_assert_eq!(c.exact, reachable.contains(&n));
+                if c.exact {
+                    prop_assert_eq!(c.count, n);
+                } else {
+                    prop_assert!(c.count < n);
+                }
+            }
+        }
+    }
+}
