@@ -9,6 +9,7 @@ use clap::{Parser, Subcommand};
 
 use cli::demo::DemoArgs;
 use cli::generalize::{DemosCommand, GeneralizeArgs};
+use cli::primitives::{GuideCommand, PrimitivesArgs};
 use cli::robot::RobotCommand;
 
 /// Continuous Goal-Directed Actions: teach a robot a task by what a
@@ -48,6 +49,12 @@ enum Command {
     /// Synthesize demonstrations of the reference experiments.
     #[command(subcommand)]
     Demos(DemosCommand),
+    /// Guided joint trajectories (a person moving the arm at random).
+    #[command(subcommand)]
+    Guide(GuideCommand),
+    /// Extract guided motor primitives from a guided joint trajectory.
+    #[command(long_about = None, allow_negative_numbers = true)]
+    Primitives(Box<PrimitivesArgs>),
 }
 
 fn main() -> ExitCode {
@@ -71,6 +78,8 @@ fn run(cli: Cli) -> Result<()> {
         }
         Command::Robot(RobotCommand::Info(args)) => cli::robot::info(&args),
         Command::Robot(RobotCommand::Fk(args)) => cli::robot::fk(&args),
+        Command::Guide(GuideCommand::Simulate(args)) => cli::primitives::simulate(&args),
+        Command::Primitives(args) => cli::primitives::run(&args),
         Command::Generalize(args) => cli::generalize::generalize(&args),
         Command::Demos(DemosCommand::Clean(args)) => {
             let options = cli::generalize::demos_options(&args, 7);

@@ -1,5 +1,6 @@
 //! End-to-end tests of the `cgda` binary: outputs, messages, exit codes.
 
+use std::fmt::Write as _;
 use std::path::Path;
 use std::process::{Command, Output};
 
@@ -252,4 +253,122 @@ fn generalize_bad_inputs_exit_2_without_output() {
     }
     let o = cgda(&["generalize", "-o", "action.csv"], dir.path());
     assert_bad_input(&o, &["DEMOS"], &out);
+}
+
+#[test]
+fn guide_then_primitives_by_count_and_sweep() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = cgda(
+        &[
+            "guide",
+            "simulate",
+            "-o",
+            "guided.csv",
+            "--plot",
+            "guided.svg",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = cgda(
+        &[
+            "primitives",
+            "guided.csv",
+            "--count",
+            "12",
+            "-o",
+            "lib.json",
+            "--plot",
+            "lib.svg",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("94 segments"), "{}", stdout(&o));
+    let lib: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("lib.json")).unwrap())
+            .unwrap();
+    assert_eq!(lib["format"], 1);
+    assert_eq!(lib["primitives"].as_array().unwrap().len(), 12);
+    assert_eq!(
+        lib["primitives"][0]["samples"].as_array().unwrap().len(),
+        26
+    );
+    assert!(
+        std::fs::read_to_string(dir.path().join("lib.svg"))
+            .unwrap()
+            .contains("<svg")
+    );
+    let o = cgda(
+        &[
+            "primitives",
+            "guided.csv",
+            "--sweep",
+            "--tau",
+            "1",
+            "-o",
+            "sweep.csv",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let sweep = std::fs::read_to_string(dir.path().join("sweep.csv")).unwrap();
+    assert!(sweep.starts_with("xi_rad,primitives\n"));
+    assert!(sweep.lines().nth(1).unwrap().ends_with(",47.0"), "{sweep}");
+}
+
+#[test]
+fn primitives_bad_inputs_exit_2_without_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, text: &str| std::fs::write(dir.path().join(name), text).unwrap();
+    let rows = (0..=20).fold(String::new(), |mut s, i| {
+        let _ = writeln!(s, "{},{}", f64::from(i) * 0.02, -0.01 * f64::from(i));
+        s
+    });
+    write("short.csv", &format!("t,FrontalRightElbow\n{rows}"));
+    write("other.csv", &format!("t,Knee\n{rows}"));
+    write("far.csv", "t,FrontalRightElbow\n0,0\n0.5,-2.5\n1,0\n");
+    write("nan.csv", "t,FrontalRightElbow\n0,0\n0.5,nan\n1,0\n");
+    let out = dir.path().join("lib.json");
+    let cases: &[(&[&str], &[&str])] = &[
+        (
+            &["short.csv", "--xi", "1"],
+            &["short.csv", "shorter than one segment"],
+        ),
+        (&["other.csv", "--xi", "1"], &["no joint `Knee`"]),
+        (&["short.csv", "--tau", "0", "--xi", "1"], &["--tau"]),
+        (&["short.csv", "--tau", "-1", "--xi", "1"], &["--tau"]),
+        (&["short.csv", "--tau", "0.1", "--xi", "0"], &["--xi"]),
+        (&["short.csv", "--tau", "0.1", "--xi", "-1"], &["--xi"]),
+        (
+            &["far.csv", "--tau", "0.5", "--xi", "1"],
+            &["far.csv", "outside its limits", "--allow-out-of-limits"],
+        ),
+        (
+            &["nan.csv", "--xi", "1"],
+            &["nan.csv", "line 3", "not finite"],
+        ),
+    ];
+    for (args, needles) in cases {
+        let mut all = vec!["primitives"];
+        all.extend_from_slice(args);
+        all.extend_from_slice(&["-o", "lib.json"]);
+        assert_bad_input(&cgda(&all, dir.path()), needles, &out);
+    }
+    let o = cgda(
+        &[
+            "primitives",
+            "far.csv",
+            "--tau",
+            "0.5",
+            "--xi",
+            "1",
+            "--allow-out-of-limits",
+            "-o",
+            "lib.json",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("warning"), "{}", stderr(&o));
 }

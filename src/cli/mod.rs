@@ -2,4 +2,5 @@
 
 pub(crate) mod demo;
 pub(crate) mod generalize;
+pub(crate) mod primitives;
 pub(crate) mod robot;
