@@ -305,6 +305,27 @@ pub enum Error {
         upper: f64,
     },
 
+    /// A primitive sequence leaves the joint limits.
+    #[error(
+        "infeasible: primitive {primitive} (position {position} in the sequence) takes joint `{joint}` to {value:.6} at its sample {sample}, outside its limits [{lower:.6}, {upper:.6}]"
+    )]
+    Infeasible {
+        /// 0-based position in the sequence.
+        position: usize,
+        /// The primitive id.
+        primitive: usize,
+        /// The joint.
+        joint: String,
+        /// The sample within the primitive (1-based).
+        sample: usize,
+        /// The value it would take.
+        value: f64,
+        /// Lower limit.
+        lower: f64,
+        /// Upper limit.
+        upper: f64,
+    },
+
     /// A user-supplied value is out of its valid range.
     #[error("{name}: {message}")]
     InvalidValue {

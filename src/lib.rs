@@ -4,6 +4,7 @@
 
 pub mod demos;
 pub mod error;
+pub mod execute;
 pub mod generalize;
 pub mod guide;
 pub mod output;
@@ -11,6 +12,7 @@ pub mod plot;
 pub mod primitives;
 pub mod rng;
 pub mod robot;
+pub mod scene;
 pub mod series;
 
 pub use error::{Error, Result};

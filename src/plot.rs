@@ -21,8 +21,10 @@ pub enum Style {
     Dots,
     /// Crosses (achieved values).
     Crosses,
-    /// Filled squares of 14 px (wall cells).
+    /// Filled squares of 14 px.
     Squares,
+    /// A filled, translucent polygon through the points (wall cells).
+    Area,
 }
 
 /// One series of a panel.
@@ -225,6 +227,10 @@ impl Panel {
                     Style::Squares => chart.draw_series(pts.map(|p| {
                         EmptyElement::at(p) + Rectangle::new([(-7, -7), (7, 7)], c.filled())
                     })),
+                    Style::Area => chart.draw_series(std::iter::once(Polygon::new(
+                        pts.collect::<Vec<_>>(),
+                        c.mix(0.45).filled(),
+                    ))),
                 }
                 .map_err(plot_error)?;
             if let Some(label) = &s.label {
@@ -235,7 +241,7 @@ impl Panel {
                         PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)).into_dyn()
                     }
                     Style::Crosses => Cross::new((x + 9, y), 4, c.stroke_width(2)).into_dyn(),
-                    Style::Dots | Style::Squares => {
+                    Style::Dots | Style::Squares | Style::Area => {
                         Circle::new((x + 9, y), 4, c.filled()).into_dyn()
                     }
                 });
@@ -323,6 +329,7 @@ mod tests {
             Style::Dots,
             Style::Crosses,
             Style::Squares,
+            Style::Area,
         ];
         let panel = Panel {
             title: "panel".into(),
@@ -345,7 +352,7 @@ mod tests {
             .to_svg()
             .unwrap();
         assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
-        for text in ["fig", "panel", "t (s)", "x (mm)", "s5"] {
+        for text in ["fig", "panel", "t (s)", "x (mm)", "s5", "s6"] {
             assert!(svg.contains(text), "{text} missing");
         }
     }

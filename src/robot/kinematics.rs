@@ -316,6 +316,41 @@ pub fn pose(chain: &Chain, q: &[f64]) -> Pose {
     }
 }
 
+/// The world positions of the base, each joint's frame, the tip and the
+/// tool point: the arm as a polyline, for drawing.
+///
+/// # Panics
+/// If `q.len()` differs from the chain's number of joints.
+#[must_use]
+pub fn joint_points(chain: &Chain, q: &[f64]) -> Vec<[f64; 3]> {
+    assert_eq!(q.len(), chain.dof(), "joint_points: one value per joint");
+    let mut points = vec![[0.0; 3]];
+    for k in 0..chain.dof() {
+        // The frame of joint k sits where the sub-chain up to it ends.
+        let sub = Chain {
+            joints: chain.joints[..=k].to_vec(),
+            tip_offset: super::Transform::IDENTITY,
+            tool: [0.0; 3],
+            ..chain.clone()
+        };
+        let mut qk = q[..=k].to_vec();
+        qk[k] = 0.0; // its own motion does not move its origin
+        points.push(pose(&sub, &qk).position);
+    }
+    points.push(
+        pose(
+            &Chain {
+                tool: [0.0; 3],
+                ..chain.clone()
+            },
+            q,
+        )
+        .position,
+    );
+    points.push(pose(chain, q).position);
+    points
+}
+
 const IDENTITY: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
 
 fn transpose(m: [[f64; 3]; 3]) -> [[f64; 3]; 3] {

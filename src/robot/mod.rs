@@ -20,6 +20,7 @@
 //! - S. Martínez et al., "TEO: full-size humanoid robot design powered by a
 //!   fuel cell system", *Cybernetics and Systems* 43(3), 2012.
 
+pub mod ik;
 pub mod kinematics;
 mod urdf;
 

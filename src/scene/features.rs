@@ -1,0 +1,336 @@
+//! What the scene measures: object features.
+//!
+//! A feature kind is one type implementing [`Feature`] plus one variant of
+//! the scene file's `[[features]]` table (see [`super::FeatureSpec`]). It
+//! sees the tool point at every executed sample ([`Feature::observe`]),
+//! may keep bits of state in the scene state's marks (the painted set), and
+//! reports its values for a state ([`Feature::measure`]).
+
+use super::{MARK_BITS, Marks};
+
+/// A reachability target for `cgda scene check`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Target {
+    /// What it is, e.g. `cell (row 0, column 3)`.
+    pub name: String,
+    /// Where, metres, world frame.
+    pub point: [f64; 3],
+    /// How close the tool point must get, metres.
+    pub tolerance: f64,
+}
+
+/// A shape of a feature worth drawing in a scene view.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Marker {
+    /// Corners of the shape (a wall cell), metres, world frame.
+    pub corners: [[f64; 3]; 4],
+    /// Whether it is set (a painted cell).
+    pub active: bool,
+}
+
+/// An object feature measured from the tool point.
+pub trait Feature: Send + Sync + std::fmt::Debug {
+    /// Column names, with units (`x_mm`, `painted_pct`).
+    fn columns(&self) -> Vec<String>;
+    /// Bits of state this feature keeps in the marks.
+    fn mark_bits(&self) -> usize {
+        0
+    }
+    /// Sees the tool point at one sample; may set bits from `offset` on.
+    fn observe(&self, _point: [f64; 3], _marks: &mut Marks, _offset: usize) {}
+    /// Writes one value per column for a state (its last tool point and
+    /// marks) into `out`.
+    fn measure(&self, point: [f64; 3], marks: &Marks, offset: usize, out: &mut [f64]);
+    /// Targets the robot must be able to reach for the task.
+    fn targets(&self) -> Vec<Target> {
+        Vec::new()
+    }
+    /// Points to draw in a scene view.
+    fn markers(&self, _marks: &Marks, _offset: usize) -> Vec<Marker> {
+        Vec::new()
+    }
+}
+
+/// The tool point's world coordinates in millimetres, some or all axes.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Position {
+    /// Axis indices (0 = x, 1 = y, 2 = z), in output order.
+    pub axes: Vec<usize>,
+}
+
+impl Feature for Position {
+    fn columns(&self) -> Vec<String> {
+        self.axes
+            .iter()
+            .map(|a| format!("{}_mm", ["x", "y", "z"][*a]))
+            .collect()
+    }
+
+    fn measure(&self, point: [f64; 3], _marks: &Marks, _offset: usize, out: &mut [f64]) {
+        for (o, a) in out.iter_mut().zip(&self.axes) {
+            *o = point[*a] * 1000.0;
+        }
+    }
+}
+
+/// A wall of square cells, painted once the tool point comes closer than
+/// `radius` to a cell's centre (at any sample; cells stay painted). The
+/// value is the percentage of cells painted.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Paint {
+    /// Cell centres, metres, world frame; row-major from the bottom row.
+    pub centres: Vec<[f64; 3]>,
+    /// Columns per row.
+    pub columns: usize,
+    /// Paint radius, metres.
+    pub radius: f64,
+    /// Cell size, metres.
+    pub cell: f64,
+    /// Half a cell along the wall's horizontal and vertical, metres.
+    pub half: [[f64; 3]; 2],
+}
+
+impl Paint {
+    /// The wall centred at `center` with normal `normal` and `up` as its
+    /// vertical direction (made orthogonal to the normal).
+    ///
+    /// # Errors
+    /// A message for degenerate directions, no cells, too many cells, or a
+    /// non-positive size or radius.
+    pub fn new(
+        center: [f64; 3],
+        normal: [f64; 3],
+        up: [f64; 3],
+        (rows, columns): (usize, usize),
+        cell: f64,
+        radius: f64,
+    ) -> Result<Self, String> {
+        if rows == 0 || columns == 0 {
+            return Err(format!(
+                "a wall needs at least one cell; got {rows} rows × {columns} columns"
+            ));
+        }
+        if rows * columns > MARK_BITS {
+            return Err(format!(
+                "at most {MARK_BITS} cells in all; got {}",
+                rows * columns
+            ));
+        }
+        if !(cell > 0.0 && radius > 0.0 && cell.is_finite() && radius.is_finite()) {
+            return Err(format!(
+                "cell ({cell}) and radius ({radius}) must be positive metres"
+            ));
+        }
+        let n = unit(normal).ok_or("normal must be a non-zero vector")?;
+        let along = dot(up, n);
+        let up = unit([
+            up[0] - along * n[0],
+            up[1] - along * n[1],
+            up[2] - along * n[2],
+        ])
+        .ok_or("up must not be parallel to the normal")?;
+        // right = up × normal: with the normal towards the robot, this runs
+        // left to right as the robot sees the wall.
+        let right = [
+            up[1] * n[2] - up[2] * n[1],
+            up[2] * n[0] - up[0] * n[2],
+            up[0] * n[1] - up[1] * n[0],
+        ];
+        let mut centres = Vec::with_capacity(rows * columns);
+        for r in 0..rows {
+            let v = (r as f64 - (rows - 1) as f64 / 2.0) * cell;
+            for c in 0..columns {
+                let h = (c as f64 - (columns - 1) as f64 / 2.0) * cell;
+                centres.push([0, 1, 2].map(|k| center[k] + h * right[k] + v * up[k]));
+            }
+        }
+        Ok(Self {
+            centres,
+            columns,
+            radius,
+            cell,
+            half: [right.map(|v| v * cell / 2.0), up.map(|v| v * cell / 2.0)],
+        })
+    }
+
+    /// Number of cells.
+    #[must_use]
+    pub fn cells(&self) -> usize {
+        self.centres.len()
+    }
+}
+
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn unit(v: [f64; 3]) -> Option<[f64; 3]> {
+    let n = dot(v, v).sqrt();
+    (n > 0.0 && n.is_finite()).then(|| v.map(|x| x / n))
+}
+
+/// Whether bit `i` of the marks is set.
+#[must_use]
+pub fn is_marked(marks: &Marks, i: usize) -> bool {
+    marks[i / 64] >> (i % 64) & 1 == 1
+}
+
+impl Feature for Paint {
+    fn columns(&self) -> Vec<String> {
+        vec!["painted_pct".into()]
+    }
+
+    fn mark_bits(&self) -> usize {
+        self.cells()
+    }
+
+    fn observe(&self, p: [f64; 3], marks: &mut Marks, offset: usize) {
+        let r2 = self.radius * self.radius;
+        for (i, c) in self.centres.iter().enumerate() {
+            let d = [p[0] - c[0], p[1] - c[1], p[2] - c[2]];
+            if dot(d, d) < r2 {
+                let bit = offset + i;
+                marks[bit / 64] |= 1 << (bit % 64);
+            }
+        }
+    }
+
+    fn measure(&self, _point: [f64; 3], marks: &Marks, offset: usize, out: &mut [f64]) {
+        let painted = (0..self.cells())
+            .filter(|i| is_marked(marks, offset + i))
+            .count();
+        out[0] = 100.0 * painted as f64 / self.cells() as f64;
+    }
+
+    fn targets(&self) -> Vec<Target> {
+        self.centres
+            .iter()
+            .enumerate()
+            .map(|(i, c)| Target {
+                name: format!("cell row {} column {}", i / self.columns, i % self.columns),
+                point: *c,
+                tolerance: self.radius,
+            })
+            .collect()
+    }
+
+    fn markers(&self, marks: &Marks, offset: usize) -> Vec<Marker> {
+        self.centres
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                let [r, u] = self.half;
+                let corner = |a: f64, b: f64| [0, 1, 2].map(|k| c[k] + a * r[k] + b * u[k]);
+                Marker {
+                    corners: [
+                        corner(-1.0, -1.0),
+                        corner(1.0, -1.0),
+                        corner(1.0, 1.0),
+                        corner(-1.0, 1.0),
+                    ],
+                    active: is_marked(marks, offset + i),
+                }
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn teo_wall() -> Paint {
+        Paint::new(
+            [0.6, -0.5, 0.62],
+            [-1.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0],
+            (4, 4),
+            0.2,
+            0.12,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn reference_wall_cell_centres() {
+        let wall = teo_wall();
+        for i in 0..4 {
+            for j in 0..4 {
+                let expected = [0.6, -0.8 + 0.2 * f64::from(i), 0.32 + 0.2 * f64::from(j)];
+                let found = wall
+                    .centres
+                    .iter()
+                    .any(|c| (0..3).all(|k| (c[k] - expected[k]).abs() < 1e-12));
+                assert!(found, "no cell at {expected:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn paints_strictly_inside_the_radius() {
+        // Values exact in binary, so the distance is exactly the radius.
+        let wall = Paint {
+            centres: vec![[0.5, 0.25, 0.75]],
+            columns: 1,
+            radius: 0.125,
+            cell: 0.2,
+            half: [[0.0; 3]; 2],
+        };
+        let mut marks = [0; 4];
+        wall.observe([0.375, 0.25, 0.75], &mut marks, 0);
+        wall.observe([0.5, 0.25, 0.875], &mut marks, 0);
+        assert_eq!(marks, [0; 4], "at the radius is not closer than it");
+        wall.observe([0.375_001, 0.25, 0.75], &mut marks, 3);
+        assert_eq!(marks, [1 << 3, 0, 0, 0], "just inside paints, at its bit");
+        // A known distance on the reference wall: 0.1 m in front of a cell.
+        let teo = teo_wall();
+        let c = teo.centres[9];
+        let mut marks = [0; 4];
+        teo.observe([c[0] - 0.1, c[1], c[2]], &mut marks, 0);
+        assert_eq!(marks, [1 << 9, 0, 0, 0]);
+        let mut marks = [0; 4];
+        teo.observe([c[0] - 0.13, c[1], c[2]], &mut marks, 0);
+        assert_eq!(marks, [0; 4]);
+    }
+
+    #[test]
+    fn percentage_steps_by_a_sixteenth_and_sticks() {
+        let wall = teo_wall();
+        let mut marks = [0; 4];
+        let mut out = [0.0];
+        for (i, c) in wall.centres.clone().iter().enumerate() {
+            wall.observe(*c, &mut marks, 0);
+            wall.measure(*c, &marks, 0, &mut out);
+            assert!((out[0] - 6.25 * (i + 1) as f64).abs() < 1e-12, "{}", out[0]);
+            // Far away again: what is painted stays painted.
+            wall.observe([5.0, 5.0, 5.0], &mut marks, 0);
+            wall.measure([5.0, 5.0, 5.0], &marks, 0, &mut out);
+            assert!((out[0] - 6.25 * (i + 1) as f64).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn bad_walls() {
+        let w = |rows, cols, cell, normal, up| {
+            Paint::new([0.0; 3], normal, up, (rows, cols), cell, 0.1)
+        };
+        assert!(
+            w(0, 4, 0.2, [1.0, 0.0, 0.0], [0.0, 0.0, 1.0])
+                .unwrap_err()
+                .contains("at least one cell")
+        );
+        assert!(w(4, 4, 0.0, [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]).is_err());
+        assert!(w(4, 4, 0.2, [0.0; 3], [0.0, 0.0, 1.0]).is_err());
+        assert!(w(4, 4, 0.2, [0.0, 0.0, 1.0], [0.0, 0.0, 2.0]).is_err());
+        assert!(w(20, 20, 0.2, [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]).is_err());
+    }
+
+    #[test]
+    fn position_in_millimetres() {
+        let f = Position { axes: vec![2, 0] };
+        assert_eq!(f.columns(), ["z_mm", "x_mm"]);
+        let mut out = [0.0; 2];
+        f.measure([0.5, -0.25, 0.125], &[0; 4], 0, &mut out);
+        assert_eq!(out, [125.0, 500.0]);
+    }
+}

@@ -1,0 +1,533 @@
+//! Stage 3's world: a robot, its initial configuration, and the object
+//! features it is measured by.
+//!
+//! A scene is a TOML file with a `format` version:
+//!
+//! ```toml
+//! format = 1
+//! name = "my-scene"
+//! [robot]
+//! model = "teo"            # or a URDF path, relative to the scene file
+//! base = "world"           # optional: link names and the tool point (m)
+//! tip = "right_wrist_frontal_link"
+//! tool = [0.0, 0.00892, -0.2672]
+//! [initial_deg]            # or [initial_rad]; joints not named are 0
+//! FrontalRightElbow = -40.0
+//! [[features]]
+//! kind = "position"        # the tool point in mm; `axes` picks some
+//! axes = ["x", "z"]
+//! [[features]]
+//! kind = "paint"           # a wall of cells, percentage painted
+//! center = [0.6, -0.5, 0.62]
+//! normal = [-1.0, 0.0, 0.0]
+//! up = [0.0, 0.0, 1.0]
+//! rows = 4
+//! columns = 4
+//! cell = 0.2
+//! radius = 0.12
+//! [[reach]]                # optional targets for `cgda scene check`
+//! kind = "circle"          # or kind = "point", point = [x, y, z]
+//! center = [0.5, -0.35, 0.35]
+//! radius = 0.15
+//! normal = [0.0, 0.0, 1.0]
+//! points = 36
+//! tolerance = 0.005
+//! ```
+//!
+//! The embedded scenes `teo-clean` and `teo-paint` are `scenes/*.toml`.
+//! A [`State`] is everything that determines what follows: the joint
+//! configuration, the last tool point and the feature marks (the painted
+//! set). It is `Copy`, so search branches copy it instead of sharing.
+
+mod features;
+mod show;
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use serde::Deserialize;
+
+pub use features::{Feature, Marker, Paint, Position, Target, is_marked};
+
+use crate::error::{Error, Result};
+use crate::robot::{self, Chain, RobotSource, ik, kinematics};
+
+/// Scene file format version.
+pub const FORMAT: u32 = 1;
+/// Most joints a scene's chain may have (the state is fixed-size).
+pub const MAX_JOINTS: usize = 16;
+/// Bits of feature state (paint cells) in all.
+pub const MARK_BITS: usize = 256;
+/// The feature marks: one bit per paint cell.
+pub type Marks = [u64; MARK_BITS / 64];
+
+/// The embedded clean scene.
+pub const TEO_CLEAN: &str = include_str!("../../scenes/teo-clean.toml");
+/// The embedded paint scene.
+pub const TEO_PAINT: &str = include_str!("../../scenes/teo-paint.toml");
+
+/// Everything that determines what follows in a scene.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct State {
+    /// Joint configuration; entries past the chain's joints are 0.
+    pub q: [f64; MAX_JOINTS],
+    /// The tool point at the last sample, metres.
+    pub point: [f64; 3],
+    /// Feature marks (painted cells).
+    pub marks: Marks,
+}
+
+/// A robot, where it starts, and what is measured.
+#[derive(Debug)]
+pub struct Scene {
+    /// The scene's name.
+    pub name: String,
+    /// The robot's chain.
+    pub chain: Chain,
+    /// Initial configuration, one value per chain joint.
+    pub initial: Vec<f64>,
+    /// The features, in column order.
+    pub features: Vec<Box<dyn Feature>>,
+    /// First mark bit of each feature.
+    pub offsets: Vec<usize>,
+    /// Extra reachability targets from `[[reach]]`.
+    pub reach: Vec<Target>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SceneFile {
+    format: u32,
+    name: Option<String>,
+    robot: RobotSection,
+    initial_deg: Option<BTreeMap<String, f64>>,
+    initial_rad: Option<BTreeMap<String, f64>>,
+    features: Vec<FeatureSpec>,
+    #[serde(default)]
+    reach: Vec<ReachSpec>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RobotSection {
+    model: String,
+    base: Option<String>,
+    tip: Option<String>,
+    tool: Option<[f64; 3]>,
+}
+
+/// A `[[features]]` table: one variant per feature kind.
+#[derive(Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+enum FeatureSpec {
+    Position {
+        axes: Option<Vec<String>>,
+    },
+    Paint {
+        center: [f64; 3],
+        normal: [f64; 3],
+        up: [f64; 3],
+        rows: usize,
+        columns: usize,
+        cell: f64,
+        radius: f64,
+    },
+}
+
+#[derive(Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+enum ReachSpec {
+    Point {
+        point: [f64; 3],
+        tolerance: f64,
+    },
+    Circle {
+        center: [f64; 3],
+        radius: f64,
+        normal: [f64; 3],
+        points: usize,
+        tolerance: f64,
+    },
+}
+
+impl Scene {
+    /// Loads `teo-clean`, `teo-paint` or a scene file.
+    ///
+    /// # Errors
+    /// [`Error::Io`], or [`Error::InvalidValue`] naming the file and the
+    /// field at fault, or the robot model's errors.
+    pub fn load(spec: &str) -> Result<Self> {
+        match spec {
+            "teo-clean" => Self::parse(TEO_CLEAN, "teo-clean", None),
+            "teo-paint" => Self::parse(TEO_PAINT, "teo-paint", None),
+            path => {
+                let p = Path::new(path);
+                let text = std::fs::read_to_string(p).map_err(|e| Error::io(p, e))?;
+                Self::parse(&text, path, p.parent())
+            }
+        }
+    }
+
+    /// Parses scene TOML; `dir` resolves a relative URDF path.
+    ///
+    /// # Errors
+    /// See [`Scene::load`].
+    pub fn parse(text: &str, source_name: &str, dir: Option<&Path>) -> Result<Self> {
+        let bad = |message: String| Error::InvalidValue {
+            name: source_name.to_owned(),
+            message,
+        };
+        let file: SceneFile =
+            toml::from_str(text).map_err(|e| bad(format!("not a valid scene: {e}")))?;
+        if file.format != FORMAT {
+            return Err(bad(format!(
+                "format {} is not the supported {FORMAT}",
+                file.format
+            )));
+        }
+        let r = &file.robot;
+        let resolved = match dir {
+            Some(d) if !r.model.eq_ignore_ascii_case("teo") => {
+                d.join(&r.model).display().to_string()
+            }
+            _ => r.model.clone(),
+        };
+        let chain = robot::load(
+            &RobotSource::parse(&resolved),
+            r.base.as_deref(),
+            r.tip.as_deref(),
+            r.tool,
+        )?;
+        if chain.dof() > MAX_JOINTS {
+            return Err(bad(format!(
+                "the chain has {} joints; at most {MAX_JOINTS} are supported",
+                chain.dof()
+            )));
+        }
+        let initial = initial_configuration(&chain, &file, source_name)?;
+        if file.features.is_empty() {
+            return Err(bad("no [[features]]: say what the scene measures".into()));
+        }
+        let mut features: Vec<Box<dyn Feature>> = Vec::new();
+        for (i, spec) in file.features.into_iter().enumerate() {
+            let at = |m: String| bad(format!("features[{i}]: {m}"));
+            features.push(match spec {
+                FeatureSpec::Position { axes } => {
+                    let axes = axes.unwrap_or_else(|| vec!["x".into(), "y".into(), "z".into()]);
+                    let axes = axes
+                        .iter()
+                        .map(|a| match a.as_str() {
+                            "x" => Ok(0),
+                            "y" => Ok(1),
+                            "z" => Ok(2),
+                            other => Err(at(format!("axis `{other}` is not x, y or z"))),
+                        })
+                        .collect::<Result<Vec<_>>>()?;
+                    if axes.is_empty() {
+                        return Err(at("axes is empty".into()));
+                    }
+                    Box::new(Position { axes })
+                }
+                FeatureSpec::Paint {
+                    center,
+                    normal,
+                    up,
+                    rows,
+                    columns,
+                    cell,
+                    radius,
+                } => Box::new(
+                    Paint::new(center, normal, up, (rows, columns), cell, radius).map_err(at)?,
+                ),
+            });
+        }
+        let mut offsets = Vec::with_capacity(features.len());
+        let mut bits = 0;
+        for f in &features {
+            offsets.push(bits);
+            bits += f.mark_bits();
+        }
+        if bits > MARK_BITS {
+            return Err(bad(format!(
+                "the features need {bits} state bits; at most {MARK_BITS} are supported"
+            )));
+        }
+        let reach = reach_targets(&file.reach).map_err(bad)?;
+        Ok(Self {
+            name: file.name.unwrap_or_else(|| source_name.to_owned()),
+            chain,
+            initial,
+            features,
+            offsets,
+            reach,
+        })
+    }
+
+    /// Feature column names, in order.
+    #[must_use]
+    pub fn columns(&self) -> Vec<String> {
+        self.features.iter().flat_map(|f| f.columns()).collect()
+    }
+
+    /// Number of feature values.
+    #[must_use]
+    pub fn width(&self) -> usize {
+        self.columns().len()
+    }
+
+    /// The state at the initial configuration. The initial tool point is
+    /// observed like any sample: a hand that starts inside a cell's radius
+    /// has painted it.
+    #[must_use]
+    pub fn initial_state(&self) -> State {
+        let mut q = [0.0; MAX_JOINTS];
+        q[..self.initial.len()].copy_from_slice(&self.initial);
+        let point = kinematics::tool_point(&self.chain, &self.initial);
+        let mut state = State {
+            q,
+            point,
+            marks: [0; 4],
+        };
+        self.observe(point, &mut state.marks);
+        state
+    }
+
+    /// Lets every feature see a tool point.
+    #[inline]
+    pub fn observe(&self, point: [f64; 3], marks: &mut Marks) {
+        for (f, o) in self.features.iter().zip(&self.offsets) {
+            f.observe(point, marks, *o);
+        }
+    }
+
+    /// The feature values of a state, into `out` (one per column).
+    pub fn measure(&self, state: &State, out: &mut [f64]) {
+        let mut at = 0;
+        for (f, o) in self.features.iter().zip(&self.offsets) {
+            let n = f.columns().len();
+            f.measure(state.point, &state.marks, *o, &mut out[at..at + n]);
+            at += n;
+        }
+    }
+
+    /// Every target the task needs reached: the features' (paint cells)
+    /// and the scene's `[[reach]]` entries.
+    #[must_use]
+    pub fn targets(&self) -> Vec<Target> {
+        self.features
+            .iter()
+            .flat_map(|f| f.targets())
+            .chain(self.reach.iter().cloned())
+            .collect()
+    }
+
+    /// Checks every target with damped-least-squares IK from the initial
+    /// configuration, moving only the joints in `free` (all for `None`).
+    #[must_use]
+    pub fn check(&self, free: Option<&[bool]>) -> Vec<Reach> {
+        self.targets()
+            .into_iter()
+            .map(|target| {
+                let s = ik::solve(
+                    &self.chain,
+                    target.point,
+                    &self.initial,
+                    free,
+                    &ik::Options::default(),
+                );
+                Reach {
+                    reachable: s.error < target.tolerance,
+                    error: s.error,
+                    q: s.q,
+                    target,
+                }
+            })
+            .collect()
+    }
+}
+
+/// How closely a target can be reached.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reach {
+    /// The target.
+    pub target: Target,
+    /// Whether the tool point gets within the tolerance.
+    pub reachable: bool,
+    /// The closest distance found, metres.
+    pub error: f64,
+    /// The configuration that gets there.
+    pub q: Vec<f64>,
+}
+
+fn initial_configuration(chain: &Chain, file: &SceneFile, source_name: &str) -> Result<Vec<f64>> {
+    let (table, scale) = match (&file.initial_deg, &file.initial_rad) {
+        (Some(_), Some(_)) => {
+            return Err(Error::InvalidValue {
+                name: source_name.to_owned(),
+                message: "give [initial_deg] or [initial_rad], not both".into(),
+            });
+        }
+        (Some(t), None) => (Some(t), 1f64.to_radians()),
+        (None, t) => (t.as_ref(), 1.0),
+    };
+    let mut q = vec![0.0; chain.dof()];
+    for (name, value) in table.into_iter().flatten() {
+        let context = format!("{source_name}: [initial_deg]/[initial_rad]");
+        let j = chain.joint_index(name, &context)?;
+        q[j] = value * scale;
+    }
+    chain.check_limits(&q).map_err(|e| Error::InvalidValue {
+        name: format!("{source_name}: initial configuration"),
+        message: e.to_string(),
+    })?;
+    Ok(q)
+}
+
+fn reach_targets(specs: &[ReachSpec]) -> std::result::Result<Vec<Target>, String> {
+    let mut out = Vec::new();
+    for (i, spec) in specs.iter().enumerate() {
+        match *spec {
+            ReachSpec::Point { point, tolerance } => out.push(Target {
+                name: format!("point {i}"),
+                point,
+                tolerance,
+            }),
+            ReachSpec::Circle {
+                center,
+                radius,
+                normal,
+                points,
+                tolerance,
+            } => {
+                // Two unit vectors spanning the circle's plane.
+                let n = normal;
+                let norm = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+                if norm == 0.0 || points == 0 || radius <= 0.0 {
+                    return Err(format!(
+                        "reach[{i}]: a circle needs a non-zero normal, a positive radius and points"
+                    ));
+                }
+                let n = n.map(|v| v / norm);
+                let helper = if n[0].abs() < 0.9 {
+                    [1.0, 0.0, 0.0]
+                } else {
+                    [0.0, 1.0, 0.0]
+                };
+                let d = helper[0] * n[0] + helper[1] * n[1] + helper[2] * n[2];
+                let u = [0, 1, 2].map(|k| helper[k] - d * n[k]);
+                let un = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt();
+                let u = u.map(|v| v / un);
+                let v = [
+                    n[1] * u[2] - n[2] * u[1],
+                    n[2] * u[0] - n[0] * u[2],
+                    n[0] * u[1] - n[1] * u[0],
+                ];
+                for k in 0..points {
+                    let a = std::f64::consts::TAU * k as f64 / points as f64;
+                    out.push(Target {
+                        name: format!("circle {i} at {:.0}°", a.to_degrees()),
+                        point: [0, 1, 2]
+                            .map(|c| center[c] + radius * (a.cos() * u[c] + a.sin() * v[c])),
+                        tolerance,
+                    });
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::guide::TEO_GUIDED_JOINTS;
+
+    fn guided_joints(scene: &Scene) -> Vec<bool> {
+        scene
+            .chain
+            .joint_names()
+            .map(|n| TEO_GUIDED_JOINTS.contains(&n))
+            .collect()
+    }
+
+    #[test]
+    fn every_paint_cell_is_reachable_with_the_guided_joints() {
+        let scene = Scene::load("teo-paint").unwrap();
+        assert_eq!(scene.columns(), ["painted_pct"]);
+        let reach = scene.check(Some(&guided_joints(&scene)));
+        assert_eq!(reach.len(), 16);
+        for r in &reach {
+            assert!(r.reachable, "{}: {:.3} m", r.target.name, r.error);
+            assert!(scene.chain.check_limits(&r.q).is_ok());
+        }
+    }
+
+    #[test]
+    fn the_whole_clean_circle_is_reachable_within_5_mm() {
+        let scene = Scene::load("teo-clean").unwrap();
+        assert_eq!(scene.columns(), ["x_mm", "y_mm", "z_mm"]);
+        let reach = scene.check(Some(&guided_joints(&scene)));
+        assert_eq!(reach.len(), 36);
+        for r in &reach {
+            assert!(r.error < 0.005, "{}: {:.4} m", r.target.name, r.error);
+        }
+        // The start is the circle's near side.
+        let p = scene.initial_state().point;
+        assert!(
+            (p[0] - 0.35).abs() < 0.01 && (p[1] + 0.35).abs() < 0.01 && (p[2] - 0.35).abs() < 0.01,
+            "{p:?}"
+        );
+    }
+
+    fn bad(text: &str) -> String {
+        Scene::parse(text, "bad.toml", None)
+            .unwrap_err()
+            .to_string()
+    }
+
+    const HEAD: &str = "format = 1\n[robot]\nmodel = \"teo\"\n";
+
+    #[test]
+    fn bad_scene_files_name_the_problem() {
+        let e = bad(&format!("{HEAD}[[features]]\nkind = \"colour\"\n"));
+        assert!(
+            e.contains("bad.toml") && e.contains("colour") && e.contains("position"),
+            "{e}"
+        );
+        let e = bad(&format!(
+            "{HEAD}[[features]]\nkind = \"paint\"\ncenter = [0.6, -0.5, 0.6]\nnormal = [-1.0, 0.0, 0.0]\nup = [0.0, 0.0, 1.0]\nrows = 4\ncolumns = 4\ncell = 0.2\n"
+        ));
+        assert!(e.contains("radius"), "{e}");
+        let e = bad(&format!(
+            "{HEAD}[[features]]\nkind = \"paint\"\ncenter = [0.6, -0.5, 0.6]\nnormal = [-1.0, 0.0, 0.0]\nup = [0.0, 0.0, 1.0]\nrows = 0\ncolumns = 4\ncell = 0.2\nradius = 0.1\n"
+        ));
+        assert!(e.contains("at least one cell"), "{e}");
+        let e = bad(&format!(
+            "{HEAD}[initial_deg]\nKnee = 3.0\n[[features]]\nkind = \"position\"\n"
+        ));
+        assert!(e.contains("Knee") && e.contains("FrontalRightElbow"), "{e}");
+        let e = bad(&format!(
+            "{HEAD}[initial_deg]\nFrontalRightElbow = -150.0\n[[features]]\nkind = \"position\"\n"
+        ));
+        assert!(e.contains("outside its limits"), "{e}");
+        let e = bad(&format!(
+            "{HEAD}[[features]]\nkind = \"position\"\naxes = [\"w\"]\n"
+        ));
+        assert!(e.contains("`w`"), "{e}");
+        assert!(bad("format = 2\nfeatures = []\n[robot]\nmodel = \"teo\"\n").contains("format 2"));
+        assert!(
+            bad("format = 1\nfeatures = []\n[robot]\nmodel = \"teo\"\n")
+                .contains("no [[features]]")
+        );
+    }
+
+    #[test]
+    fn initial_state_marks_a_cell_the_hand_starts_in() {
+        let scene = Scene::load("teo-paint").unwrap();
+        let state = scene.initial_state();
+        let mut out = [0.0];
+        scene.measure(&state, &mut out);
+        // (-40, -20, 0, -40, 0, 0)° puts the hand 6 cm from one cell.
+        assert_eq!(out[0], 6.25);
+    }
+}
