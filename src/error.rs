@@ -326,6 +326,38 @@ pub enum Error {
         upper: f64,
     },
 
+    /// A search tree is larger than the node budget.
+    #[error(
+        "the search tree has {nodes} nodes per point ({primitives} primitives to depth {depth}), over the budget of {max_nodes}; at the measured rate that is about {seconds:.0} s per point. Lower --depth, use fewer primitives, or raise --max-nodes"
+    )]
+    BudgetExceeded {
+        /// Σ n^k for k = 1..d.
+        nodes: u64,
+        /// Primitives n.
+        primitives: usize,
+        /// Depth d.
+        depth: usize,
+        /// The budget.
+        max_nodes: u64,
+        /// Estimated seconds per point.
+        seconds: f64,
+    },
+
+    /// The search was interrupted (Ctrl-C).
+    #[error(
+        "interrupted at point {point} of {points}, depth {depth}, with {met} points met so far; nothing was written"
+    )]
+    Interrupted {
+        /// 1-based point.
+        point: usize,
+        /// Points in all.
+        points: usize,
+        /// Depth being searched.
+        depth: usize,
+        /// Points met before.
+        met: usize,
+    },
+
     /// A user-supplied value is out of its valid range.
     #[error("{name}: {message}")]
     InvalidValue {

@@ -274,7 +274,7 @@ pub fn execute(scene: &Scene, motions: &Motions, sequence: &[usize]) -> Result<E
     let names = scene.chain.joint_names().map(String::from).collect();
     Ok(Execution {
         joints: TimeSeries::new("joints", names, times.clone(), joints)?,
-        features: TimeSeries::new("features", scene.columns(), times, features)?,
+        features: TimeSeries::new("features", scene.columns().to_vec(), times, features)?,
         path,
         state,
     })

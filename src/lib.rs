@@ -13,6 +13,7 @@ pub mod primitives;
 pub mod rng;
 pub mod robot;
 pub mod scene;
+pub mod search;
 pub mod series;
 
 pub use error::{Error, Result};

@@ -11,6 +11,8 @@ use cli::demo::DemoArgs;
 use cli::generalize::{DemosCommand, GeneralizeArgs};
 use cli::primitives::{GuideCommand, PrimitivesArgs};
 use cli::robot::RobotCommand;
+use cli::scene::{ExecuteArgs, SceneCommand};
+use cli::search::SearchArgs;
 
 /// Continuous Goal-Directed Actions: teach a robot a task by what a
 /// person's actions do to objects, then find its own motions (guided motor
@@ -55,6 +57,15 @@ enum Command {
     /// Extract guided motor primitives from a guided joint trajectory.
     #[command(long_about = None, allow_negative_numbers = true)]
     Primitives(Box<PrimitivesArgs>),
+    /// Draw or check a scene (robot, initial configuration, features).
+    #[command(subcommand)]
+    Scene(SceneCommand),
+    /// Run a primitive sequence in a scene and measure its features.
+    #[command(long_about = None)]
+    Execute(ExecuteArgs),
+    /// Find primitive sequences whose effects follow a reference (SICS).
+    #[command(long_about = None, allow_negative_numbers = true)]
+    Search(Box<SearchArgs>),
 }
 
 fn main() -> ExitCode {
@@ -78,6 +89,16 @@ fn run(cli: Cli) -> Result<()> {
         }
         Command::Robot(RobotCommand::Info(args)) => cli::robot::info(&args),
         Command::Robot(RobotCommand::Fk(args)) => cli::robot::fk(&args),
+        Command::Scene(SceneCommand::Show(args)) => cli::scene::show(&args),
+        Command::Scene(SceneCommand::Check(args)) => cli::scene::check(&args),
+        Command::Execute(args) => cli::scene::run(&args),
+        Command::Search(args) => {
+            let code = cli::search::run(&args)?;
+            if code != 0 {
+                std::process::exit(code);
+            }
+            Ok(())
+        }
         Command::Guide(GuideCommand::Simulate(args)) => cli::primitives::simulate(&args),
         Command::Primitives(args) => cli::primitives::run(&args),
         Command::Generalize(args) => cli::generalize::generalize(&args),

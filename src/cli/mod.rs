@@ -4,3 +4,5 @@ pub(crate) mod demo;
 pub(crate) mod generalize;
 pub(crate) mod primitives;
 pub(crate) mod robot;
+pub(crate) mod scene;
+pub(crate) mod search;

@@ -41,6 +41,11 @@ pub trait Feature: Send + Sync + std::fmt::Debug {
     /// Writes one value per column for a state (its last tool point and
     /// marks) into `out`.
     fn measure(&self, point: [f64; 3], marks: &Marks, offset: usize, out: &mut [f64]);
+    /// The step between the values this feature can take, per column, if
+    /// it is quantized (a 16-cell wall: 6.25 %); `None` if continuous.
+    fn quantum(&self) -> Option<f64> {
+        None
+    }
     /// Targets the robot must be able to reach for the task.
     fn targets(&self) -> Vec<Target> {
         Vec::new()
@@ -182,6 +187,10 @@ impl Feature for Paint {
 
     fn mark_bits(&self) -> usize {
         self.cells()
+    }
+
+    fn quantum(&self) -> Option<f64> {
+        Some(100.0 / self.cells() as f64)
     }
 
     fn observe(&self, p: [f64; 3], marks: &mut Marks, offset: usize) {

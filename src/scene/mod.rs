@@ -90,6 +90,10 @@ pub struct Scene {
     pub features: Vec<Box<dyn Feature>>,
     /// First mark bit of each feature.
     pub offsets: Vec<usize>,
+    /// Number of values of each feature.
+    widths: Vec<usize>,
+    /// All feature columns, in order.
+    column_names: Vec<String>,
     /// Extra reachability targets from `[[reach]]`.
     pub reach: Vec<Target>,
 }
@@ -253,26 +257,41 @@ impl Scene {
             )));
         }
         let reach = reach_targets(&file.reach).map_err(bad)?;
+        let widths = features.iter().map(|f| f.columns().len()).collect();
+        let column_names = features.iter().flat_map(|f| f.columns()).collect();
         Ok(Self {
             name: file.name.unwrap_or_else(|| source_name.to_owned()),
             chain,
             initial,
             features,
             offsets,
+            widths,
+            column_names,
             reach,
         })
     }
 
     /// Feature column names, in order.
     #[must_use]
-    pub fn columns(&self) -> Vec<String> {
-        self.features.iter().flat_map(|f| f.columns()).collect()
+    pub fn columns(&self) -> &[String] {
+        &self.column_names
+    }
+
+    /// Per column, the step between achievable values of a quantized
+    /// feature (paint), or `None`.
+    #[must_use]
+    pub fn quanta(&self) -> Vec<Option<f64>> {
+        self.features
+            .iter()
+            .zip(&self.widths)
+            .flat_map(|(f, n)| std::iter::repeat_n(f.quantum(), *n))
+            .collect()
     }
 
     /// Number of feature values.
     #[must_use]
     pub fn width(&self) -> usize {
-        self.columns().len()
+        self.column_names.len()
     }
 
     /// The state at the initial configuration. The initial tool point is
@@ -303,8 +322,7 @@ impl Scene {
     /// The feature values of a state, into `out` (one per column).
     pub fn measure(&self, state: &State, out: &mut [f64]) {
         let mut at = 0;
-        for (f, o) in self.features.iter().zip(&self.offsets) {
-            let n = f.columns().len();
+        for ((f, o), n) in self.features.iter().zip(&self.offsets).zip(&self.widths) {
             f.measure(state.point, &state.marks, *o, &mut out[at..at + n]);
             at += n;
         }

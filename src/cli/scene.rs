@@ -1,0 +1,199 @@
+//! `cgda scene show|check` and `cgda execute`.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use clap::{Args, Subcommand};
+
+use cgda::execute::{self, Motions};
+use cgda::guide::TEO_GUIDED_JOINTS;
+use cgda::output::write_atomic;
+use cgda::primitives::Library;
+use cgda::scene::Scene;
+
+#[derive(Subcommand)]
+pub(crate) enum SceneCommand {
+    /// Draw a scene: the arm at its initial configuration, the wall's cells
+    /// or the targets to reach, in a front (y–z) and a side (x–z) view.
+    /// With --library and --sequence, also the hand's path and the cells it
+    /// painted (the paper's Fig. 8).
+    Show(ShowArgs),
+    /// Check that every target of the task is reachable within the joint
+    /// limits (damped-least-squares IK from the initial configuration):
+    /// each paint cell within its radius, each `[[reach]]` target within
+    /// its tolerance.
+    Check(CheckArgs),
+}
+
+#[derive(Args)]
+pub(crate) struct ShowArgs {
+    /// `teo-clean`, `teo-paint`, or a scene TOML file.
+    scene: String,
+    /// The figure (SVG).
+    #[arg(short, long)]
+    output: PathBuf,
+    /// A primitive library, to draw a sequence's result.
+    #[arg(long, requires = "sequence")]
+    library: Option<PathBuf>,
+    /// Primitive ids to execute, comma-separated.
+    #[arg(long, requires = "library")]
+    sequence: Option<String>,
+}
+
+#[derive(Args)]
+pub(crate) struct CheckArgs {
+    /// `teo-clean`, `teo-paint`, or a scene TOML file.
+    scene: String,
+    /// Joints IK may move, comma-separated [default: every joint]. For TEO
+    /// try the guided ones: FrontalRightShoulder,SagittalRightShoulder,
+    /// AxialRightShoulder,FrontalRightElbow.
+    #[arg(long, value_delimiter = ',')]
+    joints: Option<Vec<String>>,
+    /// Move only TEO's guided joints (three shoulder joints and the elbow).
+    #[arg(long, conflicts_with = "joints")]
+    guided: bool,
+}
+
+/// Run a primitive sequence in a scene and measure its features.
+///
+/// The primitives' relative offsets are added, one after another, to the
+/// configuration where the previous one ended, starting from the scene's
+/// initial configuration; joints the library does not move stay put. The
+/// sequence is refused if any sample leaves the joint limits.
+#[derive(Args)]
+pub(crate) struct ExecuteArgs {
+    /// `teo-clean`, `teo-paint`, or a scene TOML file.
+    #[arg(long)]
+    scene: String,
+    /// The primitive library (from `cgda primitives`).
+    #[arg(long)]
+    library: PathBuf,
+    /// Primitive ids, comma-separated, e.g. 3,1,4.
+    #[arg(long)]
+    sequence: String,
+    /// Feature trajectory: `t` (s) plus the scene's feature columns.
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Joint trajectory: `t` (s) plus every chain joint (rad), at the
+    /// library's rate.
+    #[arg(long)]
+    joints: Option<PathBuf>,
+    /// Features against time (SVG).
+    #[arg(long)]
+    plot: Option<PathBuf>,
+}
+
+pub(crate) fn load_library(path: &Path) -> Result<Library> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    Ok(Library::from_json(&text, &path.display().to_string())?)
+}
+
+pub(crate) fn bind(scene: &Scene, path: &Path) -> Result<Motions> {
+    Ok(Motions::bind(
+        scene,
+        &load_library(path)?,
+        &path.display().to_string(),
+    )?)
+}
+
+pub(crate) fn show(args: &ShowArgs) -> Result<()> {
+    let scene = Scene::load(&args.scene)?;
+    let svg = match (&args.library, &args.sequence) {
+        (Some(lib), Some(seq)) => {
+            let motions = bind(&scene, lib)?;
+            let run = execute::execute(&scene, &motions, &execute::parse_sequence(seq)?)?;
+            let title = format!("{} after sequence {seq}", scene.name);
+            scene.figure(&run.state, Some(&run.path), &title).to_svg()?
+        }
+        _ => scene
+            .figure(&scene.initial_state(), None, &scene.name)
+            .to_svg()?,
+    };
+    write_atomic(&args.output, svg.as_bytes())?;
+    println!("{} -> {}", scene.name, args.output.display());
+    Ok(())
+}
+
+pub(crate) fn check(args: &CheckArgs) -> Result<()> {
+    let scene = Scene::load(&args.scene)?;
+    let names: Option<Vec<String>> = if args.guided {
+        Some(TEO_GUIDED_JOINTS.map(String::from).to_vec())
+    } else {
+        args.joints.clone()
+    };
+    let free = match &names {
+        Some(names) => {
+            let mut free = vec![false; scene.chain.dof()];
+            for n in names {
+                free[scene.chain.joint_index(n, "--joints")?] = true;
+            }
+            Some(free)
+        }
+        None => None,
+    };
+    let reach = scene.check(free.as_deref());
+    println!(
+        "{}: {} targets, IK moving {}",
+        scene.name,
+        reach.len(),
+        names.map_or_else(|| "every joint".into(), |n| n.join(","))
+    );
+    println!(
+        "{:<28} {:>26} {:>13} {:>13}  reachable",
+        "target", "point (m)", "closest (mm)", "within (mm)"
+    );
+    for r in &reach {
+        let p = r.target.point;
+        println!(
+            "{:<28} {:>26} {:>13.2} {:>13.1}  {}",
+            r.target.name,
+            format!("({:.3}, {:.3}, {:.3})", p[0], p[1], p[2]),
+            r.error * 1000.0,
+            r.target.tolerance * 1000.0,
+            if r.reachable { "yes" } else { "NO" }
+        );
+    }
+    let missed = reach.iter().filter(|r| !r.reachable).count();
+    println!(
+        "{} of {} targets reachable",
+        reach.len() - missed,
+        reach.len()
+    );
+    Ok(())
+}
+
+pub(crate) fn run(args: &ExecuteArgs) -> Result<()> {
+    let scene = Scene::load(&args.scene)?;
+    let motions = bind(&scene, &args.library)?;
+    let sequence = execute::parse_sequence(&args.sequence)?;
+    let run = execute::execute(&scene, &motions, &sequence)?;
+    let svg = match &args.plot {
+        Some(_) => Some(super::search::features_figure(&scene, &run.features)?.to_svg()?),
+        None => None,
+    };
+    if let Some(path) = &args.output {
+        run.features.write_csv(path)?;
+    }
+    if let Some(path) = &args.joints {
+        run.joints.write_csv(path)?;
+    }
+    if let (Some(path), Some(svg)) = (&args.plot, svg) {
+        write_atomic(path, svg.as_bytes())?;
+    }
+    let last = run.features.row(run.features.len() - 1);
+    let described: Vec<String> = scene
+        .columns()
+        .iter()
+        .zip(last)
+        .map(|(n, v)| format!("{n} = {v:.3}"))
+        .collect();
+    println!(
+        "{} primitives, {} samples, {:.2} s; final features: {}",
+        sequence.len(),
+        run.features.len(),
+        run.features.times()[run.features.len() - 1],
+        described.join(", ")
+    );
+    Ok(())
+}

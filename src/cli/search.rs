@@ -1,0 +1,357 @@
+//! `cgda search`: SICS over a scene, a library and a reference.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, Result};
+use clap::{Args, ValueEnum};
+use indicatif::{ProgressBar, ProgressStyle};
+
+use cgda::execute;
+use cgda::output::write_atomic;
+use cgda::scene::Scene;
+use cgda::search::{self, Engine, Observer, ScenePoints, SceneProblem, Solution, Stats, Step};
+use cgda::series::{self, TimeSeries};
+
+use super::scene::bind;
+
+#[derive(Clone, Copy, ValueEnum)]
+pub(crate) enum EngineArg {
+    /// Stored state after P, depth-first stacks, parallel subtrees.
+    Incremental,
+    /// Re-execute P+C from the start for every node (the paper, literally).
+    Naive,
+}
+
+/// Find primitive sequences whose effects follow a reference (SICS).
+///
+/// The reference (from `cgda generalize`, or any CSV with `t` and the
+/// scene's feature columns) is cut into K points X_k at t_k = T·k/K. For
+/// each point in turn, every sequence of 1..d primitives is tried in
+/// lexicographic order, appended to the sequence chosen so far; the first
+/// whose features come within ε of X_k (Euclidean, in the features' units)
+/// is kept. If none does, the closest one is kept and the point is unmet.
+/// Exit status 0 even with unmet points (1 with --require-all); 2 for bad
+/// input.
+#[derive(Args)]
+pub(crate) struct SearchArgs {
+    /// `teo-clean`, `teo-paint`, or a scene TOML file.
+    #[arg(long)]
+    scene: String,
+    /// The primitive library (from `cgda primitives`).
+    #[arg(long)]
+    library: PathBuf,
+    /// The reference feature trajectory (CSV).
+    #[arg(long)]
+    reference: PathBuf,
+    /// Number of points K [default: one per second of the reference].
+    #[arg(long)]
+    points: Option<usize>,
+    /// Round the targets of quantized features (a paint wall's percentage
+    /// moves in steps of 100/cells) to the nearest value the scene can
+    /// reach; otherwise a target between two steps can never be met.
+    #[arg(long)]
+    snap: bool,
+    /// Acceptance threshold ε, in the features' units (mm, %).
+    #[arg(long)]
+    epsilon: f64,
+    /// Maximum number of primitives per point, d.
+    #[arg(long)]
+    depth: usize,
+    /// Search engine.
+    #[arg(long, value_enum, default_value = "incremental")]
+    engine: EngineArg,
+    /// Worker threads [default: all cores]; results do not depend on it.
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Refuse a point whose tree has more nodes than this.
+    #[arg(long, default_value_t = 50_000_000)]
+    max_nodes: u64,
+    /// Stop a point's search after this many seconds, keeping the best.
+    #[arg(long)]
+    time_limit: Option<f64>,
+    /// Exit with status 1 unless every point is met.
+    #[arg(long)]
+    require_all: bool,
+    /// No progress bar.
+    #[arg(long, short)]
+    quiet: bool,
+    /// The solution (JSON).
+    #[arg(short, long)]
+    output: PathBuf,
+    /// The joint trajectory of the solution (CSV), ready for a robot.
+    #[arg(long)]
+    joints: Option<PathBuf>,
+    /// The features the solution achieves (CSV).
+    #[arg(long)]
+    features: Option<PathBuf>,
+    /// Reference against achieved features (SVG; the paper's Figs. 6–7).
+    #[arg(long)]
+    plot: Option<PathBuf>,
+}
+
+/// A progress bar on stderr, hidden when that is not a terminal.
+struct Progress {
+    bar: ProgressBar,
+    started: Instant,
+    state: Mutex<(usize, usize, usize)>, // point, depth, met
+}
+
+impl Progress {
+    fn new(points: usize, quiet: bool) -> Self {
+        let bar = if quiet || !std::io::stderr().is_terminal() {
+            ProgressBar::hidden()
+        } else {
+            ProgressBar::new(points as u64)
+        };
+        bar.set_style(
+            ProgressStyle::with_template("{bar:30} point {pos}/{len} {msg} [{elapsed}]")
+                .expect("valid template"),
+        );
+        Self {
+            bar,
+            started: Instant::now(),
+            state: Mutex::new((0, 0, 0)),
+        }
+    }
+
+    fn show(&self) {
+        let (point, depth, met) = *self.state.lock().expect("not poisoned");
+        self.bar.set_position(point as u64);
+        self.bar.set_message(format!("depth {depth}, {met} met"));
+    }
+}
+
+impl Observer for Progress {
+    fn point_started(&self, index: usize, _count: usize) {
+        self.state.lock().expect("not poisoned").0 = index;
+        self.show();
+    }
+    fn depth_started(&self, depth: usize) {
+        self.state.lock().expect("not poisoned").1 = depth;
+        self.show();
+    }
+    fn point_done(&self, index: usize, step: &Step) {
+        {
+            let mut s = self.state.lock().expect("not poisoned");
+            s.0 = index + 1;
+            s.2 += usize::from(step.met);
+        }
+        self.show();
+        let _ = self.started;
+    }
+}
+
+/// Set by Ctrl-C; the search polls it.
+fn interrupt_flag() -> Arc<AtomicBool> {
+    let flag = Arc::new(AtomicBool::new(false));
+    let f = Arc::clone(&flag);
+    // If a handler is already installed (tests, demo), keep going without.
+    let _ = ctrlc::set_handler(move || f.store(true, Ordering::Relaxed));
+    flag
+}
+
+pub(crate) fn run(args: &SearchArgs) -> Result<i32> {
+    let scene = Scene::load(&args.scene)?;
+    let motions = bind(&scene, &args.library)?;
+    let reference = series::read(&args.reference, &series::ReadOptions::default())?;
+    let quanta = scene.quanta();
+    let points = search::points_from_reference(
+        &reference,
+        scene.columns(),
+        args.points,
+        args.snap.then_some(quanta.as_slice()),
+    )?;
+    let options = search::Options {
+        epsilon: args.epsilon,
+        depth: args.depth,
+        engine: match args.engine {
+            EngineArg::Incremental => Engine::Incremental,
+            EngineArg::Naive => Engine::Naive,
+        },
+        max_nodes: args.max_nodes,
+        time_limit: match args.time_limit {
+            Some(s) if s.is_finite() && s > 0.0 => Some(Duration::from_secs_f64(s)),
+            Some(s) => anyhow::bail!("--time-limit: must be a positive number of seconds, got {s}"),
+            None => None,
+        },
+    };
+    let threads = args.threads.unwrap_or_else(rayon::current_num_threads);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .context("starting the worker threads")?;
+    let problem = SceneProblem::new(&scene, &motions, &points);
+    let progress = Progress::new(points.times.len(), args.quiet);
+    let stop = interrupt_flag();
+    let started = Instant::now();
+    let outcome = pool.install(|| search::search(&problem, &options, &progress, &stop));
+    progress.bar.finish_and_clear();
+    let outcome = outcome?;
+    let seconds = started.elapsed().as_secs_f64();
+
+    let (run, achieved) = replay(&scene, &motions, &outcome)?;
+    let nodes: u64 = outcome.steps.iter().map(|s| s.nodes).sum();
+    let stats = Stats {
+        nodes,
+        primitives_executed: problem.primitives_executed(),
+        fk_samples: problem.fk_samples(),
+        seconds,
+        engine: match options.engine {
+            Engine::Naive => "naive".into(),
+            Engine::Incremental => "incremental".into(),
+        },
+        threads,
+        nodes_per_second: nodes as f64 / seconds.max(1e-9),
+    };
+    let parameters = serde_json::json!({
+        "scene": args.scene,
+        "library": args.library.display().to_string(),
+        "reference": args.reference.display().to_string(),
+        "epsilon": args.epsilon,
+        "depth": args.depth,
+        "points": points.times.len(),
+        "snap": args.snap,
+        "engine": stats.engine,
+        "threads": threads,
+        "max_nodes": args.max_nodes,
+        "time_limit_s": args.time_limit,
+    });
+    let duration = run
+        .as_ref()
+        .map_or(0.0, |r| r.joints.times()[r.joints.len() - 1]);
+    let solution = Solution::new(parameters, &points, &outcome, achieved, duration, stats);
+    let svg = match &args.plot {
+        Some(_) => {
+            Some(result_figure(&scene, &reference, &points, run.as_ref(), &solution)?.to_svg()?)
+        }
+        None => None,
+    };
+    write_atomic(&args.output, solution.to_json().as_bytes())?;
+    if let Some(r) = &run {
+        if let Some(path) = &args.joints {
+            r.joints.write_csv(path)?;
+        }
+        if let Some(path) = &args.features {
+            r.features.write_csv(path)?;
+        }
+    }
+    if let (Some(path), Some(svg)) = (&args.plot, svg) {
+        write_atomic(path, svg.as_bytes())?;
+    }
+    print_summary(&solution);
+    Ok(
+        if args.require_all && solution.met < solution.points.len() {
+            1
+        } else {
+            0
+        },
+    )
+}
+
+/// Executes the found sequence, returning the trajectories and the
+/// features after each point's primitives.
+fn replay(
+    scene: &Scene,
+    motions: &execute::Motions,
+    outcome: &search::Outcome,
+) -> Result<(Option<execute::Execution>, Vec<Vec<f64>>)> {
+    let initial = {
+        let mut v = vec![0.0; scene.width()];
+        scene.measure(&scene.initial_state(), &mut v);
+        v
+    };
+    if outcome.sequence.is_empty() {
+        return Ok((None, vec![initial; outcome.steps.len()]));
+    }
+    let run = execute::execute(scene, motions, &outcome.sequence)?;
+    let mut achieved = Vec::with_capacity(outcome.steps.len());
+    let mut done = 0;
+    for step in &outcome.steps {
+        done += step.actions.len();
+        achieved.push(if done == 0 {
+            initial.clone()
+        } else {
+            run.features.row(done * motions.steps).to_vec()
+        });
+    }
+    Ok((Some(run), achieved))
+}
+
+fn result_figure(
+    scene: &Scene,
+    reference: &TimeSeries,
+    points: &ScenePoints,
+    run: Option<&execute::Execution>,
+    solution: &Solution,
+) -> Result<cgda::plot::Figure> {
+    let achieved: Vec<Vec<f64>> = solution.points.iter().map(|p| p.achieved.clone()).collect();
+    let label = format!(
+        "achieved ({} of {} met)",
+        solution.met,
+        solution.points.len()
+    );
+    let runs: Vec<(String, &TimeSeries, Option<&[Vec<f64>]>)> = run
+        .map(|r| (label, &r.features, Some(achieved.as_slice())))
+        .into_iter()
+        .collect();
+    let title = format!(
+        "SICS on {}: {} primitives",
+        scene.name,
+        solution.sequence.len()
+    );
+    Ok(search::figure(
+        scene,
+        Some((reference, points)),
+        &runs,
+        &title,
+    )?)
+}
+
+/// Features against time, for `cgda execute --plot`.
+pub(crate) fn features_figure(scene: &Scene, features: &TimeSeries) -> Result<cgda::plot::Figure> {
+    let runs = [("achieved".to_owned(), features, None)];
+    Ok(search::figure(
+        scene,
+        None,
+        &runs,
+        &format!("Features in {}", scene.name),
+    )?)
+}
+
+fn print_summary(s: &Solution) {
+    println!(
+        "{:>5} {:>9} {:>24} {:>12} {:>5} {:>10}",
+        "point", "t (s)", "primitives", "cost", "met", "nodes"
+    );
+    for p in &s.points {
+        let ids: Vec<String> = p.primitives.iter().map(ToString::to_string).collect();
+        println!(
+            "{:>5} {:>9.3} {:>24} {:>12} {:>5} {:>10}",
+            p.index,
+            p.time_s,
+            ids.join(","),
+            p.cost.map_or_else(|| "-".into(), |c| format!("{c:.4}")),
+            if p.met { "yes" } else { "no" },
+            p.nodes
+        );
+    }
+    println!(
+        "{} of {} points met; max cost {}, mean {}; {} primitives, {:.2} s of motion; {} nodes in {:.3} s ({:.0} nodes/s, {} threads, {})",
+        s.met,
+        s.points.len(),
+        s.max_cost.map_or_else(|| "-".into(), |c| format!("{c:.4}")),
+        s.mean_cost
+            .map_or_else(|| "-".into(), |c| format!("{c:.4}")),
+        s.sequence.len(),
+        s.duration_s,
+        s.stats.nodes,
+        s.stats.seconds,
+        s.stats.nodes_per_second,
+        s.stats.threads,
+        s.stats.engine
+    );
+}

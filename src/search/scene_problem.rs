@@ -1,0 +1,177 @@
+//! The robot plugged into the generic search: states are scene states,
+//! actions are primitives, the cost is the feature distance to a point.
+
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use super::Problem;
+use crate::error::{Error, Result};
+use crate::execute::{Motions, Scratch, step};
+use crate::scene::{Scene, State};
+use crate::series::TimeSeries;
+
+/// The discretized reference: K points X_k at t_k = T·k/K.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScenePoints {
+    /// t_k, seconds.
+    pub times: Vec<f64>,
+    /// X_k, one value per scene feature column.
+    pub values: Vec<Vec<f64>>,
+}
+
+/// Evaluates the reference (linear interpolation between its samples) at
+/// t_k = T·k/K, k = 1..K, with T its last time and K = `points` or, by
+/// default, max(1, round(T)): one point per second. Its columns are matched
+/// to the scene's by name.
+///
+/// With `snap`, a column whose feature is quantized (`Some(q)`: a paint
+/// wall's 100/cells %) has its targets rounded to the nearest multiple of
+/// q: the only values the scene can reach. Without it, a target between
+/// two achievable values can never come within ε < q/2.
+///
+/// # Errors
+/// [`Error::ColumnMismatch`] when the reference lacks a scene feature,
+/// [`Error::InvalidValue`] for K = 0.
+pub fn points_from_reference(
+    reference: &TimeSeries,
+    columns: &[String],
+    points: Option<usize>,
+    snap: Option<&[Option<f64>]>,
+) -> Result<ScenePoints> {
+    let index: Vec<usize> = columns
+        .iter()
+        .map(|c| {
+            reference.position(c).ok_or_else(|| Error::ColumnMismatch {
+                source_name: reference.source().to_owned(),
+                found: reference.names().join(","),
+                expected: columns.join(","),
+                reference: "the scene's features".into(),
+            })
+        })
+        .collect::<Result<_>>()?;
+    let times = reference.times();
+    let (t0, t_end) = (times[0], times[times.len() - 1]);
+    let k = points.unwrap_or_else(|| ((t_end).round() as usize).max(1));
+    if k == 0 {
+        return Err(Error::InvalidValue {
+            name: "--points".into(),
+            message: "must be at least 1".into(),
+        });
+    }
+    let mut out = ScenePoints {
+        times: Vec::with_capacity(k),
+        values: Vec::with_capacity(k),
+    };
+    for i in 1..=k {
+        let t = t_end * i as f64 / k as f64;
+        let t = t.max(t0);
+        let j = times
+            .partition_point(|x| *x <= t)
+            .clamp(1, times.len().max(2) - 1);
+        let (a, b) = (j - 1, j.min(times.len() - 1));
+        let f = if b == a {
+            0.0
+        } else {
+            ((t - times[a]) / (times[b] - times[a])).clamp(0.0, 1.0)
+        };
+        out.times.push(t);
+        out.values.push(
+            index
+                .iter()
+                .enumerate()
+                .map(|(col, &c)| {
+                    let (va, vb) = (reference.row(a)[c], reference.row(b)[c]);
+                    let v = va + (vb - va) * f;
+                    match snap.and_then(|s| s[col]) {
+                        Some(q) if q > 0.0 => (v / q).round() * q,
+                        _ => v,
+                    }
+                })
+                .collect(),
+        );
+    }
+    Ok(out)
+}
+
+/// A scene, a bound library and target points, as a search [`Problem`].
+#[derive(Debug)]
+pub struct SceneProblem<'a> {
+    scene: &'a Scene,
+    motions: &'a Motions,
+    points: &'a ScenePoints,
+    applied: AtomicU64,
+}
+
+impl<'a> SceneProblem<'a> {
+    /// The problem of reaching `points` in `scene` with `motions`.
+    #[must_use]
+    pub fn new(scene: &'a Scene, motions: &'a Motions, points: &'a ScenePoints) -> Self {
+        Self {
+            scene,
+            motions,
+            points,
+            applied: AtomicU64::new(0),
+        }
+    }
+
+    /// Primitives executed so far (all engines, all threads).
+    #[must_use]
+    pub fn primitives_executed(&self) -> u64 {
+        self.applied.load(Ordering::Relaxed)
+    }
+
+    /// Forward-kinematics samples computed so far.
+    #[must_use]
+    pub fn fk_samples(&self) -> u64 {
+        self.primitives_executed() * self.motions.steps as u64
+    }
+}
+
+impl Problem for SceneProblem<'_> {
+    type State = State;
+    type Scratch = (Scratch, Vec<f64>);
+
+    fn initial(&self) -> State {
+        self.scene.initial_state()
+    }
+
+    fn actions(&self) -> usize {
+        self.motions.len()
+    }
+
+    fn scratch(&self) -> Self::Scratch {
+        (
+            Scratch::new(self.scene, self.motions),
+            vec![0.0; self.scene.width()],
+        )
+    }
+
+    #[inline]
+    fn apply(&self, state: &State, action: usize, scratch: &mut Self::Scratch) -> Option<State> {
+        self.applied.fetch_add(1, Ordering::Relaxed);
+        step(
+            self.scene,
+            self.motions,
+            state,
+            action,
+            &mut scratch.0,
+            |_, _, _| {},
+        )
+        .ok()
+    }
+
+    #[inline]
+    fn cost(&self, state: &State, target: usize, scratch: &mut Self::Scratch) -> f64 {
+        self.scene.measure(state, &mut scratch.1);
+        scratch
+            .1
+            .iter()
+            .zip(&self.points.values[target])
+            .map(|(a, b)| (a - b) * (a - b))
+            .sum::<f64>()
+            .sqrt()
+    }
+
+    fn targets(&self) -> usize {
+        self.points.values.len()
+    }
+}
