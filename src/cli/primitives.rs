@@ -39,7 +39,7 @@ pub(crate) struct SimulateArgs {
     #[arg(long, default_value_t = 50.0)]
     rate: f64,
     /// Seed: the same seed gives the same file.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = guide::DEFAULT_SEED)]
     seed: u64,
     /// The guided trajectory (CSV).
     #[arg(short, long)]
