@@ -396,8 +396,10 @@ mod tests {
             let (lo, hi) = col
                 .iter()
                 .fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(*v), b.max(*v)));
+            // Not jitter: most of the front box, which is 40–90° wide.
+            let (box_lo, box_hi) = via_range(&chain, chain.joint_index(&joint.name, "test").unwrap());
             assert!(
-                hi - lo > 40f64.to_radians(),
+                hi - lo > 0.75 * (box_hi - box_lo) && hi - lo > 30f64.to_radians(),
                 "{} sweeps only {:.1} deg",
                 joint.name,
                 (hi - lo).to_degrees()
