@@ -397,7 +397,8 @@ mod tests {
                 .iter()
                 .fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(*v), b.max(*v)));
             // Not jitter: most of the front box, which is 40–90° wide.
-            let (box_lo, box_hi) = via_range(&chain, chain.joint_index(&joint.name, "test").unwrap());
+            let (box_lo, box_hi) =
+                via_range(&chain, chain.joint_index(&joint.name, "test").unwrap());
             assert!(
                 hi - lo > 0.6 * (box_hi - box_lo) && hi - lo > 30f64.to_radians(),
                 "{} sweeps only {:.1} deg",

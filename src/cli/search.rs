@@ -243,13 +243,9 @@ pub(crate) fn run(args: &SearchArgs) -> Result<i32> {
         write_atomic(path, svg.as_bytes())?;
     }
     print_summary(&solution);
-    Ok(
-        if args.require_all && solution.met < solution.points.len() {
-            1
-        } else {
-            0
-        },
-    )
+    Ok(i32::from(
+        args.require_all && solution.met < solution.points.len(),
+    ))
 }
 
 /// Executes the found sequence, returning the trajectories and the
@@ -294,8 +290,12 @@ fn result_figure(
         solution.met,
         solution.points.len()
     );
-    let runs: Vec<(String, &TimeSeries, Option<&[Vec<f64>]>)> = run
-        .map(|r| (label, &r.features, Some(achieved.as_slice())))
+    let runs: Vec<search::Run<'_>> = run
+        .map(|r| search::Run {
+            label: &label,
+            features: &r.features,
+            at_points: Some(achieved.as_slice()),
+        })
         .into_iter()
         .collect();
     let title = format!(
@@ -313,7 +313,11 @@ fn result_figure(
 
 /// Features against time, for `cgda execute --plot`.
 pub(crate) fn features_figure(scene: &Scene, features: &TimeSeries) -> Result<cgda::plot::Figure> {
-    let runs = [("achieved".to_owned(), features, None)];
+    let runs = [search::Run {
+        label: "achieved",
+        features,
+        at_points: None,
+    }];
     Ok(search::figure(
         scene,
         None,

@@ -54,7 +54,7 @@ use std::time::{Duration, Instant};
 use rayon::prelude::*;
 
 pub use scene_problem::{ScenePoints, SceneProblem, points_from_reference};
-pub use solution::{PointResult, Solution, Stats, figure};
+pub use solution::{PointResult, Run, Solution, Stats, figure};
 
 use crate::error::{Error, Result};
 
@@ -305,7 +305,7 @@ impl<P: Problem> Context<'_, P> {
         let mut iterations = 0u32;
         loop {
             iterations = iterations.wrapping_add(1);
-            if iterations % 1024 == 0 && self.expired() {
+            if iterations.is_multiple_of(1024) && self.expired() {
                 walk.timed_out = true;
                 return walk;
             }
@@ -325,11 +325,10 @@ impl<P: Problem> Context<'_, P> {
                 applied
             };
             match next {
-                Some(s) if pos + 1 == depth => {
-                    if self.visit(&s, &c, &mut scratch, &mut walk) {
-                        return walk;
-                    }
+                Some(s) if pos + 1 == depth && self.visit(&s, &c, &mut scratch, &mut walk) => {
+                    return walk;
                 }
+                Some(_) if pos + 1 == depth => {}
                 Some(s) => {
                     stack.truncate(level + 1);
                     stack.push(s);
@@ -363,7 +362,7 @@ impl<P: Problem> Context<'_, P> {
         let mut walk = Walk::default();
         let mut c = vec![0; depth];
         'nodes: loop {
-            if (walk.nodes + walk.infeasible.len() as u64) % 1024 == 0 && self.expired() {
+            if (walk.nodes + walk.infeasible.len() as u64).is_multiple_of(1024) && self.expired() {
                 walk.timed_out = true;
                 return walk;
             }
@@ -383,22 +382,19 @@ impl<P: Problem> Context<'_, P> {
                     break;
                 }
             }
-            let skip_from = match failed_at {
-                Some(i) => {
-                    // An infeasible prefix of C shorter than C was already a
-                    // node at a shallower depth: not a node here.
-                    if i + 1 == depth {
-                        walk.nodes += 1;
-                    }
-                    walk.infeasible.push(c[..=i].to_vec());
-                    i
+            let skip_from = if let Some(i) = failed_at {
+                // An infeasible prefix of C shorter than C was already a
+                // node at a shallower depth: not a node here.
+                if i + 1 == depth {
+                    walk.nodes += 1;
                 }
-                None => {
-                    if self.visit(&state, &c, &mut scratch, &mut walk) {
-                        return walk;
-                    }
-                    depth - 1
+                walk.infeasible.push(c[..=i].to_vec());
+                i
+            } else {
+                if self.visit(&state, &c, &mut scratch, &mut walk) {
+                    return walk;
                 }
+                depth - 1
             };
             // Advance the odometer at `skip_from`, skipping the extensions.
             let mut pos = skip_from;
@@ -490,6 +486,10 @@ fn combine(walks: Vec<Walk>) -> Walk {
 }
 
 /// Runs SICS over every target of `problem`.
+///
+/// # Panics
+/// If the problem's `apply` is not deterministic (a chosen sequence turns
+/// infeasible when replayed).
 ///
 /// # Errors
 /// [`Error::InvalidValue`] for ε ≤ 0, d = 0 or no actions;

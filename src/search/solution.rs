@@ -135,17 +135,27 @@ impl Solution {
     }
 }
 
+/// One achieved trajectory to draw.
+#[derive(Debug, Clone, Copy)]
+pub struct Run<'a> {
+    /// Legend entry.
+    pub label: &'a str,
+    /// The features, sample by sample.
+    pub features: &'a TimeSeries,
+    /// The features after each point's primitives, if known.
+    pub at_points: Option<&'a [Vec<f64>]>,
+}
+
 /// The paper's Figs. 6 and 7: per feature, the reference and the achieved
 /// trajectories against time, with each point's target (dots) and achieved
 /// value (crosses); a 3-feature spatial task also gets its top view.
-/// `runs` are (label, achieved features, per-point achieved values).
 ///
 /// # Errors
 /// Never for finite data.
 pub fn figure(
     scene: &Scene,
     reference: Option<(&TimeSeries, &ScenePoints)>,
-    runs: &[(String, &TimeSeries, Option<&[Vec<f64>]>)],
+    runs: &[Run<'_>],
     title: &str,
 ) -> Result<Figure> {
     let columns = scene.columns();
@@ -175,9 +185,10 @@ pub fn figure(
                     color: 7,
                 });
             }
-            for (i, (label, achieved, at_points)) in runs.iter().enumerate() {
+            for (i, run) in runs.iter().enumerate() {
+                let achieved = run.features;
                 series.push(Series {
-                    label: Some(label.clone()),
+                    label: Some(run.label.to_owned()),
                     points: achieved
                         .times()
                         .iter()
@@ -187,7 +198,7 @@ pub fn figure(
                     style: Style::Thin,
                     color: i,
                 });
-                if let (Some(values), Some((_, points))) = (at_points, reference) {
+                if let (Some(values), Some((_, points))) = (run.at_points, reference) {
                     series.push(Series {
                         label: None,
                         points: points
@@ -226,10 +237,10 @@ pub fn figure(
                 color: 7,
             });
         }
-        for (i, (label, achieved, _)) in runs.iter().enumerate() {
+        for (i, run) in runs.iter().enumerate() {
             series.push(Series {
-                label: Some(label.clone()),
-                points: achieved.column(0).zip(achieved.column(1)).collect(),
+                label: Some(run.label.to_owned()),
+                points: run.features.column(0).zip(run.features.column(1)).collect(),
                 style: Style::Thin,
                 color: i,
             });
