@@ -17,7 +17,10 @@
 //!
 //! [`step`] is the kernel both search engines share: one primitive from one
 //! state, with the batched forward kinematics of [`crate::robot::kinematics`]
-//! over the primitive's samples, no allocation.
+//! over the primitive's samples, no allocation. The samples' sines and
+//! cosines come by angle addition from the start configuration's and the
+//! offsets' (precomputed when the library is bound): the tool points agree
+//! with [`kinematics::tool_point`] to about 1e-15 m, not bit for bit.
 
 use crate::error::{Error, Result};
 use crate::primitives::Library;
@@ -36,6 +39,9 @@ pub struct Motions {
     pub rate: f64,
     /// Offsets `[primitive][step][library joint]`, steps 1..m.
     deltas: Vec<f64>,
+    /// Their sines and cosines, for the angle-addition formulas.
+    sin_deltas: Vec<f64>,
+    cos_deltas: Vec<f64>,
     count: usize,
 }
 
@@ -69,16 +75,19 @@ impl Motions {
                 p.samples.len()
             )));
         }
-        let deltas = library
+        let deltas: Vec<f64> = library
             .primitives
             .iter()
             .flat_map(|p| p.samples[1..].iter().flatten().copied())
             .collect();
+        let (sin_deltas, cos_deltas) = deltas.iter().map(|d| kinematics::sin_cos(*d)).unzip();
         Ok(Self {
             joints,
             steps: m - 1,
             rate: library.rate_hz,
             deltas,
+            sin_deltas,
+            cos_deltas,
             count: library.len(),
         })
     }
@@ -120,6 +129,8 @@ pub struct Infeasible {
 #[derive(Debug, Clone)]
 pub struct Scratch {
     q: Vec<f64>,
+    sin: Vec<f64>,
+    cos: Vec<f64>,
     x: Vec<f64>,
     y: Vec<f64>,
     z: Vec<f64>,
@@ -132,6 +143,8 @@ impl Scratch {
         let n = motions.steps;
         Self {
             q: vec![0.0; scene.chain.dof() * n],
+            sin: vec![0.0; scene.chain.dof() * n],
+            cos: vec![0.0; scene.chain.dof() * n],
             x: vec![0.0; n],
             y: vec![0.0; n],
             z: vec![0.0; n],
@@ -159,17 +172,28 @@ pub fn step(
 ) -> Result<State, Infeasible> {
     let dof = scene.chain.dof();
     let n = motions.steps;
-    let deltas = motions.deltas(id);
+    let size = n * motions.joints.len();
+    let range = id * size..(id + 1) * size;
+    let (deltas, sin_d, cos_d) = (
+        &motions.deltas[range.clone()],
+        &motions.sin_deltas[range.clone()],
+        &motions.cos_deltas[range],
+    );
     let moving = motions.joints.len();
-    // Fixed joints hold their value over the primitive.
+    // Fixed joints hold their value (and its trig) over the primitive.
     for j in 0..dof {
+        let (s0, c0) = kinematics::sin_cos(state.q[j]);
         scratch.q[j * n..(j + 1) * n].fill(state.q[j]);
+        scratch.sin[j * n..(j + 1) * n].fill(s0);
+        scratch.cos[j * n..(j + 1) * n].fill(c0);
     }
     for (c, &j) in motions.joints.iter().enumerate() {
         let joint = &scene.chain.joints[j];
         let start = state.q[j];
+        let (s0, c0) = (scratch.sin[j * n], scratch.cos[j * n]);
         for k in 0..n {
-            let v = start + deltas[k * moving + c];
+            let i = k * moving + c;
+            let v = start + deltas[i];
             if !joint.admits(v) {
                 return Err(Infeasible {
                     primitive: id,
@@ -179,11 +203,17 @@ pub fn step(
                 });
             }
             scratch.q[j * n + k] = v;
+            // sin(q0 + Δ) and cos(q0 + Δ) by angle addition: a few
+            // products instead of a polynomial per sample.
+            scratch.sin[j * n + k] = s0 * cos_d[i] + c0 * sin_d[i];
+            scratch.cos[j * n + k] = c0 * cos_d[i] - s0 * sin_d[i];
         }
     }
-    kinematics::tool_points(
+    kinematics::tool_points_with_trig(
         &scene.chain,
         &scratch.q,
+        &scratch.sin,
+        &scratch.cos,
         &mut scratch.x,
         &mut scratch.y,
         &mut scratch.z,

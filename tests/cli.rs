@@ -1,5 +1,8 @@
 //! End-to-end tests of the `cgda` binary: outputs, messages, exit codes.
 
+// Scenario tests read best as one story each.
+#![allow(clippy::too_many_lines)]
+
 use std::fmt::Write as _;
 use std::path::Path;
 use std::process::{Command, Output};

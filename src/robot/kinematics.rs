@@ -142,43 +142,101 @@ pub fn tool_point(chain: &Chain, q: &[f64]) -> [f64; 3] {
 /// # Panics
 /// If `q.len() != chain.dof() * n` or the output slices differ in length.
 pub fn tool_points(chain: &Chain, q: &[f64], x: &mut [f64], y: &mut [f64], z: &mut [f64]) {
+    dispatch(chain, q, None, x, y, z);
+}
+
+/// [`tool_points`] with the joints' sines and cosines given, joint-major
+/// like `q` (`sin[j * n + i]`): for callers that get them cheaper than
+/// [`sin_cos`], such as a primitive's samples by angle addition. Entries of
+/// prismatic joints are ignored.
+///
+/// # Panics
+/// If any slice has the wrong length.
+pub fn tool_points_with_trig(
+    chain: &Chain,
+    q: &[f64],
+    sin: &[f64],
+    cos: &[f64],
+    x: &mut [f64],
+    y: &mut [f64],
+    z: &mut [f64],
+) {
+    assert!(
+        sin.len() == q.len() && cos.len() == q.len(),
+        "one sine and cosine per joint value"
+    );
+    dispatch(chain, q, Some((sin, cos)), x, y, z);
+}
+
+type Trig<'a> = Option<(&'a [f64], &'a [f64])>;
+
+fn dispatch(chain: &Chain, q: &[f64], trig: Trig<'_>, x: &mut [f64], y: &mut [f64], z: &mut [f64]) {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU supports AVX2, as checked on the line above.
         #[allow(unsafe_code)]
         unsafe {
-            points_avx2(chain, q, x, y, z);
+            points_avx2(chain, q, trig, x, y, z);
         }
         return;
     }
-    points_in_chunks(chain, q, x, y, z);
+    points_in_chunks(chain, q, trig, x, y, z);
 }
 
 /// The same code compiled for AVX2: twice the lanes of the SSE2 baseline.
 /// IEEE arithmetic without contraction gives the same bits either way.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn points_avx2(chain: &Chain, q: &[f64], x: &mut [f64], y: &mut [f64], z: &mut [f64]) {
-    points_in_chunks(chain, q, x, y, z);
+fn points_avx2(
+    chain: &Chain,
+    q: &[f64],
+    trig: Trig<'_>,
+    x: &mut [f64],
+    y: &mut [f64],
+    z: &mut [f64],
+) {
+    points_in_chunks(chain, q, trig, x, y, z);
 }
 
 #[inline(always)]
-fn points_in_chunks(chain: &Chain, q: &[f64], x: &mut [f64], y: &mut [f64], z: &mut [f64]) {
+fn points_in_chunks(
+    chain: &Chain,
+    q: &[f64],
+    trig: Trig<'_>,
+    x: &mut [f64],
+    y: &mut [f64],
+    z: &mut [f64],
+) {
     let n = x.len();
     assert!(
         y.len() == n && z.len() == n && q.len() == chain.dof() * n,
         "tool_points: q must hold dof × n values and x, y, z n each"
     );
     let start = chain.tip_offset.apply(chain.tool);
+    let mut sin = [0.0; CHUNK];
+    let mut cos = [0.0; CHUNK];
     let mut begin = 0;
     while begin < n {
         let end = n.min(begin + CHUNK);
+        let len = end - begin;
         let (px, py, pz) = (&mut x[begin..end], &mut y[begin..end], &mut z[begin..end]);
         px.fill(start[0]);
         py.fill(start[1]);
         pz.fill(start[2]);
         for (j, joint) in chain.joints.iter().enumerate().rev() {
-            apply_joint(joint, &q[j * n + begin..j * n + end], px, py, pz);
+            let range = j * n + begin..j * n + end;
+            let qj = &q[range.clone()];
+            let (s, c) = if let Some((s, c)) = trig {
+                (&s[range.clone()], &c[range])
+            } else {
+                if joint.kind != JointKind::Prismatic {
+                    for ((s, c), v) in sin.iter_mut().zip(cos.iter_mut()).zip(qj) {
+                        (*s, *c) = sin_cos(*v);
+                    }
+                }
+                (&sin[..len], &cos[..len])
+            };
+            apply_joint(joint, qj, s, c, px, py, pz);
         }
         begin = end;
     }
@@ -189,13 +247,27 @@ fn points_in_chunks(chain: &Chain, q: &[f64], x: &mut [f64], y: &mut [f64], z: &
 /// Every (axis, origin) combination gets its own monomorphized loop, so
 /// the inner loop has no branch and vectorizes.
 #[inline(always)]
-fn apply_joint(joint: &super::Joint, q: &[f64], px: &mut [f64], py: &mut [f64], pz: &mut [f64]) {
+fn apply_joint(
+    joint: &super::Joint,
+    q: &[f64],
+    sin: &[f64],
+    cos: &[f64],
+    px: &mut [f64],
+    py: &mut [f64],
+    pz: &mut [f64],
+) {
     let t = joint.origin.translation;
+    let points = Points {
+        q,
+        sin,
+        cos,
+        px,
+        py,
+        pz,
+    };
     match joint.origin.rotation {
-        None => move_points(joint, q, px, py, pz, |[x, y, z]| {
-            [x + t[0], y + t[1], z + t[2]]
-        }),
-        Some(r) => move_points(joint, q, px, py, pz, |p| {
+        None => move_points(joint, points, |[x, y, z]| [x + t[0], y + t[1], z + t[2]]),
+        Some(r) => move_points(joint, points, |p| {
             [
                 r[0][0] * p[0] + r[0][1] * p[1] + r[0][2] * p[2] + t[0],
                 r[1][0] * p[0] + r[1][1] * p[1] + r[1][2] * p[2] + t[1],
@@ -205,56 +277,48 @@ fn apply_joint(joint: &super::Joint, q: &[f64], px: &mut [f64], py: &mut [f64], 
     }
 }
 
+/// A chunk of samples: joint values, their trig, and the points moved.
+struct Points<'a> {
+    q: &'a [f64],
+    sin: &'a [f64],
+    cos: &'a [f64],
+    px: &'a mut [f64],
+    py: &'a mut [f64],
+    pz: &'a mut [f64],
+}
+
 #[inline(always)]
-fn move_points(
-    joint: &super::Joint,
-    q: &[f64],
-    px: &mut [f64],
-    py: &mut [f64],
-    pz: &mut [f64],
-    origin: impl Fn([f64; 3]) -> [f64; 3],
-) {
+fn move_points(joint: &super::Joint, points: Points<'_>, origin: impl Fn([f64; 3]) -> [f64; 3]) {
     match (joint.kind, joint.axis) {
         (JointKind::Prismatic, axis) => {
             let a = axis.vector();
-            sweep(q, px, py, pz, |v, p| {
+            sweep(points, |v, _, _, p| {
                 origin([p[0] + a[0] * v, p[1] + a[1] * v, p[2] + a[2] * v])
             });
         }
-        (_, Axis::X { sign }) => sweep(q, px, py, pz, |v, p| {
-            let (s, c) = sin_cos(v);
-            origin(rotate_x(c, sign * s, p))
-        }),
-        (_, Axis::Y { sign }) => sweep(q, px, py, pz, |v, p| {
-            let (s, c) = sin_cos(v);
-            origin(rotate_y(c, sign * s, p))
-        }),
-        (_, Axis::Z { sign }) => sweep(q, px, py, pz, |v, p| {
-            let (s, c) = sin_cos(v);
-            origin(rotate_z(c, sign * s, p))
-        }),
-        (_, Axis::General(a)) => sweep(q, px, py, pz, |v, p| {
-            let (s, c) = sin_cos(v);
-            origin(rotate_about(a, c, s, p))
-        }),
+        (_, Axis::X { sign }) => sweep(points, |_, s, c, p| origin(rotate_x(c, sign * s, p))),
+        (_, Axis::Y { sign }) => sweep(points, |_, s, c, p| origin(rotate_y(c, sign * s, p))),
+        (_, Axis::Z { sign }) => sweep(points, |_, s, c, p| origin(rotate_z(c, sign * s, p))),
+        (_, Axis::General(a)) => sweep(points, |_, s, c, p| origin(rotate_about(a, c, s, p))),
     }
 }
 
 #[inline(always)]
-fn sweep(
-    q: &[f64],
-    px: &mut [f64],
-    py: &mut [f64],
-    pz: &mut [f64],
-    f: impl Fn(f64, [f64; 3]) -> [f64; 3],
-) {
-    for (((v, x), y), z) in q
-        .iter()
+fn sweep(points: Points<'_>, f: impl Fn(f64, f64, f64, [f64; 3]) -> [f64; 3]) {
+    let Points {
+        q,
+        sin,
+        cos,
+        px,
+        py,
+        pz,
+    } = points;
+    let trig = q.iter().zip(sin).zip(cos);
+    for ((((v, s), c), x), (y, z)) in trig
         .zip(px.iter_mut())
-        .zip(py.iter_mut())
-        .zip(pz.iter_mut())
+        .zip(py.iter_mut().zip(pz.iter_mut()))
     {
-        [*x, *y, *z] = f(*v, [*x, *y, *z]);
+        [*x, *y, *z] = f(*v, *s, *c, [*x, *y, *z]);
     }
 }
 
@@ -484,7 +548,7 @@ mod tests {
         let mut fast = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         let mut base = fast.clone();
         tool_points(&chain, &q, &mut fast.0, &mut fast.1, &mut fast.2);
-        points_in_chunks(&chain, &q, &mut base.0, &mut base.1, &mut base.2);
+        points_in_chunks(&chain, &q, None, &mut base.0, &mut base.1, &mut base.2);
         assert_eq!(fast, base);
     }
 

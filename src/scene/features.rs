@@ -93,6 +93,20 @@ pub struct Paint {
     pub cell: f64,
     /// Half a cell along the wall's horizontal and vertical, metres.
     pub half: [[f64; 3]; 2],
+    /// The wall's grid, to test only the cells near a point; `None` tests
+    /// every cell.
+    pub grid: Option<Grid>,
+}
+
+/// A wall's frame: where its cells are, to find the few near a point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Grid {
+    /// Wall centre, metres.
+    pub center: [f64; 3],
+    /// Unit normal, horizontal and vertical directions.
+    pub axes: [[f64; 3]; 3],
+    /// Rows and columns.
+    pub shape: (usize, usize),
 }
 
 impl Paint {
@@ -155,6 +169,11 @@ impl Paint {
             radius,
             cell,
             half: [right.map(|v| v * cell / 2.0), up.map(|v| v * cell / 2.0)],
+            grid: Some(Grid {
+                center,
+                axes: [n, right, up],
+                shape: (rows, columns),
+            }),
         })
     }
 
@@ -195,11 +214,51 @@ impl Feature for Paint {
 
     fn observe(&self, p: [f64; 3], marks: &mut Marks, offset: usize) {
         let r2 = self.radius * self.radius;
-        for (i, c) in self.centres.iter().enumerate() {
+        let mut test = |i: usize| {
+            let c = self.centres[i];
             let d = [p[0] - c[0], p[1] - c[1], p[2] - c[2]];
             if dot(d, d) < r2 {
                 let bit = offset + i;
                 marks[bit / 64] |= 1 << (bit % 64);
+            }
+        };
+        let Some(g) = self.grid else {
+            (0..self.cells()).for_each(test);
+            return;
+        };
+        // Only the cells whose centres lie within the radius along the
+        // normal and both wall directions can pass the exact test above; the
+        // margins make the choice conservative, so the result is the same
+        // as testing every cell.
+        let d = [p[0] - g.center[0], p[1] - g.center[1], p[2] - g.center[2]];
+        let reach = self.radius * (1.0 + 1e-9) + 1e-12;
+        if dot(d, g.axes[0]).abs() > reach {
+            return;
+        }
+        let inv = 1.0 / self.cell;
+        // Indices i with |along − (i − mid)·cell| ≤ reach, clamped; plain
+        // casts instead of floor/ceil, which are library calls on baseline
+        // x86-64.
+        let span = |along: f64, count: usize| {
+            let mid = (count - 1) as f64 / 2.0;
+            let lo = (along - reach) * inv + mid;
+            let hi = (along + reach) * inv + mid;
+            if hi < 0.0 {
+                return (1, 0);
+            }
+            let first = if lo <= 0.0 {
+                0
+            } else {
+                lo as usize + usize::from((lo as usize as f64) < lo)
+            };
+            (first, (hi as usize).min(count - 1))
+        };
+        let (rows, columns) = g.shape;
+        let (c0, c1) = span(dot(d, g.axes[1]), columns);
+        let (r0, r1) = span(dot(d, g.axes[2]), rows);
+        for r in r0..=r1 {
+            for c in c0..=c1 {
+                test(r * columns + c);
             }
         }
     }
@@ -284,6 +343,7 @@ mod tests {
             radius: 0.125,
             cell: 0.2,
             half: [[0.0; 3]; 2],
+            grid: None,
         };
         let mut marks = [0; 4];
         wall.observe([0.375, 0.25, 0.75], &mut marks, 0);
@@ -300,6 +360,18 @@ mod tests {
         let mut marks = [0; 4];
         teo.observe([c[0] - 0.13, c[1], c[2]], &mut marks, 0);
         assert_eq!(marks, [0; 4]);
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn grid_test_equals_testing_every_cell(x in 0.3f64..0.9, y in -1.1f64..0.1, z in 0.0f64..1.3) {
+            let wall = teo_wall();
+            let brute = Paint { grid: None, ..wall.clone() };
+            let (mut a, mut b) = ([0; 4], [0; 4]);
+            wall.observe([x, y, z], &mut a, 0);
+            brute.observe([x, y, z], &mut b, 0);
+            proptest::prop_assert_eq!(a, b);
+        }
     }
 
     #[test]

@@ -92,13 +92,19 @@ pub fn points_from_reference(
     Ok(out)
 }
 
+/// A counter on a cache line of its own, so threads do not contend.
+#[derive(Debug, Default)]
+#[repr(align(128))]
+struct Padded(AtomicU64);
+
 /// A scene, a bound library and target points, as a search [`Problem`].
 #[derive(Debug)]
 pub struct SceneProblem<'a> {
     scene: &'a Scene,
     motions: &'a Motions,
     points: &'a ScenePoints,
-    applied: AtomicU64,
+    /// Primitives executed, one counter per worker thread.
+    applied: Vec<Padded>,
 }
 
 impl<'a> SceneProblem<'a> {
@@ -109,14 +115,19 @@ impl<'a> SceneProblem<'a> {
             scene,
             motions,
             points,
-            applied: AtomicU64::new(0),
+            applied: (0..=rayon::current_num_threads().max(1))
+                .map(|_| Padded::default())
+                .collect(),
         }
     }
 
     /// Primitives executed so far (all engines, all threads).
     #[must_use]
     pub fn primitives_executed(&self) -> u64 {
-        self.applied.load(Ordering::Relaxed)
+        self.applied
+            .iter()
+            .map(|c| c.0.load(Ordering::Relaxed))
+            .sum()
     }
 
     /// Forward-kinematics samples computed so far.
@@ -147,7 +158,8 @@ impl Problem for SceneProblem<'_> {
 
     #[inline]
     fn apply(&self, state: &State, action: usize, scratch: &mut Self::Scratch) -> Option<State> {
-        self.applied.fetch_add(1, Ordering::Relaxed);
+        let slot = rayon::current_thread_index().map_or(0, |i| i + 1) % self.applied.len();
+        self.applied[slot].0.fetch_add(1, Ordering::Relaxed);
         step(
             self.scene,
             self.motions,
