@@ -2,6 +2,7 @@
 // Tests compare floats exactly on purpose: bit-for-bit agreement is the claim.
 #![cfg_attr(test, allow(clippy::float_cmp))]
 
+pub mod demo;
 pub mod demos;
 pub mod error;
 pub mod execute;
@@ -10,6 +11,7 @@ pub mod guide;
 pub mod output;
 pub mod plot;
 pub mod primitives;
+pub mod report;
 pub mod rng;
 pub mod robot;
 pub mod scene;

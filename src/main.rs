@@ -31,6 +31,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Run the main job on embedded defaults (both reference experiments).
+    #[command(long_about = None)]
     Demo(DemoArgs),
     /// Inspect a robot model and compute forward kinematics.
     #[command(subcommand)]
@@ -83,10 +84,7 @@ fn main() -> ExitCode {
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
-        Command::Demo(args) => {
-            cli::demo::demo(&args);
-            Ok(())
-        }
+        Command::Demo(args) => cli::demo::demo(&args),
         Command::Robot(RobotCommand::Info(args)) => cli::robot::info(&args),
         Command::Robot(RobotCommand::Fk(args)) => cli::robot::fk(&args),
         Command::Scene(SceneCommand::Show(args)) => cli::scene::show(&args),

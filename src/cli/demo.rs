@@ -1,27 +1,44 @@
 //! `cgda demo`: the main job.
 
 use std::path::PathBuf;
+use std::time::Instant;
 
+use anyhow::Result;
 use clap::Args;
 
+/// Reproduce both reference experiments end to end on embedded defaults
+/// and write a report.
+///
+/// Synthesizes demonstrations (clean: a 30 cm circle; paint: a 4×4 wall),
+/// generalizes them, simulates 47 s of guided motion of TEO's right arm,
+/// extracts primitive libraries at τ = 0.5 s and 1 s, runs SICS on both
+/// tasks for each library and depth, and writes DIR/report.html (figures
+/// inline), DIR/report.md, DIR/results.csv and the figures as SVG.
 #[derive(Args)]
 pub(crate) struct DemoArgs {
     /// Output directory for the report.
     #[arg(short, long, default_value = "cgda-demo")]
-    pub(crate) output: PathBuf,
-    /// Run a reduced grid (seconds instead of a minute).
+    output: PathBuf,
+    /// Run a reduced grid (a few seconds instead of about a minute).
     #[arg(long)]
-    pub(crate) quick: bool,
+    quick: bool,
 }
 
-pub(crate) fn demo(args: &DemoArgs) {
+pub(crate) fn demo(args: &DemoArgs) -> Result<()> {
+    let started = Instant::now();
+    let demo = cgda::demo::run(args.quick, &mut |line| {
+        println!("[{:>6.2} s] {line}", started.elapsed().as_secs_f64());
+    })?;
+    let written = cgda::report::write(&demo, &args.output)?;
+    println!();
+    print!("{}", cgda::report::results_table(&demo.runs));
+    println!();
     println!(
-        "cgda demo: not implemented yet.\n\
-         When the pipeline stages land, this will synthesize 'clean' and 'paint' demonstrations,\n\
-         generalize them, simulate a guided trajectory on TEO's right arm, extract primitives,\n\
-         run SICS on both tasks and write a report to {}{}.\n\
-         Available now: `cgda robot info` and `cgda robot fk` (see `cgda --help`).",
+        "{} files written to {} in {:.1} s; open {} in a browser.",
+        written.len(),
         args.output.display(),
-        if args.quick { " (reduced grid)" } else { "" }
+        started.elapsed().as_secs_f64(),
+        args.output.join("report.html").display()
     );
+    Ok(())
 }
