@@ -853,8 +853,11 @@ fn quick_demo_writes_the_report_and_meets_both_tasks() {
         "paint.svg",
         "wall.svg",
     ];
-    for name in svgs.iter().chain(&["results.csv", "report.md", "report.html"]) {
-        let len = std::fs::metadata(out.join(name)).map(|m| m.len()).unwrap_or(0);
+    for name in svgs
+        .iter()
+        .chain(&["results.csv", "report.md", "report.html"])
+    {
+        let len = std::fs::metadata(out.join(name)).map_or(0, |m| m.len());
         assert!(len > 0, "{name} missing or empty");
     }
     for name in svgs {
@@ -862,7 +865,11 @@ fn quick_demo_writes_the_report_and_meets_both_tasks() {
         roxmltree::Document::parse(&svg).unwrap_or_else(|e| panic!("{name} is not XML: {e}"));
     }
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
-    assert_eq!(html.matches("<svg").count(), svgs.len(), "every figure inline");
+    assert_eq!(
+        html.matches("<svg").count(),
+        svgs.len(),
+        "every figure inline"
+    );
     let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
     let mut lines = csv.lines();
     assert_eq!(
