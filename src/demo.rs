@@ -428,13 +428,20 @@ impl Demo {
         Figure::new("Choosing ξ", vec![panel], 1)
     }
 
-    /// Fig. 3: two segments in the plane of the first two joints, with the
-    /// distances between time-aligned samples whose sum is J.
+    /// Fig. 3: two segments (the first two primitives of the first
+    /// library) in the plane of the first two joints, with the distances
+    /// between time-aligned samples whose sum is J.
     #[must_use]
     pub fn comparison_figure(&self) -> Figure {
         let s = &self.segments[0];
         let d = s.joints.len();
-        let (a, b) = (0, 1.min(s.len() - 1));
+        // Two kept primitives of the first library: distinct by construction.
+        let kept: Vec<usize> = self.libraries[0]
+            .primitives
+            .iter()
+            .map(|p| p.segment)
+            .collect();
+        let (a, b) = (kept[0], kept.get(1).copied().unwrap_or(kept[0]));
         let points = |i: usize| -> Vec<(f64, f64)> {
             s.get(i)
                 .chunks_exact(d)

@@ -315,6 +315,11 @@ pub struct Library {
     pub primitives: Vec<Primitive>,
 }
 
+/// A joint name cut to fit a caption.
+fn short(name: &str) -> &str {
+    name.get(..name.len().min(14)).unwrap_or(name)
+}
+
 /// Segments the trajectory and keeps the primitives at threshold ξ.
 ///
 /// # Errors
@@ -486,11 +491,13 @@ impl Library {
             );
             panels.push(Panel {
                 title: format!(
-                    "{}, {}, {} (oblique view)",
-                    self.joints[0], self.joints[1], self.joints[2]
+                    "oblique view: {} across, {} up, {} in depth",
+                    short(&self.joints[0]),
+                    short(&self.joints[1]),
+                    short(&self.joints[2])
                 ),
-                x_label: format!("{} + 0.6 cos30° · {} (deg)", self.joints[0], self.joints[2]),
-                y_label: format!("{} + 0.6 sin30° · {} (deg)", self.joints[1], self.joints[2]),
+                x_label: "first joint + 0.52 × third (deg)".into(),
+                y_label: "second joint + 0.3 × third (deg)".into(),
                 series: self.series_of(|_, q| {
                     let q = [q[0].to_degrees(), q[1].to_degrees(), q[2].to_degrees()];
                     (q[0] + c * q[2], q[1] + s * q[2])

@@ -15,7 +15,9 @@ impl Scene {
     #[must_use]
     pub fn figure(&self, state: &State, path: Option<&[[f64; 3]]>, title: &str) -> Figure {
         let q = &state.q[..self.chain.dof()];
-        let arm = joint_points(&self.chain, q);
+        // From the first joint on: the base origin is the floor under the
+        // robot, and a line from it would cross the view.
+        let arm: Vec<[f64; 3]> = joint_points(&self.chain, q).split_off(1);
         let markers: Vec<_> = self
             .features
             .iter()
