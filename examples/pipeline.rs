@@ -15,7 +15,11 @@ use cgda::{demos, generalize};
 
 fn main() -> Result<(), cgda::Error> {
     // 1. Generalize four synthetic demonstrations of painting a wall.
-    let reps = demos::paint(&demos::Options { repetitions: 4, seed: 1, noise_mm: 0.0 })?;
+    let reps = demos::paint(&demos::Options {
+        repetitions: 4,
+        seed: 1,
+        noise_mm: 0.0,
+    })?;
     let reference = generalize::generalize(&reps, 1.0)?.sample(200)?;
 
     // 2. Extract 15 primitives of 0.5 s from a simulated guided movement.
@@ -27,9 +31,14 @@ fn main() -> Result<(), cgda::Error> {
 
     // 3. Search, point by point: 16 points, targets on whole cells, ε = 0.1 %.
     let quanta = scene.quanta();
-    let points = search::points_from_reference(&reference, scene.columns(), Some(16), Some(&quanta))?;
+    let points =
+        search::points_from_reference(&reference, scene.columns(), Some(16), Some(&quanta))?;
     let problem = SceneProblem::new(&scene, &motions, &points);
-    let options = Options { epsilon: 0.1, depth: 3, ..Options::default() };
+    let options = Options {
+        epsilon: 0.1,
+        depth: 3,
+        ..Options::default()
+    };
     let outcome = search::search(&problem, &options, &Silent, &AtomicBool::new(false))?;
 
     // 4. Execute the sequence found and report.

@@ -451,15 +451,28 @@ impl<P: Problem> Context<'_, P> {
                 }
             }
         }
-        let walks: Vec<Walk> = heads
-            .par_iter()
-            .map(|(head, state)| match state {
-                Some(s) => self.walk_incremental(head, *s, depth),
-                // Heads are shorter than the depth, so an infeasible one was
-                // a node of a shallower depth, already counted and pruned.
-                None => Walk::default(),
-            })
-            .collect();
+        // Subtrees go in lexicographic batches of a few per thread: once a
+        // batch holds an accepted node, later batches are not started. Only
+        // walks up to the first accepted one count, so the outcome is the
+        // same whatever the batch size or thread count.
+        let batch = 2 * rayon::current_num_threads().max(1);
+        let mut walks: Vec<Walk> = Vec::with_capacity(heads.len());
+        for chunk in heads.chunks(batch) {
+            let done: Vec<Walk> = chunk
+                .par_iter()
+                .map(|(head, state)| match state {
+                    Some(s) => self.walk_incremental(head, *s, depth),
+                    // Heads are shorter than the depth, so an infeasible one
+                    // was a node of a shallower depth, counted and pruned.
+                    None => Walk::default(),
+                })
+                .collect();
+            let accepted = done.iter().any(|w| w.accepted.is_some() || w.timed_out);
+            walks.extend(done);
+            if accepted {
+                break;
+            }
+        }
         combine(walks)
     }
 }
