@@ -2,7 +2,7 @@
 //!
 //! ## Semantics
 //! - A sequence of primitive ids runs from the scene's initial state.
-//! - Primitive p's samples are relative offsets Δ_p[0..m] (Δ_p[0] = 0).
+//! - Primitive p's samples are relative offsets `Δ_p[0..m]` (`Δ_p[0] = 0`).
 //!   They are added to the configuration at which the previous primitive
 //!   ended; sample 0 is that end itself, so it is not repeated. The joint
 //!   trajectory is continuous by construction, and joints the library does

@@ -240,11 +240,9 @@ impl Generalization {
 
     /// The sidecar JSON.
     ///
-    /// # Panics
-    /// Never: every field serializes.
     #[must_use]
     pub fn to_json(&self) -> String {
-        serde_json::to_string_pretty(self).expect("plain data serializes")
+        crate::output::to_pretty_json(self)
     }
 
     /// Reads a sidecar back; `source_name` names it in errors.
@@ -257,14 +255,8 @@ impl Generalization {
             name: source_name.to_owned(),
             message,
         };
-        let g: Self = serde_json::from_str(text)
-            .map_err(|e| bad(format!("not a generalization sidecar: {e}")))?;
-        if g.format != FORMAT {
-            return Err(bad(format!(
-                "format {} is not the supported {FORMAT}",
-                g.format
-            )));
-        }
+        let g: Self =
+            crate::output::parse_versioned(text, source_name, "generalization sidecar", FORMAT)?;
         let n = g.node_times_s.len();
         if g.weights.len() != g.width() || g.weights.iter().any(|w| w.len() != n) {
             return Err(bad(format!("needs {} rows of {n} weights", g.width())));

@@ -391,11 +391,9 @@ impl Library {
 
     /// The library as pretty JSON.
     ///
-    /// # Panics
-    /// Never: every field serializes.
     #[must_use]
     pub fn to_json(&self) -> String {
-        serde_json::to_string_pretty(self).expect("plain data serializes")
+        crate::output::to_pretty_json(self)
     }
 
     /// Reads and checks a library file's text.
@@ -408,13 +406,7 @@ impl Library {
             message,
         };
         let lib: Self =
-            serde_json::from_str(text).map_err(|e| bad(format!("not a primitive library: {e}")))?;
-        if lib.format != FORMAT {
-            return Err(bad(format!(
-                "format {} is not the supported {FORMAT}",
-                lib.format
-            )));
-        }
+            crate::output::parse_versioned(text, source_name, "primitive library", FORMAT)?;
         if !(lib.rate_hz.is_finite() && lib.rate_hz > 0.0) {
             return Err(bad(format!(
                 "rate_hz must be positive, got {}",

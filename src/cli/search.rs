@@ -96,7 +96,6 @@ pub(crate) struct SearchArgs {
 /// A progress bar on stderr, hidden when that is not a terminal.
 struct Progress {
     bar: ProgressBar,
-    started: Instant,
     state: Mutex<(usize, usize, usize)>, // point, depth, met
 }
 
@@ -108,12 +107,11 @@ impl Progress {
             ProgressBar::new(points as u64)
         };
         bar.set_style(
-            ProgressStyle::with_template("{bar:30} point {pos}/{len} {msg} [{elapsed}]")
+            ProgressStyle::with_template("{bar:30} point {pos}/{len} {msg} [{elapsed}, {per_sec}]")
                 .expect("valid template"),
         );
         Self {
             bar,
-            started: Instant::now(),
             state: Mutex::new((0, 0, 0)),
         }
     }
@@ -141,7 +139,6 @@ impl Observer for Progress {
             s.2 += usize::from(step.met);
         }
         self.show();
-        let _ = self.started;
     }
 }
 

@@ -126,12 +126,9 @@ impl Solution {
     }
 
     /// Pretty JSON.
-    ///
-    /// # Panics
-    /// Never: every field serializes.
     #[must_use]
     pub fn to_json(&self) -> String {
-        serde_json::to_string_pretty(self).expect("plain data serializes")
+        crate::output::to_pretty_json(self)
     }
 }
 
