@@ -174,14 +174,6 @@ fn bad_urdf_and_links_exit_2() {
 }
 
 #[test]
-fn demo_runs_and_says_what_it_is() {
-    let dir = tempfile::tempdir().unwrap();
-    let o = cgda(&["demo"], dir.path());
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stdout(&o).contains("not implemented yet"));
-}
-
-#[test]
 fn demos_then_generalize_writes_trajectory_sidecar_and_plot() {
     let dir = tempfile::tempdir().unwrap();
     let o = cgda(
