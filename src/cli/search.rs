@@ -96,7 +96,8 @@ pub(crate) struct SearchArgs {
 /// A progress bar on stderr, hidden when that is not a terminal.
 struct Progress {
     bar: ProgressBar,
-    state: Mutex<(usize, usize, usize)>, // point, depth, met
+    started: Instant,
+    state: Mutex<(usize, usize, usize, u64)>, // point, depth, met, nodes
 }
 
 impl Progress {
@@ -107,19 +108,22 @@ impl Progress {
             ProgressBar::new(points as u64)
         };
         bar.set_style(
-            ProgressStyle::with_template("{bar:30} point {pos}/{len} {msg} [{elapsed}, {per_sec}]")
+            ProgressStyle::with_template("{bar:30} point {pos}/{len}: {msg} [{elapsed}]")
                 .expect("valid template"),
         );
         Self {
             bar,
-            state: Mutex::new((0, 0, 0)),
+            started: Instant::now(),
+            state: Mutex::new((0, 0, 0, 0)),
         }
     }
 
     fn show(&self) {
-        let (point, depth, met) = *self.state.lock().expect("not poisoned");
+        let (point, depth, met, nodes) = *self.state.lock().expect("not poisoned");
+        let rate = nodes as f64 / self.started.elapsed().as_secs_f64().max(1e-9);
         self.bar.set_position(point as u64);
-        self.bar.set_message(format!("depth {depth}, {met} met"));
+        self.bar
+            .set_message(format!("depth {depth}, {met} met, {rate:.0} nodes/s"));
     }
 }
 
@@ -130,6 +134,10 @@ impl Observer for Progress {
     }
     fn depth_started(&self, depth: usize) {
         self.state.lock().expect("not poisoned").1 = depth;
+        self.show();
+    }
+    fn nodes_evaluated(&self, nodes: u64) {
+        self.state.lock().expect("not poisoned").3 += nodes;
         self.show();
     }
     fn point_done(&self, index: usize, step: &Step) {

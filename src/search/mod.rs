@@ -150,6 +150,8 @@ pub trait Observer: Sync {
     fn point_started(&self, _index: usize, _count: usize) {}
     /// Depth `depth` of the current point starts.
     fn depth_started(&self, _depth: usize) {}
+    /// A depth of the current point evaluated `nodes` nodes.
+    fn nodes_evaluated(&self, _nodes: u64) {}
     /// Point `index` is done.
     fn point_done(&self, _index: usize, _step: &Step) {}
 }
@@ -419,7 +421,9 @@ impl<P: Problem> Context<'_, P> {
             return self.walk_naive(depth);
         }
         let n = self.problem.actions();
-        let split = if depth >= 3 {
+        // Subtrees of n^(d−1) nodes up to depth 3, of n^(d−2) beyond: big
+        // enough to outweigh the scheduling.
+        let split = if depth >= 4 {
             2
         } else {
             usize::from(depth >= 2)
@@ -577,6 +581,7 @@ pub fn search<P: Problem>(
                 });
             }
             nodes += walk.nodes;
+            observer.nodes_evaluated(walk.nodes);
             if better(walk.best.as_ref(), best.as_ref()) {
                 best = walk.best;
             }
