@@ -43,20 +43,29 @@ fn pool(threads: usize) -> rayon::ThreadPool {
         .unwrap()
 }
 
+/// One search: its outcome and the FK samples it computed.
+fn solve(
+    scene: &Scene,
+    motions: &Motions,
+    points: &ScenePoints,
+    engine: Engine,
+    depth: usize,
+    epsilon: f64,
+) -> (search::Outcome, u64) {
+    let problem = SceneProblem::new(scene, motions, points);
+    let options = Options {
+        epsilon,
+        depth,
+        engine,
+        ..Options::default()
+    };
+    let out = search::search(&problem, &options, &Silent, &AtomicBool::new(false)).unwrap();
+    (out, problem.fk_samples())
+}
+
 fn bench(c: &mut Criterion) {
     let (scene, motions, points) = paint();
-    let stop = AtomicBool::new(false);
-    let run = |engine, depth, epsilon| {
-        let problem = SceneProblem::new(&scene, &motions, &points);
-        let options = Options {
-            epsilon,
-            depth,
-            engine,
-            ..Options::default()
-        };
-        let out = search::search(&problem, &options, &Silent, &stop).unwrap();
-        (out, problem.fk_samples())
-    };
+    let run = |engine, depth, epsilon| solve(&scene, &motions, &points, engine, depth, epsilon);
     let (reference, _) = run(Engine::Naive, 3, 0.1);
     assert_eq!(reference.steps.iter().filter(|s| s.met).count(), 16);
     let mut group = c.benchmark_group("sics_paint_16pts_15prims_d3");
@@ -92,17 +101,7 @@ fn bench(c: &mut Criterion) {
     .unwrap();
     let points =
         search::points_from_reference(&reference, scene.columns(), Some(16), None).unwrap();
-    let run = |engine, depth, epsilon| {
-        let problem = SceneProblem::new(&scene, &motions, &points);
-        let options = Options {
-            epsilon,
-            depth,
-            engine,
-            ..Options::default()
-        };
-        let out = search::search(&problem, &options, &Silent, &stop).unwrap();
-        (out, problem.fk_samples())
-    };
+    let run = |engine, depth, epsilon| solve(&scene, &motions, &points, engine, depth, epsilon);
     let mut group = c.benchmark_group("sics_paint_full_tree_d3");
     group.sample_size(10);
     let (_, samples) = pool(1).install(|| run(Engine::Incremental, 3, 1e-9));
