@@ -22,7 +22,7 @@ use std::time::Instant;
 
 use crate::demos;
 use crate::error::Result;
-use crate::execute::{Execution, Motions, execute};
+use crate::execute::{Execution, Motions};
 use crate::generalize::{self, Generalization};
 use crate::guide::{Guided, SimulateOptions, simulate};
 use crate::plot::{Figure, Panel, Series, Style};
@@ -181,26 +181,7 @@ fn search_run(task: Task, data: &TaskData, library: &Library, depth: usize) -> R
     let started = Instant::now();
     let outcome = search::search(&problem, &options, &Silent, &AtomicBool::new(false))?;
     let seconds = started.elapsed().as_secs_f64();
-    let execution = if outcome.sequence.is_empty() {
-        None
-    } else {
-        Some(execute(&data.scene, &motions, &outcome.sequence)?)
-    };
-    let mut initial = vec![0.0; data.scene.width()];
-    data.scene
-        .measure(&data.scene.initial_state(), &mut initial);
-    let mut done = 0;
-    let achieved = outcome
-        .steps
-        .iter()
-        .map(|s| {
-            done += s.actions.len();
-            match (&execution, done) {
-                (Some(e), d) if d > 0 => e.features.row(d * motions.steps).to_vec(),
-                _ => initial.clone(),
-            }
-        })
-        .collect();
+    let (execution, achieved) = search::replay(&data.scene, &motions, &outcome)?;
     let costs: Vec<f64> = outcome
         .steps
         .iter()

@@ -198,7 +198,7 @@ pub(crate) fn run(args: &SearchArgs) -> Result<i32> {
     let outcome = outcome?;
     let seconds = started.elapsed().as_secs_f64();
 
-    let (run, achieved) = replay(&scene, &motions, &outcome)?;
+    let (run, achieved) = search::replay(&scene, &motions, &outcome)?;
     let nodes: u64 = outcome.steps.iter().map(|s| s.nodes).sum();
     let stats = Stats {
         nodes,
@@ -251,35 +251,6 @@ pub(crate) fn run(args: &SearchArgs) -> Result<i32> {
     Ok(i32::from(
         args.require_all && solution.met < solution.points.len(),
     ))
-}
-
-/// Executes the found sequence, returning the trajectories and the
-/// features after each point's primitives.
-fn replay(
-    scene: &Scene,
-    motions: &execute::Motions,
-    outcome: &search::Outcome,
-) -> Result<(Option<execute::Execution>, Vec<Vec<f64>>)> {
-    let initial = {
-        let mut v = vec![0.0; scene.width()];
-        scene.measure(&scene.initial_state(), &mut v);
-        v
-    };
-    if outcome.sequence.is_empty() {
-        return Ok((None, vec![initial; outcome.steps.len()]));
-    }
-    let run = execute::execute(scene, motions, &outcome.sequence)?;
-    let mut achieved = Vec::with_capacity(outcome.steps.len());
-    let mut done = 0;
-    for step in &outcome.steps {
-        done += step.actions.len();
-        achieved.push(if done == 0 {
-            initial.clone()
-        } else {
-            run.features.row(done * motions.steps).to_vec()
-        });
-    }
-    Ok((Some(run), achieved))
 }
 
 fn result_figure(

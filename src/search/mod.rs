@@ -53,7 +53,7 @@ use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
 
-pub use scene_problem::{ScenePoints, SceneProblem, points_from_reference};
+pub use scene_problem::{ScenePoints, SceneProblem, points_from_reference, replay};
 pub use solution::{PointResult, Run, Solution, Stats, figure};
 
 use crate::error::{Error, Result};

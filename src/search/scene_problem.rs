@@ -3,9 +3,10 @@
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use super::Outcome;
 use super::Problem;
 use crate::error::{Error, Result};
-use crate::execute::{Motions, Scratch, step};
+use crate::execute::{Execution, Motions, Scratch, execute, step};
 use crate::scene::{Scene, State};
 use crate::series::TimeSeries;
 
@@ -186,4 +187,37 @@ impl Problem for SceneProblem<'_> {
     fn targets(&self) -> usize {
         self.points.values.len()
     }
+}
+
+/// Executes a search's sequence: the trajectories (`None` for an empty
+/// sequence) and the features after each point's primitives (the initial
+/// features for points that added none before any did).
+///
+/// # Errors
+/// As [`execute`]; never for an outcome of a search in the same scene.
+pub fn replay(
+    scene: &Scene,
+    motions: &Motions,
+    outcome: &Outcome,
+) -> Result<(Option<Execution>, Vec<Vec<f64>>)> {
+    let mut initial = vec![0.0; scene.width()];
+    scene.measure(&scene.initial_state(), &mut initial);
+    let run = if outcome.sequence.is_empty() {
+        None
+    } else {
+        Some(execute(scene, motions, &outcome.sequence)?)
+    };
+    let mut done = 0;
+    let achieved = outcome
+        .steps
+        .iter()
+        .map(|step| {
+            done += step.actions.len();
+            match &run {
+                Some(r) if done > 0 => r.features.row(done * motions.steps).to_vec(),
+                _ => initial.clone(),
+            }
+        })
+        .collect();
+    Ok((run, achieved))
 }
