@@ -28,7 +28,11 @@ fn library() -> Library {
         source: "bench".into(),
         tau_s: 0.5,
         rate_hz: 50.0,
-        joints: cgda::guide::TEO_GUIDED_JOINTS.map(String::from).to_vec(),
+        joints: cgda::robot::preset::TEO
+            .guided
+            .iter()
+            .map(|j| (*j).to_owned())
+            .collect(),
         xi_rad: 1.0,
         segments: 2,
         kept_j_range: None,

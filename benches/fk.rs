@@ -68,7 +68,7 @@ fn bench(c: &mut Criterion) {
             .expect("TEO URDF loads in k");
     let end = k_chain.find("FrontalRightWrist").expect("joint in k chain");
     let serial = k::SerialChain::from_end(end);
-    let tool = nalgebra_k_point(robot::TEO_HAND);
+    let tool = nalgebra_k_point(robot::preset::TEO.tool);
     group.bench_function(BenchmarkId::new("k", "scalar"), |b| {
         b.iter(|| {
             let mut acc = 0.0;

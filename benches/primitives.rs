@@ -1,5 +1,6 @@
 //! Extracting primitives from 10 minutes of 100 Hz guided data at
-//! τ = 0.5 s (1,200 segments), and the exact ξ search on the demo's 47 s.
+//! τ = 0.5 s (1,200 segments), and the exact ξ search for the paint task's
+//! library on its 47 s of guided motion.
 //!
 //! Run with `cargo bench --bench primitives`.
 
@@ -8,16 +9,19 @@ use std::hint::black_box;
 
 use cgda::guide::{SimulateOptions, simulate};
 use cgda::primitives::{extract, segment, xi_for_count};
-use cgda::robot;
+use cgda::task::Task;
 
 fn bench(c: &mut Criterion) {
-    let chain = robot::teo();
+    let task = Task::load("teo-paint").unwrap();
+    let scene = task.load_scene().unwrap();
+    let chain = &scene.chain;
+    let guide = task.guide_options(&scene);
     let long = simulate(
-        &chain,
+        chain,
         &SimulateOptions {
             duration: 600.0,
             rate: 100.0,
-            ..SimulateOptions::default()
+            ..guide.clone()
         },
     )
     .unwrap();
@@ -31,11 +35,15 @@ fn bench(c: &mut Criterion) {
             },
         );
     }
-    let demo = simulate(&chain, &SimulateOptions::default()).unwrap();
-    let segments = segment(&demo, 0.5).unwrap();
-    c.bench_function("xi_for_count_94_segments_n15", |b| {
-        b.iter(|| xi_for_count(black_box(&segments), 15).unwrap());
-    });
+    let demo = simulate(chain, &guide).unwrap();
+    let p = task.primitives;
+    let segments = segment(&demo, p.tau_s).unwrap();
+    c.bench_function(
+        &format!("xi_for_count_{}_segments_n{}", segments.len(), p.count),
+        |b| {
+            b.iter(|| xi_for_count(black_box(&segments), p.count).unwrap());
+        },
+    );
 }
 
 criterion_group!(benches, bench);

@@ -1,6 +1,6 @@
-//! SICS on the embedded paint task (16 points, 15 primitives, depth 3),
-//! naive and incremental, one thread and two; and the FK throughput of the
-//! incremental engine at depth 3.
+//! SICS on the embedded paint task (its 16 points, 15 primitives, depth
+//! 3), naive and incremental, one thread and two; and the FK throughput of
+//! the incremental engine at depth 3.
 //!
 //! Run with `cargo bench --bench search`.
 
@@ -8,32 +8,23 @@ use std::sync::atomic::AtomicBool;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 
-use cgda::demos;
 use cgda::execute::Motions;
-use cgda::generalize::generalize;
-use cgda::guide::{SimulateOptions, simulate};
+use cgda::guide::simulate;
 use cgda::primitives::{library, segment, xi_for_count};
 use cgda::scene::Scene;
 use cgda::search::{self, Engine, Options, ScenePoints, SceneProblem, Silent};
+use cgda::task::{Instance, Task};
 
-fn paint() -> (Scene, Motions, ScenePoints) {
-    let scene = Scene::load("teo-paint").unwrap();
-    let reps = demos::paint(&demos::Options {
-        repetitions: 4,
-        seed: 1,
-        noise_mm: 5.0,
-    })
-    .unwrap();
-    let reference = generalize(&reps, 1.0).unwrap().sample(200).unwrap();
-    let quanta = scene.quanta();
-    let points =
-        search::points_from_reference(&reference, scene.columns(), Some(16), Some(&quanta))
-            .unwrap();
-    let guided = simulate(&scene.chain, &SimulateOptions::default()).unwrap();
-    let segments = segment(&guided, 0.5).unwrap();
-    let lib = library(&segments, xi_for_count(&segments, 15).unwrap().xi, "guided").unwrap();
-    let motions = Motions::bind(&scene, &lib, "library").unwrap();
-    (scene, motions, points)
+fn paint() -> (Instance, Motions) {
+    let paint = Task::load("teo-paint").unwrap().instance().unwrap();
+    let task = &paint.task;
+    let guided = simulate(&paint.scene.chain, &task.guide_options(&paint.scene)).unwrap();
+    let p = task.primitives;
+    let segments = segment(&guided, p.tau_s).unwrap();
+    let xi = xi_for_count(&segments, p.count).unwrap().xi;
+    let lib = library(&segments, xi, "guided").unwrap();
+    let motions = Motions::bind(&paint.scene, &lib, "library").unwrap();
+    (paint, motions)
 }
 
 fn pool(threads: usize) -> rayon::ThreadPool {
@@ -64,11 +55,20 @@ fn solve(
 }
 
 fn bench(c: &mut Criterion) {
-    let (scene, motions, points) = paint();
-    let run = |engine, depth, epsilon| solve(&scene, &motions, &points, engine, depth, epsilon);
-    let (reference, _) = run(Engine::Naive, 3, 0.1);
-    assert_eq!(reference.steps.iter().filter(|s| s.met).count(), 16);
-    let mut group = c.benchmark_group("sics_paint_16pts_15prims_d3");
+    let (paint, motions) = paint();
+    let (scene, points) = (&paint.scene, &paint.points);
+    let (epsilon, depth) = (paint.task.search.epsilon, paint.task.search.depth);
+    let run = |engine, depth, epsilon| solve(scene, &motions, points, engine, depth, epsilon);
+    let (reference, _) = run(Engine::Naive, depth, epsilon);
+    assert_eq!(
+        reference.steps.iter().filter(|s| s.met).count(),
+        points.values.len()
+    );
+    let mut group = c.benchmark_group(format!(
+        "sics_paint_{}pts_{}prims_d{depth}",
+        points.values.len(),
+        motions.len()
+    ));
     group.sample_size(20);
     for (name, engine, threads) in [
         ("naive_1t", Engine::Naive, 1),
@@ -77,31 +77,26 @@ fn bench(c: &mut Criterion) {
     ] {
         let p = pool(threads);
         assert_eq!(
-            p.install(|| run(engine, 3, 0.1)).0,
+            p.install(|| run(engine, depth, epsilon)).0,
             reference,
             "same output"
         );
-        group.bench_function(name, |b| b.iter(|| p.install(|| run(engine, 3, 0.1))));
+        group.bench_function(name, |b| {
+            b.iter(|| p.install(|| run(engine, depth, epsilon)));
+        });
     }
     group.finish();
 
     // Full trees at depth 3 (unsnapped targets, ε so small that nothing is
     // accepted): the parallel speed-up and the FK rate.
-    let reference = generalize(
-        &demos::paint(&demos::Options {
-            repetitions: 4,
-            seed: 1,
-            noise_mm: 5.0,
-        })
-        .unwrap(),
-        1.0,
+    let points = search::points_from_reference(
+        &paint.reference,
+        scene.columns(),
+        paint.task.search.points,
+        None,
     )
-    .unwrap()
-    .sample(200)
     .unwrap();
-    let points =
-        search::points_from_reference(&reference, scene.columns(), Some(16), None).unwrap();
-    let run = |engine, depth, epsilon| solve(&scene, &motions, &points, engine, depth, epsilon);
+    let run = |engine, depth, epsilon| solve(scene, &motions, &points, engine, depth, epsilon);
     let mut group = c.benchmark_group("sics_paint_full_tree_d3");
     group.sample_size(10);
     let (_, samples) = pool(1).install(|| run(Engine::Incremental, 3, 1e-9));

@@ -210,6 +210,17 @@ pub enum Error {
         available: String,
     },
 
+    /// A robot preset name is not one of the embedded robots.
+    #[error(
+        "no embedded robot `{name}`; the presets are: {available} (for a URDF file, give its path as the model)"
+    )]
+    UnknownPreset {
+        /// The requested name.
+        name: String,
+        /// The presets there are.
+        available: String,
+    },
+
     /// A joint value is outside its limits.
     #[error("joint `{joint}` at {value} is outside its limits [{lower}, {upper}]")]
     OutOfLimits {

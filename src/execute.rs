@@ -332,11 +332,12 @@ mod tests {
     use super::*;
     use crate::guide::{SimulateOptions, simulate};
     use crate::primitives::extract;
+    use crate::robot::preset::TEO;
     use proptest::prelude::*;
 
     fn paint_setup() -> (Scene, Motions) {
         let scene = Scene::load("teo-paint").unwrap();
-        let guided = simulate(&scene.chain, &SimulateOptions::default()).unwrap();
+        let guided = simulate(&scene.chain, &SimulateOptions::for_preset(&TEO)).unwrap();
         let library = extract(&guided, 0.5, 1.2).unwrap();
         let motions = Motions::bind(&scene, &library, "lib.json").unwrap();
         (scene, motions)
@@ -392,7 +393,7 @@ mod tests {
         assert!(parse_sequence("3,x").is_err());
         assert_eq!(parse_sequence("3, 1,4").unwrap(), [3, 1, 4]);
         let mut library = extract(
-            &simulate(&scene.chain, &SimulateOptions::default()).unwrap(),
+            &simulate(&scene.chain, &SimulateOptions::for_preset(&TEO)).unwrap(),
             0.5,
             1.2,
         )

@@ -14,42 +14,22 @@
 //! further. Our simulation pauses briefly at each via-point (rest-to-rest
 //! minimum-jerk segments, so velocity is continuous), moves every selected
 //! joint at once, and keeps each segment's peak speed below 90 % of the
-//! joint's limit (30 deg/s on TEO). For TEO the via-points are drawn from
-//! a box in front of the robot (arm forward and a little out, elbow bent
-//! 10–80°); for other robots from the central 80 % of each joint's range.
+//! joint's limit (30 deg/s on TEO). Via-points are drawn from per-joint
+//! ranges: a robot preset's (for TEO, a box in front of the robot: arm
+//! forward and a little out, elbow bent 10–80°), a task's, or else the
+//! central 80 % of each joint's range.
 //!
 //! ## References
 //! - T. Flash, N. Hogan, "The coordination of arm movements: an
 //!   experimentally confirmed mathematical model", *J. Neuroscience* 5(7),
 //!   1985 (minimum-jerk profiles).
 
-use crate::demos::minimum_jerk;
 use crate::error::{Error, Result};
 use crate::plot::{Figure, Panel, Series, Style};
+use crate::profile::{MINIMUM_JERK_PEAK_SPEED, minimum_jerk};
 use crate::rng::Rng;
-use crate::robot::Chain;
+use crate::robot::{Chain, Preset};
 use crate::series::TimeSeries;
-
-/// TEO's default guided joints: the three shoulder joints and the elbow,
-/// which place the hand.
-pub const TEO_GUIDED_JOINTS: [&str; 4] = [
-    "FrontalRightShoulder",
-    "SagittalRightShoulder",
-    "AxialRightShoulder",
-    "FrontalRightElbow",
-];
-
-/// Via-point ranges in degrees for TEO's joints: the workspace in front of
-/// the robot (negative frontal = arm forward, negative sagittal = arm out,
-/// negative elbow = forearm forward).
-const TEO_FRONT_DEG: [(&str, f64, f64); 6] = [
-    ("FrontalRightShoulder", -70.0, 0.0),
-    ("SagittalRightShoulder", -40.0, 0.0),
-    ("AxialRightShoulder", -45.0, 45.0),
-    ("FrontalRightElbow", -80.0, -10.0),
-    ("AxialRightWrist", -60.0, 60.0),
-    ("FrontalRightWrist", -60.0, 30.0),
-];
 
 /// A joint trajectory on a uniform time grid.
 #[derive(Debug, Clone, PartialEq)]
@@ -243,9 +223,14 @@ fn resample(series: &TimeSeries, rate: f64, scale: f64) -> Vec<f64> {
 /// Options of [`simulate`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimulateOptions {
-    /// Joints to move; `None` for TEO's shoulder and elbow, or every joint
-    /// of another robot.
+    /// Joints to move; `None` for every joint of the chain.
     pub joints: Option<Vec<String>>,
+    /// Via-point range per joint, radians, clamped to the joint's limits;
+    /// joints not listed use the central 80 % of their range.
+    pub ranges: Vec<(String, f64, f64)>,
+    /// Peak speed of each segment as a fraction of the joint's speed limit
+    /// (the URDF's, capped at π rad/s).
+    pub speed_fraction: f64,
     /// Duration, seconds.
     pub duration: f64,
     /// Sampling rate, Hz.
@@ -265,9 +250,28 @@ impl Default for SimulateOptions {
     fn default() -> Self {
         Self {
             joints: None,
+            ranges: Vec::new(),
+            speed_fraction: 0.9,
             duration: 47.0,
             rate: 50.0,
             seed: DEFAULT_SEED,
+        }
+    }
+}
+
+impl SimulateOptions {
+    /// The defaults for an embedded robot: its guided joints and its
+    /// via-point ranges.
+    #[must_use]
+    pub fn for_preset(preset: &Preset) -> Self {
+        Self {
+            joints: Some(preset.guided.iter().map(|j| (*j).to_owned()).collect()),
+            ranges: preset
+                .guide_ranges_deg
+                .iter()
+                .map(|&(j, lo, hi)| (j.to_owned(), lo.to_radians(), hi.to_radians()))
+                .collect(),
+            ..Self::default()
         }
     }
 }
@@ -286,21 +290,39 @@ pub fn simulate(chain: &Chain, options: &SimulateOptions) -> Result<Guided> {
             });
         }
     }
+    if !(options.speed_fraction > 0.0 && options.speed_fraction <= 1.0) {
+        return Err(Error::InvalidValue {
+            name: "speed fraction".into(),
+            message: format!(
+                "must be in (0, 1] of the joints' speed limits, got {}",
+                options.speed_fraction
+            ),
+        });
+    }
     let names: Vec<String> = match &options.joints {
         Some(j) => j.clone(),
-        None if chain.joint_names().eq(TEO_FRONT_DEG.iter().map(|r| r.0)) => {
-            TEO_GUIDED_JOINTS.map(String::from).to_vec()
-        }
         None => chain.joint_names().map(String::from).collect(),
     };
     let index: Vec<usize> = names
         .iter()
         .map(|n| chain.joint_index(n, "--joints"))
         .collect::<Result<_>>()?;
-    let ranges: Vec<(f64, f64)> = index.iter().map(|&j| via_range(chain, j)).collect();
+    for (name, lo, hi) in &options.ranges {
+        chain.joint_index(name, "guide ranges")?;
+        if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+            return Err(Error::InvalidValue {
+                name: format!("guide range of {name}"),
+                message: format!("needs finite lower < upper, got [{lo}, {hi}] rad"),
+            });
+        }
+    }
+    let ranges: Vec<(f64, f64)> = index
+        .iter()
+        .map(|&j| via_range(chain, j, &options.ranges))
+        .collect();
     let speed: Vec<f64> = index
         .iter()
-        .map(|&j| 0.9 * chain.joints[j].velocity.min(std::f64::consts::PI))
+        .map(|&j| options.speed_fraction * chain.joints[j].velocity.min(std::f64::consts::PI))
         .collect();
 
     let mut rng = Rng::new(options.seed);
@@ -327,7 +349,7 @@ pub fn simulate(chain: &Chain, options: &SimulateOptions) -> Result<Guided> {
                 .iter()
                 .zip(&to)
                 .zip(&speed)
-                .map(|((a, b), v)| 1.875 * (b - a).abs() / v)
+                .map(|((a, b), v)| MINIMUM_JERK_PEAK_SPEED * (b - a).abs() / v)
                 .fold(0.0, f64::max);
             length = needed.max(rng.range(0.6, 2.2)) * rng.range(1.0, 1.3);
         }
@@ -342,7 +364,7 @@ pub fn simulate(chain: &Chain, options: &SimulateOptions) -> Result<Guided> {
     })
 }
 
-fn via_range(chain: &Chain, j: usize) -> (f64, f64) {
+fn via_range(chain: &Chain, j: usize, ranges: &[(String, f64, f64)]) -> (f64, f64) {
     let joint = &chain.joints[j];
     let (lo, hi) = if joint.lower.is_finite() && joint.upper.is_finite() {
         let span = joint.upper - joint.lower;
@@ -350,11 +372,8 @@ fn via_range(chain: &Chain, j: usize) -> (f64, f64) {
     } else {
         (-std::f64::consts::PI, std::f64::consts::PI)
     };
-    match TEO_FRONT_DEG.iter().find(|r| r.0 == joint.name) {
-        Some(&(_, a, b)) => (
-            a.to_radians().max(joint.lower),
-            b.to_radians().min(joint.upper),
-        ),
+    match ranges.iter().find(|r| r.0 == joint.name) {
+        Some(&(_, a, b)) => (a.max(joint.lower), b.min(joint.upper)),
         None => (lo, hi),
     }
 }
@@ -362,14 +381,15 @@ fn via_range(chain: &Chain, j: usize) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::robot;
+    use crate::robot::{self, preset::TEO};
     use crate::series::{ReadOptions as SeriesOptions, parse};
 
     #[test]
     fn simulated_teo_guidance_is_smooth_limited_and_wide() {
         let chain = robot::teo();
-        let g = simulate(&chain, &SimulateOptions::default()).unwrap();
-        assert_eq!(g.joints, TEO_GUIDED_JOINTS);
+        let options = SimulateOptions::for_preset(&TEO);
+        let g = simulate(&chain, &options).unwrap();
+        assert_eq!(g.joints, TEO.guided);
         assert_eq!(g.len(), 47 * 50 + 1);
         let d = g.joints.len();
         let vmax = 30f64.to_radians();
@@ -397,8 +417,11 @@ mod tests {
                 .iter()
                 .fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(*v), b.max(*v)));
             // Not jitter: most of the front box, which is 40–90° wide.
-            let (box_lo, box_hi) =
-                via_range(&chain, chain.joint_index(&joint.name, "test").unwrap());
+            let (box_lo, box_hi) = via_range(
+                &chain,
+                chain.joint_index(&joint.name, "test").unwrap(),
+                &options.ranges,
+            );
             assert!(
                 hi - lo > 0.6 * (box_hi - box_lo) && hi - lo > 30f64.to_radians(),
                 "{} sweeps only {:.1} deg",
@@ -407,7 +430,7 @@ mod tests {
             );
         }
         assert_eq!(
-            simulate(&chain, &SimulateOptions::default()).unwrap(),
+            simulate(&chain, &SimulateOptions::for_preset(&TEO)).unwrap(),
             g,
             "same seed, same trajectory"
         );
@@ -415,7 +438,7 @@ mod tests {
             &chain,
             &SimulateOptions {
                 seed: 2,
-                ..SimulateOptions::default()
+                ..SimulateOptions::for_preset(&TEO)
             },
         )
         .unwrap();
@@ -477,7 +500,7 @@ mod tests {
                 &chain,
                 &SimulateOptions {
                     duration: 0.0,
-                    ..SimulateOptions::default()
+                    ..SimulateOptions::for_preset(&TEO)
                 }
             )
             .is_err()

@@ -2,8 +2,6 @@
 // Tests compare floats exactly on purpose: bit-for-bit agreement is the claim.
 #![cfg_attr(test, allow(clippy::float_cmp))]
 
-pub mod demo;
-pub mod demos;
 pub mod error;
 pub mod execute;
 pub mod generalize;
@@ -11,11 +9,13 @@ pub mod guide;
 pub mod output;
 pub mod plot;
 pub mod primitives;
-pub mod report;
+pub mod profile;
 pub mod rng;
 pub mod robot;
 pub mod scene;
 pub mod search;
 pub mod series;
+pub mod synthetic;
+pub mod task;
 
 pub use error::{Error, Result};

@@ -1,5 +1,6 @@
 //! The `cgda` command line: a thin layer of clap and anyhow over the library.
 
+mod app;
 mod cli;
 
 use std::process::ExitCode;
@@ -49,7 +50,8 @@ enum Command {
     /// sidecar `<OUTPUT stem>.json` with the interval averages, node times,
     /// weights, N and D, from which the trajectory can be re-evaluated.
     Generalize(GeneralizeArgs),
-    /// Synthesize demonstrations of the reference experiments.
+    /// Synthesize demonstrations of a task (the reference experiments'
+    /// recordings are not public).
     #[command(subcommand)]
     Demos(DemosCommand),
     /// Guided joint trajectories (a person moving the arm at random).
@@ -100,13 +102,8 @@ fn run(cli: Cli) -> Result<()> {
         Command::Guide(GuideCommand::Simulate(args)) => cli::primitives::simulate(&args),
         Command::Primitives(args) => cli::primitives::run(&args),
         Command::Generalize(args) => cli::generalize::generalize(&args),
-        Command::Demos(DemosCommand::Clean(args)) => {
-            let options = cli::generalize::demos_options(&args, 7);
-            cli::generalize::write_demos(&cgda::demos::clean(&options)?, &args.output)
-        }
-        Command::Demos(DemosCommand::Paint(args)) => {
-            let options = cli::generalize::demos_options(&args, 4);
-            cli::generalize::write_demos(&cgda::demos::paint(&options)?, &args.output)
-        }
+        Command::Demos(DemosCommand::Clean(args)) => cli::generalize::demos("teo-clean", &args),
+        Command::Demos(DemosCommand::Paint(args)) => cli::generalize::demos("teo-paint", &args),
+        Command::Demos(DemosCommand::Task { task, args }) => cli::generalize::demos(&task, &args),
     }
 }

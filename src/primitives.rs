@@ -513,14 +513,14 @@ impl Library {
 mod tests {
     use super::*;
     use crate::guide::{SimulateOptions, simulate};
-    use crate::robot;
+    use crate::robot::{self, preset::TEO};
     use proptest::prelude::*;
 
     fn guided(seed: u64, duration: f64) -> Guided {
         let options = SimulateOptions {
             duration,
             seed,
-            ..SimulateOptions::default()
+            ..SimulateOptions::for_preset(&TEO)
         };
         simulate(&robot::teo(), &options).unwrap()
     }

@@ -174,6 +174,28 @@ fn csv_text<'a, R: Iterator<Item = f64>>(
     out
 }
 
+/// The unit a column name states by its suffix (`x_mm` → `mm`,
+/// `painted_pct` → `%`), with the name before it; `None` without a known
+/// suffix.
+#[must_use]
+pub fn unit(name: &str) -> Option<(&str, &'static str)> {
+    const UNITS: [(&str, &str); 8] = [
+        ("_mm", "mm"),
+        ("_pct", "%"),
+        ("_m", "m"),
+        ("_rad", "rad"),
+        ("_deg", "deg"),
+        ("_s", "s"),
+        ("_cm", "cm"),
+        ("_px", "px"),
+    ];
+    UNITS.iter().find_map(|(suffix, unit)| {
+        name.strip_suffix(suffix)
+            .filter(|base| !base.is_empty())
+            .map(|base| (base, *unit))
+    })
+}
+
 /// Reads a time series from a file, detecting CSV or YARP log by content.
 ///
 /// # Errors

@@ -369,81 +369,54 @@ fn primitives_bad_inputs_exit_2_without_output() {
 }
 
 mod embedded_tasks {
-    //! The reference experiments with the default synthetic data.
+    //! The reference experiments with the default synthetic data, every
+    //! setting read from the embedded task files.
     use std::sync::atomic::AtomicBool;
 
-    use cgda::demos;
     use cgda::execute::Motions;
-    use cgda::generalize::generalize;
-    use cgda::guide::{SimulateOptions, simulate};
+    use cgda::guide::simulate;
     use cgda::primitives::{library, segment, xi_for_count};
-    use cgda::scene::Scene;
-    use cgda::search::{self, Engine, Options, Outcome, ScenePoints, SceneProblem, Silent};
+    use cgda::search::{self, Engine, Options, Outcome, SceneProblem, Silent};
+    use cgda::task::{Instance, Task};
 
-    struct Task {
-        scene: Scene,
-        points: ScenePoints,
+    fn task(name: &str) -> Instance {
+        Task::load(name).unwrap().instance().unwrap()
     }
 
-    fn task(name: &str) -> Task {
-        let scene = Scene::load(name).unwrap();
-        let (reps, points, snap) = if name == "teo-paint" {
-            let o = demos::Options {
-                repetitions: 4,
-                seed: 1,
-                noise_mm: 5.0,
-            };
-            (demos::paint(&o).unwrap(), Some(16), true)
-        } else {
-            let o = demos::Options {
-                repetitions: 7,
-                seed: 1,
-                noise_mm: 5.0,
-            };
-            (demos::clean(&o).unwrap(), None, false)
-        };
-        let reference = generalize(&reps, 1.0).unwrap().sample(200).unwrap();
-        let quanta = scene.quanta();
-        let points = search::points_from_reference(
-            &reference,
-            scene.columns(),
-            points,
-            snap.then_some(quanta.as_slice()),
-        )
-        .unwrap();
-        Task { scene, points }
-    }
-
-    fn motions(scene: &Scene, count: usize) -> Motions {
-        let guided = simulate(&scene.chain, &SimulateOptions::default()).unwrap();
-        let segments = segment(&guided, 0.5).unwrap();
+    /// The task's library at `count` primitives (τ from the task).
+    fn motions(t: &Instance, count: usize) -> Motions {
+        let guided = simulate(&t.scene.chain, &t.task.guide_options(&t.scene)).unwrap();
+        let segments = segment(&guided, t.task.primitives.tau_s).unwrap();
         let choice = xi_for_count(&segments, count).unwrap();
         assert!(choice.exact);
         Motions::bind(
-            scene,
+            &t.scene,
             &library(&segments, choice.xi, "guided").unwrap(),
             "library",
         )
         .unwrap()
     }
 
-    fn solve(t: &Task, m: &Motions, epsilon: f64, depth: usize, engine: Engine) -> Outcome {
+    fn solve(t: &Instance, m: &Motions, depth: usize, engine: Engine) -> Outcome {
         let problem = SceneProblem::new(&t.scene, m, &t.points);
         let options = Options {
-            epsilon,
             depth,
             engine,
-            ..Options::default()
+            ..t.task.search_options()
         };
         search::search(&problem, &options, &Silent, &AtomicBool::new(false)).unwrap()
     }
 
+    /// A regression test on the default seed (chosen, not typical: see
+    /// `guide::DEFAULT_SEED`), at the task's own settings.
     #[test]
-    fn paint_meets_all_16_points_with_15_primitives_at_depth_3() {
+    fn default_seed_regression_paint_meets_all_16_points_with_15_primitives_at_depth_3() {
         let t = task("teo-paint");
         assert_eq!(t.points.values.len(), 16);
-        let m = motions(&t.scene, 15);
-        let out = solve(&t, &m, 0.1, 3, Engine::Incremental);
+        let (count, depth) = (t.task.primitives.count, t.task.search.depth);
+        assert_eq!((count, depth), (15, 3));
+        let m = motions(&t, count);
+        let out = solve(&t, &m, depth, Engine::Incremental);
         let met = out.steps.iter().filter(|s| s.met).count();
         assert_eq!(
             met,
@@ -453,15 +426,18 @@ mod embedded_tasks {
         );
         assert!(out.steps.iter().all(|s| s.cost.unwrap() < 0.1));
         // The engines agree on the whole search, sequence and costs.
-        let naive = solve(&t, &m, 0.1, 3, Engine::Naive);
+        let naive = solve(&t, &m, depth, Engine::Naive);
         assert_eq!(naive, out);
     }
 
+    /// A regression test on the default seed, at the task's own settings.
     #[test]
-    fn clean_meets_all_points_with_20_primitives_at_depth_4() {
+    fn default_seed_regression_clean_meets_all_points_with_20_primitives_at_depth_4() {
         let t = task("teo-clean");
-        let m = motions(&t.scene, 20);
-        let out = solve(&t, &m, 20.0, 4, Engine::Incremental);
+        let (count, depth) = (t.task.primitives.count, t.task.search.depth);
+        assert_eq!((count, depth), (20, 4));
+        let m = motions(&t, count);
+        let out = solve(&t, &m, depth, Engine::Incremental);
         let costs: Vec<f64> = out.steps.iter().map(|s| s.cost.unwrap()).collect();
         assert!(costs.iter().all(|c| *c < 20.0), "{costs:?}");
     }
@@ -469,18 +445,18 @@ mod embedded_tasks {
     #[test]
     fn results_do_not_depend_on_the_thread_count() {
         let t = task("teo-clean");
-        let m = motions(&t.scene, 15);
+        let m = motions(&t, 15);
         let run = |threads| {
             rayon::ThreadPoolBuilder::new()
                 .num_threads(threads)
                 .build()
                 .unwrap()
-                .install(|| solve(&t, &m, 20.0, 3, Engine::Incremental))
+                .install(|| solve(&t, &m, 3, Engine::Incremental))
         };
         let one = run(1);
         assert_eq!(one, run(2));
         assert_eq!(one, run(3));
-        assert_eq!(one, solve(&t, &m, 20.0, 3, Engine::Naive));
+        assert_eq!(one, solve(&t, &m, 3, Engine::Naive));
     }
 }
 
@@ -662,7 +638,7 @@ fn scene_show_check_execute_and_search_write_what_they_promise() {
 fn scene_and_execute_bad_inputs_exit_2_without_output() {
     let dir = pipeline_dir();
     let write = |name: &str, text: &str| std::fs::write(dir.path().join(name), text).unwrap();
-    let head = "format = 1\n[robot]\nmodel = \"teo\"\n";
+    let head = "format = 1\n[robot]\npreset = \"teo\"\n";
     let wall = "[[features]]\nkind = \"paint\"\ncenter = [0.6, -0.5, 0.62]\nnormal = [-1.0, 0.0, 0.0]\nup = [0.0, 0.0, 1.0]\ncolumns = 4\ncell = 0.2\n";
     write(
         "kind.toml",

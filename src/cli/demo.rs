@@ -6,14 +6,15 @@ use std::time::Instant;
 use anyhow::Result;
 use clap::Args;
 
-/// Reproduce both reference experiments end to end on embedded defaults
-/// and write a report.
+/// Reproduce both reference experiments end to end on the embedded tasks
+/// (`teo-clean`, `teo-paint`) and write a report.
 ///
-/// Synthesizes demonstrations (clean: a 30 cm circle; paint: a 4×4 wall),
-/// generalizes them, simulates 47 s of guided motion of TEO's right arm,
-/// extracts primitive libraries at τ = 0.5 s and 1 s, runs SICS on both
-/// tasks for each library and depth, and writes DIR/report.html (figures
-/// inline), DIR/report.md, DIR/results.csv and the figures as SVG.
+/// For each task, synthesizes its demonstrations (clean: a 30 cm circle;
+/// paint: a 4×4 wall) and generalizes them; simulates the tasks' guided
+/// motion of TEO's right arm; extracts primitive libraries at τ = 0.5 s
+/// and 1 s; runs SICS on every task for each library and depth, and at
+/// each task's own setting; and writes DIR/report.html (figures inline),
+/// DIR/report.md, DIR/results.csv and the figures as SVG.
 #[derive(Args)]
 pub(crate) struct DemoArgs {
     /// Output directory for the report.
@@ -26,12 +27,12 @@ pub(crate) struct DemoArgs {
 
 pub(crate) fn demo(args: &DemoArgs) -> Result<()> {
     let started = Instant::now();
-    let demo = cgda::demo::run(args.quick, &mut |line| {
+    let demo = crate::app::demo::run(args.quick, &mut |line| {
         println!("[{:>6.2} s] {line}", started.elapsed().as_secs_f64());
     })?;
-    let written = cgda::report::write(&demo, &args.output)?;
+    let written = crate::app::report::write(&demo, &args.output)?;
     println!();
-    print!("{}", cgda::report::results_table(&demo.runs));
+    print!("{}", crate::app::report::results_table(&demo));
     println!();
     println!(
         "{} files written to {} in {:.1} s; open {} in a browser.",

@@ -6,6 +6,7 @@ use anyhow::{Context, Result};
 use clap::{Args, Subcommand};
 
 use cgda::series::{self, ReadOptions, TimeSeries};
+use cgda::task::{Demonstrations, Task};
 
 #[derive(Args)]
 pub(crate) struct GeneralizeArgs {
@@ -35,41 +36,65 @@ pub(crate) struct GeneralizeArgs {
 
 #[derive(Subcommand)]
 pub(crate) enum DemosCommand {
-    /// The 'clean' action: once round a 30 cm horizontal circle centred at
-    /// (0.5, -0.35, 0.35) m, 8-12 s per repetition at 30 Hz. Files
-    /// `clean_<i>.csv` with `t,x_mm,y_mm,z_mm`.
+    /// The 'clean' action of the `teo-clean` task: once round a 30 cm
+    /// horizontal circle centred at (0.5, -0.35, 0.35) m, 8-12 s per
+    /// repetition at 30 Hz. Files `clean_<i>.csv` with `t,x_mm,y_mm,z_mm`.
     Clean(DemosArgs),
-    /// The 'paint' action: the percentage of a 16-cell wall painted, in
-    /// steps of 6.25 %, 14-18 s at 30 Hz. Files `paint_<i>.csv` with
-    /// `t,painted_pct`.
+    /// The 'paint' action of the `teo-paint` task: the percentage of a
+    /// 16-cell wall painted, in steps of 6.25 %, 14-18 s at 30 Hz. Files
+    /// `paint_<i>.csv` with `t,painted_pct`.
     Paint(DemosArgs),
+    /// The demonstrations a task file describes (`[demonstrations]`).
+    Task {
+        /// `teo-clean`, `teo-paint`, or a task TOML file.
+        task: String,
+        #[command(flatten)]
+        args: DemosArgs,
+    },
 }
 
 #[derive(Args)]
 pub(crate) struct DemosArgs {
-    /// Number of repetitions [default: 7 for clean, 4 for paint].
+    /// Number of repetitions [default: the task's; 7 for clean, 4 for paint].
     #[arg(long)]
     pub(crate) repetitions: Option<usize>,
-    /// Seed: the same seed gives the same files.
-    #[arg(long, default_value_t = 1)]
-    pub(crate) seed: u64,
-    /// Tracking noise per axis, millimetres (clean only).
-    #[arg(long, default_value_t = 5.0)]
-    pub(crate) noise_mm: f64,
+    /// Seed: the same seed gives the same files [default: the task's, 1].
+    #[arg(long)]
+    pub(crate) seed: Option<u64>,
+    /// Tracking noise per axis, millimetres (circle only) [default: the
+    /// task's, 5].
+    #[arg(long)]
+    pub(crate) noise_mm: Option<f64>,
     /// Output directory (created if missing).
     #[arg(short, long)]
     pub(crate) output: PathBuf,
 }
 
-pub(crate) fn demos_options(args: &DemosArgs, repetitions: usize) -> cgda::demos::Options {
-    cgda::demos::Options {
-        repetitions: args.repetitions.unwrap_or(repetitions),
-        seed: args.seed,
-        noise_mm: args.noise_mm,
+/// Synthesizes `task`'s demonstrations, with the options given, into the
+/// output directory.
+pub(crate) fn demos(task: &str, args: &DemosArgs) -> Result<()> {
+    let mut task = Task::load(task)?;
+    match &mut task.demonstrations {
+        Demonstrations::Circle {
+            repetitions,
+            seed,
+            noise_mm,
+            ..
+        } => {
+            *repetitions = args.repetitions.unwrap_or(*repetitions);
+            *seed = args.seed.unwrap_or(*seed);
+            *noise_mm = args.noise_mm.unwrap_or(*noise_mm);
+        }
+        Demonstrations::Paint { repetitions, seed } => {
+            *repetitions = args.repetitions.unwrap_or(*repetitions);
+            *seed = args.seed.unwrap_or(*seed);
+        }
     }
+    let scene = task.load_scene()?;
+    write_demos(&task.synthesize(&scene)?, &args.output)
 }
 
-pub(crate) fn write_demos(reps: &[TimeSeries], dir: &Path) -> Result<()> {
+fn write_demos(reps: &[TimeSeries], dir: &Path) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     for rep in reps {
         rep.write_csv(&dir.join(rep.source()))?;

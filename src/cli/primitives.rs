@@ -17,10 +17,12 @@ pub(crate) enum GuideCommand {
     /// Synthesize a guided joint trajectory: a stand-in for a person
     /// moving the arm at random while the encoders are recorded.
     ///
-    /// Random via-points (for TEO, in front of the robot) joined by
-    /// minimum-jerk segments of irregular length, within the joint limits
-    /// and under 90 % of each joint's speed limit (TEO: 30 deg/s). Writes a
-    /// CSV with `t` (s) and one column per moved joint (rad).
+    /// Random via-points joined by minimum-jerk segments of irregular
+    /// length, within the joint limits and under 90 % of each joint's speed
+    /// limit (TEO: 30 deg/s). For a preset, the via-points come from its
+    /// ranges (TEO: in front of the robot); for a URDF, from the central
+    /// 80 % of each joint's range. Writes a CSV with `t` (s) and one column
+    /// per moved joint (rad).
     Simulate(SimulateArgs),
 }
 
@@ -28,8 +30,9 @@ pub(crate) enum GuideCommand {
 pub(crate) struct SimulateArgs {
     #[command(flatten)]
     robot: RobotArgs,
-    /// Joints to move, comma-separated [default for TEO: the three
-    /// shoulder joints and the elbow; otherwise every joint].
+    /// Joints to move, comma-separated [default: the preset's guided joints
+    /// (TEO: the three shoulder joints and the elbow); for a URDF, every
+    /// joint].
     #[arg(long, value_delimiter = ',')]
     joints: Option<Vec<String>>,
     /// Duration, seconds.
@@ -51,11 +54,16 @@ pub(crate) struct SimulateArgs {
 
 pub(crate) fn simulate(args: &SimulateArgs) -> Result<()> {
     let chain = load_chain(&args.robot)?;
+    let defaults = args.robot.preset()?.map_or_else(
+        guide::SimulateOptions::default,
+        guide::SimulateOptions::for_preset,
+    );
     let options = guide::SimulateOptions {
-        joints: args.joints.clone(),
+        joints: args.joints.clone().or(defaults.joints),
         duration: args.duration,
         rate: args.rate,
         seed: args.seed,
+        ..defaults
     };
     let guided = guide::simulate(&chain, &options)?;
     let svg = match &args.plot {

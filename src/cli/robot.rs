@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use clap::{Args, Subcommand};
 
-use cgda::robot::{self, Chain, JointKind, RobotSource, kinematics};
+use cgda::robot::{self, Chain, JointKind, Preset, RobotSource, kinematics};
 use cgda::series::{self, ReadOptions, Table, TimeSeries};
 
 #[derive(Subcommand)]
@@ -28,18 +28,23 @@ pub(crate) enum RobotCommand {
 
 #[derive(Args)]
 pub(crate) struct RobotArgs {
-    /// `teo` for the embedded TEO right arm, or the path of a URDF file.
+    /// A URDF file (always a path) [default: the embedded robot of --preset].
+    #[arg(long, conflicts_with = "preset")]
+    pub(crate) robot: Option<PathBuf>,
+    /// An embedded robot: `teo` (TEO's right arm).
     #[arg(long, default_value = "teo")]
-    pub(crate) robot: String,
-    /// Base link; its frame is the world. Default: TEO's `world`, or the
-    /// URDF's root link.
+    pub(crate) preset: String,
+    /// Base link; its frame is the world. Default: the preset's (TEO:
+    /// `world`), or the URDF's root link.
     #[arg(long)]
     pub(crate) base: Option<String>,
-    /// Tip link. Default: TEO's last wrist link, or the URDF's only leaf.
+    /// Tip link. Default: the preset's (TEO: its last wrist link), or the
+    /// URDF's only leaf.
     #[arg(long)]
     pub(crate) tip: Option<String>,
-    /// Tool point in the tip frame, metres, as `x,y,z`. Default: TEO's
-    /// hand-held object (0,0.00892,-0.2672), or the tip origin for a URDF.
+    /// Tool point in the tip frame, metres, as `x,y,z`. Default: the
+    /// preset's (TEO: the hand-held object, 0,0.00892,-0.2672), or the tip
+    /// origin for a URDF.
     #[arg(long, value_parser = parse_xyz, allow_hyphen_values = true)]
     pub(crate) tool: Option<[f64; 3]>,
 }
@@ -75,9 +80,23 @@ pub(crate) fn parse_xyz(text: &str) -> Result<[f64; 3], String> {
     }
 }
 
+impl RobotArgs {
+    /// The preset, when no URDF is given.
+    pub(crate) fn preset(&self) -> Result<Option<&'static Preset>> {
+        Ok(match &self.robot {
+            Some(_) => None,
+            None => Some(Preset::named(&self.preset)?),
+        })
+    }
+}
+
 pub(crate) fn load_chain(args: &RobotArgs) -> Result<Chain> {
+    let source = match &args.robot {
+        Some(path) => RobotSource::Urdf(path),
+        None => RobotSource::Preset(Preset::named(&args.preset)?),
+    };
     Ok(robot::load(
-        &RobotSource::parse(&args.robot),
+        &source,
         args.base.as_deref(),
         args.tip.as_deref(),
         args.tool,

@@ -6,7 +6,6 @@ use anyhow::{Context, Result};
 use clap::{Args, Subcommand};
 
 use cgda::execute::{self, Motions};
-use cgda::guide::TEO_GUIDED_JOINTS;
 use cgda::output::write_atomic;
 use cgda::primitives::Library;
 use cgda::scene::Scene;
@@ -49,7 +48,8 @@ pub(crate) struct CheckArgs {
     /// AxialRightShoulder,FrontalRightElbow.
     #[arg(long, value_delimiter = ',')]
     joints: Option<Vec<String>>,
-    /// Move only TEO's guided joints (three shoulder joints and the elbow).
+    /// Move only the robot preset's guided joints (TEO: the three shoulder
+    /// joints and the elbow).
     #[arg(long, conflicts_with = "joints")]
     guided: bool,
 }
@@ -118,7 +118,10 @@ pub(crate) fn show(args: &ShowArgs) -> Result<()> {
 pub(crate) fn check(args: &CheckArgs) -> Result<()> {
     let scene = Scene::load(&args.scene)?;
     let names: Option<Vec<String>> = if args.guided {
-        Some(TEO_GUIDED_JOINTS.map(String::from).to_vec())
+        let preset = scene.preset.context(
+            "--guided: the scene's robot is a URDF, not a preset with guided joints; name the joints with --joints",
+        )?;
+        Some(preset.guided.iter().map(|j| (*j).to_owned()).collect())
     } else {
         args.joints.clone()
     };

@@ -10,8 +10,8 @@
 //! transmissions and Gazebo tags are ignored, so a URDF whose mesh files
 //! are missing loads fine.
 //!
-//! The embedded model [`TEO_URDF`] is the right arm of the humanoid TEO,
-//! from its public `OpenRAVE` model; see `models/teo.urdf`.
+//! Embedded robots are [`Preset`]s: the right arm of the humanoid TEO
+//! ([`preset::TEO`]), from its public `OpenRAVE` model (`models/teo.urdf`).
 //!
 //! Forward kinematics lives in [`kinematics`].
 //!
@@ -22,23 +22,15 @@
 
 pub mod ik;
 pub mod kinematics;
+pub mod preset;
 mod urdf;
 
 use std::path::Path;
 
 use crate::error::{Error, Result};
 
+pub use preset::{PRESETS, Preset};
 pub use urdf::parse_chain;
-
-/// The embedded URDF of TEO's right arm.
-pub const TEO_URDF: &str = include_str!("../../models/teo.urdf");
-/// Base link of the embedded TEO chain.
-pub const TEO_BASE: &str = "world";
-/// Tip link of the embedded TEO chain (the last wrist joint's child).
-pub const TEO_TIP: &str = "right_wrist_frontal_link";
-/// TEO's hand-held object in the tip frame, metres: the tool point of the
-/// reference CGDA scenes. The bare gripper's TCP would be `(0, 0, -0.2)`.
-pub const TEO_HAND: [f64; 3] = [0.0, 0.008_92, -0.2672];
 
 /// A rigid transform kept as a row-major rotation plus a translation.
 ///
@@ -276,31 +268,20 @@ impl Chain {
     }
 }
 
-/// Which robot to load: the embedded TEO arm or a URDF file.
-#[derive(Debug, Clone, PartialEq, Eq)]
+/// Which robot to load: an embedded preset or a URDF file. A path is
+/// always a path: a file named `teo` is a file.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum RobotSource<'a> {
-    /// The embedded TEO right arm.
-    Teo,
+    /// An embedded robot.
+    Preset(&'static Preset),
     /// A URDF file.
     Urdf(&'a Path),
 }
 
-impl<'a> RobotSource<'a> {
-    /// `teo` names the embedded model; anything else is a URDF path.
-    #[must_use]
-    pub fn parse(spec: &'a str) -> Self {
-        if spec.eq_ignore_ascii_case("teo") {
-            Self::Teo
-        } else {
-            Self::Urdf(Path::new(spec))
-        }
-    }
-}
-
-/// Loads a chain. `base` and `tip` default to TEO's for the embedded model,
-/// and for a URDF to its root link and its only leaf link (an error lists
-/// the leaves if there are several). `tool` defaults to TEO's hand for TEO
-/// and to the tip link's origin otherwise.
+/// Loads a chain. For a preset, `base`, `tip` and `tool` default to the
+/// preset's (see [`Preset::chain`]); for a URDF, to its root link, its only
+/// leaf link (an error lists the leaves if there are several) and the tip
+/// link's origin.
 ///
 /// # Errors
 /// [`Error::Io`], [`Error::MalformedUrdf`], [`Error::UnknownLink`],
@@ -311,27 +292,17 @@ pub fn load(
     tip: Option<&str>,
     tool: Option<[f64; 3]>,
 ) -> Result<Chain> {
-    let chain = match source {
-        RobotSource::Teo => parse_chain(
-            TEO_URDF,
-            "embedded TEO model",
-            Some(base.unwrap_or(TEO_BASE)),
-            Some(tip.unwrap_or(TEO_TIP)),
-        )?
-        .with_tool(if tip.unwrap_or(TEO_TIP) == TEO_TIP {
-            TEO_HAND
-        } else {
-            [0.0; 3]
-        }),
+    match source {
+        RobotSource::Preset(preset) => preset.chain(base, tip, tool),
         RobotSource::Urdf(path) => {
             let text = std::fs::read_to_string(path).map_err(|e| Error::io(*path, e))?;
-            parse_chain(&text, &path.display().to_string(), base, tip)?
+            let chain = parse_chain(&text, &path.display().to_string(), base, tip)?;
+            Ok(match tool {
+                Some(t) => chain.with_tool(t),
+                None => chain,
+            })
         }
-    };
-    Ok(match tool {
-        Some(t) => chain.with_tool(t),
-        None => chain,
-    })
+    }
 }
 
 /// The embedded TEO right arm with its hand tool point.
@@ -340,7 +311,9 @@ pub fn load(
 /// Never: the embedded model is checked by the tests.
 #[must_use]
 pub fn teo() -> Chain {
-    load(&RobotSource::Teo, None, None, None).expect("the embedded TEO model is valid")
+    preset::TEO
+        .chain(None, None, None)
+        .expect("the embedded TEO model is valid")
 }
 
 #[cfg(test)]
@@ -377,7 +350,7 @@ mod tests {
             assert_eq!(j.kind, JointKind::Revolute);
             assert!(j.origin.rotation.is_none());
         }
-        assert_eq!(chain.tool, TEO_HAND);
+        assert_eq!(chain.tool, preset::TEO.tool);
     }
 
     #[test]
@@ -415,14 +388,5 @@ mod tests {
     fn unknown_joint_lists_the_chain() {
         let e = teo().joint_index("Elbow", "input.csv").unwrap_err();
         assert!(e.to_string().contains("FrontalRightElbow"), "{e}");
-    }
-
-    #[test]
-    fn robot_source_parsing() {
-        assert_eq!(RobotSource::parse("TEO"), RobotSource::Teo);
-        assert_eq!(
-            RobotSource::parse("arm.urdf"),
-            RobotSource::Urdf(Path::new("arm.urdf"))
-        );
     }
 }

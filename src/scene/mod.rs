@@ -7,7 +7,8 @@
 //! format = 1
 //! name = "my-scene"
 //! [robot]
-//! model = "teo"            # or a URDF path, relative to the scene file
+//! preset = "teo"           # an embedded robot; or model = "arm.urdf", a
+//!                          # URDF path relative to the scene file
 //! base = "world"           # optional: link names and the tool point (m)
 //! tip = "right_wrist_frontal_link"
 //! tool = [0.0, 0.00892, -0.2672]
@@ -50,7 +51,7 @@ use serde::Deserialize;
 pub use features::{Feature, Marker, Paint, Position, Target, is_marked};
 
 use crate::error::{Error, Result};
-use crate::robot::{self, Chain, RobotSource, ik, kinematics};
+use crate::robot::{self, Chain, Preset, RobotSource, ik, kinematics};
 
 /// Scene file format version.
 pub const FORMAT: u32 = 1;
@@ -84,6 +85,8 @@ pub struct Scene {
     pub name: String,
     /// The robot's chain.
     pub chain: Chain,
+    /// The embedded robot the chain comes from, if any.
+    pub preset: Option<&'static Preset>,
     /// Initial configuration, one value per chain joint.
     pub initial: Vec<f64>,
     /// The features, in column order.
@@ -114,7 +117,8 @@ struct SceneFile {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RobotSection {
-    model: String,
+    preset: Option<String>,
+    model: Option<String>,
     base: Option<String>,
     tip: Option<String>,
     tool: Option<[f64; 3]>,
@@ -154,6 +158,12 @@ enum ReachSpec {
     },
 }
 
+/// Whether `name` is an embedded scene rather than a path.
+#[must_use]
+pub fn is_embedded(name: &str) -> bool {
+    matches!(name, "teo-clean" | "teo-paint")
+}
+
 impl Scene {
     /// Loads `teo-clean`, `teo-paint` or a scene file.
     ///
@@ -189,19 +199,7 @@ impl Scene {
                 file.format
             )));
         }
-        let r = &file.robot;
-        let resolved = match dir {
-            Some(d) if !r.model.eq_ignore_ascii_case("teo") => {
-                d.join(&r.model).display().to_string()
-            }
-            _ => r.model.clone(),
-        };
-        let chain = robot::load(
-            &RobotSource::parse(&resolved),
-            r.base.as_deref(),
-            r.tip.as_deref(),
-            r.tool,
-        )?;
+        let (chain, preset) = load_robot(&file.robot, source_name, dir)?;
         if chain.dof() > MAX_JOINTS {
             return Err(bad(format!(
                 "the chain has {} joints; at most {MAX_JOINTS} are supported",
@@ -262,6 +260,7 @@ impl Scene {
         Ok(Self {
             name: file.name.unwrap_or_else(|| source_name.to_owned()),
             chain,
+            preset,
             initial,
             features,
             offsets,
@@ -377,6 +376,54 @@ pub struct Reach {
     pub q: Vec<f64>,
 }
 
+/// The chain of a `[robot]` table: a preset by name, or a URDF path
+/// resolved against the scene file's directory.
+fn load_robot(
+    r: &RobotSection,
+    source_name: &str,
+    dir: Option<&Path>,
+) -> Result<(Chain, Option<&'static Preset>)> {
+    let (base, tip) = (r.base.as_deref(), r.tip.as_deref());
+    match (&r.preset, &r.model) {
+        (Some(name), None) => {
+            let preset = Preset::named(name)?;
+            Ok((preset.chain(base, tip, r.tool)?, Some(preset)))
+        }
+        (None, Some(model)) => {
+            let path = dir.map_or_else(|| Path::new(model).to_path_buf(), |d| d.join(model));
+            let chain = robot::load(&RobotSource::Urdf(&path), base, tip, r.tool).map_err(|e| {
+                match (&e, Preset::named(model)) {
+                    // `model = "teo"` was how scenes named TEO before presets.
+                    (Error::Io { .. }, Ok(p)) => Error::InvalidValue {
+                        name: format!("{source_name}: [robot] model"),
+                        message: format!(
+                            "{e}; for the embedded robot write `preset = \"{}\"`",
+                            p.name
+                        ),
+                    },
+                    _ => e,
+                }
+            })?;
+            Ok((chain, None))
+        }
+        (Some(_), Some(_)) => Err(Error::InvalidValue {
+            name: format!("{source_name}: [robot]"),
+            message: "give `preset` (an embedded robot) or `model` (a URDF path), not both".into(),
+        }),
+        (None, None) => Err(Error::InvalidValue {
+            name: format!("{source_name}: [robot]"),
+            message: format!(
+                "no robot: give `preset` ({}) or `model` (a URDF path)",
+                robot::PRESETS
+                    .iter()
+                    .map(|p| p.name)
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        }),
+    }
+}
+
 fn initial_configuration(chain: &Chain, file: &SceneFile, source_name: &str) -> Result<Vec<f64>> {
     let (table, scale) = match (&file.initial_deg, &file.initial_rad) {
         (Some(_), Some(_)) => {
@@ -458,13 +505,13 @@ fn reach_targets(specs: &[ReachSpec]) -> std::result::Result<Vec<Target>, String
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::guide::TEO_GUIDED_JOINTS;
 
     fn guided_joints(scene: &Scene) -> Vec<bool> {
+        let guided = scene.preset.expect("a TEO scene").guided;
         scene
             .chain
             .joint_names()
-            .map(|n| TEO_GUIDED_JOINTS.contains(&n))
+            .map(|n| guided.contains(&n))
             .collect()
     }
 
@@ -503,7 +550,7 @@ mod tests {
             .to_string()
     }
 
-    const HEAD: &str = "format = 1\n[robot]\nmodel = \"teo\"\n";
+    const HEAD: &str = "format = 1\n[robot]\npreset = \"teo\"\n";
 
     #[test]
     fn bad_scene_files_name_the_problem() {
@@ -532,9 +579,9 @@ mod tests {
             "{HEAD}[[features]]\nkind = \"position\"\naxes = [\"w\"]\n"
         ));
         assert!(e.contains("`w`"), "{e}");
-        assert!(bad("format = 2\nfeatures = []\n[robot]\nmodel = \"teo\"\n").contains("format 2"));
+        assert!(bad("format = 2\nfeatures = []\n[robot]\npreset = \"teo\"\n").contains("format 2"));
         assert!(
-            bad("format = 1\nfeatures = []\n[robot]\nmodel = \"teo\"\n")
+            bad("format = 1\nfeatures = []\n[robot]\npreset = \"teo\"\n")
                 .contains("no [[features]]")
         );
     }

@@ -1,0 +1,7 @@
+//! Application code of the binary: the demo over the embedded tasks and
+//! its report. It uses the library's public API only, and is not part of
+//! it.
+
+pub(crate) mod demo;
+mod figures;
+pub(crate) mod report;

@@ -1,0 +1,475 @@
+//! Tasks: an experiment as data.
+//!
+//! A task is a TOML file that names a scene and holds everything a run of
+//! the experiment needs: the search's ε, points, snapping and depth, the
+//! default primitive library (τ and count), the synthetic demonstrations
+//! and how they are generalized, and the guided-motion settings. The
+//! reference experiments are the embedded tasks `teo-clean` and
+//! `teo-paint` (`tasks/*.toml`); the demo, the tests, the benches and the
+//! example read their numbers from these files.
+//!
+//! ```toml
+//! format = 1
+//! name = "my-task"
+//! label = "mine"             # optional: a short name for tables and figure files
+//! scene = "my-wall.toml"     # an embedded scene, or a path relative to this file
+//!
+//! [search]
+//! epsilon = 0.1              # in the features' units (mm, %)
+//! points = 16                # optional: one per second of the reference
+//! snap = true                # round quantized targets to reachable values
+//! depth = 3
+//!
+//! [primitives]
+//! tau_s = 0.5
+//! count = 15
+//!
+//! [generalize]
+//! interval_s = 1.0
+//! samples = 200
+//!
+//! [demonstrations]           # synthetic stand-ins for the recordings
+//! kind = "paint"             # or "circle", with center (m), radius (m), noise_mm
+//! repetitions = 4
+//! seed = 1
+//!
+//! [guide]                    # the simulated guided motion
+//! duration_s = 47.0
+//! rate_hz = 50.0
+//! seed = 11
+//! # joints = ["shoulder_pan_joint", …]      default: the preset's guided joints
+//! # speed_fraction = 0.9                    of each joint's speed limit
+//! # [guide.ranges_deg]                      default: the preset's
+//! # shoulder_pan_joint = [-90.0, 90.0]
+//! ```
+//!
+//! [`Task::instance`] makes a task concrete: it loads the scene,
+//! synthesizes and generalizes the demonstrations, and cuts the reference
+//! into the search's target points.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use serde::Deserialize;
+
+use crate::error::{Error, Result};
+use crate::generalize::{self, Generalization};
+use crate::guide::SimulateOptions;
+use crate::scene::Scene;
+use crate::search::{self, ScenePoints};
+use crate::series::TimeSeries;
+use crate::synthetic;
+
+/// Task file format version.
+pub const FORMAT: u32 = 1;
+
+/// The embedded tasks: (name, TOML).
+pub const EMBEDDED: [(&str, &str); 2] = [
+    ("teo-clean", include_str!("../../tasks/teo-clean.toml")),
+    ("teo-paint", include_str!("../../tasks/teo-paint.toml")),
+];
+
+/// An experiment: a scene and the settings of every stage.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Task {
+    /// The task's name.
+    pub name: String,
+    /// A short name for tables and figure files [default: the name].
+    pub label: String,
+    /// Where it came from (an embedded name or a file).
+    pub source: String,
+    /// The scene: an embedded name or a path (resolved against the task
+    /// file's directory).
+    pub scene: String,
+    /// The search.
+    pub search: SearchSettings,
+    /// The default primitive library.
+    pub primitives: PrimitiveSettings,
+    /// How demonstrations are generalized.
+    pub generalize: GeneralizeSettings,
+    /// The synthetic demonstrations.
+    pub demonstrations: Demonstrations,
+    /// The simulated guided motion.
+    pub guide: GuideSettings,
+}
+
+/// The search's settings.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SearchSettings {
+    /// Acceptance threshold ε, in the features' units.
+    pub epsilon: f64,
+    /// Number of target points K; `None` for one per second.
+    pub points: Option<usize>,
+    /// Round quantized features' targets to values the scene can reach.
+    #[serde(default)]
+    pub snap: bool,
+    /// Maximum primitives per point, d.
+    pub depth: usize,
+}
+
+/// The default primitive library.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PrimitiveSettings {
+    /// Segment length τ, seconds.
+    pub tau_s: f64,
+    /// Primitives kept (ξ is chosen to keep exactly this many).
+    pub count: usize,
+}
+
+/// How demonstrations are generalized.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GeneralizeSettings {
+    /// Temporal interval length, seconds of the mean duration.
+    pub interval_s: f64,
+    /// Samples of the generalized trajectory over [0, D].
+    pub samples: usize,
+}
+
+/// Synthetic demonstrations: which synthesizer, with its parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Demonstrations {
+    /// Once round a horizontal circle ([`synthetic::circle`]).
+    Circle {
+        /// Repetitions.
+        repetitions: usize,
+        /// Seed.
+        seed: u64,
+        /// Tracking noise per axis, mm.
+        noise_mm: f64,
+        /// Centre, metres, world frame.
+        center: [f64; 3],
+        /// Radius, metres.
+        radius: f64,
+    },
+    /// The percentage of the scene's wall painted ([`synthetic::paint`]).
+    Paint {
+        /// Repetitions.
+        repetitions: usize,
+        /// Seed.
+        seed: u64,
+    },
+}
+
+impl Demonstrations {
+    /// The synthesizer's name: `circle` or `paint`.
+    #[must_use]
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Self::Circle { .. } => "circle",
+            Self::Paint { .. } => "paint",
+        }
+    }
+
+    /// Number of repetitions.
+    #[must_use]
+    pub fn repetitions(&self) -> usize {
+        match *self {
+            Self::Circle { repetitions, .. } | Self::Paint { repetitions, .. } => repetitions,
+        }
+    }
+}
+
+/// The simulated guided motion; unset fields come from the robot preset.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GuideSettings {
+    /// Joints to move [default: the preset's guided joints, or all].
+    pub joints: Option<Vec<String>>,
+    /// Via-point ranges, degrees, per joint (override the preset's).
+    #[serde(default)]
+    pub ranges_deg: BTreeMap<String, [f64; 2]>,
+    /// Peak speed as a fraction of each joint's limit [default: 0.9].
+    pub speed_fraction: Option<f64>,
+    /// Duration, seconds.
+    pub duration_s: f64,
+    /// Sampling rate, Hz.
+    pub rate_hz: f64,
+    /// Seed.
+    pub seed: u64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TaskFile {
+    format: u32,
+    name: Option<String>,
+    label: Option<String>,
+    scene: String,
+    search: SearchSettings,
+    primitives: PrimitiveSettings,
+    generalize: GeneralizeSettings,
+    demonstrations: Demonstrations,
+    guide: GuideSettings,
+}
+
+/// A task made concrete: its scene, demonstrations, their generalization,
+/// the sampled reference and the search's target points.
+#[derive(Debug)]
+pub struct Instance {
+    /// The task.
+    pub task: Task,
+    /// Its scene.
+    pub scene: Scene,
+    /// The synthesized demonstrations.
+    pub repetitions: Vec<TimeSeries>,
+    /// Their generalization.
+    pub generalization: Generalization,
+    /// The generalized trajectory, sampled.
+    pub reference: TimeSeries,
+    /// The search's target points.
+    pub points: ScenePoints,
+}
+
+impl Task {
+    /// Loads an embedded task by name, or a task file.
+    ///
+    /// # Errors
+    /// [`Error::Io`], or [`Error::InvalidValue`] naming the file and the
+    /// field at fault (TOML errors with line and column).
+    pub fn load(spec: &str) -> Result<Self> {
+        if let Some((name, text)) = EMBEDDED.iter().find(|(n, _)| *n == spec) {
+            return Self::parse(text, name, None);
+        }
+        let path = Path::new(spec);
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        Self::parse(&text, spec, path.parent())
+    }
+
+    /// Every embedded task, in order.
+    ///
+    /// # Panics
+    /// Never: the embedded tasks are checked by the tests.
+    #[must_use]
+    pub fn embedded() -> Vec<Self> {
+        EMBEDDED
+            .iter()
+            .map(|(name, text)| Self::parse(text, name, None).expect("embedded tasks are valid"))
+            .collect()
+    }
+
+    /// Parses task TOML; `dir` resolves a relative scene path.
+    ///
+    /// # Errors
+    /// See [`Task::load`].
+    pub fn parse(text: &str, source_name: &str, dir: Option<&Path>) -> Result<Self> {
+        let bad = |field: &str, message: String| Error::InvalidValue {
+            name: format!("{source_name}: {field}"),
+            message,
+        };
+        let file: TaskFile = toml::from_str(text).map_err(|e| Error::InvalidValue {
+            name: source_name.to_owned(),
+            message: format!("not a valid task: {e}"),
+        })?;
+        if file.format != FORMAT {
+            return Err(bad(
+                "format",
+                format!("{} is not the supported {FORMAT}", file.format),
+            ));
+        }
+        let s = &file.search;
+        if !(s.epsilon.is_finite() && s.epsilon > 0.0) {
+            return Err(bad(
+                "[search] epsilon",
+                format!("must be positive, got {}", s.epsilon),
+            ));
+        }
+        if s.depth == 0 || s.depth > search::MAX_DEPTH {
+            return Err(bad(
+                "[search] depth",
+                format!(
+                    "must be between 1 and {}, got {}",
+                    search::MAX_DEPTH,
+                    s.depth
+                ),
+            ));
+        }
+        if s.points == Some(0) {
+            return Err(bad("[search] points", "must be at least 1".into()));
+        }
+        let p = &file.primitives;
+        if !(p.tau_s.is_finite() && p.tau_s > 0.0) || p.count == 0 {
+            return Err(bad(
+                "[primitives]",
+                format!(
+                    "tau_s must be positive seconds and count at least 1, got {} and {}",
+                    p.tau_s, p.count
+                ),
+            ));
+        }
+        let g = &file.generalize;
+        if !(g.interval_s.is_finite() && g.interval_s > 0.0) || g.samples < 2 {
+            return Err(bad(
+                "[generalize]",
+                format!(
+                    "interval_s must be positive seconds and samples at least 2, got {} and {}",
+                    g.interval_s, g.samples
+                ),
+            ));
+        }
+        if file.demonstrations.repetitions() == 0 {
+            return Err(bad(
+                "[demonstrations] repetitions",
+                "must be at least 1".into(),
+            ));
+        }
+        let guide = &file.guide;
+        for (field, v) in [("duration_s", guide.duration_s), ("rate_hz", guide.rate_hz)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(bad(
+                    &format!("[guide] {field}"),
+                    format!("must be positive, got {v}"),
+                ));
+            }
+        }
+        let scene = match dir {
+            Some(d) if !crate::scene::is_embedded(&file.scene) => {
+                d.join(&file.scene).display().to_string()
+            }
+            _ => file.scene,
+        };
+        let name = file.name.unwrap_or_else(|| source_name.to_owned());
+        Ok(Self {
+            label: file.label.unwrap_or_else(|| name.clone()),
+            name,
+            source: source_name.to_owned(),
+            scene,
+            search: file.search,
+            primitives: file.primitives,
+            generalize: file.generalize,
+            demonstrations: file.demonstrations,
+            guide: file.guide,
+        })
+    }
+
+    /// Loads the task's scene.
+    ///
+    /// # Errors
+    /// As [`Scene::load`].
+    pub fn load_scene(&self) -> Result<Scene> {
+        Scene::load(&self.scene)
+    }
+
+    /// Synthesizes the task's demonstrations in `scene`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidValue`] for a paint task whose scene has no wall, or
+    /// the synthesizer's errors.
+    pub fn synthesize(&self, scene: &Scene) -> Result<Vec<TimeSeries>> {
+        match self.demonstrations {
+            Demonstrations::Circle {
+                repetitions,
+                seed,
+                noise_mm,
+                center,
+                radius,
+            } => synthetic::circle(
+                &synthetic::Circle { center, radius },
+                &synthetic::Options {
+                    repetitions,
+                    seed,
+                    noise_mm,
+                },
+            ),
+            Demonstrations::Paint { repetitions, seed } => {
+                // The wall's cell count, from its quantum of 100/cells %.
+                let quantum = scene.quanta().into_iter().flatten().next().ok_or_else(|| {
+                    Error::InvalidValue {
+                        name: format!("{}: [demonstrations]", self.source),
+                        message: format!(
+                            "kind = \"paint\" needs a scene with a paint wall; `{}` has none",
+                            scene.name
+                        ),
+                    }
+                })?;
+                let cells = (100.0 / quantum).round() as usize;
+                synthetic::paint(
+                    cells,
+                    &synthetic::Options {
+                        repetitions,
+                        seed,
+                        noise_mm: 0.0,
+                    },
+                )
+            }
+        }
+    }
+
+    /// The guided-motion options for `scene`'s robot: the preset's joints
+    /// and ranges, overridden by the task's.
+    #[must_use]
+    pub fn guide_options(&self, scene: &Scene) -> SimulateOptions {
+        let mut options = scene
+            .preset
+            .map_or_else(SimulateOptions::default, SimulateOptions::for_preset);
+        let g = &self.guide;
+        if let Some(joints) = &g.joints {
+            options.joints = Some(joints.clone());
+        }
+        for (joint, [lo, hi]) in &g.ranges_deg {
+            let range = (joint.clone(), lo.to_radians(), hi.to_radians());
+            match options.ranges.iter_mut().find(|r| r.0 == *joint) {
+                Some(r) => *r = range,
+                None => options.ranges.push(range),
+            }
+        }
+        if let Some(f) = g.speed_fraction {
+            options.speed_fraction = f;
+        }
+        options.duration = g.duration_s;
+        options.rate = g.rate_hz;
+        options.seed = g.seed;
+        options
+    }
+
+    /// The search's target points on `reference` in `scene`.
+    ///
+    /// # Errors
+    /// As [`search::points_from_reference`].
+    pub fn points(&self, scene: &Scene, reference: &TimeSeries) -> Result<ScenePoints> {
+        let quanta = scene.quanta();
+        search::points_from_reference(
+            reference,
+            scene.columns(),
+            self.search.points,
+            self.search.snap.then_some(quanta.as_slice()),
+        )
+    }
+
+    /// The search options of the task at its own depth.
+    #[must_use]
+    pub fn search_options(&self) -> search::Options {
+        search::Options {
+            epsilon: self.search.epsilon,
+            depth: self.search.depth,
+            ..search::Options::default()
+        }
+    }
+
+    /// Loads the scene, synthesizes and generalizes the demonstrations,
+    /// and cuts the reference into points.
+    ///
+    /// # Errors
+    /// Any stage's errors.
+    pub fn instance(&self) -> Result<Instance> {
+        let scene = self.load_scene()?;
+        let repetitions = self.synthesize(&scene)?;
+        let generalization = generalize::generalize(&repetitions, self.generalize.interval_s)?;
+        let reference = generalization.sample(self.generalize.samples)?;
+        let points = self.points(&scene, &reference)?;
+        Ok(Instance {
+            task: self.clone(),
+            scene,
+            repetitions,
+            generalization,
+            reference,
+            points,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests;
