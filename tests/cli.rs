@@ -635,6 +635,71 @@ fn scene_show_check_execute_and_search_write_what_they_promise() {
 }
 
 #[test]
+fn search_takes_its_defaults_from_a_task_and_flags_override_them() {
+    let dir = pipeline_dir();
+    let solve = |extra: &[&str], out: &str| -> serde_json::Value {
+        let mut args = vec![
+            "search",
+            "--task",
+            "teo-paint",
+            "--library",
+            "lib.json",
+            "--reference",
+            "paint.csv",
+            "-q",
+            "-o",
+            out,
+        ];
+        args.extend_from_slice(extra);
+        let o = cgda(&args, dir.path());
+        assert!(o.status.success(), "{}", stderr(&o));
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join(out)).unwrap()).unwrap()
+    };
+    let task = cgda::task::Task::load("teo-paint").unwrap();
+    let sol = solve(&[], "task.json");
+    let p = &sol["parameters"];
+    assert_eq!(p["task"], "teo-paint");
+    assert_eq!(p["scene"], task.scene.as_str());
+    assert_eq!(p["epsilon"], task.search.epsilon);
+    assert_eq!(p["depth"], task.search.depth);
+    assert_eq!(p["points"], task.search.points.unwrap());
+    assert_eq!(p["snap"], task.search.snap);
+    let sol = solve(
+        &[
+            "--epsilon",
+            "7",
+            "--depth",
+            "1",
+            "--points",
+            "4",
+            "--no-snap",
+        ],
+        "override.json",
+    );
+    let p = &sol["parameters"];
+    assert_eq!(
+        (&p["epsilon"], &p["depth"], &p["points"], &p["snap"]),
+        (&7.0.into(), &1.into(), &4.into(), &false.into())
+    );
+    // Without a task, the scene, ε and depth are required.
+    let o = cgda(
+        &[
+            "search",
+            "--library",
+            "lib.json",
+            "--reference",
+            "paint.csv",
+            "-o",
+            "none.json",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--scene"), "{}", stderr(&o));
+    assert!(!dir.path().join("none.json").exists());
+}
+
+#[test]
 fn scene_and_execute_bad_inputs_exit_2_without_output() {
     let dir = pipeline_dir();
     let write = |name: &str, text: &str| std::fs::write(dir.path().join(name), text).unwrap();

@@ -15,6 +15,7 @@ use cgda::output::write_atomic;
 use cgda::scene::Scene;
 use cgda::search::{self, Engine, Observer, ScenePoints, SceneProblem, Solution, Stats, Step};
 use cgda::series::{self, TimeSeries};
+use cgda::task::Task;
 
 use super::scene::bind;
 
@@ -38,29 +39,39 @@ pub(crate) enum EngineArg {
 /// input.
 #[derive(Args)]
 pub(crate) struct SearchArgs {
-    /// `teo-clean`, `teo-paint`, or a scene TOML file.
+    /// A task (`teo-clean`, `teo-paint`, or a task TOML file) whose scene,
+    /// ε, points, snapping and depth are the defaults; every flag overrides.
     #[arg(long)]
-    scene: String,
+    task: Option<String>,
+    /// `teo-clean`, `teo-paint`, or a scene TOML file [default: the task's].
+    #[arg(long, required_unless_present = "task")]
+    scene: Option<String>,
     /// The primitive library (from `cgda primitives`).
     #[arg(long)]
     library: PathBuf,
     /// The reference feature trajectory (CSV).
     #[arg(long)]
     reference: PathBuf,
-    /// Number of points K [default: one per second of the reference].
+    /// Number of points K [default: the task's, or one per second of the
+    /// reference].
     #[arg(long)]
     points: Option<usize>,
     /// Round the targets of quantized features (a paint wall's percentage
     /// moves in steps of 100/cells) to the nearest value the scene can
-    /// reach; otherwise a target between two steps can never be met.
-    #[arg(long)]
+    /// reach; otherwise a target between two steps can never be met
+    /// [default: the task's, or off].
+    #[arg(long, conflicts_with = "no_snap")]
     snap: bool,
-    /// Acceptance threshold ε, in the features' units (mm, %).
+    /// Do not snap, whatever the task says.
     #[arg(long)]
-    epsilon: f64,
-    /// Maximum number of primitives per point, d.
-    #[arg(long)]
-    depth: usize,
+    no_snap: bool,
+    /// Acceptance threshold ε, in the features' units (mm, %) [default:
+    /// the task's].
+    #[arg(long, required_unless_present = "task")]
+    epsilon: Option<f64>,
+    /// Maximum number of primitives per point, d [default: the task's].
+    #[arg(long, required_unless_present = "task")]
+    depth: Option<usize>,
     /// Search engine.
     #[arg(long, value_enum, default_value = "incremental")]
     engine: EngineArg,
@@ -159,20 +170,56 @@ fn interrupt_flag() -> Arc<AtomicBool> {
     flag
 }
 
+/// The search's settings: the flags, then the task's.
+struct Settings {
+    scene: String,
+    epsilon: f64,
+    depth: usize,
+    points: Option<usize>,
+    snap: bool,
+}
+
+impl Settings {
+    fn of(args: &SearchArgs) -> Result<Self> {
+        let task = args.task.as_deref().map(Task::load).transpose()?;
+        let from_task =
+            |what: &str| anyhow::anyhow!("give --{what} or a --task whose settings have it");
+        let search = task.as_ref().map(|t| t.search);
+        Ok(Self {
+            scene: match (&args.scene, &task) {
+                (Some(s), _) => s.clone(),
+                (None, Some(t)) => t.scene.clone(),
+                (None, None) => return Err(from_task("scene")),
+            },
+            epsilon: args
+                .epsilon
+                .or(search.map(|s| s.epsilon))
+                .ok_or_else(|| from_task("epsilon"))?,
+            depth: args
+                .depth
+                .or(search.map(|s| s.depth))
+                .ok_or_else(|| from_task("depth"))?,
+            points: args.points.or(search.and_then(|s| s.points)),
+            snap: !args.no_snap && (args.snap || search.is_some_and(|s| s.snap)),
+        })
+    }
+}
+
 pub(crate) fn run(args: &SearchArgs) -> Result<i32> {
-    let scene = Scene::load(&args.scene)?;
+    let settings = Settings::of(args)?;
+    let scene = Scene::load(&settings.scene)?;
     let motions = bind(&scene, &args.library)?;
     let reference = series::read(&args.reference, &series::ReadOptions::default())?;
     let quanta = scene.quanta();
     let points = search::points_from_reference(
         &reference,
         scene.columns(),
-        args.points,
-        args.snap.then_some(quanta.as_slice()),
+        settings.points,
+        settings.snap.then_some(quanta.as_slice()),
     )?;
     let options = search::Options {
-        epsilon: args.epsilon,
-        depth: args.depth,
+        epsilon: settings.epsilon,
+        depth: settings.depth,
         engine: match args.engine {
             EngineArg::Incremental => Engine::Incremental,
             EngineArg::Naive => Engine::Naive,
@@ -213,13 +260,14 @@ pub(crate) fn run(args: &SearchArgs) -> Result<i32> {
         nodes_per_second: nodes as f64 / seconds.max(1e-9),
     };
     let parameters = serde_json::json!({
-        "scene": args.scene,
+        "task": args.task,
+        "scene": settings.scene,
         "library": args.library.display().to_string(),
         "reference": args.reference.display().to_string(),
-        "epsilon": args.epsilon,
-        "depth": args.depth,
+        "epsilon": settings.epsilon,
+        "depth": settings.depth,
         "points": points.times.len(),
-        "snap": args.snap,
+        "snap": settings.snap,
         "engine": stats.engine,
         "threads": threads,
         "max_nodes": args.max_nodes,
