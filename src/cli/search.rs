@@ -37,6 +37,8 @@ pub(crate) enum EngineArg {
 /// is kept. If none does, the closest one is kept and the point is unmet.
 /// Exit status 0 even with unmet points (1 with --require-all); 2 for bad
 /// input.
+// Command-line switches are booleans by nature.
+#[allow(clippy::struct_excessive_bools)]
 #[derive(Args)]
 pub(crate) struct SearchArgs {
     /// A task (`teo-clean`, `teo-paint`, or a task TOML file) whose scene,
