@@ -66,6 +66,8 @@ pub type Marks = [u64; MARK_BITS / 64];
 pub const TEO_CLEAN: &str = include_str!("../../scenes/teo-clean.toml");
 /// The embedded paint scene.
 pub const TEO_PAINT: &str = include_str!("../../scenes/teo-paint.toml");
+/// The embedded scenes: (name, TOML).
+pub const EMBEDDED: [(&str, &str); 2] = [("teo-clean", TEO_CLEAN), ("teo-paint", TEO_PAINT)];
 
 /// Everything that determines what follows in a scene.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -161,7 +163,7 @@ enum ReachSpec {
 /// Whether `name` is an embedded scene rather than a path.
 #[must_use]
 pub fn is_embedded(name: &str) -> bool {
-    matches!(name, "teo-clean" | "teo-paint")
+    EMBEDDED.iter().any(|(n, _)| *n == name)
 }
 
 impl Scene {
@@ -171,15 +173,12 @@ impl Scene {
     /// [`Error::Io`], or [`Error::InvalidValue`] naming the file and the
     /// field at fault, or the robot model's errors.
     pub fn load(spec: &str) -> Result<Self> {
-        match spec {
-            "teo-clean" => Self::parse(TEO_CLEAN, "teo-clean", None),
-            "teo-paint" => Self::parse(TEO_PAINT, "teo-paint", None),
-            path => {
-                let p = Path::new(path);
-                let text = std::fs::read_to_string(p).map_err(|e| Error::io(p, e))?;
-                Self::parse(&text, path, p.parent())
-            }
+        if let Some((name, text)) = EMBEDDED.iter().find(|(n, _)| *n == spec) {
+            return Self::parse(text, name, None);
         }
+        let p = Path::new(spec);
+        let text = std::fs::read_to_string(p).map_err(|e| Error::io(p, e))?;
+        Self::parse(&text, spec, p.parent())
     }
 
     /// Parses scene TOML; `dir` resolves a relative URDF path.
