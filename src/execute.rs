@@ -222,7 +222,7 @@ pub fn step(
     let mut q = [0.0; MAX_JOINTS];
     for k in 0..n {
         let point = [scratch.x[k], scratch.y[k], scratch.z[k]];
-        scene.observe(point, &mut next.marks);
+        scene.observe(point, &mut next.features);
         next.point = point;
         for (j, v) in q[..dof].iter_mut().enumerate() {
             *v = scratch.q[j * n + k];
@@ -332,6 +332,7 @@ mod tests {
     use super::*;
     use crate::guide::{SimulateOptions, simulate};
     use crate::primitives::extract;
+    use crate::scene::FeatureState;
     use proptest::prelude::*;
 
     fn paint_setup() -> (Scene, Motions) {
@@ -430,7 +431,11 @@ mod tests {
                 scene.measure(&state, &mut a);
                 scene.measure(&whole.state, &mut b);
                 prop_assert_eq!(a, b);
-                prop_assert!(after_prefix.marks.iter().zip(&state.marks).all(|(p, s)| p & s == *p), "sticky");
+                let cells = |s: &State| match s.features[0] {
+                    FeatureState::Paint(c) => c,
+                    other => panic!("{other:?}"),
+                };
+                prop_assert!(cells(&after_prefix).is_subset(&cells(&state)), "sticky");
             }
         }
     }

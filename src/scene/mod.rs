@@ -36,10 +36,11 @@
 //!
 //! The embedded scenes `teo-clean` and `teo-paint` are `scenes/*.toml`.
 //! A [`State`] is everything that determines what follows: the joint
-//! configuration, the last tool point and the feature marks (the painted
-//! set). It is `Copy`, so search branches copy it instead of sharing.
+//! configuration, the last tool point and each feature's own state (the
+//! painted set). It is `Copy`, so search branches copy it instead of
+//! sharing. The feature kinds and how to add one: [`features`].
 
-mod features;
+pub mod features;
 mod show;
 
 use std::collections::BTreeMap;
@@ -47,7 +48,9 @@ use std::path::Path;
 
 use serde::Deserialize;
 
-pub use features::{Feature, Marker, Paint, Position, Target, is_marked};
+pub use features::{
+    AnyFeature, Cells, Feature, FeatureSpec, FeatureState, Marker, Paint, Position, Target,
+};
 
 use crate::error::{Error, Result};
 use crate::robot::{self, Chain, RobotSource, ik, kinematics};
@@ -56,10 +59,8 @@ use crate::robot::{self, Chain, RobotSource, ik, kinematics};
 pub const FORMAT: u32 = 1;
 /// Most joints a scene's chain may have (the state is fixed-size).
 pub const MAX_JOINTS: usize = 16;
-/// Bits of feature state (paint cells) in all.
-pub const MARK_BITS: usize = 256;
-/// The feature marks: one bit per paint cell.
-pub type Marks = [u64; MARK_BITS / 64];
+/// Most features a scene may have (the state is fixed-size).
+pub const MAX_FEATURES: usize = 4;
 
 /// The embedded clean scene.
 pub const TEO_CLEAN: &str = include_str!("../../scenes/teo-clean.toml");
@@ -73,8 +74,9 @@ pub struct State {
     pub q: [f64; MAX_JOINTS],
     /// The tool point at the last sample, metres.
     pub point: [f64; 3],
-    /// Feature marks (painted cells).
-    pub marks: Marks,
+    /// Each feature's state, in feature order; slots past the scene's
+    /// features are [`FeatureState::Unused`].
+    pub features: [FeatureState; MAX_FEATURES],
 }
 
 /// A robot, where it starts, and what is measured.
@@ -87,9 +89,7 @@ pub struct Scene {
     /// Initial configuration, one value per chain joint.
     pub initial: Vec<f64>,
     /// The features, in column order.
-    pub features: Vec<Box<dyn Feature>>,
-    /// First mark bit of each feature.
-    pub offsets: Vec<usize>,
+    pub features: Vec<AnyFeature>,
     /// Number of values of each feature.
     widths: Vec<usize>,
     /// All feature columns, in order.
@@ -118,24 +118,6 @@ struct RobotSection {
     base: Option<String>,
     tip: Option<String>,
     tool: Option<[f64; 3]>,
-}
-
-/// A `[[features]]` table: one variant per feature kind.
-#[derive(Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
-enum FeatureSpec {
-    Position {
-        axes: Option<Vec<String>>,
-    },
-    Paint {
-        center: [f64; 3],
-        normal: [f64; 3],
-        up: [f64; 3],
-        rows: usize,
-        columns: usize,
-        cell: f64,
-        radius: f64,
-    },
 }
 
 #[derive(Deserialize)]
@@ -212,59 +194,28 @@ impl Scene {
         if file.features.is_empty() {
             return Err(bad("no [[features]]: say what the scene measures".into()));
         }
-        let mut features: Vec<Box<dyn Feature>> = Vec::new();
-        for (i, spec) in file.features.into_iter().enumerate() {
-            let at = |m: String| bad(format!("features[{i}]: {m}"));
-            features.push(match spec {
-                FeatureSpec::Position { axes } => {
-                    let axes = axes.unwrap_or_else(|| vec!["x".into(), "y".into(), "z".into()]);
-                    let axes = axes
-                        .iter()
-                        .map(|a| match a.as_str() {
-                            "x" => Ok(0),
-                            "y" => Ok(1),
-                            "z" => Ok(2),
-                            other => Err(at(format!("axis `{other}` is not x, y or z"))),
-                        })
-                        .collect::<Result<Vec<_>>>()?;
-                    if axes.is_empty() {
-                        return Err(at("axes is empty".into()));
-                    }
-                    Box::new(Position { axes })
-                }
-                FeatureSpec::Paint {
-                    center,
-                    normal,
-                    up,
-                    rows,
-                    columns,
-                    cell,
-                    radius,
-                } => Box::new(
-                    Paint::new(center, normal, up, (rows, columns), cell, radius).map_err(at)?,
-                ),
-            });
-        }
-        let mut offsets = Vec::with_capacity(features.len());
-        let mut bits = 0;
-        for f in &features {
-            offsets.push(bits);
-            bits += f.mark_bits();
-        }
-        if bits > MARK_BITS {
+        if file.features.len() > MAX_FEATURES {
             return Err(bad(format!(
-                "the features need {bits} state bits; at most {MARK_BITS} are supported"
+                "the scene has {} features; at most {MAX_FEATURES} are supported",
+                file.features.len()
             )));
         }
+        let features = file
+            .features
+            .into_iter()
+            .enumerate()
+            .map(|(i, spec)| {
+                AnyFeature::from_spec(spec).map_err(|m| bad(format!("features[{i}]: {m}")))
+            })
+            .collect::<Result<Vec<_>>>()?;
         let reach = reach_targets(&file.reach).map_err(bad)?;
         let widths = features.iter().map(|f| f.columns().len()).collect();
-        let column_names = features.iter().flat_map(|f| f.columns()).collect();
+        let column_names = features.iter().flat_map(AnyFeature::columns).collect();
         Ok(Self {
             name: file.name.unwrap_or_else(|| source_name.to_owned()),
             chain,
             initial,
             features,
-            offsets,
             widths,
             column_names,
             reach,
@@ -302,28 +253,35 @@ impl Scene {
         let mut q = [0.0; MAX_JOINTS];
         q[..self.initial.len()].copy_from_slice(&self.initial);
         let point = kinematics::tool_point(&self.chain, &self.initial);
-        let mut state = State {
-            q,
-            point,
-            marks: [0; 4],
-        };
-        self.observe(point, &mut state.marks);
+        let mut features = [FeatureState::Unused; MAX_FEATURES];
+        for (s, f) in features.iter_mut().zip(&self.features) {
+            *s = f.initial_state();
+        }
+        let mut state = State { q, point, features };
+        self.observe(point, &mut state.features);
         state
     }
 
     /// Lets every feature see a tool point.
+    ///
+    /// # Panics
+    /// If `states` were not made by this scene (a feature of one kind
+    /// given another kind's state).
     #[inline]
-    pub fn observe(&self, point: [f64; 3], marks: &mut Marks) {
-        for (f, o) in self.features.iter().zip(&self.offsets) {
-            f.observe(point, marks, *o);
+    pub fn observe(&self, point: [f64; 3], states: &mut [FeatureState; MAX_FEATURES]) {
+        for (f, s) in self.features.iter().zip(states) {
+            f.observe(point, s);
         }
     }
 
     /// The feature values of a state, into `out` (one per column).
+    ///
+    /// # Panics
+    /// As [`Scene::observe`].
     pub fn measure(&self, state: &State, out: &mut [f64]) {
         let mut at = 0;
-        for ((f, o), n) in self.features.iter().zip(&self.offsets).zip(&self.widths) {
-            f.measure(state.point, &state.marks, *o, &mut out[at..at + n]);
+        for ((f, s), n) in self.features.iter().zip(&state.features).zip(&self.widths) {
+            f.measure(state.point, s, &mut out[at..at + n]);
             at += n;
         }
     }
@@ -334,7 +292,7 @@ impl Scene {
     pub fn targets(&self) -> Vec<Target> {
         self.features
             .iter()
-            .flat_map(|f| f.targets())
+            .flat_map(AnyFeature::targets)
             .chain(self.reach.iter().cloned())
             .collect()
     }
@@ -537,6 +495,38 @@ mod tests {
             bad("format = 1\nfeatures = []\n[robot]\nmodel = \"teo\"\n")
                 .contains("no [[features]]")
         );
+    }
+
+    #[test]
+    fn each_feature_keeps_its_own_state_up_to_the_limit() {
+        let wall = |rows: usize| {
+            format!(
+                "[[features]]\nkind = \"paint\"\ncenter = [0.6, -0.5, 0.62]\nnormal = [-1.0, 0.0, 0.0]\nup = [0.0, 0.0, 1.0]\nrows = {rows}\ncolumns = 16\ncell = 0.05\nradius = 0.12\n"
+            )
+        };
+        // 256 + 64 cells: each wall keeps its own cells, none are shared.
+        let scene = Scene::parse(
+            &format!(
+                "{HEAD}{}{}[[features]]\nkind = \"position\"\n",
+                wall(16),
+                wall(4)
+            ),
+            "walls.toml",
+            None,
+        )
+        .unwrap();
+        let state = scene.initial_state();
+        assert!(matches!(state.features[0], FeatureState::Paint(_)));
+        assert!(matches!(state.features[1], FeatureState::Paint(_)));
+        assert_eq!(state.features[2], FeatureState::Position(()));
+        assert_eq!(state.features[3], FeatureState::Unused);
+        assert_eq!(
+            scene.quanta(),
+            [Some(100.0 / 256.0), Some(100.0 / 64.0), None, None, None]
+        );
+        let position = "[[features]]\nkind = \"position\"\n";
+        let e = bad(&format!("{HEAD}{}", position.repeat(MAX_FEATURES + 1)));
+        assert!(e.contains("5 features; at most 4"), "{e}");
     }
 
     #[test]

@@ -21,8 +21,8 @@ impl Scene {
         let markers: Vec<_> = self
             .features
             .iter()
-            .zip(&self.offsets)
-            .flat_map(|(f, o)| f.markers(&state.marks, *o))
+            .zip(&state.features)
+            .flat_map(|(f, s)| f.markers(s))
             .collect();
         let targets = self.reach.clone();
         let panels = VIEWS

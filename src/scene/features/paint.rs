@@ -1,80 +1,69 @@
-//! What the scene measures: object features.
-//!
-//! A feature kind is one type implementing [`Feature`] plus one variant of
-//! the scene file's `[[features]]` table (see [`super::FeatureSpec`]). It
-//! sees the tool point at every executed sample ([`Feature::observe`]),
-//! may keep bits of state in the scene state's marks (the painted set), and
-//! reports its values for a state ([`Feature::measure`]).
+//! `kind = "paint"`: a wall of square cells, painted once the tool point
+//! comes closer than `radius` to a cell's centre (at any sample; cells stay
+//! painted). The value is the percentage of cells painted; the state is the
+//! painted set, one bit per cell ([`Cells`]).
 
-use super::{MARK_BITS, Marks};
+use serde::Deserialize;
 
-/// A reachability target for `cgda scene check`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Target {
-    /// What it is, e.g. `cell (row 0, column 3)`.
-    pub name: String,
-    /// Where, metres, world frame.
-    pub point: [f64; 3],
-    /// How close the tool point must get, metres.
-    pub tolerance: f64,
+use super::{Feature, Marker, Target};
+
+/// The `[[features]]` fields of a paint wall.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PaintSpec {
+    /// Wall centre, metres, world frame.
+    pub center: [f64; 3],
+    /// The wall's normal (towards the robot).
+    pub normal: [f64; 3],
+    /// The wall's vertical direction (made orthogonal to the normal).
+    pub up: [f64; 3],
+    /// Rows of cells.
+    pub rows: usize,
+    /// Cells per row.
+    pub columns: usize,
+    /// Cell size, metres.
+    pub cell: f64,
+    /// Paint radius, metres.
+    pub radius: f64,
 }
 
-/// A shape of a feature worth drawing in a scene view.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Marker {
-    /// Corners of the shape (a wall cell), metres, world frame.
-    pub corners: [[f64; 3]; 4],
-    /// Whether it is set (a painted cell).
-    pub active: bool,
-}
+/// A set of painted cells, one bit each.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Cells(pub [u64; 4]);
 
-/// An object feature measured from the tool point.
-pub trait Feature: Send + Sync + std::fmt::Debug {
-    /// Column names, with units (`x_mm`, `painted_pct`).
-    fn columns(&self) -> Vec<String>;
-    /// Bits of state this feature keeps in the marks.
-    fn mark_bits(&self) -> usize {
-        0
-    }
-    /// Sees the tool point at one sample; may set bits from `offset` on.
-    fn observe(&self, _point: [f64; 3], _marks: &mut Marks, _offset: usize) {}
-    /// Writes one value per column for a state (its last tool point and
-    /// marks) into `out`.
-    fn measure(&self, point: [f64; 3], marks: &Marks, offset: usize, out: &mut [f64]);
-    /// The step between the values this feature can take, per column, if
-    /// it is quantized (a 16-cell wall: 6.25 %); `None` if continuous.
-    fn quantum(&self) -> Option<f64> {
-        None
-    }
-    /// Targets the robot must be able to reach for the task.
-    fn targets(&self) -> Vec<Target> {
-        Vec::new()
-    }
-    /// Points to draw in a scene view.
-    fn markers(&self, _marks: &Marks, _offset: usize) -> Vec<Marker> {
-        Vec::new()
-    }
-}
+impl Cells {
+    /// Most cells a wall may have.
+    pub const CAPACITY: usize = 256;
 
-/// The tool point's world coordinates in millimetres, some or all axes.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Position {
-    /// Axis indices (0 = x, 1 = y, 2 = z), in output order.
-    pub axes: Vec<usize>,
-}
-
-impl Feature for Position {
-    fn columns(&self) -> Vec<String> {
-        self.axes
-            .iter()
-            .map(|a| format!("{}_mm", ["x", "y", "z"][*a]))
-            .collect()
+    /// Whether cell `i` is painted.
+    #[must_use]
+    #[inline]
+    pub fn contains(&self, i: usize) -> bool {
+        self.0[i / 64] >> (i % 64) & 1 == 1
     }
 
-    fn measure(&self, point: [f64; 3], _marks: &Marks, _offset: usize, out: &mut [f64]) {
-        for (o, a) in out.iter_mut().zip(&self.axes) {
-            *o = point[*a] * 1000.0;
-        }
+    /// Paints cell `i`.
+    #[inline]
+    pub fn insert(&mut self, i: usize) {
+        self.0[i / 64] |= 1 << (i % 64);
+    }
+
+    /// Number of cells painted.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.0.iter().map(|w| w.count_ones() as usize).sum()
+    }
+
+    /// Whether none is painted.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.0 == [0; 4]
+    }
+
+    /// Whether every cell painted here is painted in `other` too.
+    #[must_use]
+    pub fn is_subset(&self, other: &Self) -> bool {
+        self.0.iter().zip(&other.0).all(|(a, b)| a & b == *a)
     }
 }
 
@@ -129,9 +118,10 @@ impl Paint {
                 "a wall needs at least one cell; got {rows} rows × {columns} columns"
             ));
         }
-        if rows * columns > MARK_BITS {
+        if rows * columns > Cells::CAPACITY {
             return Err(format!(
-                "at most {MARK_BITS} cells in all; got {}",
+                "at most {} cells in all; got {}",
+                Cells::CAPACITY,
                 rows * columns
             ));
         }
@@ -193,33 +183,36 @@ fn unit(v: [f64; 3]) -> Option<[f64; 3]> {
     (n > 0.0 && n.is_finite()).then(|| v.map(|x| x / n))
 }
 
-/// Whether bit `i` of the marks is set.
-#[must_use]
-pub fn is_marked(marks: &Marks, i: usize) -> bool {
-    marks[i / 64] >> (i % 64) & 1 == 1
-}
-
 impl Feature for Paint {
-    fn columns(&self) -> Vec<String> {
-        vec!["painted_pct".into()]
+    type Spec = PaintSpec;
+    type State = Cells;
+
+    fn from_spec(s: PaintSpec) -> Result<Self, String> {
+        Self::new(
+            s.center,
+            s.normal,
+            s.up,
+            (s.rows, s.columns),
+            s.cell,
+            s.radius,
+        )
     }
 
-    fn mark_bits(&self) -> usize {
-        self.cells()
+    fn columns(&self) -> Vec<String> {
+        vec!["painted_pct".into()]
     }
 
     fn quantum(&self) -> Option<f64> {
         Some(100.0 / self.cells() as f64)
     }
 
-    fn observe(&self, p: [f64; 3], marks: &mut Marks, offset: usize) {
+    fn observe(&self, p: [f64; 3], cells: &mut Cells) {
         let r2 = self.radius * self.radius;
         let mut test = |i: usize| {
             let c = self.centres[i];
             let d = [p[0] - c[0], p[1] - c[1], p[2] - c[2]];
             if dot(d, d) < r2 {
-                let bit = offset + i;
-                marks[bit / 64] |= 1 << (bit % 64);
+                cells.insert(i);
             }
         };
         let Some(g) = self.grid else {
@@ -263,11 +256,9 @@ impl Feature for Paint {
         }
     }
 
-    fn measure(&self, _point: [f64; 3], marks: &Marks, offset: usize, out: &mut [f64]) {
-        let painted = (0..self.cells())
-            .filter(|i| is_marked(marks, offset + i))
-            .count();
-        out[0] = 100.0 * painted as f64 / self.cells() as f64;
+    fn measure(&self, _point: [f64; 3], cells: &Cells, out: &mut [f64]) {
+        // Only bits below `cells()` are ever set.
+        out[0] = 100.0 * cells.len() as f64 / self.cells() as f64;
     }
 
     fn targets(&self) -> Vec<Target> {
@@ -282,7 +273,7 @@ impl Feature for Paint {
             .collect()
     }
 
-    fn markers(&self, marks: &Marks, offset: usize) -> Vec<Marker> {
+    fn markers(&self, cells: &Cells) -> Vec<Marker> {
         self.centres
             .iter()
             .enumerate()
@@ -296,7 +287,7 @@ impl Feature for Paint {
                         corner(1.0, 1.0),
                         corner(-1.0, 1.0),
                     ],
-                    active: is_marked(marks, offset + i),
+                    active: cells.contains(i),
                 }
             })
             .collect()
@@ -345,21 +336,21 @@ mod tests {
             half: [[0.0; 3]; 2],
             grid: None,
         };
-        let mut marks = [0; 4];
-        wall.observe([0.375, 0.25, 0.75], &mut marks, 0);
-        wall.observe([0.5, 0.25, 0.875], &mut marks, 0);
-        assert_eq!(marks, [0; 4], "at the radius is not closer than it");
-        wall.observe([0.375_001, 0.25, 0.75], &mut marks, 3);
-        assert_eq!(marks, [1 << 3, 0, 0, 0], "just inside paints, at its bit");
+        let mut cells = Cells::default();
+        wall.observe([0.375, 0.25, 0.75], &mut cells);
+        wall.observe([0.5, 0.25, 0.875], &mut cells);
+        assert_eq!(cells, Cells([0; 4]), "at the radius is not closer than it");
+        wall.observe([0.375_001, 0.25, 0.75], &mut cells);
+        assert_eq!(cells, Cells([1, 0, 0, 0]), "just inside paints, at its bit");
         // A known distance on the reference wall: 0.1 m in front of a cell.
         let teo = teo_wall();
         let c = teo.centres[9];
-        let mut marks = [0; 4];
-        teo.observe([c[0] - 0.1, c[1], c[2]], &mut marks, 0);
-        assert_eq!(marks, [1 << 9, 0, 0, 0]);
-        let mut marks = [0; 4];
-        teo.observe([c[0] - 0.13, c[1], c[2]], &mut marks, 0);
-        assert_eq!(marks, [0; 4]);
+        let mut cells = Cells::default();
+        teo.observe([c[0] - 0.1, c[1], c[2]], &mut cells);
+        assert_eq!(cells, Cells([1 << 9, 0, 0, 0]));
+        let mut cells = Cells::default();
+        teo.observe([c[0] - 0.13, c[1], c[2]], &mut cells);
+        assert_eq!(cells, Cells([0; 4]));
     }
 
     proptest::proptest! {
@@ -367,9 +358,9 @@ mod tests {
         fn grid_test_equals_testing_every_cell(x in 0.3f64..0.9, y in -1.1f64..0.1, z in 0.0f64..1.3) {
             let wall = teo_wall();
             let brute = Paint { grid: None, ..wall.clone() };
-            let (mut a, mut b) = ([0; 4], [0; 4]);
-            wall.observe([x, y, z], &mut a, 0);
-            brute.observe([x, y, z], &mut b, 0);
+            let (mut a, mut b) = (Cells::default(), Cells::default());
+            wall.observe([x, y, z], &mut a);
+            brute.observe([x, y, z], &mut b);
             proptest::prop_assert_eq!(a, b);
         }
     }
@@ -377,17 +368,32 @@ mod tests {
     #[test]
     fn percentage_steps_by_a_sixteenth_and_sticks() {
         let wall = teo_wall();
-        let mut marks = [0; 4];
+        let mut cells = Cells::default();
         let mut out = [0.0];
         for (i, c) in wall.centres.clone().iter().enumerate() {
-            wall.observe(*c, &mut marks, 0);
-            wall.measure(*c, &marks, 0, &mut out);
+            wall.observe(*c, &mut cells);
+            wall.measure(*c, &cells, &mut out);
             assert!((out[0] - 6.25 * (i + 1) as f64).abs() < 1e-12, "{}", out[0]);
             // Far away again: what is painted stays painted.
-            wall.observe([5.0, 5.0, 5.0], &mut marks, 0);
-            wall.measure([5.0, 5.0, 5.0], &marks, 0, &mut out);
+            wall.observe([5.0, 5.0, 5.0], &mut cells);
+            wall.measure([5.0, 5.0, 5.0], &cells, &mut out);
             assert!((out[0] - 6.25 * (i + 1) as f64).abs() < 1e-12);
         }
+    }
+
+    #[test]
+    fn cells_as_bits() {
+        let mut cells = Cells::default();
+        assert!(cells.is_empty());
+        for i in [0, 63, 64, 255] {
+            cells.insert(i);
+        }
+        assert_eq!(cells, Cells([1 | 1 << 63, 1, 0, 1 << 63]));
+        assert_eq!(cells.len(), 4);
+        assert!(cells.contains(64) && !cells.contains(65));
+        let mut more = cells;
+        more.insert(100);
+        assert!(cells.is_subset(&more) && !more.is_subset(&cells));
     }
 
     #[test]
@@ -404,14 +410,6 @@ mod tests {
         assert!(w(4, 4, 0.2, [0.0; 3], [0.0, 0.0, 1.0]).is_err());
         assert!(w(4, 4, 0.2, [0.0, 0.0, 1.0], [0.0, 0.0, 2.0]).is_err());
         assert!(w(20, 20, 0.2, [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]).is_err());
-    }
-
-    #[test]
-    fn position_in_millimetres() {
-        let f = Position { axes: vec![2, 0] };
-        assert_eq!(f.columns(), ["z_mm", "x_mm"]);
-        let mut out = [0.0; 2];
-        f.measure([0.5, -0.25, 0.125], &[0; 4], 0, &mut out);
-        assert_eq!(out, [125.0, 500.0]);
+        assert!(w(16, 16, 0.2, [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]).is_ok());
     }
 }

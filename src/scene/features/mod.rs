@@ -1,0 +1,222 @@
+//! What the scene measures: object features, each kind in its own module.
+//!
+//! A feature sees the tool point at every executed sample
+//! ([`Feature::observe`]), keeps what it needs of the past in its own small
+//! `Copy` state ([`Feature::State`]: the painted cells as bits, a running
+//! value), and reports its values for a scene state ([`Feature::measure`]).
+//! The scene state holds one [`FeatureState`] per feature, in a fixed-size
+//! array, so it stays `Copy` and executing allocates nothing.
+//!
+//! ## Adding a kind
+//! 1. Write a module here (see [`position`], the smallest) with a spec type
+//!    (its `[[features]]` fields, `#[derive(Deserialize)]` and
+//!    `#[serde(deny_unknown_fields)]`) and a type implementing [`Feature`]
+//!    whose `from_spec` validates them.
+//! 2. Declare it (`pub mod my_kind;`) and add its line to the `features!`
+//!    list at the end of this file, `MyKind => my_kind::MyKind`. The scene
+//!    file then accepts `kind = "my_kind"` (the variant's name in snake
+//!    case), and the [`FeatureSpec`], [`AnyFeature`] and [`FeatureState`]
+//!    enums and their dispatch gain the kind. Nothing else changes: the
+//!    scene, the execution kernel and the search see only these enums.
+//!
+//! Dispatch is a `match` over the registered kinds, so the per-sample path
+//! has no vtable call and no allocation.
+
+use serde::Deserialize;
+use serde::de::DeserializeOwned;
+
+pub mod paint;
+pub mod position;
+
+pub use paint::{Cells, Paint};
+pub use position::Position;
+
+/// A reachability target for `cgda scene check`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Target {
+    /// What it is, e.g. `cell (row 0, column 3)`.
+    pub name: String,
+    /// Where, metres, world frame.
+    pub point: [f64; 3],
+    /// How close the tool point must get, metres.
+    pub tolerance: f64,
+}
+
+/// A shape of a feature worth drawing in a scene view.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Marker {
+    /// Corners of the shape (a wall cell), metres, world frame.
+    pub corners: [[f64; 3]; 4],
+    /// Whether it is set (a painted cell).
+    pub active: bool,
+}
+
+/// An object feature measured from the tool point: one kind.
+pub trait Feature: Sized + Send + Sync + std::fmt::Debug {
+    /// Its `[[features]]` table, less `kind`.
+    type Spec: DeserializeOwned;
+    /// What it remembers of the samples seen; `Default` is the state
+    /// before any sample.
+    type State: Copy + Default + PartialEq + std::fmt::Debug + Send + Sync;
+    /// The feature a spec describes.
+    ///
+    /// # Errors
+    /// A message saying which field is wrong and why; the scene prefixes
+    /// the file and `features[i]`.
+    fn from_spec(spec: Self::Spec) -> Result<Self, String>;
+    /// Column names, with units (`x_mm`, `painted_pct`).
+    fn columns(&self) -> Vec<String>;
+    /// Sees the tool point at one sample. Called for every sample the
+    /// search executes: keep it cheap and allocation-free.
+    fn observe(&self, _point: [f64; 3], _state: &mut Self::State) {}
+    /// Writes one value per column for a state (its last tool point and
+    /// this feature's state) into `out`.
+    fn measure(&self, point: [f64; 3], state: &Self::State, out: &mut [f64]);
+    /// The step between the values this feature can take, per column, if
+    /// it is quantized (a 16-cell wall: 6.25 %); `None` if continuous.
+    fn quantum(&self) -> Option<f64> {
+        None
+    }
+    /// Targets the robot must be able to reach for the task.
+    fn targets(&self) -> Vec<Target> {
+        Vec::new()
+    }
+    /// Shapes to draw in a scene view.
+    fn markers(&self, _state: &Self::State) -> Vec<Marker> {
+        Vec::new()
+    }
+}
+
+/// Registers the feature kinds: `Variant => path::Type` per kind (an
+/// attribute such as `#[cfg(test)]` may precede a line). Generates the
+/// spec, feature and state enums and their dispatch by `match`.
+macro_rules! features {
+    ($($(#[$attr:meta])* $kind:ident => $ty:ty),+ $(,)?) => {
+        /// A `[[features]]` table: its `kind` picks the variant.
+        #[derive(Debug, Deserialize)]
+        #[serde(tag = "kind", rename_all = "snake_case")]
+        pub enum FeatureSpec {
+            $(
+                $(#[$attr])*
+                #[doc = concat!("The spec of [`", stringify!($ty), "`].")]
+                $kind(<$ty as Feature>::Spec),
+            )+
+        }
+
+        /// A feature of any registered kind.
+        #[derive(Debug, Clone)]
+        pub enum AnyFeature {
+            $(
+                $(#[$attr])*
+                #[doc = concat!("A [`", stringify!($ty), "`].")]
+                $kind($ty),
+            )+
+        }
+
+        /// The state of a feature of any registered kind.
+        #[derive(Debug, Clone, Copy, Default, PartialEq)]
+        pub enum FeatureState {
+            /// A slot no feature uses.
+            #[default]
+            Unused,
+            $(
+                $(#[$attr])*
+                #[doc = concat!("The state of a [`", stringify!($ty), "`].")]
+                $kind(<$ty as Feature>::State),
+            )+
+        }
+
+        impl AnyFeature {
+            /// The feature a spec describes.
+            ///
+            /// # Errors
+            /// The kind's message for an invalid spec.
+            pub fn from_spec(spec: FeatureSpec) -> Result<Self, String> {
+                match spec {
+                    $($(#[$attr])* FeatureSpec::$kind(s) => <$ty>::from_spec(s).map(Self::$kind),)+
+                }
+            }
+
+            /// Its state before any sample.
+            #[must_use]
+            pub fn initial_state(&self) -> FeatureState {
+                match self {
+                    $($(#[$attr])* Self::$kind(_) => FeatureState::$kind(Default::default()),)+
+                }
+            }
+
+            /// See [`Feature::columns`].
+            #[must_use]
+            pub fn columns(&self) -> Vec<String> {
+                match self {
+                    $($(#[$attr])* Self::$kind(f) => f.columns(),)+
+                }
+            }
+
+            /// See [`Feature::observe`].
+            ///
+            /// # Panics
+            /// If `state` belongs to another kind (a state from another
+            /// scene).
+            #[inline]
+            pub fn observe(&self, point: [f64; 3], state: &mut FeatureState) {
+                match (self, state) {
+                    $($(#[$attr])* (Self::$kind(f), FeatureState::$kind(s)) => f.observe(point, s),)+
+                    (f, s) => mismatch(f, s),
+                }
+            }
+
+            /// See [`Feature::measure`].
+            ///
+            /// # Panics
+            /// As [`AnyFeature::observe`].
+            pub fn measure(&self, point: [f64; 3], state: &FeatureState, out: &mut [f64]) {
+                match (self, state) {
+                    $($(#[$attr])* (Self::$kind(f), FeatureState::$kind(s)) => f.measure(point, s, out),)+
+                    (f, s) => mismatch(f, s),
+                }
+            }
+
+            /// See [`Feature::quantum`].
+            #[must_use]
+            pub fn quantum(&self) -> Option<f64> {
+                match self {
+                    $($(#[$attr])* Self::$kind(f) => f.quantum(),)+
+                }
+            }
+
+            /// See [`Feature::targets`].
+            #[must_use]
+            pub fn targets(&self) -> Vec<Target> {
+                match self {
+                    $($(#[$attr])* Self::$kind(f) => f.targets(),)+
+                }
+            }
+
+            /// See [`Feature::markers`].
+            ///
+            /// # Panics
+            /// As [`AnyFeature::observe`].
+            #[must_use]
+            pub fn markers(&self, state: &FeatureState) -> Vec<Marker> {
+                match (self, state) {
+                    $($(#[$attr])* (Self::$kind(f), FeatureState::$kind(s)) => f.markers(s),)+
+                    (f, s) => mismatch(f, s),
+                }
+            }
+        }
+    };
+}
+
+features! {
+    Position => position::Position,
+    Paint => paint::Paint,
+}
+
+/// A state given to a feature of another kind: the state was not made by
+/// this scene. Out of line, so the hot path keeps only a branch.
+#[cold]
+#[inline(never)]
+fn mismatch(feature: &AnyFeature, state: &FeatureState) -> ! {
+    panic!("feature state {state:?} does not belong to {feature:?}: a state of another scene?")
+}
