@@ -21,12 +21,16 @@
 //!
 //! Dispatch is a `match` over the registered kinds, so the per-sample path
 //! has no vtable call and no allocation.
+//!
+//! The test module adds a test-only kind, `tally`, the same way.
 
 use serde::Deserialize;
 use serde::de::DeserializeOwned;
 
 pub mod paint;
 pub mod position;
+#[cfg(test)]
+mod tests;
 
 pub use paint::{Cells, Paint};
 pub use position::Position;
@@ -211,6 +215,7 @@ macro_rules! features {
 features! {
     Position => position::Position,
     Paint => paint::Paint,
+    #[cfg(test)] Tally => tests::tally::Tally,
 }
 
 /// A state given to a feature of another kind: the state was not made by
