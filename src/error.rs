@@ -328,7 +328,7 @@ pub enum Error {
 
     /// A search tree is larger than the node budget.
     #[error(
-        "the search tree has {nodes} nodes per point ({primitives} primitives to depth {depth}), over the budget of {max_nodes}; at the measured rate that is about {seconds:.0} s per point. Lower --depth, use fewer primitives, or raise --max-nodes"
+        "the search tree has {nodes} nodes per point ({primitives} primitives to depth {depth}), over the budget of {max_nodes}; at the measured rate that is about {seconds:.0} s per point; lower the depth, use fewer primitives, or raise the node budget"
     )]
     BudgetExceeded {
         /// Σ n^k for k = 1..d.
@@ -358,6 +358,15 @@ pub enum Error {
         met: usize,
     },
 
+    /// A parameter of a library call is out of its valid range.
+    #[error("{field}: {message}")]
+    InvalidParameter {
+        /// Which parameter.
+        field: Field,
+        /// What was expected and what was given; names no command-line flag.
+        message: String,
+    },
+
     /// A user-supplied value is out of its valid range.
     #[error("{name}: {message}")]
     InvalidValue {
@@ -366,6 +375,113 @@ pub enum Error {
         /// What was expected.
         message: String,
     },
+}
+
+/// A user parameter of the library, as named in [`Error::InvalidParameter`].
+///
+/// Its [`Display`](std::fmt::Display) gives the name in plain words; a
+/// front end maps each variant to its own spelling (a command-line flag, a
+/// keyword argument).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum Field {
+    /// The search's acceptance threshold ε.
+    Epsilon,
+    /// The search's maximum depth d.
+    Depth,
+    /// The number of points K the reference is cut into.
+    Points,
+    /// The search's node budget per point.
+    MaxNodes,
+    /// The search's time limit per point.
+    TimeLimit,
+    /// The number of worker threads.
+    Threads,
+    /// The search engine.
+    Engine,
+    /// The actions a search chooses from (a library's primitives).
+    Actions,
+    /// The primitive duration τ.
+    Tau,
+    /// The primitive discrepancy threshold ξ.
+    Xi,
+    /// The wanted number of primitives.
+    Count,
+    /// The generalization's temporal interval.
+    Interval,
+    /// The number of samples of a generalized trajectory.
+    Samples,
+    /// The duration of a guided trajectory.
+    Duration,
+    /// A sample rate.
+    Rate,
+    /// The number of synthetic repetitions.
+    Repetitions,
+    /// The noise of synthetic demonstrations.
+    Noise,
+    /// A primitive sequence.
+    Sequence,
+    /// Column names.
+    Names,
+    /// The tip link of a chain.
+    Tip,
+    /// A set of joints.
+    Joints,
+}
+
+impl Field {
+    /// Every field, in declaration order.
+    pub const ALL: &'static [Self] = &[
+        Self::Epsilon,
+        Self::Depth,
+        Self::Points,
+        Self::MaxNodes,
+        Self::TimeLimit,
+        Self::Threads,
+        Self::Engine,
+        Self::Actions,
+        Self::Tau,
+        Self::Xi,
+        Self::Count,
+        Self::Interval,
+        Self::Samples,
+        Self::Duration,
+        Self::Rate,
+        Self::Repetitions,
+        Self::Noise,
+        Self::Sequence,
+        Self::Names,
+        Self::Tip,
+        Self::Joints,
+    ];
+}
+
+impl std::fmt::Display for Field {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Epsilon => "epsilon (ε)",
+            Self::Depth => "depth (d)",
+            Self::Points => "number of points (K)",
+            Self::MaxNodes => "node budget",
+            Self::TimeLimit => "time limit",
+            Self::Threads => "number of threads",
+            Self::Engine => "search engine",
+            Self::Actions => "actions (primitives)",
+            Self::Tau => "primitive duration (τ)",
+            Self::Xi => "discrepancy threshold (ξ)",
+            Self::Count => "number of primitives",
+            Self::Interval => "temporal interval",
+            Self::Samples => "number of samples",
+            Self::Duration => "duration",
+            Self::Rate => "sample rate",
+            Self::Repetitions => "number of repetitions",
+            Self::Noise => "noise",
+            Self::Sequence => "primitive sequence",
+            Self::Names => "column names",
+            Self::Tip => "tip link",
+            Self::Joints => "joints",
+        })
+    }
 }
 
 impl Error {

@@ -74,7 +74,7 @@ fn main() -> ExitCode {
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", cli::report(&e));
             // Every library error is bad input (exit 2, like clap's usage
             // errors); the library has no other kind.
             ExitCode::from(2)

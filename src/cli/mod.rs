@@ -1,4 +1,5 @@
-//! The subcommands, one module each.
+//! The subcommands, one module each, and the wording of library errors on
+//! the command line.
 
 pub(crate) mod demo;
 pub(crate) mod generalize;
@@ -6,3 +7,117 @@ pub(crate) mod primitives;
 pub(crate) mod robot;
 pub(crate) mod scene;
 pub(crate) mod search;
+
+use cgda::error::{Error, Field};
+
+/// The flag that sets `field`, for messages.
+pub(crate) fn flag(field: Field) -> &'static str {
+    match field {
+        Field::Epsilon => "--epsilon",
+        Field::Depth => "--depth",
+        Field::Points => "--points",
+        Field::MaxNodes => "--max-nodes",
+        Field::TimeLimit => "--time-limit",
+        Field::Threads => "--threads",
+        Field::Engine => "--engine",
+        Field::Actions => "--library",
+        Field::Tau => "--tau",
+        Field::Xi => "--xi",
+        Field::Count => "--count",
+        Field::Interval => "--interval",
+        Field::Samples => "--samples",
+        Field::Duration => "--duration",
+        Field::Rate => "--rate",
+        Field::Repetitions => "--repetitions",
+        Field::Noise => "--noise-mm",
+        Field::Sequence => "--sequence",
+        Field::Names => "--names",
+        Field::Tip => "--tip",
+        Field::Joints => "--joints",
+        // `Field` is non-exhaustive; a new field needs its flag above (the
+        // test below fails until then).
+        _ => "an option",
+    }
+}
+
+/// A library error in the command line's words: parameters by their flag.
+pub(crate) fn describe(error: &Error) -> String {
+    match error {
+        Error::InvalidParameter { field, message } => format!("{}: {message}", flag(*field)),
+        Error::BudgetExceeded { .. } => {
+            format!("{error} (--depth sets the depth, --max-nodes the budget)")
+        }
+        _ => error.to_string(),
+    }
+}
+
+/// An error chain as `{:#}` prints it, with the library's errors in the
+/// command line's words.
+pub(crate) fn report(error: &anyhow::Error) -> String {
+    error
+        .chain()
+        .map(|cause| {
+            cause
+                .downcast_ref::<Error>()
+                .map_or_else(|| cause.to_string(), describe)
+        })
+        .collect::<Vec<_>>()
+        .join(": ")
+}
+
+#[cfg(test)]
+mod tests {
+    use clap::CommandFactory;
+
+    use super::*;
+
+    /// Every long flag of every subcommand.
+    fn flags(command: &clap::Command, out: &mut Vec<String>) {
+        out.extend(
+            command
+                .get_arguments()
+                .filter_map(|a| a.get_long().map(|l| format!("--{l}"))),
+        );
+        for sub in command.get_subcommands() {
+            flags(sub, out);
+        }
+    }
+
+    #[test]
+    fn every_field_maps_to_a_flag_the_cli_has() {
+        let mut all = Vec::new();
+        flags(&crate::Cli::command(), &mut all);
+        for &field in Field::ALL {
+            let flag = flag(field);
+            assert!(all.iter().any(|f| f == flag), "{field:?} → {flag}");
+        }
+    }
+
+    #[test]
+    fn parameters_are_named_by_their_flag() {
+        let e = Error::InvalidParameter {
+            field: Field::Epsilon,
+            message: "must be positive, got 0".into(),
+        };
+        assert_eq!(e.to_string(), "epsilon (ε): must be positive, got 0");
+        assert_eq!(describe(&e), "--epsilon: must be positive, got 0");
+        let chained = anyhow::Error::from(e).context("searching");
+        assert_eq!(
+            report(&chained),
+            "searching: --epsilon: must be positive, got 0"
+        );
+        let e = Error::BudgetExceeded {
+            nodes: 11_110,
+            primitives: 10,
+            depth: 4,
+            max_nodes: 1000,
+            seconds: 1.0,
+        };
+        assert!(!e.to_string().contains("--"), "{e}");
+        let text = describe(&e);
+        assert!(
+            text.contains("--depth") && text.contains("--max-nodes"),
+            "{text}"
+        );
+    }
+}

@@ -56,7 +56,7 @@ use rayon::prelude::*;
 pub use scene_problem::{ScenePoints, SceneProblem, points_from_reference, replay};
 pub use solution::{PointResult, Run, Solution, Stats, figure};
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Field, Result};
 
 /// A search problem: states, a number of actions, and a cost.
 pub trait Problem: Sync {
@@ -509,7 +509,7 @@ fn combine(walks: Vec<Walk>) -> Walk {
 /// infeasible when replayed).
 ///
 /// # Errors
-/// [`Error::InvalidValue`] for ε ≤ 0, d = 0 or no actions;
+/// [`Error::InvalidParameter`] for ε ≤ 0, d = 0 or no actions;
 /// [`Error::BudgetExceeded`] when a point's tree exceeds the node budget
 /// (before searching); [`Error::Interrupted`] when `stop` is set.
 pub fn search<P: Problem>(
@@ -519,22 +519,22 @@ pub fn search<P: Problem>(
     stop: &AtomicBool,
 ) -> Result<Outcome> {
     if !(options.epsilon.is_finite() && options.epsilon > 0.0) {
-        return Err(Error::InvalidValue {
-            name: "--epsilon".into(),
+        return Err(Error::InvalidParameter {
+            field: Field::Epsilon,
             message: format!("must be positive, got {}", options.epsilon),
         });
     }
     if options.depth == 0 || options.depth > MAX_DEPTH {
-        return Err(Error::InvalidValue {
-            name: "--depth".into(),
+        return Err(Error::InvalidParameter {
+            field: Field::Depth,
             message: format!("must be between 1 and {MAX_DEPTH}, got {}", options.depth),
         });
     }
     let n = problem.actions();
     if n == 0 {
-        return Err(Error::InvalidValue {
-            name: "library".into(),
-            message: "has no primitives to search with".into(),
+        return Err(Error::InvalidParameter {
+            field: Field::Actions,
+            message: "there are none to search with".into(),
         });
     }
     let size = tree_size(n, options.depth);

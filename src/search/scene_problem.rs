@@ -5,7 +5,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::Outcome;
 use super::Problem;
-use crate::error::{Error, Result};
+use crate::error::{Error, Field, Result};
 use crate::execute::{Execution, Motions, Scratch, execute, step};
 use crate::scene::{Scene, State};
 use crate::series::TimeSeries;
@@ -31,7 +31,7 @@ pub struct ScenePoints {
 ///
 /// # Errors
 /// [`Error::ColumnMismatch`] when the reference lacks a scene feature,
-/// [`Error::InvalidValue`] for K = 0.
+/// [`Error::InvalidParameter`] for K = 0.
 pub fn points_from_reference(
     reference: &TimeSeries,
     columns: &[String],
@@ -53,8 +53,8 @@ pub fn points_from_reference(
     let (t0, t_end) = (times[0], times[times.len() - 1]);
     let k = points.unwrap_or_else(|| ((t_end).round() as usize).max(1));
     if k == 0 {
-        return Err(Error::InvalidValue {
-            name: "--points".into(),
+        return Err(Error::InvalidParameter {
+            field: Field::Points,
             message: "must be at least 1".into(),
         });
     }

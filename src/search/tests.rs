@@ -175,7 +175,7 @@ fn bad_parameters_and_budget() {
         matches!(e, Error::BudgetExceeded { nodes: 11_110, .. }),
         "{e}"
     );
-    assert!(e.to_string().contains("--max-nodes"));
+    assert!(e.to_string().contains("raise the node budget"), "{e}");
     let empty = Sum {
         values: vec![],
         limit: 1.0,
