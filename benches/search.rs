@@ -14,7 +14,7 @@ use cgda::generalize::generalize;
 use cgda::guide::{SimulateOptions, simulate};
 use cgda::primitives::{library, segment, xi_for_count};
 use cgda::scene::Scene;
-use cgda::search::{self, Engine, Options, ScenePoints, SceneProblem, Silent};
+use cgda::search::{self, Options, ScenePoints, SceneProblem, Silent};
 
 fn paint() -> (Scene, Motions, ScenePoints) {
     let scene = Scene::load("teo-paint").unwrap();
@@ -48,7 +48,7 @@ fn solve(
     scene: &Scene,
     motions: &Motions,
     points: &ScenePoints,
-    engine: Engine,
+    engine: &str,
     depth: usize,
     epsilon: f64,
 ) -> (search::Outcome, u64) {
@@ -56,24 +56,25 @@ fn solve(
     let options = Options {
         epsilon,
         depth,
-        engine,
         ..Options::default()
     };
-    let out = search::search(&problem, &options, &Silent, &AtomicBool::new(false)).unwrap();
-    (out, problem.fk_samples())
+    let out =
+        search::search_named(engine, &problem, &options, &Silent, &AtomicBool::new(false)).unwrap();
+    let samples = out.work.samples;
+    (out, samples)
 }
 
 fn bench(c: &mut Criterion) {
     let (scene, motions, points) = paint();
     let run = |engine, depth, epsilon| solve(&scene, &motions, &points, engine, depth, epsilon);
-    let (reference, _) = run(Engine::Naive, 3, 0.1);
+    let (reference, _) = run("naive", 3, 0.1);
     assert_eq!(reference.steps.iter().filter(|s| s.met).count(), 16);
     let mut group = c.benchmark_group("sics_paint_16pts_15prims_d3");
     group.sample_size(20);
     for (name, engine, threads) in [
-        ("naive_1t", Engine::Naive, 1),
-        ("incremental_1t", Engine::Incremental, 1),
-        ("incremental_2t", Engine::Incremental, 2),
+        ("naive_1t", "naive", 1),
+        ("incremental_1t", "incremental", 1),
+        ("incremental_2t", "incremental", 2),
     ] {
         let p = pool(threads);
         assert_eq!(
@@ -104,12 +105,12 @@ fn bench(c: &mut Criterion) {
     let run = |engine, depth, epsilon| solve(&scene, &motions, &points, engine, depth, epsilon);
     let mut group = c.benchmark_group("sics_paint_full_tree_d3");
     group.sample_size(10);
-    let (_, samples) = pool(1).install(|| run(Engine::Incremental, 3, 1e-9));
+    let (_, samples) = pool(1).install(|| run("incremental", 3, 1e-9));
     group.throughput(Throughput::Elements(samples));
     for threads in [1, 2] {
         let p = pool(threads);
         group.bench_function(format!("incremental_{threads}t_fk_samples"), |b| {
-            b.iter(|| p.install(|| run(Engine::Incremental, 3, 1e-9)));
+            b.iter(|| p.install(|| run("incremental", 3, 1e-9)));
         });
     }
     group.finish();

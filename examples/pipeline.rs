@@ -10,7 +10,7 @@ use cgda::execute::{Motions, execute};
 use cgda::guide::{SimulateOptions, simulate};
 use cgda::primitives::{library, segment, xi_for_count};
 use cgda::scene::Scene;
-use cgda::search::{self, Options, SceneProblem, Silent};
+use cgda::search::{self, Incremental, Options, SceneProblem, Silent};
 use cgda::{demos, generalize};
 
 fn main() -> Result<(), cgda::Error> {
@@ -39,7 +39,8 @@ fn main() -> Result<(), cgda::Error> {
         depth: 3,
         ..Options::default()
     };
-    let outcome = search::search(&problem, &options, &Silent, &AtomicBool::new(false))?;
+    let stop = AtomicBool::new(false);
+    let outcome = search::search(&Incremental, &problem, &options, &Silent, &stop)?;
 
     // 4. Execute the sequence found and report.
     let run = execute(&scene, &motions, &outcome.sequence)?;

@@ -28,7 +28,7 @@ use crate::guide::{Guided, SimulateOptions, simulate};
 use crate::plot::{Figure, Panel, Series, Style};
 use crate::primitives::{self, Library, Segments};
 use crate::scene::Scene;
-use crate::search::{self, Options, Run, ScenePoints, SceneProblem, Silent};
+use crate::search::{self, Incremental, Options, Run, ScenePoints, SceneProblem, Silent};
 use crate::series::TimeSeries;
 
 /// The short segment length of the grid, seconds.
@@ -179,7 +179,13 @@ fn search_run(task: Task, data: &TaskData, library: &Library, depth: usize) -> R
         ..Options::default()
     };
     let started = Instant::now();
-    let outcome = search::search(&problem, &options, &Silent, &AtomicBool::new(false))?;
+    let outcome = search::search(
+        &Incremental,
+        &problem,
+        &options,
+        &Silent,
+        &AtomicBool::new(false),
+    )?;
     let seconds = started.elapsed().as_secs_f64();
     let (execution, achieved) = search::replay(&data.scene, &motions, &outcome)?;
     let costs: Vec<f64> = outcome

@@ -367,6 +367,15 @@ pub enum Error {
         message: String,
     },
 
+    /// No search engine has this name.
+    #[error("no search engine `{name}`; available: {available}")]
+    UnknownEngine {
+        /// The requested name.
+        name: String,
+        /// The registered engines' names, comma-separated.
+        available: String,
+    },
+
     /// A user-supplied value is out of its valid range.
     #[error("{name}: {message}")]
     InvalidValue {

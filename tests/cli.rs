@@ -378,7 +378,9 @@ mod embedded_tasks {
     use cgda::guide::{SimulateOptions, simulate};
     use cgda::primitives::{library, segment, xi_for_count};
     use cgda::scene::Scene;
-    use cgda::search::{self, Engine, Options, Outcome, ScenePoints, SceneProblem, Silent};
+    use cgda::search::{
+        self, Incremental, Naive, Options, Outcome, ScenePoints, SceneProblem, Silent, Strategy,
+    };
 
     struct Task {
         scene: Scene,
@@ -427,15 +429,20 @@ mod embedded_tasks {
         .unwrap()
     }
 
-    fn solve(t: &Task, m: &Motions, epsilon: f64, depth: usize, engine: Engine) -> Outcome {
+    fn solve<S: Strategy>(
+        t: &Task,
+        m: &Motions,
+        epsilon: f64,
+        depth: usize,
+        engine: &S,
+    ) -> Outcome {
         let problem = SceneProblem::new(&t.scene, m, &t.points);
         let options = Options {
             epsilon,
             depth,
-            engine,
             ..Options::default()
         };
-        search::search(&problem, &options, &Silent, &AtomicBool::new(false)).unwrap()
+        search::search(engine, &problem, &options, &Silent, &AtomicBool::new(false)).unwrap()
     }
 
     #[test]
@@ -443,7 +450,7 @@ mod embedded_tasks {
         let t = task("teo-paint");
         assert_eq!(t.points.values.len(), 16);
         let m = motions(&t.scene, 15);
-        let out = solve(&t, &m, 0.1, 3, Engine::Incremental);
+        let out = solve(&t, &m, 0.1, 3, &Incremental);
         let met = out.steps.iter().filter(|s| s.met).count();
         assert_eq!(
             met,
@@ -453,7 +460,7 @@ mod embedded_tasks {
         );
         assert!(out.steps.iter().all(|s| s.cost.unwrap() < 0.1));
         // The engines agree on the whole search, sequence and costs.
-        let naive = solve(&t, &m, 0.1, 3, Engine::Naive);
+        let naive = solve(&t, &m, 0.1, 3, &Naive);
         assert_eq!(naive, out);
     }
 
@@ -461,7 +468,7 @@ mod embedded_tasks {
     fn clean_meets_all_points_with_20_primitives_at_depth_4() {
         let t = task("teo-clean");
         let m = motions(&t.scene, 20);
-        let out = solve(&t, &m, 20.0, 4, Engine::Incremental);
+        let out = solve(&t, &m, 20.0, 4, &Incremental);
         let costs: Vec<f64> = out.steps.iter().map(|s| s.cost.unwrap()).collect();
         assert!(costs.iter().all(|c| *c < 20.0), "{costs:?}");
     }
@@ -475,12 +482,12 @@ mod embedded_tasks {
                 .num_threads(threads)
                 .build()
                 .unwrap()
-                .install(|| solve(&t, &m, 20.0, 3, Engine::Incremental))
+                .install(|| solve(&t, &m, 20.0, 3, &Incremental))
         };
         let one = run(1);
         assert_eq!(one, run(2));
         assert_eq!(one, run(3));
-        assert_eq!(one, solve(&t, &m, 20.0, 3, Engine::Naive));
+        assert_eq!(one, solve(&t, &m, 20.0, 3, &Naive));
     }
 }
 

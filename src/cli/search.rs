@@ -7,23 +7,25 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
-use clap::{Args, ValueEnum};
+use clap::Args;
+use clap::builder::{PossibleValue, PossibleValuesParser};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use cgda::execute;
 use cgda::output::write_atomic;
 use cgda::scene::Scene;
-use cgda::search::{self, Engine, Observer, ScenePoints, SceneProblem, Solution, Stats, Step};
+use cgda::search::{self, Observer, ScenePoints, SceneProblem, Solution, Stats, Step};
 use cgda::series::{self, TimeSeries};
 
 use super::scene::bind;
 
-#[derive(Clone, Copy, ValueEnum)]
-pub(crate) enum EngineArg {
-    /// Stored state after P, depth-first stacks, parallel subtrees.
-    Incremental,
-    /// Re-execute P+C from the start for every node (the paper, literally).
-    Naive,
+/// The registered engines, for `--engine`: names and summaries.
+fn engines() -> PossibleValuesParser {
+    PossibleValuesParser::new(
+        search::ENGINES
+            .iter()
+            .map(|e| PossibleValue::new(e.name).help(e.summary)),
+    )
 }
 
 /// Find primitive sequences whose effects follow a reference (SICS).
@@ -62,8 +64,8 @@ pub(crate) struct SearchArgs {
     #[arg(long)]
     depth: usize,
     /// Search engine.
-    #[arg(long, value_enum, default_value = "incremental")]
-    engine: EngineArg,
+    #[arg(long, value_parser = engines(), default_value = search::DEFAULT_ENGINE)]
+    engine: String,
     /// Worker threads [default: all cores]; results do not depend on it.
     #[arg(long)]
     threads: Option<usize>,
@@ -173,10 +175,6 @@ pub(crate) fn run(args: &SearchArgs) -> Result<i32> {
     let options = search::Options {
         epsilon: args.epsilon,
         depth: args.depth,
-        engine: match args.engine {
-            EngineArg::Incremental => Engine::Incremental,
-            EngineArg::Naive => Engine::Naive,
-        },
         max_nodes: args.max_nodes,
         time_limit: match args.time_limit {
             Some(s) if s.is_finite() && s > 0.0 => Some(Duration::from_secs_f64(s)),
@@ -193,24 +191,22 @@ pub(crate) fn run(args: &SearchArgs) -> Result<i32> {
     let progress = Progress::new(points.times.len(), args.quiet);
     let stop = interrupt_flag();
     let started = Instant::now();
-    let outcome = pool.install(|| search::search(&problem, &options, &progress, &stop));
+    let outcome =
+        pool.install(|| search::search_named(&args.engine, &problem, &options, &progress, &stop));
     progress.bar.finish_and_clear();
     let outcome = outcome?;
     let seconds = started.elapsed().as_secs_f64();
 
     let (run, achieved) = search::replay(&scene, &motions, &outcome)?;
-    let nodes: u64 = outcome.steps.iter().map(|s| s.nodes).sum();
+    let work = outcome.work;
     let stats = Stats {
-        nodes,
-        primitives_executed: problem.primitives_executed(),
-        fk_samples: problem.fk_samples(),
+        nodes: work.nodes,
+        primitives_executed: work.applied,
+        fk_samples: work.samples,
         seconds,
-        engine: match options.engine {
-            Engine::Naive => "naive".into(),
-            Engine::Incremental => "incremental".into(),
-        },
+        engine: work.engine.into(),
         threads,
-        nodes_per_second: nodes as f64 / seconds.max(1e-9),
+        nodes_per_second: work.nodes as f64 / seconds.max(1e-9),
     };
     let parameters = serde_json::json!({
         "scene": args.scene,

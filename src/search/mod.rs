@@ -16,15 +16,24 @@
 //! Nothing is pruned by cost: a longer sequence can cost less, because the
 //! actions live in joint space and the costs in feature space.
 //!
+//! ## Strategies
+//! The per-point loop is shared: [`search`] walks the targets in order,
+//! hands each one to a [`Strategy`] as a [`Point`] (the state after P, P
+//! itself, the options), appends the actions it chose and tells the
+//! [`Observer`]. A strategy searches one point. The registered ones are
+//! listed in [`ENGINES`] and run by name with [`search_named`]; adding one
+//! is a file beside this one and a line in the `engines!` registration.
+//!
 //! ## Engines
-//! - [`Engine::Naive`] does what Algorithm 1 says: every node resets the
-//!   problem and re-executes all of P+C from the start. It is the reference.
-//! - [`Engine::Incremental`] starts each point from the stored state after
-//!   P and walks each depth's tree depth-first with a stack of states, so a
-//!   node costs one action (plus, once per subtree, its shallower prefixes).
-//!   From depth 2 on it splits a level into subtrees evaluated in parallel
-//!   with rayon; the subtrees' results are combined in lexicographic order,
-//!   so the outcome does not depend on the thread count or timing.
+//! - [`Naive`] does what Algorithm 1 says: every node resets the problem
+//!   and re-executes all of P+C from the start. It is the reference.
+//! - [`Incremental`] (the default) starts each point from the stored state
+//!   after P and walks each depth's tree depth-first with a stack of
+//!   states, so a node costs one action (plus, once per subtree, its
+//!   shallower prefixes). From depth 2 on it splits a level into subtrees
+//!   evaluated in parallel with rayon; the subtrees' results are combined
+//!   in lexicographic order, so the outcome does not depend on the thread
+//!   count or timing.
 //!
 //! Both call the same [`Problem::apply`], so they give the same sequences
 //! and the same costs to the bit.
@@ -34,6 +43,11 @@
 //!   to the accepted one in lexicographic order: what the sequential
 //!   algorithm executes. Extensions of infeasible prefixes are not counted.
 //!   Work done in parallel past the accepted node is not counted.
+//! - "Actions applied" ([`Work::applied`]) counts every call of
+//!   [`Problem::apply`]: all threads, work past the accepted node, the
+//!   naive engine's replays of P, and the appending of each point's chosen
+//!   actions. Each walk counts its own calls and the counts are summed, so
+//!   nothing is shared between threads.
 //! - An infeasible prefix found at one depth prunes its extensions at every
 //!   greater depth.
 //!
@@ -46,12 +60,11 @@
 //!   RO-MAN 2014.
 
 mod scene_problem;
+mod sics;
 mod solution;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
-
-use rayon::prelude::*;
 
 pub use scene_problem::{ScenePoints, SceneProblem, points_from_reference, replay};
 pub use solution::{PointResult, Run, Solution, Stats, figure};
@@ -81,27 +94,22 @@ pub trait Problem: Sync {
     fn cost(&self, state: &Self::State, target: usize, scratch: &mut Self::Scratch) -> f64;
     /// How many targets there are.
     fn targets(&self) -> usize;
+    /// Samples (e.g. forward-kinematics evaluations) one [`apply`] costs,
+    /// for [`Work::samples`]; 1 unless the problem says otherwise.
+    ///
+    /// [`apply`]: Problem::apply
+    fn samples_per_action(&self) -> u64 {
+        1
+    }
 }
 
-/// Which engine walks the tree.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Engine {
-    /// Re-execute P+C from the start for every node (the paper, literally).
-    Naive,
-    /// Stored state after P, depth-first stacks, parallel subtrees.
-    #[default]
-    Incremental,
-}
-
-/// Search parameters.
+/// Search parameters, shared by every engine.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Options {
     /// Acceptance threshold ε: a cost below it meets the point.
     pub epsilon: f64,
     /// Maximum depth d.
     pub depth: usize,
-    /// The engine.
-    pub engine: Engine,
     /// Refuse a point whose tree has more nodes than this.
     pub max_nodes: u64,
     /// Stop a point's search after this long and take the best seen.
@@ -113,7 +121,6 @@ impl Default for Options {
         Self {
             epsilon: 1.0,
             depth: 3,
-            engine: Engine::Incremental,
             max_nodes: 50_000_000,
             time_limit: None,
         }
@@ -135,13 +142,37 @@ pub struct Step {
     pub time_limited: bool,
 }
 
+/// What a search cost, counted by the engine (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Work {
+    /// The engine's name ([`Strategy::NAME`]).
+    pub engine: &'static str,
+    /// Nodes evaluated, all points: the sum of the steps' nodes.
+    pub nodes: u64,
+    /// Actions applied: every call of [`Problem::apply`].
+    pub applied: u64,
+    /// `applied` × [`Problem::samples_per_action`].
+    pub samples: u64,
+}
+
 /// The outcome of a whole search.
-#[derive(Debug, Clone, PartialEq)]
+///
+/// Two outcomes are equal when they chose the same steps: the [`Work`]
+/// differs between engines and thread counts and is not compared.
+#[derive(Debug, Clone)]
 pub struct Outcome {
     /// One entry per target, in order.
     pub steps: Vec<Step>,
     /// The full sequence, all steps' actions in order.
     pub sequence: Vec<usize>,
+    /// What the search cost.
+    pub work: Work,
+}
+
+impl PartialEq for Outcome {
+    fn eq(&self, other: &Self) -> bool {
+        self.steps == other.steps && self.sequence == other.sequence
+    }
 }
 
 /// Watches a search: progress bars, logs. Every method has a no-op default.
@@ -185,324 +216,154 @@ pub enum Stop {
 /// The deepest search supported (sequences are kept in fixed arrays).
 pub const MAX_DEPTH: usize = 16;
 
-/// A node's actions without allocation.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-struct Seq {
-    ids: [u32; MAX_DEPTH],
-    len: usize,
-}
+/// A search engine: searches one point from the state after the sequence
+/// chosen so far. [`search`] runs it over every point.
+pub trait Strategy: Default + Send + Sync {
+    /// Its name, as given to [`search_named`] and reported in [`Work`].
+    const NAME: &'static str;
+    /// One line on what it does.
+    const SUMMARY: &'static str;
 
-impl Seq {
-    fn of(c: &[usize]) -> Self {
-        let mut ids = [0; MAX_DEPTH];
-        for (d, s) in ids.iter_mut().zip(c) {
-            *d = *s as u32;
-        }
-        Self { ids, len: c.len() }
-    }
+    /// Searches `point`: the actions to append, their cost, and the work.
+    ///
+    /// # Errors
+    /// [`Error::Interrupted`] (from [`Point::interrupted`]) once
+    /// [`Point::stopped`] says so.
+    fn point<P: Problem>(&self, point: &Point<'_, P>) -> Result<Found>;
 
-    fn to_vec(self) -> Vec<usize> {
-        self.ids[..self.len].iter().map(|&i| i as usize).collect()
-    }
-}
-
-/// The best node so far. Nodes are met shallower first, then in
-/// lexicographic order, so "strictly smaller cost replaces" gives the
-/// required ties (shallower, then lexicographically smaller).
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Best {
-    cost: f64,
-    seq: Seq,
-}
-
-fn better(candidate: Option<&Best>, current: Option<&Best>) -> bool {
-    match (candidate, current) {
-        (Some(c), Some(b)) => c.cost < b.cost,
-        (Some(_), None) => true,
-        _ => false,
+    /// The most nodes one point's search can evaluate with `actions`
+    /// actions to depth `depth`; [`search`] refuses to start when it is
+    /// over [`Options::max_nodes`]. By default the whole tree,
+    /// [`tree_size`].
+    fn nodes_bound(&self, actions: usize, depth: usize) -> u64 {
+        tree_size(actions, depth)
     }
 }
 
-/// Result of walking one subtree (or one level).
-#[derive(Debug, Clone, Default)]
-struct Walk {
-    /// First accepted node in lexicographic order, if any.
-    accepted: Option<Best>,
-    /// Lowest-cost node seen before the accepted one (or in all).
-    best: Option<Best>,
-    /// Nodes up to and including the accepted one.
-    nodes: u64,
-    /// Prefixes found infeasible (each pruning its extensions).
-    infeasible: Vec<Vec<usize>>,
-    /// The time limit ran out inside.
-    timed_out: bool,
-}
-
-struct Context<'a, P: Problem> {
-    problem: &'a P,
-    options: &'a Options,
-    target: usize,
-    /// The state after P (incremental) and P itself (naive).
-    start: P::State,
-    prefix: &'a [usize],
-    deadline: Option<Instant>,
+/// One point as a [`Strategy`] sees it.
+pub struct Point<'a, P: Problem> {
+    /// The problem.
+    pub problem: &'a P,
+    /// The search parameters.
+    pub options: &'a Options,
+    /// The target's index, for [`Problem::cost`].
+    pub target: usize,
+    /// The state after P.
+    pub start: P::State,
+    /// P: the actions chosen for the earlier points.
+    pub prefix: &'a [usize],
+    observer: &'a dyn Observer,
     stop: &'a AtomicBool,
-    /// Infeasible prefixes (relative to P) found at shallower depths.
-    pruned: &'a [Vec<usize>],
+    deadline: Option<Instant>,
+    met: usize,
 }
 
-impl<P: Problem> Context<'_, P> {
-    fn expired(&self) -> bool {
-        self.stop.load(Ordering::Relaxed) || self.deadline.is_some_and(|d| Instant::now() >= d)
+impl<P: Problem> Point<'_, P> {
+    /// Whether a stop was requested (Ctrl-C): return
+    /// [`interrupted`](Self::interrupted) then.
+    #[must_use]
+    pub fn stopped(&self) -> bool {
+        self.stop.load(Ordering::Relaxed)
     }
 
-    /// Whether `prefix` was found infeasible at a shallower depth. Only
-    /// exact matches matter: the walk never reaches an extension of a
-    /// pruned prefix without passing the prefix itself.
-    fn is_pruned(&self, prefix: &[usize]) -> bool {
-        self.pruned
-            .binary_search_by(|p| p.as_slice().cmp(prefix))
-            .is_ok()
+    /// Whether to stop now: a stop was requested or the point's time limit
+    /// ran out.
+    #[must_use]
+    pub fn expired(&self) -> bool {
+        self.stopped() || self.deadline.is_some_and(|d| Instant::now() >= d)
     }
 
-    /// Evaluates the node's state: accepted, or a candidate for the best.
-    fn visit(
-        &self,
-        state: &P::State,
-        c: &[usize],
-        scratch: &mut P::Scratch,
-        walk: &mut Walk,
-    ) -> bool {
-        walk.nodes += 1;
-        let cost = self.problem.cost(state, self.target, scratch);
-        if walk.best.is_none_or(|b| cost < b.cost) {
-            walk.best = Some(Best {
-                cost,
-                seq: Seq::of(c),
-            });
-        }
-        if cost < self.options.epsilon {
-            walk.accepted = Some(Best {
-                cost,
-                seq: Seq::of(c),
-            });
-            return true;
-        }
-        false
-    }
-
-    /// Depth-first over all sequences of length `depth` that start with
-    /// `head`, from `state` (the state after P + head), in lex order.
-    fn walk_incremental(&self, head: &[usize], state: P::State, depth: usize) -> Walk {
-        let n = self.problem.actions();
-        let mut scratch = self.problem.scratch();
-        let mut walk = Walk::default();
-        let free = depth - head.len();
-        let mut c: Vec<usize> = head.to_vec();
-        c.resize(depth, 0);
-        // stack[j] = state after P + c[..head.len() + j]
-        let mut stack: Vec<P::State> = Vec::with_capacity(free + 1);
-        stack.push(state);
-        let mut level = 0; // free positions filled so far
-        let mut iterations = 0u32;
-        loop {
-            iterations = iterations.wrapping_add(1);
-            if iterations.is_multiple_of(1024) && self.expired() {
-                walk.timed_out = true;
-                return walk;
-            }
-            let pos = head.len() + level;
-            let prefix = &c[..=pos];
-            let next = if self.is_pruned(prefix) {
-                None
-            } else {
-                let applied = self.problem.apply(&stack[level], c[pos], &mut scratch);
-                if applied.is_none() {
-                    // Shallower prefixes were nodes of shallower depths and
-                    // are pruned before this; so this is a leaf.
-                    debug_assert_eq!(pos + 1, depth);
-                    walk.nodes += 1;
-                    walk.infeasible.push(prefix.to_vec());
-                }
-                applied
-            };
-            match next {
-                Some(s) if pos + 1 == depth && self.visit(&s, &c, &mut scratch, &mut walk) => {
-                    return walk;
-                }
-                Some(_) if pos + 1 == depth => {}
-                Some(s) => {
-                    stack.truncate(level + 1);
-                    stack.push(s);
-                    level += 1;
-                    continue;
-                }
-                None => {}
-            }
-            // Advance the odometer at `level`, backing up when exhausted.
-            loop {
-                let pos = head.len() + level;
-                c[pos] += 1;
-                if c[pos] < n {
-                    break;
-                }
-                c[pos] = 0;
-                if level == 0 {
-                    return walk;
-                }
-                level -= 1;
-            }
-            stack.truncate(level + 1);
+    /// The error to return when [`stopped`](Self::stopped) while searching
+    /// at `depth`.
+    #[must_use]
+    pub fn interrupted(&self, depth: usize) -> Error {
+        Error::Interrupted {
+            point: self.target + 1,
+            points: self.problem.targets(),
+            depth,
+            met: self.met,
         }
     }
 
-    /// All sequences of length `depth` in lex order, each re-executed from
-    /// the problem's initial state through P.
-    fn walk_naive(&self, depth: usize) -> Walk {
-        let n = self.problem.actions();
-        let mut scratch = self.problem.scratch();
-        let mut walk = Walk::default();
-        let mut c = vec![0; depth];
-        'nodes: loop {
-            if (walk.nodes + walk.infeasible.len() as u64).is_multiple_of(1024) && self.expired() {
-                walk.timed_out = true;
-                return walk;
-            }
-            let mut state = self.problem.initial();
-            for &a in self.prefix {
-                state = self
-                    .problem
-                    .apply(&state, a, &mut scratch)
-                    .expect("the chosen prefix is feasible");
-            }
-            let mut failed_at = None;
-            for (i, &a) in c.iter().enumerate() {
-                if let Some(s) = self.problem.apply(&state, a, &mut scratch) {
-                    state = s;
-                } else {
-                    failed_at = Some(i);
-                    break;
-                }
-            }
-            let skip_from = if let Some(i) = failed_at {
-                // An infeasible prefix of C shorter than C was already a
-                // node at a shallower depth: not a node here.
-                if i + 1 == depth {
-                    walk.nodes += 1;
-                }
-                walk.infeasible.push(c[..=i].to_vec());
-                i
-            } else {
-                if self.visit(&state, &c, &mut scratch, &mut walk) {
-                    return walk;
-                }
-                depth - 1
-            };
-            // Advance the odometer at `skip_from`, skipping the extensions.
-            let mut pos = skip_from;
-            c[pos + 1..].fill(0);
-            loop {
-                c[pos] += 1;
-                if c[pos] < n {
-                    continue 'nodes;
-                }
-                c[pos] = 0;
-                if pos == 0 {
-                    return walk;
-                }
-                pos -= 1;
-            }
-        }
-    }
-
-    /// One depth level, split into subtrees run in parallel when worth it.
-    fn level(&self, depth: usize) -> Walk {
-        if self.options.engine == Engine::Naive {
-            return self.walk_naive(depth);
-        }
-        let n = self.problem.actions();
-        // Subtrees of n^(d−1) nodes up to depth 3, of n^(d−2) beyond: big
-        // enough to outweigh the scheduling.
-        let split = if depth >= 4 {
-            2
-        } else {
-            usize::from(depth >= 2)
-        };
-        if split == 0 {
-            return self.walk_incremental(&[], self.start, depth);
-        }
-        // Heads of length `split` in lex order, with their states.
-        let mut scratch = self.problem.scratch();
-        let mut heads: Vec<(Vec<usize>, Option<P::State>)> = Vec::new();
-        for a in 0..n {
-            let sa = if self.is_pruned(&[a]) {
-                None
-            } else {
-                self.problem.apply(&self.start, a, &mut scratch)
-            };
-            if split == 1 {
-                heads.push((vec![a], sa));
-            } else {
-                for b in 0..n {
-                    let sb = sa.and_then(|s| {
-                        if self.is_pruned(&[a, b]) {
-                            None
-                        } else {
-                            self.problem.apply(&s, b, &mut scratch)
-                        }
-                    });
-                    heads.push((vec![a, b], sb));
-                }
-            }
-        }
-        // Subtrees go in lexicographic batches of a few per thread: once a
-        // batch holds an accepted node, later batches are not started. Only
-        // walks up to the first accepted one count, so the outcome is the
-        // same whatever the batch size or thread count.
-        let batch = 2 * rayon::current_num_threads().max(1);
-        let mut walks: Vec<Walk> = Vec::with_capacity(heads.len());
-        for chunk in heads.chunks(batch) {
-            let done: Vec<Walk> = chunk
-                .par_iter()
-                .map(|(head, state)| match state {
-                    Some(s) => self.walk_incremental(head, *s, depth),
-                    // Heads are shorter than the depth, so an infeasible one
-                    // was a node of a shallower depth, counted and pruned.
-                    None => Walk::default(),
-                })
-                .collect();
-            let accepted = done.iter().any(|w| w.accepted.is_some() || w.timed_out);
-            walks.extend(done);
-            if accepted {
-                break;
-            }
-        }
-        combine(walks)
+    /// Who watches the search.
+    #[must_use]
+    pub fn observer(&self) -> &dyn Observer {
+        self.observer
     }
 }
 
-/// Combines subtree walks in lexicographic order: counts up to the first
-/// accepted, the best among those, infeasible prefixes from all.
-fn combine(walks: Vec<Walk>) -> Walk {
-    let mut out = Walk::default();
-    for w in walks {
-        out.infeasible.extend(w.infeasible);
-        if out.accepted.is_some() {
-            continue;
-        }
-        out.nodes += w.nodes;
-        if better(w.best.as_ref(), out.best.as_ref()) {
-            out.best = w.best;
-        }
-        out.timed_out |= w.timed_out;
-        if w.accepted.is_some() {
-            out.accepted = w.accepted;
-        }
-    }
-    out
+/// What a [`Strategy`] found for one point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Found {
+    /// The actions to append, their cost, and the nodes evaluated.
+    pub step: Step,
+    /// Calls of [`Problem::apply`] made.
+    pub applied: u64,
 }
 
-/// Runs SICS over every target of `problem`.
+/// A registered engine, as listed in [`ENGINES`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct EngineInfo {
+    /// [`Strategy::NAME`].
+    pub name: &'static str,
+    /// [`Strategy::SUMMARY`].
+    pub summary: &'static str,
+}
+
+/// The one registration of the engines: `module::Strategy`, the default
+/// first. It declares the modules, re-exports the strategies, and builds
+/// [`ENGINES`] and [`search_named`].
+macro_rules! engines {
+    ($($module:ident :: $strategy:ident),+ $(,)?) => {
+        $(
+            mod $module;
+            pub use $module::$strategy;
+        )+
+
+        /// The registered engines, the default first.
+        pub const ENGINES: &[EngineInfo] = &[$(EngineInfo {
+            name: <$strategy as Strategy>::NAME,
+            summary: <$strategy as Strategy>::SUMMARY,
+        }),+];
+
+        /// Runs the registered engine called `name` (see [`ENGINES`]).
+        ///
+        /// # Errors
+        /// [`Error::UnknownEngine`] for a name not in [`ENGINES`]; otherwise
+        /// as [`search`].
+        pub fn search_named<P: Problem>(
+            name: &str,
+            problem: &P,
+            options: &Options,
+            observer: &dyn Observer,
+            stop: &AtomicBool,
+        ) -> Result<Outcome> {
+            $(
+                if name == <$strategy as Strategy>::NAME {
+                    return search(&$strategy::default(), problem, options, observer, stop);
+                }
+            )+
+            Err(Error::UnknownEngine {
+                name: name.to_owned(),
+                available: ENGINES
+                    .iter()
+                    .map(|e| e.name)
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            })
+        }
+    };
+}
+
+engines! {
+    incremental::Incremental,
+    naive::Naive,
+}
+
+/// The name of the default engine, the first in [`ENGINES`].
+pub const DEFAULT_ENGINE: &str = ENGINES[0].name;
+
+/// Runs `strategy` over every target of `problem`.
 ///
 /// # Panics
 /// If the problem's `apply` is not deterministic (a chosen sequence turns
@@ -512,12 +373,58 @@ fn combine(walks: Vec<Walk>) -> Walk {
 /// [`Error::InvalidParameter`] for ε ≤ 0, d = 0 or no actions;
 /// [`Error::BudgetExceeded`] when a point's tree exceeds the node budget
 /// (before searching); [`Error::Interrupted`] when `stop` is set.
-pub fn search<P: Problem>(
+pub fn search<S: Strategy, P: Problem>(
+    strategy: &S,
     problem: &P,
     options: &Options,
     observer: &dyn Observer,
     stop: &AtomicBool,
 ) -> Result<Outcome> {
+    check(strategy, problem, options)?;
+    let mut work = Work {
+        engine: S::NAME,
+        ..Work::default()
+    };
+    let mut sequence = Vec::new();
+    let mut state = problem.initial();
+    let mut steps: Vec<Step> = Vec::with_capacity(problem.targets());
+    let mut scratch = problem.scratch();
+    for target in 0..problem.targets() {
+        observer.point_started(target, problem.targets());
+        let point = Point {
+            problem,
+            options,
+            target,
+            start: state,
+            prefix: &sequence,
+            observer,
+            stop,
+            deadline: options.time_limit.map(|t| Instant::now() + t),
+            met: steps.iter().filter(|s| s.met).count(),
+        };
+        let Found { step, applied } = strategy.point(&point)?;
+        work.nodes += step.nodes;
+        work.applied += applied;
+        for &a in &step.actions {
+            state = problem
+                .apply(&state, a, &mut scratch)
+                .expect("the chosen sequence is feasible");
+            work.applied += 1;
+        }
+        sequence.extend_from_slice(&step.actions);
+        observer.point_done(target, &step);
+        steps.push(step);
+    }
+    work.samples = work.applied.saturating_mul(problem.samples_per_action());
+    Ok(Outcome {
+        steps,
+        sequence,
+        work,
+    })
+}
+
+/// The checks every engine shares, before anything is searched.
+fn check<S: Strategy, P: Problem>(strategy: &S, problem: &P, options: &Options) -> Result<()> {
     if !(options.epsilon.is_finite() && options.epsilon > 0.0) {
         return Err(Error::InvalidParameter {
             field: Field::Epsilon,
@@ -537,7 +444,7 @@ pub fn search<P: Problem>(
             message: "there are none to search with".into(),
         });
     }
-    let size = tree_size(n, options.depth);
+    let size = strategy.nodes_bound(n, options.depth);
     if size > options.max_nodes {
         return Err(Error::BudgetExceeded {
             nodes: size,
@@ -547,75 +454,7 @@ pub fn search<P: Problem>(
             seconds: estimate_seconds(problem, size),
         });
     }
-    let mut sequence = Vec::new();
-    let mut state = problem.initial();
-    let mut steps = Vec::with_capacity(problem.targets());
-    let mut scratch = problem.scratch();
-    for target in 0..problem.targets() {
-        observer.point_started(target, problem.targets());
-        let deadline = options.time_limit.map(|t| Instant::now() + t);
-        let mut pruned: Vec<Vec<usize>> = Vec::new();
-        let mut best: Option<Best> = None;
-        let mut nodes = 0;
-        let mut accepted = None;
-        let mut time_limited = false;
-        for depth in 1..=options.depth {
-            observer.depth_started(depth);
-            let ctx = Context {
-                problem,
-                options,
-                target,
-                start: state,
-                prefix: &sequence,
-                deadline,
-                stop,
-                pruned: &pruned,
-            };
-            let walk = ctx.level(depth);
-            if stop.load(Ordering::Relaxed) {
-                return Err(Error::Interrupted {
-                    point: target + 1,
-                    points: problem.targets(),
-                    depth,
-                    met: steps.iter().filter(|s: &&Step| s.met).count(),
-                });
-            }
-            nodes += walk.nodes;
-            observer.nodes_evaluated(walk.nodes);
-            if better(walk.best.as_ref(), best.as_ref()) {
-                best = walk.best;
-            }
-            pruned.extend(walk.infeasible);
-            pruned.sort();
-            pruned.dedup();
-            if walk.accepted.is_some() {
-                accepted = walk.accepted;
-                break;
-            }
-            if walk.timed_out {
-                time_limited = true;
-                break;
-            }
-        }
-        let met = accepted.is_some();
-        let chosen = accepted.or(best);
-        let step = Step {
-            actions: chosen.map(|b| b.seq.to_vec()).unwrap_or_default(),
-            cost: chosen.map(|b| b.cost),
-            met,
-            nodes,
-            time_limited,
-        };
-        for &a in &step.actions {
-            state = problem
-                .apply(&state, a, &mut scratch)
-                .expect("the chosen sequence is feasible");
-        }
-        sequence.extend_from_slice(&step.actions);
-        observer.point_done(target, &step);
-        steps.push(step);
-    }
-    Ok(Outcome { steps, sequence })
+    Ok(())
 }
 
 /// Estimated seconds for `nodes` nodes, from timing a few hundred.

@@ -1,8 +1,6 @@
 //! The robot plugged into the generic search: states are scene states,
 //! actions are primitives, the cost is the feature distance to a point.
 
-use std::sync::atomic::{AtomicU64, Ordering};
-
 use super::Outcome;
 use super::Problem;
 use crate::error::{Error, Field, Result};
@@ -93,19 +91,12 @@ pub fn points_from_reference(
     Ok(out)
 }
 
-/// A counter on a cache line of its own, so threads do not contend.
-#[derive(Debug, Default)]
-#[repr(align(128))]
-struct Padded(AtomicU64);
-
 /// A scene, a bound library and target points, as a search [`Problem`].
 #[derive(Debug)]
 pub struct SceneProblem<'a> {
     scene: &'a Scene,
     motions: &'a Motions,
     points: &'a ScenePoints,
-    /// Primitives executed, one counter per worker thread.
-    applied: Vec<Padded>,
 }
 
 impl<'a> SceneProblem<'a> {
@@ -116,25 +107,7 @@ impl<'a> SceneProblem<'a> {
             scene,
             motions,
             points,
-            applied: (0..=rayon::current_num_threads().max(1))
-                .map(|_| Padded::default())
-                .collect(),
         }
-    }
-
-    /// Primitives executed so far (all engines, all threads).
-    #[must_use]
-    pub fn primitives_executed(&self) -> u64 {
-        self.applied
-            .iter()
-            .map(|c| c.0.load(Ordering::Relaxed))
-            .sum()
-    }
-
-    /// Forward-kinematics samples computed so far.
-    #[must_use]
-    pub fn fk_samples(&self) -> u64 {
-        self.primitives_executed() * self.motions.steps as u64
     }
 }
 
@@ -159,8 +132,6 @@ impl Problem for SceneProblem<'_> {
 
     #[inline]
     fn apply(&self, state: &State, action: usize, scratch: &mut Self::Scratch) -> Option<State> {
-        let slot = rayon::current_thread_index().map_or(0, |i| i + 1) % self.applied.len();
-        self.applied[slot].0.fetch_add(1, Ordering::Relaxed);
         step(
             self.scene,
             self.motions,
@@ -186,6 +157,11 @@ impl Problem for SceneProblem<'_> {
 
     fn targets(&self) -> usize {
         self.points.values.len()
+    }
+
+    /// Forward-kinematics samples per primitive.
+    fn samples_per_action(&self) -> u64 {
+        self.motions.steps as u64
     }
 }
 

@@ -4,6 +4,7 @@ use std::sync::atomic::AtomicBool;
 
 use proptest::prelude::*;
 
+use super::Strategy;
 use super::*;
 
 /// The feature is the sum of the chosen primitives' values; a sum beyond
@@ -37,19 +38,25 @@ impl Problem for Sum {
     }
 }
 
-fn run(problem: &Sum, epsilon: f64, depth: usize, engine: Engine) -> Outcome {
+fn run<S: Strategy>(problem: &Sum, epsilon: f64, depth: usize, strategy: &S) -> Outcome {
     let options = Options {
         epsilon,
         depth,
-        engine,
         ..Options::default()
     };
-    search(problem, &options, &Silent, &AtomicBool::new(false)).unwrap()
+    search(
+        strategy,
+        problem,
+        &options,
+        &Silent,
+        &AtomicBool::new(false),
+    )
+    .unwrap()
 }
 
 fn both(problem: &Sum, epsilon: f64, depth: usize) -> Outcome {
-    let a = run(problem, epsilon, depth, Engine::Naive);
-    let b = run(problem, epsilon, depth, Engine::Incremental);
+    let a = run(problem, epsilon, depth, &Naive);
+    let b = run(problem, epsilon, depth, &Incremental);
     assert_eq!(a, b, "engines disagree");
     a
 }
@@ -165,7 +172,7 @@ fn bad_parameters_and_budget() {
             max_nodes,
             ..Options::default()
         };
-        search(&p, &options, &Silent, &stop)
+        search(&Incremental, &p, &options, &Silent, &stop)
     };
     assert!(with(0.0, 2, 1000).is_err());
     assert!(with(-1.0, 2, 1000).is_err());
@@ -181,7 +188,7 @@ fn bad_parameters_and_budget() {
         limit: 1.0,
         targets: vec![1.0],
     };
-    assert!(search(&empty, &Options::default(), &Silent, &stop).is_err());
+    assert!(search(&Incremental, &empty, &Options::default(), &Silent, &stop).is_err());
     assert_eq!(tree_size(15, 3), 15 + 225 + 3375);
     assert_eq!(tree_size(1000, 10), u64::MAX);
 }
@@ -194,7 +201,7 @@ fn a_stop_request_interrupts() {
         targets: vec![1000.0],
     };
     let stop = AtomicBool::new(true);
-    let e = search(&p, &Options::default(), &Silent, &stop).unwrap_err();
+    let e = search(&Incremental, &p, &Options::default(), &Silent, &stop).unwrap_err();
     assert!(matches!(e, Error::Interrupted { point: 1, .. }), "{e}");
 }
 
@@ -216,9 +223,9 @@ proptest! {
         depth in 1usize..5,
     ) {
         let p = Sum { values, limit, targets };
-        let naive = run(&p, epsilon, depth, Engine::Naive);
-        let one = in_pool(1, || run(&p, epsilon, depth, Engine::Incremental));
-        let four = in_pool(4, || run(&p, epsilon, depth, Engine::Incremental));
+        let naive = run(&p, epsilon, depth, &Naive);
+        let one = in_pool(1, || run(&p, epsilon, depth, &Incremental));
+        let four = in_pool(4, || run(&p, epsilon, depth, &Incremental));
         prop_assert_eq!(&naive, &one);
         prop_assert_eq!(&one, &four);
     }

@@ -1,0 +1,191 @@
+//! What both SICS engines share: the depth loop 1..d over one point, the
+//! pruning of infeasible prefixes, the best node so far, and the combining
+//! of walks (see the parent module for the algorithm).
+//!
+//! An engine supplies one function, the walk of one depth's tree from the
+//! point's start; [`point`] runs it for depth 1, 2, …, d, stops at the
+//! first accepted node, and otherwise keeps the lowest-cost node seen.
+
+use super::{Found, MAX_DEPTH, Point, Problem, Step};
+use crate::error::Result;
+
+/// A node's actions without allocation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) struct Seq {
+    ids: [u32; MAX_DEPTH],
+    len: usize,
+}
+
+impl Seq {
+    pub(super) fn of(c: &[usize]) -> Self {
+        let mut ids = [0; MAX_DEPTH];
+        for (d, s) in ids.iter_mut().zip(c) {
+            *d = *s as u32;
+        }
+        Self { ids, len: c.len() }
+    }
+
+    pub(super) fn to_vec(self) -> Vec<usize> {
+        self.ids[..self.len].iter().map(|&i| i as usize).collect()
+    }
+}
+
+/// The best node so far. Nodes are met shallower first, then in
+/// lexicographic order, so "strictly smaller cost replaces" gives the
+/// required ties (shallower, then lexicographically smaller).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Best {
+    pub(super) cost: f64,
+    pub(super) seq: Seq,
+}
+
+fn better(candidate: Option<&Best>, current: Option<&Best>) -> bool {
+    match (candidate, current) {
+        (Some(c), Some(b)) => c.cost < b.cost,
+        (Some(_), None) => true,
+        _ => false,
+    }
+}
+
+/// Result of walking one subtree (or one level).
+#[derive(Debug, Clone, Default)]
+pub(super) struct Walk {
+    /// First accepted node in lexicographic order, if any.
+    pub(super) accepted: Option<Best>,
+    /// Lowest-cost node seen before the accepted one (or in all).
+    pub(super) best: Option<Best>,
+    /// Nodes up to and including the accepted one.
+    pub(super) nodes: u64,
+    /// Calls of [`Problem::apply`], all of them (also past the accepted).
+    pub(super) applied: u64,
+    /// Prefixes found infeasible (each pruning its extensions).
+    pub(super) infeasible: Vec<Vec<usize>>,
+    /// The time limit ran out inside.
+    pub(super) timed_out: bool,
+}
+
+/// One depth of one point: the point and the prefixes pruned so far.
+pub(super) struct Context<'a, 'p, P: Problem> {
+    pub(super) point: &'a Point<'p, P>,
+    /// Infeasible prefixes (relative to P) found at shallower depths.
+    pruned: &'a [Vec<usize>],
+}
+
+impl<P: Problem> Context<'_, '_, P> {
+    /// Whether `prefix` was found infeasible at a shallower depth. Only
+    /// exact matches matter: the walk never reaches an extension of a
+    /// pruned prefix without passing the prefix itself.
+    pub(super) fn is_pruned(&self, prefix: &[usize]) -> bool {
+        self.pruned
+            .binary_search_by(|p| p.as_slice().cmp(prefix))
+            .is_ok()
+    }
+
+    /// Evaluates the node's state: accepted, or a candidate for the best.
+    pub(super) fn visit(
+        &self,
+        state: &P::State,
+        c: &[usize],
+        scratch: &mut P::Scratch,
+        walk: &mut Walk,
+    ) -> bool {
+        walk.nodes += 1;
+        let cost = self.point.problem.cost(state, self.point.target, scratch);
+        if walk.best.is_none_or(|b| cost < b.cost) {
+            walk.best = Some(Best {
+                cost,
+                seq: Seq::of(c),
+            });
+        }
+        if cost < self.point.options.epsilon {
+            walk.accepted = Some(Best {
+                cost,
+                seq: Seq::of(c),
+            });
+            return true;
+        }
+        false
+    }
+}
+
+/// Combines subtree walks in lexicographic order: nodes up to the first
+/// accepted, the best among those, applied actions and infeasible
+/// prefixes from all.
+pub(super) fn combine(walks: Vec<Walk>) -> Walk {
+    let mut out = Walk::default();
+    for w in walks {
+        out.infeasible.extend(w.infeasible);
+        out.applied += w.applied;
+        if out.accepted.is_some() {
+            continue;
+        }
+        out.nodes += w.nodes;
+        if better(w.best.as_ref(), out.best.as_ref()) {
+            out.best = w.best;
+        }
+        out.timed_out |= w.timed_out;
+        if w.accepted.is_some() {
+            out.accepted = w.accepted;
+        }
+    }
+    out
+}
+
+/// SICS on one point: `level(ctx, depth)` walks all sequences of length
+/// `depth` for depth = 1..d, until one is accepted or time runs out.
+///
+/// # Errors
+/// [`crate::Error::Interrupted`] when a stop is requested.
+pub(super) fn point<P: Problem>(
+    point: &Point<'_, P>,
+    level: impl Fn(&Context<'_, '_, P>, usize) -> Walk,
+) -> Result<Found> {
+    let mut pruned: Vec<Vec<usize>> = Vec::new();
+    let mut best: Option<Best> = None;
+    let mut nodes = 0;
+    let mut applied = 0;
+    let mut accepted = None;
+    let mut time_limited = false;
+    for depth in 1..=point.options.depth {
+        point.observer().depth_started(depth);
+        let walk = level(
+            &Context {
+                point,
+                pruned: &pruned,
+            },
+            depth,
+        );
+        if point.stopped() {
+            return Err(point.interrupted(depth));
+        }
+        nodes += walk.nodes;
+        applied += walk.applied;
+        point.observer().nodes_evaluated(walk.nodes);
+        if better(walk.best.as_ref(), best.as_ref()) {
+            best = walk.best;
+        }
+        pruned.extend(walk.infeasible);
+        pruned.sort();
+        pruned.dedup();
+        if walk.accepted.is_some() {
+            accepted = walk.accepted;
+            break;
+        }
+        if walk.timed_out {
+            time_limited = true;
+            break;
+        }
+    }
+    let met = accepted.is_some();
+    let chosen = accepted.or(best);
+    Ok(Found {
+        step: Step {
+            actions: chosen.map(|b| b.seq.to_vec()).unwrap_or_default(),
+            cost: chosen.map(|b| b.cost),
+            met,
+            nodes,
+            time_limited,
+        },
+        applied,
+    })
+}
