@@ -6,6 +6,7 @@ use proptest::prelude::*;
 
 use super::Strategy;
 use super::*;
+use crate::error::{Field, Result};
 
 /// The feature is the sum of the chosen primitives' values; a sum beyond
 /// ±`limit` is infeasible.
@@ -203,6 +204,300 @@ fn a_stop_request_interrupts() {
     let stop = AtomicBool::new(true);
     let e = search(&Incremental, &p, &Options::default(), &Silent, &stop).unwrap_err();
     assert!(matches!(e, Error::Interrupted { point: 1, .. }), "{e}");
+}
+
+/// A toy engine, in test code alone: the lowest-cost single action, every
+/// action evaluated. It shows what a strategy has to do and that the
+/// shared loop needs nothing else.
+#[derive(Debug, Default)]
+struct Greedy;
+
+impl Strategy for Greedy {
+    const NAME: &'static str = "greedy";
+    const SUMMARY: &'static str = "The lowest-cost single action";
+
+    fn point<P: Problem>(&self, point: &Point<'_, P>) -> Result<Found> {
+        if point.stopped() {
+            return Err(point.interrupted(1));
+        }
+        let problem = point.problem;
+        let mut scratch = problem.scratch();
+        let mut best: Option<(usize, f64)> = None;
+        for a in 0..problem.actions() {
+            if let Some(s) = problem.apply(&point.start, a, &mut scratch) {
+                let cost = problem.cost(&s, point.target, &mut scratch);
+                if best.is_none_or(|(_, c)| cost < c) {
+                    best = Some((a, cost));
+                }
+            }
+        }
+        point.observer().nodes_evaluated(problem.actions() as u64);
+        let cost = best.map(|(_, c)| c);
+        Ok(Found {
+            step: Step {
+                actions: best.map(|(a, _)| vec![a]).unwrap_or_default(),
+                cost,
+                met: cost.is_some_and(|c| c < point.options.epsilon),
+                nodes: problem.actions() as u64,
+                time_limited: false,
+            },
+            applied: problem.actions() as u64,
+        })
+    }
+
+    fn nodes_bound(&self, actions: usize, _depth: usize) -> u64 {
+        actions as u64
+    }
+}
+
+/// Records what the shared loop tells it.
+#[derive(Default)]
+struct Recorder(std::sync::Mutex<Vec<String>>);
+
+impl Observer for Recorder {
+    fn point_started(&self, index: usize, count: usize) {
+        self.0
+            .lock()
+            .unwrap()
+            .push(format!("start {index}/{count}"));
+    }
+    fn nodes_evaluated(&self, nodes: u64) {
+        self.0.lock().unwrap().push(format!("{nodes} nodes"));
+    }
+    fn point_done(&self, index: usize, step: &Step) {
+        self.0
+            .lock()
+            .unwrap()
+            .push(format!("done {index}: {:?}", step.actions));
+    }
+}
+
+#[test]
+fn a_toy_strategy_runs_through_the_shared_loop() {
+    let p = Sum {
+        values: vec![1.0, 2.0, 5.0],
+        limit: 100.0,
+        targets: vec![2.0, 7.0, 8.0],
+    };
+    let options = Options {
+        epsilon: 0.5,
+        depth: 1,
+        ..Options::default()
+    };
+    let recorder = Recorder::default();
+    let out = search(&Greedy, &p, &options, &recorder, &AtomicBool::new(false)).unwrap();
+    // From 0: 1, 2, 5 → [1]; from 2: 3, 4, 7 → [2]; from 7: 8 → [0].
+    assert_eq!(out.sequence, [1, 2, 0]);
+    assert!(out.steps.iter().all(|s| s.met && s.cost == Some(0.0)));
+    assert!(out.steps.iter().all(|s| s.nodes == 3));
+    assert_eq!(
+        out.work,
+        Work {
+            engine: "greedy",
+            nodes: 9,
+            // 3 per point, plus the 3 chosen actions appended.
+            applied: 12,
+            samples: 12,
+        }
+    );
+    assert_eq!(
+        *recorder.0.lock().unwrap(),
+        [
+            "start 0/3",
+            "3 nodes",
+            "done 0: [1]",
+            "start 1/3",
+            "3 nodes",
+            "done 1: [2]",
+            "start 2/3",
+            "3 nodes",
+            "done 2: [0]",
+        ]
+    );
+    // Where one action is not enough, SICS looks deeper and greedy cannot:
+    // 4 = 2 + 2, while 2 and 3 alone miss by 2 and 1.
+    let p = Sum {
+        values: vec![2.0, 3.0],
+        limit: 100.0,
+        targets: vec![4.0],
+    };
+    let greedy = run(&p, 0.5, 2, &Greedy);
+    assert_eq!(greedy.steps[0].actions, [1]);
+    assert_eq!(greedy.steps[0].cost, Some(1.0));
+    assert!(!greedy.steps[0].met);
+    let sics = both(&p, 0.5, 2);
+    assert_eq!(sics.steps[0].actions, [0, 0]);
+    assert!(sics.steps[0].met);
+    // The node budget asks the strategy: greedy's is n, not the tree.
+    let p = Sum {
+        values: vec![1.0; 10],
+        limit: 100.0,
+        targets: vec![1.0],
+    };
+    let options = Options {
+        depth: 8,
+        max_nodes: 1000,
+        ..Options::default()
+    };
+    let stop = AtomicBool::new(false);
+    assert!(search(&Greedy, &p, &options, &Silent, &stop).is_ok());
+    let e = search(&Incremental, &p, &options, &Silent, &stop).unwrap_err();
+    assert!(matches!(e, Error::BudgetExceeded { .. }), "{e}");
+    let e = search(&Greedy, &p, &options, &Silent, &AtomicBool::new(true)).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            Error::Interrupted {
+                point: 1,
+                depth: 1,
+                met: 0,
+                ..
+            }
+        ),
+        "{e}"
+    );
+}
+
+/// The worked example's problem, with 25 samples per action.
+struct Sampled(Sum);
+
+impl Problem for Sampled {
+    type State = f64;
+    type Scratch = ();
+
+    fn initial(&self) -> f64 {
+        self.0.initial()
+    }
+    fn actions(&self) -> usize {
+        self.0.actions()
+    }
+    fn scratch(&self) {}
+    fn apply(&self, state: &f64, action: usize, (): &mut ()) -> Option<f64> {
+        self.0.apply(state, action, &mut ())
+    }
+    fn cost(&self, state: &f64, target: usize, (): &mut ()) -> f64 {
+        self.0.cost(state, target, &mut ())
+    }
+    fn targets(&self) -> usize {
+        self.0.targets()
+    }
+    fn samples_per_action(&self) -> u64 {
+        25
+    }
+}
+
+#[test]
+fn the_engines_count_their_work() {
+    let p = Sampled(Sum {
+        values: vec![1.0, 2.0, 5.0],
+        limit: 100.0,
+        targets: vec![2.0, 7.0, 8.0],
+    });
+    let options = Options {
+        epsilon: 0.5,
+        depth: 2,
+        ..Options::default()
+    };
+    let stop = AtomicBool::new(false);
+    let incremental = search(&Incremental, &p, &options, &Silent, &stop).unwrap();
+    let naive = search(&Naive, &p, &options, &Silent, &stop).unwrap();
+    assert_eq!(incremental, naive);
+    // Every point is met at depth 1 (see `worked_example`): incremental
+    // applies 2, 3 and 1 actions from the stored states; naive also
+    // replays P = [], [1], [1, 2] before each of those nodes: 2, 6, 3.
+    // Both append the 3 chosen actions.
+    assert_eq!(
+        incremental.work,
+        Work {
+            engine: "incremental",
+            nodes: 6,
+            applied: 2 + 3 + 1 + 3,
+            samples: 25 * 9,
+        }
+    );
+    assert_eq!(
+        naive.work,
+        Work {
+            engine: "naive",
+            nodes: 6,
+            applied: 2 + 6 + 3 + 3,
+            samples: 25 * 14,
+        }
+    );
+}
+
+#[test]
+fn engines_are_registered_once_and_run_by_name() {
+    let names: Vec<&str> = ENGINES.iter().map(|e| e.name).collect();
+    assert_eq!(names, ["incremental", "naive"]);
+    assert_eq!(DEFAULT_ENGINE, Incremental::NAME);
+    assert!(ENGINES.iter().all(|e| !e.summary.is_empty()));
+    let p = Sum {
+        values: vec![2.0, 3.0, -1.0],
+        limit: 6.0,
+        targets: vec![4.0, 1.0, 5.5],
+    };
+    let stop = AtomicBool::new(false);
+    let options = Options {
+        epsilon: 0.25,
+        depth: 3,
+        ..Options::default()
+    };
+    let reference = search(&Naive, &p, &options, &Silent, &stop).unwrap();
+    for engine in ENGINES {
+        let out = search_named(engine.name, &p, &options, &Silent, &stop).unwrap();
+        assert_eq!(out, reference, "{} agrees with naive", engine.name);
+        assert_eq!(out.work.engine, engine.name);
+        assert_eq!(out.work.nodes, reference.work.nodes);
+    }
+    let e = search_named("beam", &p, &options, &Silent, &stop).unwrap_err();
+    assert!(
+        matches!(&e, Error::UnknownEngine { name, available } if name == "beam" && available == "incremental, naive"),
+        "{e}"
+    );
+}
+
+#[test]
+fn engine_errors_name_the_parameter_not_a_flag() {
+    let p = Sum {
+        values: vec![1.0; 10],
+        limit: 100.0,
+        targets: vec![1.0],
+    };
+    let empty = Sum {
+        values: vec![],
+        limit: 1.0,
+        targets: vec![1.0],
+    };
+    let stop = AtomicBool::new(false);
+    let with = |p: &Sum, epsilon, depth| {
+        let options = Options {
+            epsilon,
+            depth,
+            max_nodes: 1000,
+            ..Options::default()
+        };
+        search(&Incremental, p, &options, &Silent, &stop).unwrap_err()
+    };
+    for (e, expected) in [
+        (with(&p, 0.0, 2), Field::Epsilon),
+        (with(&p, f64::NAN, 2), Field::Epsilon),
+        (with(&p, 1.0, 0), Field::Depth),
+        (with(&p, 1.0, MAX_DEPTH + 1), Field::Depth),
+        (with(&empty, 1.0, 2), Field::Actions),
+    ] {
+        assert!(
+            matches!(e, Error::InvalidParameter { field, .. } if field == expected),
+            "{e}"
+        );
+        assert!(!e.to_string().contains("--"), "{e}");
+    }
+    assert_eq!(
+        with(&p, 0.0, 2).to_string(),
+        "epsilon (ε): must be positive, got 0"
+    );
+    let e = with(&p, 1.0, 4);
+    assert!(!e.to_string().contains("--"), "{e}");
 }
 
 fn in_pool<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
