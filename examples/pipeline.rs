@@ -10,7 +10,7 @@ use std::sync::atomic::AtomicBool;
 use cgda::execute::{Motions, execute};
 use cgda::guide::simulate;
 use cgda::primitives::{library, segment, xi_for_count};
-use cgda::search::{self, SceneProblem, Silent};
+use cgda::search::{self, Incremental, SceneProblem, Silent};
 use cgda::task::Task;
 
 fn main() -> Result<(), cgda::Error> {
@@ -31,6 +31,7 @@ fn main() -> Result<(), cgda::Error> {
     // 3. Search, point by point, within the task's ε (0.1 %) to its depth.
     let problem = SceneProblem::new(&paint.scene, &motions, &paint.points);
     let outcome = search::search(
+        &Incremental,
         &problem,
         &task.search_options(),
         &Silent,

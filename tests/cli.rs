@@ -376,7 +376,9 @@ mod embedded_tasks {
     use cgda::execute::Motions;
     use cgda::guide::simulate;
     use cgda::primitives::{library, segment, xi_for_count};
-    use cgda::search::{self, Engine, Options, Outcome, SceneProblem, Silent};
+    use cgda::search::{
+        self, Incremental, Naive, Options, Outcome, SceneProblem, Silent, Strategy,
+    };
     use cgda::task::{Instance, Task};
 
     fn task(name: &str) -> Instance {
@@ -397,14 +399,13 @@ mod embedded_tasks {
         .unwrap()
     }
 
-    fn solve(t: &Instance, m: &Motions, depth: usize, engine: Engine) -> Outcome {
+    fn solve<S: Strategy>(t: &Instance, m: &Motions, depth: usize, engine: &S) -> Outcome {
         let problem = SceneProblem::new(&t.scene, m, &t.points);
         let options = Options {
             depth,
-            engine,
             ..t.task.search_options()
         };
-        search::search(&problem, &options, &Silent, &AtomicBool::new(false)).unwrap()
+        search::search(engine, &problem, &options, &Silent, &AtomicBool::new(false)).unwrap()
     }
 
     /// A regression test on the default seed (chosen, not typical: see
@@ -416,7 +417,7 @@ mod embedded_tasks {
         let (count, depth) = (t.task.primitives.count, t.task.search.depth);
         assert_eq!((count, depth), (15, 3));
         let m = motions(&t, count);
-        let out = solve(&t, &m, depth, Engine::Incremental);
+        let out = solve(&t, &m, depth, &Incremental);
         let met = out.steps.iter().filter(|s| s.met).count();
         assert_eq!(
             met,
@@ -426,7 +427,7 @@ mod embedded_tasks {
         );
         assert!(out.steps.iter().all(|s| s.cost.unwrap() < 0.1));
         // The engines agree on the whole search, sequence and costs.
-        let naive = solve(&t, &m, depth, Engine::Naive);
+        let naive = solve(&t, &m, depth, &Naive);
         assert_eq!(naive, out);
     }
 
@@ -437,7 +438,7 @@ mod embedded_tasks {
         let (count, depth) = (t.task.primitives.count, t.task.search.depth);
         assert_eq!((count, depth), (20, 4));
         let m = motions(&t, count);
-        let out = solve(&t, &m, depth, Engine::Incremental);
+        let out = solve(&t, &m, depth, &Incremental);
         let costs: Vec<f64> = out.steps.iter().map(|s| s.cost.unwrap()).collect();
         assert!(costs.iter().all(|c| *c < 20.0), "{costs:?}");
     }
@@ -451,12 +452,12 @@ mod embedded_tasks {
                 .num_threads(threads)
                 .build()
                 .unwrap()
-                .install(|| solve(&t, &m, 3, Engine::Incremental))
+                .install(|| solve(&t, &m, 3, &Incremental))
         };
         let one = run(1);
         assert_eq!(one, run(2));
         assert_eq!(one, run(3));
-        assert_eq!(one, solve(&t, &m, 3, Engine::Naive));
+        assert_eq!(one, solve(&t, &m, 3, &Naive));
     }
 }
 

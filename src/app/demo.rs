@@ -25,7 +25,7 @@ use cgda::error::{Error, Result};
 use cgda::execute::{Execution, Motions};
 use cgda::guide::{Guided, SimulateOptions, simulate};
 use cgda::primitives::{self, Library, Segments};
-use cgda::search::{self, Silent};
+use cgda::search::{self, Incremental, Silent};
 use cgda::task::{Instance, Task};
 
 /// The libraries and depths every task is searched with.
@@ -128,7 +128,13 @@ fn search_run(index: usize, data: &Instance, library: &Library, depth: usize) ->
         ..data.task.search_options()
     };
     let started = Instant::now();
-    let outcome = search::search(&problem, &options, &Silent, &AtomicBool::new(false))?;
+    let outcome = search::search(
+        &Incremental,
+        &problem,
+        &options,
+        &Silent,
+        &AtomicBool::new(false),
+    )?;
     let seconds = started.elapsed().as_secs_f64();
     let (execution, achieved) = search::replay(&data.scene, &motions, &outcome)?;
     let costs: Vec<f64> = outcome
