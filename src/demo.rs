@@ -23,12 +23,13 @@ use std::time::Instant;
 use crate::demos;
 use crate::error::Result;
 use crate::execute::{Execution, Motions};
+use crate::figures::{self, Run};
 use crate::generalize::{self, Generalization};
 use crate::guide::{Guided, SimulateOptions, simulate};
-use crate::plot::{Figure, Panel, Series, Style};
+use crate::plot::Figure;
 use crate::primitives::{self, Library, Segments};
 use crate::scene::Scene;
-use crate::search::{self, Options, Run, ScenePoints, SceneProblem, Silent};
+use crate::search::{self, Options, ScenePoints, SceneProblem, Silent};
 use crate::series::TimeSeries;
 
 /// The short segment length of the grid, seconds.
@@ -358,7 +359,7 @@ impl Demo {
             "SICS on {}: reference and achieved (τ = 0.5 s libraries)",
             task.name()
         );
-        search::figure(
+        figures::features(
             &data.scene,
             Some((&data.reference, &data.points)),
             &runs,
@@ -375,38 +376,18 @@ impl Demo {
             "Paint wall after the best run ({} primitives, d = {}, {}/{} points met)",
             best.primitives, best.depth, best.met, best.points
         );
-        Some(
-            self.task(Task::Paint)
-                .scene
-                .figure(&e.state, Some(&e.path), &title),
-        )
+        Some(figures::scene(
+            &self.task(Task::Paint).scene,
+            &e.state,
+            Some(&e.path),
+            &title,
+        ))
     }
 
     /// The ξ-versus-count sweep of every τ.
     #[must_use]
     pub fn sweep_figure(&self) -> Figure {
-        let series = self
-            .segments
-            .iter()
-            .enumerate()
-            .map(|(i, s)| Series {
-                label: Some(format!("τ = {} s ({} segments)", s.tau, s.len())),
-                points: primitives::sweep(s, 60)
-                    .into_iter()
-                    .map(|(xi, n)| (xi, n as f64))
-                    .collect(),
-                style: Style::Thin,
-                color: i,
-            })
-            .collect();
-        let panel = Panel {
-            title: "primitives kept against ξ".into(),
-            x_label: "ξ (rad)".into(),
-            y_label: "primitives".into(),
-            series,
-            ..Panel::default()
-        };
-        Figure::new("Choosing ξ", vec![panel], 1)
+        figures::sweep(&self.segments, 60)
     }
 
     /// Fig. 3: two segments (the first two primitives of the first
@@ -414,8 +395,6 @@ impl Demo {
     /// between time-aligned samples whose sum is J.
     #[must_use]
     pub fn comparison_figure(&self) -> Figure {
-        let s = &self.segments[0];
-        let d = s.joints.len();
         // Two kept primitives of the first library: distinct by construction.
         let kept: Vec<usize> = self.libraries[0]
             .primitives
@@ -423,49 +402,7 @@ impl Demo {
             .map(|p| p.segment)
             .collect();
         let (a, b) = (kept[0], kept.get(1).copied().unwrap_or(kept[0]));
-        let points = |i: usize| -> Vec<(f64, f64)> {
-            s.get(i)
-                .chunks_exact(d)
-                .map(|q| (q[0].to_degrees(), q[1].to_degrees()))
-                .collect()
-        };
-        let (pa, pb) = (points(a), points(b));
-        let mut series = vec![
-            Series {
-                label: Some(format!("segment {a}")),
-                points: pa.clone(),
-                style: Style::Thick,
-                color: 0,
-            },
-            Series {
-                label: Some(format!("segment {b}")),
-                points: pb.clone(),
-                style: Style::Thick,
-                color: 1,
-            },
-        ];
-        for (k, (p, q)) in pa.iter().zip(&pb).enumerate() {
-            series.push(Series {
-                label: (k == 1).then(|| "time-aligned distances".into()),
-                points: vec![*p, *q],
-                style: Style::Thin,
-                color: 7,
-            });
-        }
-        let panel = Panel {
-            title: format!(
-                "J = {:.3} rad over {} samples (all {} joints)",
-                s.discrepancy(a, b),
-                s.samples,
-                d
-            ),
-            x_label: format!("{} (deg, relative)", s.joints[0]),
-            y_label: format!("{} (deg, relative)", s.joints[1]),
-            series,
-            equal_axes: true,
-            y_range: None,
-        };
-        Figure::new("Discrepancy between two segments", vec![panel], 1)
+        figures::comparison(&self.segments[0], a, b)
     }
 }
 

@@ -25,7 +25,6 @@
 
 use crate::demos::minimum_jerk;
 use crate::error::{Error, Result};
-use crate::plot::{Figure, Panel, Series, Style};
 use crate::rng::Rng;
 use crate::robot::Chain;
 use crate::series::TimeSeries;
@@ -187,30 +186,6 @@ impl Guided {
             times,
             self.samples.clone(),
         )
-    }
-
-    /// The paper's Fig. 2: every joint against time, in degrees.
-    #[must_use]
-    pub fn figure(&self) -> Figure {
-        let d = self.joints.len();
-        let series = (0..d)
-            .map(|j| Series {
-                label: Some(self.joints[j].clone()),
-                points: (0..self.len())
-                    .map(|i| (i as f64 / self.rate, self.samples[i * d + j].to_degrees()))
-                    .collect(),
-                style: Style::Thin,
-                color: j,
-            })
-            .collect();
-        let panel = Panel {
-            title: format!("{} joints, {:.1} s at {} Hz", d, self.duration(), self.rate),
-            x_label: "t (s)".into(),
-            y_label: "joint angle (deg)".into(),
-            series,
-            ..Panel::default()
-        };
-        Figure::new("Guided joint trajectory", vec![panel], 1)
     }
 }
 

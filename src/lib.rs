@@ -6,6 +6,7 @@ pub mod demo;
 pub mod demos;
 pub mod error;
 pub mod execute;
+pub mod figures;
 pub mod generalize;
 pub mod guide;
 pub mod output;

@@ -36,7 +36,6 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 use crate::guide::Guided;
-use crate::plot::{Figure, Panel, Series, Style};
 
 /// Version of the library file.
 pub const FORMAT: u32 = 1;
@@ -315,11 +314,6 @@ pub struct Library {
     pub primitives: Vec<Primitive>,
 }
 
-/// A joint name cut to fit a caption.
-fn short(name: &str) -> &str {
-    name.get(..name.len().min(14)).unwrap_or(name)
-}
-
 /// Segments the trajectory and keeps the primitives at threshold ξ.
 ///
 /// # Errors
@@ -439,73 +433,6 @@ impl Library {
             }
         }
         Ok(lib)
-    }
-
-    /// One thin line per primitive, each sample mapped by `point`.
-    fn series_of(&self, point: impl Fn(usize, &[f64]) -> (f64, f64)) -> Vec<Series> {
-        self.primitives
-            .iter()
-            .map(|p| Series {
-                label: None,
-                points: p
-                    .samples
-                    .iter()
-                    .enumerate()
-                    .map(|(k, s)| point(k, s))
-                    .collect(),
-                style: Style::Thin,
-                color: p.id,
-            })
-            .collect()
-    }
-
-    /// The paper's Fig. 4: every primitive against time per joint, in
-    /// degrees, plus an oblique projection of the first three joints.
-    #[must_use]
-    pub fn figure(&self) -> Figure {
-        let dt = 1.0 / self.rate_hz;
-        let mut panels: Vec<Panel> = self
-            .joints
-            .iter()
-            .enumerate()
-            .map(|(j, name)| Panel {
-                title: name.clone(),
-                x_label: "t within the primitive (s)".into(),
-                y_label: "relative angle (deg)".into(),
-                series: self.series_of(|k, s| (k as f64 * dt, s[j].to_degrees())),
-                ..Panel::default()
-            })
-            .collect();
-        if self.joints.len() >= 3 {
-            let (c, s) = (
-                30f64.to_radians().cos() * 0.6,
-                30f64.to_radians().sin() * 0.6,
-            );
-            panels.push(Panel {
-                title: format!(
-                    "oblique view: {} across, {} up, {} in depth",
-                    short(&self.joints[0]),
-                    short(&self.joints[1]),
-                    short(&self.joints[2])
-                ),
-                x_label: "first joint + 0.52 × third (deg)".into(),
-                y_label: "second joint + 0.3 × third (deg)".into(),
-                series: self.series_of(|_, q| {
-                    let q = [q[0].to_degrees(), q[1].to_degrees(), q[2].to_degrees()];
-                    (q[0] + c * q[2], q[1] + s * q[2])
-                }),
-                equal_axes: true,
-                y_range: None,
-            });
-        }
-        let title = format!(
-            "{} primitives (τ = {} s, ξ = {:.4} rad) from {} segments",
-            self.len(),
-            self.tau_s,
-            self.xi_rad,
-            self.segments
-        );
-        Figure::new(title, panels, 2)
     }
 }
 

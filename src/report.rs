@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use crate::demo::{Demo, RunResult, Task};
 use crate::error::{Error, Result};
-use crate::generalize;
+use crate::figures;
 use crate::output::write_atomic;
 use crate::plot::Figure;
 
@@ -103,13 +103,13 @@ fn figures(demo: &Demo) -> Result<Vec<(&'static str, String, Figure)>> {
         out.push((
             name,
             caption,
-            generalize::figure(&data.repetitions, &data.generalization, 200)?,
+            figures::generalization(&data.repetitions, &data.generalization, 200)?,
         ));
     }
     out.push((
         "guided.svg",
         "Simulated guided trajectory (the paper's Fig. 2).".into(),
-        demo.guided.figure(),
+        figures::guided(&demo.guided),
     ));
     out.push((
         "sweep.svg",
@@ -134,7 +134,7 @@ fn figures(demo: &Demo) -> Result<Vec<(&'static str, String, Figure)>> {
                 lib.len(),
                 lib.tau_s
             ),
-            lib.figure(),
+            figures::library(lib),
         ));
     }
     out.push((

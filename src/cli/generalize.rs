@@ -102,7 +102,7 @@ pub(crate) fn generalize(args: &GeneralizeArgs) -> Result<()> {
     let g = cgda::generalize::generalize(&reps, args.interval)?;
     let sampled = g.sample(args.samples)?;
     let svg = match &args.plot {
-        Some(_) => Some(cgda::generalize::figure(&reps, &g, args.samples)?.to_svg()?),
+        Some(_) => Some(cgda::figures::generalization(&reps, &g, args.samples)?.to_svg()?),
         None => None,
     };
     // Everything is computed: now write, so bad input leaves no file.

@@ -59,7 +59,7 @@ pub(crate) fn simulate(args: &SimulateArgs) -> Result<()> {
     };
     let guided = guide::simulate(&chain, &options)?;
     let svg = match &args.plot {
-        Some(_) => Some(guided.figure().to_svg()?),
+        Some(_) => Some(cgda::figures::guided(&guided).to_svg()?),
         None => None,
     };
     guided.to_series()?.write_csv(&args.output)?;
@@ -166,7 +166,7 @@ pub(crate) fn run(args: &PrimitivesArgs) -> Result<()> {
     };
     let library = primitives::library(&segments, xi, &guided.source)?;
     let svg = match &args.plot {
-        Some(_) => Some(library.figure().to_svg()?),
+        Some(_) => Some(cgda::figures::library(&library).to_svg()?),
         None => None,
     };
     let output = args

@@ -6,6 +6,7 @@ use anyhow::{Context, Result};
 use clap::{Args, Subcommand};
 
 use cgda::execute::{self, Motions};
+use cgda::figures;
 use cgda::guide::TEO_GUIDED_JOINTS;
 use cgda::output::write_atomic;
 use cgda::primitives::Library;
@@ -104,11 +105,9 @@ pub(crate) fn show(args: &ShowArgs) -> Result<()> {
             let motions = bind(&scene, lib)?;
             let run = execute::execute(&scene, &motions, &execute::parse_sequence(seq)?)?;
             let title = format!("{} after sequence {seq}", scene.name);
-            scene.figure(&run.state, Some(&run.path), &title).to_svg()?
+            figures::scene(&scene, &run.state, Some(&run.path), &title).to_svg()?
         }
-        _ => scene
-            .figure(&scene.initial_state(), None, &scene.name)
-            .to_svg()?,
+        _ => figures::scene(&scene, &scene.initial_state(), None, &scene.name).to_svg()?,
     };
     write_atomic(&args.output, svg.as_bytes())?;
     println!("{} -> {}", scene.name, args.output.display());

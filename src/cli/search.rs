@@ -11,6 +11,7 @@ use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use cgda::execute;
+use cgda::figures;
 use cgda::output::write_atomic;
 use cgda::scene::Scene;
 use cgda::search::{self, Engine, Observer, ScenePoints, SceneProblem, Solution, Stats, Step};
@@ -266,8 +267,8 @@ fn result_figure(
         solution.met,
         solution.points.len()
     );
-    let runs: Vec<search::Run<'_>> = run
-        .map(|r| search::Run {
+    let runs: Vec<figures::Run<'_>> = run
+        .map(|r| figures::Run {
             label: &label,
             features: &r.features,
             at_points: Some(achieved.as_slice()),
@@ -279,7 +280,7 @@ fn result_figure(
         scene.name,
         solution.sequence.len()
     );
-    Ok(search::figure(
+    Ok(figures::features(
         scene,
         Some((reference, points)),
         &runs,
@@ -289,12 +290,12 @@ fn result_figure(
 
 /// Features against time, for `cgda execute --plot`.
 pub(crate) fn features_figure(scene: &Scene, features: &TimeSeries) -> Result<cgda::plot::Figure> {
-    let runs = [search::Run {
+    let runs = [figures::Run {
         label: "achieved",
         features,
         at_points: None,
     }];
-    Ok(search::figure(
+    Ok(figures::features(
         scene,
         None,
         &runs,

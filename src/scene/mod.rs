@@ -40,7 +40,6 @@
 //! set). It is `Copy`, so search branches copy it instead of sharing.
 
 mod features;
-mod show;
 
 use std::collections::BTreeMap;
 use std::path::Path;
