@@ -7,7 +7,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
 use cgda::execute::{Motions, Scratch, step};
-use cgda::primitives::{Library, Primitive};
+use cgda::primitives::{Library, LibraryParts, Primitive};
 use cgda::scene::Scene;
 
 /// Two primitives that undo each other (a 5° swing of the shoulder and
@@ -23,8 +23,7 @@ fn library() -> Library {
         .iter()
         .map(|r| r.iter().map(|v| -v).collect())
         .collect();
-    Library {
-        format: 1,
+    let parts = LibraryParts {
         source: "bench".into(),
         tau_s: 0.5,
         rate_hz: 50.0,
@@ -42,7 +41,8 @@ fn library() -> Library {
                 samples,
             })
             .collect(),
-    }
+    };
+    Library::new(parts, "bench library").unwrap()
 }
 
 fn bench(c: &mut Criterion) {

@@ -190,8 +190,8 @@ fn search_run(task: Task, data: &TaskData, library: &Library, depth: usize) -> R
         .collect();
     Ok(RunResult {
         task,
-        tau: library.tau_s,
-        xi: library.xi_rad,
+        tau: library.tau_s(),
+        xi: library.xi_rad(),
         primitives: library.len(),
         depth,
         met: outcome.steps.iter().filter(|s| s.met).count(),
@@ -263,7 +263,7 @@ pub fn run(quick: bool, progress: &mut dyn FnMut(&str)) -> Result<Demo> {
     // Clean needs depth 4 with these primitives (see the module docs).
     if let Some(library) = libraries
         .iter()
-        .find(|l| is_short(l.tau_s) && l.len() == 20)
+        .find(|l| is_short(l.tau_s()) && l.len() == 20)
     {
         let r = search_run(Task::Clean, &tasks[0].1, library, 4)?;
         progress(&format!(
@@ -397,7 +397,7 @@ impl Demo {
     pub fn comparison_figure(&self) -> Figure {
         // Two kept primitives of the first library: distinct by construction.
         let kept: Vec<usize> = self.libraries[0]
-            .primitives
+            .primitives()
             .iter()
             .map(|p| p.segment)
             .collect();

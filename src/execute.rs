@@ -46,37 +46,23 @@ pub struct Motions {
 }
 
 impl Motions {
-    /// Binds `library` to `scene`'s robot.
+    /// Binds `library` to `scene`'s robot. A [`Library`] is checked when
+    /// built: it has primitives, all of one length.
     ///
     /// # Errors
     /// [`Error::UnknownJoint`] when the library moves a joint the chain
-    /// lacks; [`Error::InvalidValue`] for an empty library or primitives
-    /// of unequal length.
+    /// lacks.
     pub fn bind(scene: &Scene, library: &Library, source_name: &str) -> Result<Self> {
-        let bad = |message: String| Error::InvalidValue {
-            name: source_name.to_owned(),
-            message,
-        };
-        if library.is_empty() {
-            return Err(bad("the library has no primitives".into()));
-        }
         let context =
             format!("{source_name} (a library for other joints than the scene's robot has?)");
         let joints = library
-            .joints
+            .joints()
             .iter()
             .map(|n| scene.chain.joint_index(n, &context))
             .collect::<Result<Vec<_>>>()?;
-        let m = library.primitives[0].samples.len();
-        if let Some(p) = library.primitives.iter().find(|p| p.samples.len() != m) {
-            return Err(bad(format!(
-                "primitive {} has {} samples, primitive 0 has {m}",
-                p.id,
-                p.samples.len()
-            )));
-        }
+        let m = library.samples();
         let deltas: Vec<f64> = library
-            .primitives
+            .primitives()
             .iter()
             .flat_map(|p| p.samples[1..].iter().flatten().copied())
             .collect();
@@ -84,7 +70,7 @@ impl Motions {
         Ok(Self {
             joints,
             steps: m - 1,
-            rate: library.rate_hz,
+            rate: library.rate_hz(),
             deltas,
             sin_deltas,
             cos_deltas,
@@ -391,20 +377,24 @@ mod tests {
         assert!(e.to_string().contains("out of range"), "{e}");
         assert!(parse_sequence("3,x").is_err());
         assert_eq!(parse_sequence("3, 1,4").unwrap(), [3, 1, 4]);
-        let mut library = extract(
+        let library = extract(
             &simulate(&scene.chain, &SimulateOptions::default()).unwrap(),
             0.5,
             1.2,
         )
         .unwrap();
-        library.joints[0] = "Knee".into();
+        let mut parts = library.into_parts();
+        parts.joints[0] = "Knee".into();
+        let library = Library::new(parts, "lib.json").unwrap();
         let e = Motions::bind(&scene, &library, "lib.json").unwrap_err();
         assert!(
             e.to_string().contains("Knee") && e.to_string().contains("lib.json"),
             "{e}"
         );
-        library.primitives.clear();
-        assert!(Motions::bind(&scene, &library, "lib.json").is_err());
+        // An empty library cannot be bound: it is not even a library.
+        let mut parts = library.into_parts();
+        parts.primitives.clear();
+        assert!(Library::new(parts, "lib.json").is_err());
     }
 
     proptest! {

@@ -36,38 +36,24 @@
 //!   Goal-Directed Actions", ICRA 2014.
 //! - `scipy.interpolate.Rbf`, SciPy reference guide.
 
-use serde::{Deserialize, Serialize};
+mod sidecar;
+
+pub use sidecar::GeneralizationParts;
 
 use crate::error::{Error, Result};
 use crate::series::TimeSeries;
 
-/// Version of the sidecar JSON written by [`Generalization::to_json`].
-pub const FORMAT: u32 = 1;
-
 /// A generalized feature trajectory: the interval averages and the linear
-/// RBF through them. Serialized as the `action.json` sidecar.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// RBF through them. Written as the `action.json` sidecar.
+///
+/// Always consistent: at least one feature and two intervals, N node
+/// times, N rows of F averages, N sample counts and F rows of N weights,
+/// every value finite, the interval and D positive. Built by
+/// [`generalize`], checked by [`Generalization::new`], read by
+/// [`VersionedFile::from_json`](crate::format::VersionedFile::from_json).
+#[derive(Debug, Clone, PartialEq)]
 pub struct Generalization {
-    /// Sidecar format version ([`FORMAT`]).
-    pub format: u32,
-    /// The repetitions' names (files), in input order.
-    pub inputs: Vec<String>,
-    /// Feature column names.
-    pub features: Vec<String>,
-    /// Requested interval length, seconds.
-    pub interval_s: f64,
-    /// Mean duration D of the repetitions, seconds.
-    pub duration_s: f64,
-    /// Number of intervals N.
-    pub intervals: usize,
-    /// Node times t_k, seconds.
-    pub node_times_s: Vec<f64>,
-    /// Interval averages, one row of F features per node.
-    pub averages: Vec<Vec<f64>>,
-    /// Pooled samples per interval.
-    pub samples: Vec<usize>,
-    /// RBF weights, one row of N per feature.
-    pub weights: Vec<Vec<f64>>,
+    parts: GeneralizationParts,
 }
 
 /// Generalizes repetitions of one action (see the module docs).
@@ -146,17 +132,19 @@ pub fn generalize(repetitions: &[TimeSeries], interval: f64) -> Result<Generaliz
         .collect();
     let node_times: Vec<f64> = (0..n).map(|k| (k as f64 + 0.5) / n as f64 * d).collect();
     let weights = rbf_weights(&node_times, &averages, width)?;
+    // Consistent by construction; the weights are checked finite above.
     Ok(Generalization {
-        format: FORMAT,
-        inputs: repetitions.iter().map(|r| r.source().to_owned()).collect(),
-        features: first.names().to_vec(),
-        interval_s: interval,
-        duration_s: d,
-        intervals: n,
-        node_times_s: node_times,
-        averages,
-        samples: counts,
-        weights,
+        parts: GeneralizationParts {
+            inputs: repetitions.iter().map(|r| r.source().to_owned()).collect(),
+            features: first.names().to_vec(),
+            interval_s: interval,
+            duration_s: d,
+            intervals: n,
+            node_times_s: node_times,
+            averages,
+            samples: counts,
+            weights,
+        },
     })
 }
 
@@ -189,7 +177,7 @@ impl Generalization {
     /// Number of features.
     #[must_use]
     pub fn width(&self) -> usize {
-        self.features.len()
+        self.parts.features.len()
     }
 
     /// The generalized features at time `t` (seconds), into `out`.
@@ -198,10 +186,10 @@ impl Generalization {
     /// If `out.len()` differs from the number of features.
     pub fn evaluate_into(&self, t: f64, out: &mut [f64]) {
         assert_eq!(out.len(), self.width(), "one output per feature");
-        for (o, w) in out.iter_mut().zip(&self.weights) {
+        for (o, w) in out.iter_mut().zip(&self.parts.weights) {
             *o = w
                 .iter()
-                .zip(&self.node_times_s)
+                .zip(&self.parts.node_times_s)
                 .map(|(w, tk)| w * (t - tk).abs())
                 .sum();
         }
@@ -228,45 +216,20 @@ impl Generalization {
             });
         }
         let times: Vec<f64> = (0..m)
-            .map(|i| self.duration_s * i as f64 / (m - 1) as f64)
+            .map(|i| self.parts.duration_s * i as f64 / (m - 1) as f64)
             .collect();
         let mut values = vec![0.0; m * self.width()];
         for (t, row) in times.iter().zip(values.chunks_exact_mut(self.width())) {
             self.evaluate_into(*t, row);
         }
-        TimeSeries::new("generalized", self.features.clone(), times, values)
-    }
-
-    /// The sidecar JSON.
-    ///
-    #[must_use]
-    pub fn to_json(&self) -> String {
-        crate::output::to_pretty_json(self)
-    }
-
-    /// Reads a sidecar back; `source_name` names it in errors.
-    ///
-    /// # Errors
-    /// [`Error::InvalidValue`] for malformed JSON, another format version
-    /// or inconsistent sizes.
-    pub fn from_json(text: &str, source_name: &str) -> Result<Self> {
-        let bad = |message: String| Error::InvalidValue {
-            name: source_name.to_owned(),
-            message,
-        };
-        let g: Self =
-            crate::output::parse_versioned(text, source_name, "generalization sidecar", FORMAT)?;
-        let n = g.node_times_s.len();
-        if g.weights.len() != g.width() || g.weights.iter().any(|w| w.len() != n) {
-            return Err(bad(format!("needs {} rows of {n} weights", g.width())));
-        }
-        Ok(g)
+        TimeSeries::new("generalized", self.parts.features.clone(), times, values)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::format::VersionedFile;
     use crate::series::{ReadOptions, parse};
     use proptest::prelude::*;
 
@@ -289,8 +252,8 @@ mod tests {
         let averages: Vec<Vec<f64>> = serde_json::from_value(expected["averages"].clone()).unwrap();
         let times: Vec<f64> = serde_json::from_value(expected["times"].clone()).unwrap();
         let values: Vec<Vec<f64>> = serde_json::from_value(expected["values"].clone()).unwrap();
-        assert_eq!(g.intervals, averages.len(), "{name}: N");
-        for (a, b) in g.averages.iter().flatten().zip(averages.iter().flatten()) {
+        assert_eq!(g.intervals(), averages.len(), "{name}: N");
+        for (a, b) in g.averages().iter().flatten().zip(averages.iter().flatten()) {
             assert!(
                 (a - b).abs() <= 1e-9 * b.abs().max(1.0),
                 "{name}: average {a} vs {b}"
@@ -339,16 +302,16 @@ mod tests {
         let times: Vec<f64> = (0..=104).map(|i| f64::from(i) * 0.1).collect();
         let values: Vec<f64> = times.iter().map(|t| t * 2.0).collect();
         let g = generalize(&[series("a", &times, &values, 1)], 1.0).unwrap();
-        assert_eq!(g.intervals, 10);
-        assert!((g.node_times_s[0] - 0.52).abs() < 1e-12);
-        assert_eq!(g.samples.iter().sum::<usize>(), 105);
+        assert_eq!(g.intervals(), 10);
+        assert!((g.node_times_s()[0] - 0.52).abs() < 1e-12);
+        assert_eq!(g.samples().iter().sum::<usize>(), 105);
         // Short actions still get two intervals.
         let g = generalize(
             &[series("b", &[0.0, 0.1, 0.2, 0.3], &[0.0, 1.0, 2.0, 3.0], 1)],
             1.0,
         )
         .unwrap();
-        assert_eq!(g.intervals, 2);
+        assert_eq!(g.intervals(), 2);
     }
 
     #[test]
@@ -409,7 +372,7 @@ mod tests {
         #[test]
         fn single_repetition_passes_through_its_averages((times, values) in repetition()) {
             let g = generalize(&[series("r", &times, &values, 1)], 1.0).unwrap();
-            for (t, a) in g.node_times_s.iter().zip(&g.averages) {
+            for (t, a) in g.node_times_s().iter().zip(g.averages()) {
                 let v = g.evaluate(*t)[0];
                 prop_assert!((v - a[0]).abs() < 1e-9 * a[0].abs().max(1.0), "{} vs {}", v, a[0]);
             }
@@ -422,8 +385,8 @@ mod tests {
             let a = generalize(&series_list, 1.0).unwrap();
             series_list.reverse();
             let b = generalize(&series_list, 1.0).unwrap();
-            prop_assert_eq!(a.intervals, b.intervals);
-            for t in [0.0, 0.3, 1.7, a.duration_s] {
+            prop_assert_eq!(a.intervals(), b.intervals());
+            for t in [0.0, 0.3, 1.7, a.duration_s()] {
                 let (x, y) = (a.evaluate(t)[0], b.evaluate(t)[0]);
                 prop_assert!((x - y).abs() < 1e-9, "{} vs {}", x, y);
             }
@@ -434,18 +397,18 @@ mod tests {
             let shifted: Vec<f64> = times.iter().map(|t| t + f64::from(shift)).collect();
             let a = generalize(&[series("r", &times, &values, 1)], 1.0).unwrap();
             let b = generalize(&[series("r", &shifted, &values, 1)], 1.0).unwrap();
-            prop_assert_eq!(a.averages, b.averages);
-            prop_assert_eq!(a.weights, b.weights);
+            prop_assert_eq!(a.averages(), b.averages());
+            prop_assert_eq!(a.weights(), b.weights());
         }
 
         #[test]
         fn inside_the_nodes_it_is_piecewise_linear((times, values) in repetition(), u in 0.0f64..1.0) {
             let g = generalize(&[series("r", &times, &values, 1)], 1.0).unwrap();
-            let nodes = &g.node_times_s;
+            let nodes = g.node_times_s();
             let t = nodes[0] + u * (nodes[nodes.len() - 1] - nodes[0]);
             let k = nodes.iter().rposition(|n| *n <= t).unwrap().min(nodes.len() - 2);
             let (t0, t1) = (nodes[k], nodes[k + 1]);
-            let (y0, y1) = (g.averages[k][0], g.averages[k + 1][0]);
+            let (y0, y1) = (g.averages()[k][0], g.averages()[k + 1][0]);
             let linear = y0 + (y1 - y0) * (t - t0) / (t1 - t0);
             prop_assert!((g.evaluate(t)[0] - linear).abs() < 1e-8, "{} vs {}", g.evaluate(t)[0], linear);
         }

@@ -7,6 +7,7 @@ pub mod demos;
 pub mod error;
 pub mod execute;
 pub mod figures;
+pub mod format;
 pub mod generalize;
 pub mod guide;
 pub mod output;

@@ -38,46 +38,6 @@ fn temp_path(path: &Path) -> PathBuf {
     path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
 }
 
-/// Parses a versioned JSON file (`"format": N` at the top level): checks
-/// the version first, so an old or foreign file says so plainly, then the
-/// fields. `what` names the kind of file in messages.
-///
-/// # Errors
-/// [`Error::InvalidValue`] naming `source_name`: not JSON, another format
-/// version, or a missing or mistyped field (with serde's line and column).
-pub fn parse_versioned<T: serde::de::DeserializeOwned>(
-    text: &str,
-    source_name: &str,
-    what: &str,
-    format: u32,
-) -> Result<T> {
-    let bad = |message: String| Error::InvalidValue {
-        name: source_name.to_owned(),
-        message,
-    };
-    let value: serde_json::Value = serde_json::from_str(text)
-        .map_err(|e| bad(format!("not JSON ({e}); expected a {what}")))?;
-    match value.get("format").and_then(serde_json::Value::as_u64) {
-        Some(f) if f == u64::from(format) => {}
-        Some(f) => {
-            return Err(bad(format!(
-                "{what} format {f}; this version of cgda reads format {format}"
-            )));
-        }
-        None => return Err(bad(format!("no `format` field: not a {what}"))),
-    }
-    serde_json::from_value(value).map_err(|e| bad(format!("not a valid {what}: {e}")))
-}
-
-/// Pretty JSON of plain data.
-///
-/// # Panics
-/// Never for the crate's file types: they are plain data.
-#[must_use]
-pub fn to_pretty_json<T: serde::Serialize>(value: &T) -> String {
-    serde_json::to_string_pretty(value).expect("plain data serializes")
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

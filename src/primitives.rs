@@ -31,14 +31,14 @@
 //!   imitation through continuous goal-directed actions: an evolutionary
 //!   approach", *Advanced Robotics* 29(5), 2015.
 
+mod library;
+
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
+
+pub use library::{Library, LibraryParts, Primitive};
 
 use crate::error::{Error, Result};
 use crate::guide::Guided;
-
-/// Version of the library file.
-pub const FORMAT: u32 = 1;
 
 /// Relative segments of a guided trajectory.
 #[derive(Debug, Clone, PartialEq)]
@@ -276,44 +276,6 @@ pub fn sweep(segments: &Segments, steps: usize) -> Vec<(f64, usize)> {
         .collect()
 }
 
-/// One primitive of a library.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Primitive {
-    /// 0-based id: its index in the library.
-    pub id: usize,
-    /// Index of its source segment.
-    pub segment: usize,
-    /// Start time of the source segment in the guided trajectory, seconds.
-    pub start_s: f64,
-    /// Relative joint offsets, one row per sample, radians; the first row
-    /// is zero.
-    pub samples: Vec<Vec<f64>>,
-}
-
-/// A primitive library: the input of execution and search.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Library {
-    /// File format version ([`FORMAT`]).
-    pub format: u32,
-    /// The guided trajectory it came from.
-    pub source: String,
-    /// Segment length τ, seconds.
-    pub tau_s: f64,
-    /// Sampling rate, Hz.
-    pub rate_hz: f64,
-    /// The joints the primitives move, in column order.
-    pub joints: Vec<String>,
-    /// Selection threshold ξ, radians.
-    pub xi_rad: f64,
-    /// Number of segments considered.
-    pub segments: usize,
-    /// Smallest and largest J among the kept primitives' pairs (`null` for
-    /// a single primitive).
-    pub kept_j_range: Option<(f64, f64)>,
-    /// The primitives.
-    pub primitives: Vec<Primitive>,
-}
-
 /// Segments the trajectory and keeps the primitives at threshold ξ.
 ///
 /// # Errors
@@ -357,83 +319,19 @@ pub fn library(segments: &Segments, xi: f64, source: &str) -> Result<Library> {
                 .collect(),
         })
         .collect();
-    Ok(Library {
-        format: FORMAT,
-        source: source.to_owned(),
-        tau_s: segments.tau,
-        rate_hz: segments.rate,
-        joints: segments.joints.clone(),
-        xi_rad: xi,
-        segments: segments.len(),
-        kept_j_range: range,
-        primitives,
-    })
-}
-
-impl Library {
-    /// Number of primitives.
-    #[must_use]
-    pub fn len(&self) -> usize {
-        self.primitives.len()
-    }
-
-    /// Whether the library is empty.
-    #[must_use]
-    pub fn is_empty(&self) -> bool {
-        self.primitives.is_empty()
-    }
-
-    /// The library as pretty JSON.
-    ///
-    #[must_use]
-    pub fn to_json(&self) -> String {
-        crate::output::to_pretty_json(self)
-    }
-
-    /// Reads and checks a library file's text.
-    ///
-    /// # Errors
-    /// [`Error::InvalidValue`] naming the file and the field at fault.
-    pub fn from_json(text: &str, source_name: &str) -> Result<Self> {
-        let bad = |message: String| Error::InvalidValue {
-            name: source_name.to_owned(),
-            message,
-        };
-        let lib: Self =
-            crate::output::parse_versioned(text, source_name, "primitive library", FORMAT)?;
-        if !(lib.rate_hz.is_finite() && lib.rate_hz > 0.0) {
-            return Err(bad(format!(
-                "rate_hz must be positive, got {}",
-                lib.rate_hz
-            )));
-        }
-        if lib.joints.is_empty() {
-            return Err(bad("joints is empty".into()));
-        }
-        let d = lib.joints.len();
-        for (i, p) in lib.primitives.iter().enumerate() {
-            let at = |m: &str| bad(format!("primitives[{i}]: {m}"));
-            if p.id != i {
-                return Err(at(&format!("id {} should be {i}", p.id)));
-            }
-            if p.samples.len() < 2 {
-                return Err(at("needs at least 2 samples"));
-            }
-            if let Some(k) = p.samples.iter().position(|s| s.len() != d) {
-                return Err(at(&format!(
-                    "sample {k} has {} values for {d} joints",
-                    p.samples[k].len()
-                )));
-            }
-            if p.samples.iter().flatten().any(|v| !v.is_finite()) {
-                return Err(at("has a non-finite value"));
-            }
-            if p.samples[0].iter().any(|v| *v != 0.0) {
-                return Err(at("is not relative: its first sample must be all zeros"));
-            }
-        }
-        Ok(lib)
-    }
+    Library::new(
+        LibraryParts {
+            source: source.to_owned(),
+            tau_s: segments.tau,
+            rate_hz: segments.rate,
+            joints: segments.joints.clone(),
+            xi_rad: xi,
+            segments: segments.len(),
+            kept_j_range: range,
+            primitives,
+        },
+        source,
+    )
 }
 
 #[cfg(test)]
@@ -569,22 +467,6 @@ mod tests {
                 exact: false
             }
         );
-    }
-
-    #[test]
-    fn library_file_round_trips_and_is_checked() {
-        let lib = extract(&guided(3, 20.0), 0.5, 1.0).unwrap();
-        assert!(lib.len() > 1);
-        let back = Library::from_json(&lib.to_json(), "lib.json").unwrap();
-        assert_eq!(back, lib);
-        let mut broken = lib.clone();
-        broken.primitives[1].samples[0][0] = 0.1;
-        let e = Library::from_json(&broken.to_json(), "lib.json").unwrap_err();
-        assert!(e.to_string().contains("primitives[1]"), "{e}");
-        broken = lib.clone();
-        broken.primitives[0].samples[3].pop();
-        assert!(Library::from_json(&broken.to_json(), "lib.json").is_err());
-        assert!(Library::from_json("{\"format\": 9}", "lib.json").is_err());
     }
 
     #[test]

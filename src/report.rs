@@ -124,7 +124,7 @@ fn figures(demo: &Demo) -> Result<Vec<(&'static str, String, Figure)>> {
     if let Some(lib) = demo
         .libraries
         .iter()
-        .find(|l| crate::demo::is_short(l.tau_s) && l.len() == 15)
+        .find(|l| crate::demo::is_short(l.tau_s()) && l.len() == 15)
         .or(demo.libraries.first())
     {
         out.push((
@@ -132,7 +132,7 @@ fn figures(demo: &Demo) -> Result<Vec<(&'static str, String, Figure)>> {
             format!(
                 "The {} primitives at τ = {} s (the paper's Fig. 4).",
                 lib.len(),
-                lib.tau_s
+                lib.tau_s()
             ),
             figures::library(lib),
         ));
@@ -170,7 +170,14 @@ fn sections(demo: &Demo) -> Vec<(&'static str, String, Vec<&'static str>)> {
     let libs: Vec<String> = demo
         .libraries
         .iter()
-        .map(|l| format!("{} at τ = {} s (ξ = {:.3} rad)", l.len(), l.tau_s, l.xi_rad))
+        .map(|l| {
+            format!(
+                "{} at τ = {} s (ξ = {:.3} rad)",
+                l.len(),
+                l.tau_s(),
+                l.xi_rad()
+            )
+        })
         .collect();
     vec![
         (
@@ -178,11 +185,11 @@ fn sections(demo: &Demo) -> Vec<(&'static str, String, Vec<&'static str>)> {
             format!(
                 "Synthetic demonstrations stand in for a Kinect tracking a coloured marker (the reference recordings are not public). Clean: {} repetitions of one revolution of a 30 cm circle centred at (0.5, −0.35, 0.35) m, 8–12 s at 30 Hz, 5 mm noise; generalized over D = {:.2} s in {} intervals. Paint: {} repetitions of the percentage of a 16-cell wall painted, rising in steps of 6.25 %; D = {:.2} s, {} intervals.",
                 clean.repetitions.len(),
-                clean.generalization.duration_s,
-                clean.generalization.intervals,
+                clean.generalization.duration_s(),
+                clean.generalization.intervals(),
                 paint.repetitions.len(),
-                paint.generalization.duration_s,
-                paint.generalization.intervals
+                paint.generalization.duration_s(),
+                paint.generalization.intervals()
             ),
             vec!["generalize_clean.svg", "generalize_paint.svg"],
         ),

@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 use clap::{Args, Subcommand};
 
+use cgda::format::VersionedFile;
 use cgda::series::{self, ReadOptions, TimeSeries};
 
 #[derive(Args)]
@@ -115,11 +116,11 @@ pub(crate) fn generalize(args: &GeneralizeArgs) -> Result<()> {
     println!(
         "{} repetitions, D = {:.3} s, N = {} intervals of {:.3} s; {} features ({}) at {} samples -> {} (+ {})",
         reps.len(),
-        g.duration_s,
-        g.intervals,
-        g.duration_s / g.intervals as f64,
+        g.duration_s(),
+        g.intervals(),
+        g.duration_s() / g.intervals() as f64,
         g.width(),
-        g.features.join(","),
+        g.features().join(","),
         args.samples,
         args.output.display(),
         sidecar.display()

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use anyhow::{Result, bail};
 use clap::{Args, Subcommand};
 
+use cgda::format::VersionedFile;
 use cgda::guide::{self, Guided};
 use cgda::output::write_atomic;
 use cgda::primitives::{self, Library};
@@ -183,14 +184,14 @@ pub(crate) fn run(args: &PrimitivesArgs) -> Result<()> {
 
 fn summary(library: &Library) -> String {
     let range = library
-        .kept_j_range
+        .kept_j_range()
         .map_or_else(|| "-".into(), |(lo, hi)| format!("{lo:.4}–{hi:.4} rad"));
     format!(
         "{} segments of {} s, {} primitives kept at ξ = {:.6} rad; J among kept: {range}",
-        library.segments,
-        library.tau_s,
+        library.segments(),
+        library.tau_s(),
         library.len(),
-        library.xi_rad
+        library.xi_rad()
     )
 }
 

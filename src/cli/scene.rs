@@ -7,6 +7,7 @@ use clap::{Args, Subcommand};
 
 use cgda::execute::{self, Motions};
 use cgda::figures;
+use cgda::format::VersionedFile;
 use cgda::guide::TEO_GUIDED_JOINTS;
 use cgda::output::write_atomic;
 use cgda::primitives::Library;

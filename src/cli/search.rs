@@ -12,6 +12,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use cgda::execute;
 use cgda::figures;
+use cgda::format::VersionedFile;
 use cgda::output::write_atomic;
 use cgda::scene::Scene;
 use cgda::search::{self, Engine, Observer, ScenePoints, SceneProblem, Solution, Stats, Step};

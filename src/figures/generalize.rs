@@ -18,14 +18,14 @@ pub fn generalization(
     samples: usize,
 ) -> Result<Figure> {
     let result = g.sample(samples)?;
-    let features = &g.features;
+    let features = g.features();
     let rescaled = |rep: &TimeSeries, f: usize| -> Vec<(f64, f64)> {
         let t0 = rep.times()[0];
         let d = rep.times()[rep.len() - 1] - t0;
         rep.times()
             .iter()
             .zip(rep.column(f))
-            .map(|(t, v)| ((t - t0) / d * g.duration_s, v))
+            .map(|(t, v)| ((t - t0) / d * g.duration_s(), v))
             .collect()
     };
     let mut panels: Vec<Panel> = (0..g.width())
@@ -41,11 +41,11 @@ pub fn generalization(
                 })
                 .collect();
             series.push(Series {
-                label: Some(format!("interval averages (N = {})", g.intervals)),
+                label: Some(format!("interval averages (N = {})", g.intervals())),
                 points: g
-                    .node_times_s
+                    .node_times_s()
                     .iter()
-                    .zip(&g.averages)
+                    .zip(g.averages())
                     .map(|(t, a)| (*t, a[f]))
                     .collect(),
                 style: Style::Dots,
@@ -84,7 +84,7 @@ pub fn generalization(
                 .collect();
             series.push(Series {
                 label: None,
-                points: g.averages.iter().map(|v| (v[a], v[b])).collect(),
+                points: g.averages().iter().map(|v| (v[a], v[b])).collect(),
                 style: Style::Dots,
                 color: 1,
             });
@@ -107,8 +107,8 @@ pub fn generalization(
     let title = format!(
         "Generalization of {} repetitions: D = {:.2} s, {} intervals",
         repetitions.len(),
-        g.duration_s,
-        g.intervals
+        g.duration_s(),
+        g.intervals()
     );
     Ok(Figure::new(title, panels, 2))
 }

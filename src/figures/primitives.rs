@@ -11,7 +11,7 @@ fn short(name: &str) -> &str {
 
 /// One thin line per primitive of `lib`, each sample mapped by `point`.
 fn series_of(lib: &Library, point: impl Fn(usize, &[f64]) -> (f64, f64)) -> Vec<Series> {
-    lib.primitives
+    lib.primitives()
         .iter()
         .map(|p| Series {
             label: None,
@@ -31,8 +31,8 @@ fn series_of(lib: &Library, point: impl Fn(usize, &[f64]) -> (f64, f64)) -> Vec<
 /// degrees, plus an oblique projection of the first three joints.
 #[must_use]
 pub fn library(lib: &Library) -> Figure {
-    let joints = &lib.joints;
-    let dt = 1.0 / lib.rate_hz;
+    let joints = lib.joints();
+    let dt = 1.0 / lib.rate_hz();
     let mut panels: Vec<Panel> = joints
         .iter()
         .enumerate()
@@ -69,9 +69,9 @@ pub fn library(lib: &Library) -> Figure {
     let title = format!(
         "{} primitives (τ = {} s, ξ = {:.4} rad) from {} segments",
         lib.len(),
-        lib.tau_s,
-        lib.xi_rad,
-        lib.segments
+        lib.tau_s(),
+        lib.xi_rad(),
+        lib.segments()
     );
     Figure::new(title, panels, 2)
 }

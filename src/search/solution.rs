@@ -3,13 +3,12 @@
 use serde::{Deserialize, Serialize};
 
 use super::{Outcome, ScenePoints};
+use crate::error::Result;
+use crate::format::{self, VersionedFile, check_finite, check_number};
 
 // The result figure moved to `crate::figures`; these names stay until
 // `search/mod.rs` stops re-exporting them.
 pub use crate::figures::{Run, features as figure};
-
-/// Version of the solution file.
-pub const FORMAT: u32 = 1;
 
 /// One point of the search, as written to `solution.json`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -56,11 +55,10 @@ pub struct Stats {
     pub nodes_per_second: f64,
 }
 
-/// Everything a search produced, as written to `solution.json`.
+/// Everything a search produced, as written to `solution.json` (after its
+/// `format` field, see [`VersionedFile`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Solution {
-    /// File format version.
-    pub format: u32,
     /// Every parameter and input name.
     pub parameters: serde_json::Value,
     /// One entry per point.
@@ -113,7 +111,6 @@ impl Solution {
         let max_cost = costs.iter().copied().reduce(f64::max);
         let mean_cost = (!costs.is_empty()).then(|| costs.iter().sum::<f64>() / costs.len() as f64);
         Self {
-            format: FORMAT,
             parameters,
             met: results.iter().filter(|p| p.met).count(),
             points: results,
@@ -124,10 +121,170 @@ impl Solution {
             stats,
         }
     }
+}
 
-    /// Pretty JSON.
-    #[must_use]
-    pub fn to_json(&self) -> String {
-        crate::output::to_pretty_json(self)
+impl VersionedFile for Solution {
+    const FORMAT: u32 = 1;
+    const WHAT: &'static str = "search solution";
+    type Body = Self;
+
+    fn body(&self) -> &Self {
+        self
+    }
+
+    /// Checks that the points are numbered 1..K, that each point's depth
+    /// counts its primitives and the sequence is theirs in order, that
+    /// `met` counts the points met, and that every number is finite.
+    fn from_body(solution: Self, source_name: &str) -> Result<Self> {
+        let bad = |message: String| format::invalid(source_name, message);
+        let mut sequence = Vec::new();
+        for (i, p) in solution.points.iter().enumerate() {
+            let field = |name: &str| format!("points[{i}].{name}");
+            if p.index != i + 1 {
+                return Err(bad(format!(
+                    "{} is {}, should be {}",
+                    field("index"),
+                    p.index,
+                    i + 1
+                )));
+            }
+            if p.depth != p.primitives.len() {
+                return Err(bad(format!(
+                    "{} is {}, but the point has {} primitives",
+                    field("depth"),
+                    p.depth,
+                    p.primitives.len()
+                )));
+            }
+            if p.achieved.len() != p.target.len() {
+                return Err(bad(format!(
+                    "{} has {} values for {} target values",
+                    field("achieved"),
+                    p.achieved.len(),
+                    p.target.len()
+                )));
+            }
+            check_number(source_name, &field("time_s"), p.time_s)?;
+            check_finite(source_name, &field("target"), &p.target)?;
+            check_finite(source_name, &field("achieved"), &p.achieved)?;
+            if let Some(cost) = p.cost {
+                check_number(source_name, &field("cost"), cost)?;
+            }
+            sequence.extend_from_slice(&p.primitives);
+        }
+        if solution.sequence != sequence {
+            return Err(bad("sequence is not the points' primitives in order".into()));
+        }
+        let met = solution.points.iter().filter(|p| p.met).count();
+        if solution.met != met {
+            return Err(bad(format!(
+                "met is {}, but {met} points are met",
+                solution.met
+            )));
+        }
+        check_number(source_name, "duration_s", solution.duration_s)?;
+        for (field, cost) in [
+            ("max_cost", solution.max_cost),
+            ("mean_cost", solution.mean_cost),
+        ] {
+            if let Some(cost) = cost {
+                check_number(source_name, field, cost)?;
+            }
+        }
+        Ok(solution)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::error::Error;
+    use serde_json::{Value, json};
+
+    /// A two-point solution file: primitives 3 then 1, 4; one point met.
+    fn file() -> Value {
+        let point = |index: usize, primitives: &[usize], met: bool| {
+            json!({
+                "index": index, "time_s": 1.5 * index as f64, "target": [10.0],
+                "achieved": [10.05], "primitives": primitives, "depth": primitives.len(),
+                "cost": 0.05, "met": met, "nodes": 12, "time_limited": false,
+            })
+        };
+        json!({
+            "format": 1,
+            "parameters": {"epsilon": 0.1},
+            "points": [point(1, &[3], true), point(2, &[1, 4], false)],
+            "sequence": [3, 1, 4], "duration_s": 1.5, "met": 1,
+            "max_cost": 0.05, "mean_cost": 0.05,
+            "stats": {
+                "nodes": 24, "primitives_executed": 30, "fk_samples": 750,
+                "seconds": 0.01, "engine": "incremental", "threads": 1,
+                "nodes_per_second": 2400.0,
+            },
+        })
+    }
+
+    #[test]
+    fn solution_file_round_trips() {
+        let text = serde_json::to_string_pretty(&file()).unwrap();
+        let solution = Solution::from_json(&text, "sol.json").unwrap();
+        let written = solution.to_json();
+        assert!(
+            written.starts_with("{\n  \"format\": 1,\n  \"parameters\""),
+            "{written}"
+        );
+        assert_eq!(serde_json::from_str::<Value>(&written).unwrap(), file());
+        assert_eq!(solution.sequence, [3, 1, 4]);
+    }
+
+    #[test]
+    fn bad_solution_files_name_the_file_and_the_field() {
+        type Edit = fn(&mut Value);
+        let cases: &[(Edit, &str)] = &[
+            (
+                |v| v["points"][1]["index"] = json!(3),
+                "points[1].index is 3, should be 2",
+            ),
+            (
+                |v| v["points"][0]["depth"] = json!(2),
+                "points[0].depth is 2, but the point has 1 primitives",
+            ),
+            (
+                |v| v["points"][1]["achieved"] = json!([1.0, 2.0]),
+                "points[1].achieved has 2 values for 1 target values",
+            ),
+            (
+                |v| v["sequence"] = json!([3, 4, 1]),
+                "sequence is not the points' primitives",
+            ),
+            (|v| v["met"] = json!(2), "met is 2, but 1 points are met"),
+            (|v| v["format"] = json!(7), "search solution format 7"),
+            (
+                |v| v["points"] = json!({}),
+                "not a valid search solution: invalid type: map",
+            ),
+        ];
+        for (edit, needle) in cases {
+            let mut value = file();
+            edit(&mut value);
+            let e = Solution::from_json(&value.to_string(), "sol.json").unwrap_err();
+            let message = e.to_string();
+            assert!(
+                matches!(e, Error::InvalidValue { .. })
+                    && message.starts_with("sol.json: ")
+                    && message.contains(needle),
+                "{message} (wanted {needle})"
+            );
+        }
+        // JSON has no NaN: a non-finite value only comes from code.
+        let mut solution: Solution = serde_json::from_value(file()).unwrap();
+        solution.points[1].cost = Some(f64::NAN);
+        let e = Solution::from_body(solution, "built")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("built: points[1].cost must be a finite number"),
+            "{e}"
+        );
     }
 }
