@@ -4,6 +4,8 @@
 
 pub mod error;
 pub mod execute;
+pub mod figures;
+pub mod format;
 pub mod generalize;
 pub mod guide;
 pub mod output;

@@ -144,8 +144,8 @@ fn search_run(index: usize, data: &Instance, library: &Library, depth: usize) ->
         .collect();
     Ok(RunResult {
         task: index,
-        tau: library.tau_s,
-        xi: library.xi_rad,
+        tau: library.tau_s(),
+        xi: library.xi_rad(),
         primitives: library.len(),
         depth,
         met: outcome.steps.iter().filter(|s| s.met).count(),
@@ -169,7 +169,7 @@ pub(crate) fn same_tau(a: f64, b: f64) -> bool {
 fn find_library(libraries: &[Library], tau: f64, count: usize) -> Option<&Library> {
     libraries
         .iter()
-        .find(|l| same_tau(l.tau_s, tau) && l.len() == count)
+        .find(|l| same_tau(l.tau_s(), tau) && l.len() == count)
 }
 
 /// "7 clean and 4 paint".

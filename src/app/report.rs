@@ -5,14 +5,14 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use cgda::error::{Error, Result};
-use cgda::generalize;
+use cgda::figures;
 use cgda::output::write_atomic;
 use cgda::plot::Figure;
 use cgda::scene::Scene;
 use cgda::task::Demonstrations;
 
 use super::demo::{Demo, RunResult};
-use super::figures;
+use super::figures as choose;
 
 /// Columns of `results.csv`.
 pub(crate) const COLUMNS: [&str; 12] = [
@@ -109,7 +109,7 @@ fn figures(demo: &Demo) -> Result<Vec<(String, String, Figure)>> {
         out.push((
             format!("generalize_{}.svg", data.task.label),
             caption,
-            generalize::figure(
+            figures::generalization(
                 &data.repetitions,
                 &data.generalization,
                 data.task.generalize.samples,
@@ -119,17 +119,17 @@ fn figures(demo: &Demo) -> Result<Vec<(String, String, Figure)>> {
     out.push((
         "guided.svg".into(),
         "Simulated guided trajectory (the paper's Fig. 2).".into(),
-        demo.guided.figure(),
+        figures::guided(&demo.guided),
     ));
     out.push((
         "sweep.svg".into(),
         "Primitives kept against ξ, per τ.".into(),
-        figures::sweep(demo),
+        choose::sweep(demo),
     ));
     out.push((
         "comparison.svg".into(),
         "Discrepancy J between two segments: the sum of the distances between time-aligned samples (the paper's Fig. 3).".into(),
-        figures::comparison(demo),
+        choose::comparison(demo),
     ));
     if let Some(lib) = demo.figure_library() {
         out.push((
@@ -137,9 +137,9 @@ fn figures(demo: &Demo) -> Result<Vec<(String, String, Figure)>> {
             format!(
                 "The {} primitives at τ = {} s (the paper's Fig. 4).",
                 lib.len(),
-                lib.tau_s
+                lib.tau_s()
             ),
-            lib.figure(),
+            figures::library(lib),
         ));
     }
     for (i, data) in demo.tasks.iter().enumerate() {
@@ -154,14 +154,14 @@ fn figures(demo: &Demo) -> Result<Vec<(String, String, Figure)>> {
                 "{}: the reference and the trajectories achieved by several libraries ({what}).",
                 capitalized(label)
             ),
-            figures::task(demo, i)?,
+            choose::task(demo, i)?,
         ));
     }
     let walls: Vec<usize> = (0..demo.tasks.len())
         .filter(|&i| has_wall(&demo.tasks[i].scene))
         .collect();
     for &i in &walls {
-        if let Some(f) = figures::scene_after_best(demo, i) {
+        if let Some(f) = choose::scene_after_best(demo, i) {
             let name = if walls.len() == 1 {
                 "wall.svg".into()
             } else {
@@ -219,8 +219,8 @@ fn demonstrations_text(data: &cgda::task::Instance) -> String {
             number(center[1]),
             number(center[2]),
             number(noise_mm),
-            g.duration_s,
-            g.intervals
+            g.duration_s(),
+            g.intervals()
         ),
         Demonstrations::Paint { repetitions, .. } => {
             let quantum = data
@@ -233,8 +233,8 @@ fn demonstrations_text(data: &cgda::task::Instance) -> String {
             format!(
                 "{label}: {repetitions} repetitions of the percentage of a {:.0}-cell wall painted, rising in steps of {quantum} %; D = {:.2} s, {} intervals.",
                 100.0 / quantum,
-                g.duration_s,
-                g.intervals
+                g.duration_s(),
+                g.intervals()
             )
         }
     }
@@ -270,18 +270,9 @@ fn list(items: &[String]) -> String {
     }
 }
 
-/// The text of each section: what was done, with which parameters.
-fn sections(demo: &Demo) -> Vec<(&'static str, String, Vec<String>)> {
-    let labels: Vec<&str> = demo.tasks.iter().map(|t| t.task.label.as_str()).collect();
-    let libs: Vec<String> = demo
-        .libraries
-        .iter()
-        .map(|l| format!("{} at τ = {} s (ξ = {:.3} rad)", l.len(), l.tau_s, l.xi_rad))
-        .collect();
-    let robot = demo.tasks[0].scene.preset.map_or_else(
-        || demo.tasks[0].scene.chain.robot.clone(),
-        |p| p.description.to_owned(),
-    );
+/// The search section's text: every task's settings, the grid, the extra
+/// runs and the total time.
+fn search_section(demo: &Demo) -> String {
     let depths: Vec<String> = demo.grid.depths.iter().map(ToString::to_string).collect();
     let extra: Vec<String> = demo
         .tasks
@@ -319,6 +310,29 @@ fn sections(demo: &Demo) -> Vec<(&'static str, String, Vec<String>)> {
             ""
         }
     );
+    search
+}
+
+/// The text of each section: what was done, with which parameters.
+fn sections(demo: &Demo) -> Vec<(&'static str, String, Vec<String>)> {
+    let labels: Vec<&str> = demo.tasks.iter().map(|t| t.task.label.as_str()).collect();
+    let libs: Vec<String> = demo
+        .libraries
+        .iter()
+        .map(|l| {
+            format!(
+                "{} at τ = {} s (ξ = {:.3} rad)",
+                l.len(),
+                l.tau_s(),
+                l.xi_rad()
+            )
+        })
+        .collect();
+    let robot = demo.tasks[0].scene.preset.map_or_else(
+        || demo.tasks[0].scene.chain.robot.clone(),
+        |p| p.description.to_owned(),
+    );
+    let search = search_section(demo);
     vec![
         (
             "Demonstrations",

@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 use clap::{Args, Subcommand};
 
+use cgda::format::VersionedFile;
 use cgda::series::{self, ReadOptions, TimeSeries};
 use cgda::task::{Demonstrations, Task};
 
@@ -127,7 +128,7 @@ pub(crate) fn generalize(args: &GeneralizeArgs) -> Result<()> {
     let g = cgda::generalize::generalize(&reps, args.interval)?;
     let sampled = g.sample(args.samples)?;
     let svg = match &args.plot {
-        Some(_) => Some(cgda::generalize::figure(&reps, &g, args.samples)?.to_svg()?),
+        Some(_) => Some(cgda::figures::generalization(&reps, &g, args.samples)?.to_svg()?),
         None => None,
     };
     // Everything is computed: now write, so bad input leaves no file.
@@ -140,11 +141,11 @@ pub(crate) fn generalize(args: &GeneralizeArgs) -> Result<()> {
     println!(
         "{} repetitions, D = {:.3} s, N = {} intervals of {:.3} s; {} features ({}) at {} samples -> {} (+ {})",
         reps.len(),
-        g.duration_s,
-        g.intervals,
-        g.duration_s / g.intervals as f64,
+        g.duration_s(),
+        g.intervals(),
+        g.duration_s() / g.intervals() as f64,
         g.width(),
-        g.features.join(","),
+        g.features().join(","),
         args.samples,
         args.output.display(),
         sidecar.display()

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use anyhow::{Result, bail};
 use clap::{Args, Subcommand};
 
+use cgda::format::VersionedFile;
 use cgda::guide::{self, Guided};
 use cgda::output::write_atomic;
 use cgda::primitives::{self, Library};
@@ -67,7 +68,7 @@ pub(crate) fn simulate(args: &SimulateArgs) -> Result<()> {
     };
     let guided = guide::simulate(&chain, &options)?;
     let svg = match &args.plot {
-        Some(_) => Some(guided.figure().to_svg()?),
+        Some(_) => Some(cgda::figures::guided(&guided).to_svg()?),
         None => None,
     };
     guided.to_series()?.write_csv(&args.output)?;
@@ -174,7 +175,7 @@ pub(crate) fn run(args: &PrimitivesArgs) -> Result<()> {
     };
     let library = primitives::library(&segments, xi, &guided.source)?;
     let svg = match &args.plot {
-        Some(_) => Some(library.figure().to_svg()?),
+        Some(_) => Some(cgda::figures::library(&library).to_svg()?),
         None => None,
     };
     let output = args
@@ -191,14 +192,14 @@ pub(crate) fn run(args: &PrimitivesArgs) -> Result<()> {
 
 fn summary(library: &Library) -> String {
     let range = library
-        .kept_j_range
+        .kept_j_range()
         .map_or_else(|| "-".into(), |(lo, hi)| format!("{lo:.4}–{hi:.4} rad"));
     format!(
         "{} segments of {} s, {} primitives kept at ξ = {:.6} rad; J among kept: {range}",
-        library.segments,
-        library.tau_s,
+        library.segments(),
+        library.tau_s(),
         library.len(),
-        library.xi_rad
+        library.xi_rad()
     )
 }
 

@@ -12,6 +12,8 @@ use clap::builder::{PossibleValue, PossibleValuesParser};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use cgda::execute;
+use cgda::figures;
+use cgda::format::VersionedFile;
 use cgda::output::write_atomic;
 use cgda::scene::Scene;
 use cgda::search::{self, Observer, ScenePoints, SceneProblem, Solution, Stats, Step};
@@ -312,8 +314,8 @@ fn result_figure(
         solution.met,
         solution.points.len()
     );
-    let runs: Vec<search::Run<'_>> = run
-        .map(|r| search::Run {
+    let runs: Vec<figures::Run<'_>> = run
+        .map(|r| figures::Run {
             label: &label,
             features: &r.features,
             at_points: Some(achieved.as_slice()),
@@ -325,7 +327,7 @@ fn result_figure(
         scene.name,
         solution.sequence.len()
     );
-    Ok(search::figure(
+    Ok(figures::features(
         scene,
         Some((reference, points)),
         &runs,
@@ -335,12 +337,12 @@ fn result_figure(
 
 /// Features against time, for `cgda execute --plot`.
 pub(crate) fn features_figure(scene: &Scene, features: &TimeSeries) -> Result<cgda::plot::Figure> {
-    let runs = [search::Run {
+    let runs = [figures::Run {
         label: "achieved",
         features,
         at_points: None,
     }];
-    Ok(search::figure(
+    Ok(figures::features(
         scene,
         None,
         &runs,

@@ -42,7 +42,6 @@
 //! sharing. The feature kinds and how to add one: [`features`].
 
 pub mod features;
-mod show;
 
 use std::collections::BTreeMap;
 use std::path::Path;

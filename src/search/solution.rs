@@ -1,15 +1,14 @@
-//! The solution file and the result figure of a scene search.
+//! The solution file of a scene search.
 
 use serde::{Deserialize, Serialize};
 
 use super::{Outcome, ScenePoints};
 use crate::error::Result;
-use crate::plot::{Figure, Panel, Series, Style, label_with_unit};
-use crate::scene::Scene;
-use crate::series::TimeSeries;
+use crate::format::{self, VersionedFile, check_finite, check_number};
 
-/// Version of the solution file.
-pub const FORMAT: u32 = 1;
+// The result figure moved to `crate::figures`; these names stay until
+// `search/mod.rs` stops re-exporting them.
+pub use crate::figures::{Run, features as figure};
 
 /// One point of the search, as written to `solution.json`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -56,11 +55,10 @@ pub struct Stats {
     pub nodes_per_second: f64,
 }
 
-/// Everything a search produced, as written to `solution.json`.
+/// Everything a search produced, as written to `solution.json` (after its
+/// `format` field, see [`VersionedFile`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Solution {
-    /// File format version.
-    pub format: u32,
     /// Every parameter and input name.
     pub parameters: serde_json::Value,
     /// One entry per point.
@@ -113,7 +111,6 @@ impl Solution {
         let max_cost = costs.iter().copied().reduce(f64::max);
         let mean_cost = (!costs.is_empty()).then(|| costs.iter().sum::<f64>() / costs.len() as f64);
         Self {
-            format: FORMAT,
             parameters,
             met: results.iter().filter(|p| p.met).count(),
             points: results,
@@ -124,132 +121,170 @@ impl Solution {
             stats,
         }
     }
+}
 
-    /// Pretty JSON.
-    #[must_use]
-    pub fn to_json(&self) -> String {
-        crate::output::to_pretty_json(self)
+impl VersionedFile for Solution {
+    const FORMAT: u32 = 1;
+    const WHAT: &'static str = "search solution";
+    type Body = Self;
+
+    fn body(&self) -> &Self {
+        self
+    }
+
+    /// Checks that the points are numbered 1..K, that each point's depth
+    /// counts its primitives and the sequence is theirs in order, that
+    /// `met` counts the points met, and that every number is finite.
+    fn from_body(solution: Self, source_name: &str) -> Result<Self> {
+        let bad = |message: String| format::invalid(source_name, message);
+        let mut sequence = Vec::new();
+        for (i, p) in solution.points.iter().enumerate() {
+            let field = |name: &str| format!("points[{i}].{name}");
+            if p.index != i + 1 {
+                return Err(bad(format!(
+                    "{} is {}, should be {}",
+                    field("index"),
+                    p.index,
+                    i + 1
+                )));
+            }
+            if p.depth != p.primitives.len() {
+                return Err(bad(format!(
+                    "{} is {}, but the point has {} primitives",
+                    field("depth"),
+                    p.depth,
+                    p.primitives.len()
+                )));
+            }
+            if p.achieved.len() != p.target.len() {
+                return Err(bad(format!(
+                    "{} has {} values for {} target values",
+                    field("achieved"),
+                    p.achieved.len(),
+                    p.target.len()
+                )));
+            }
+            check_number(source_name, &field("time_s"), p.time_s)?;
+            check_finite(source_name, &field("target"), &p.target)?;
+            check_finite(source_name, &field("achieved"), &p.achieved)?;
+            if let Some(cost) = p.cost {
+                check_number(source_name, &field("cost"), cost)?;
+            }
+            sequence.extend_from_slice(&p.primitives);
+        }
+        if solution.sequence != sequence {
+            return Err(bad("sequence is not the points' primitives in order".into()));
+        }
+        let met = solution.points.iter().filter(|p| p.met).count();
+        if solution.met != met {
+            return Err(bad(format!(
+                "met is {}, but {met} points are met",
+                solution.met
+            )));
+        }
+        check_number(source_name, "duration_s", solution.duration_s)?;
+        for (field, cost) in [
+            ("max_cost", solution.max_cost),
+            ("mean_cost", solution.mean_cost),
+        ] {
+            if let Some(cost) = cost {
+                check_number(source_name, field, cost)?;
+            }
+        }
+        Ok(solution)
     }
 }
 
-/// One achieved trajectory to draw.
-#[derive(Debug, Clone, Copy)]
-pub struct Run<'a> {
-    /// Legend entry.
-    pub label: &'a str,
-    /// The features, sample by sample.
-    pub features: &'a TimeSeries,
-    /// The features after each point's primitives, if known.
-    pub at_points: Option<&'a [Vec<f64>]>,
-}
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::error::Error;
+    use serde_json::{Value, json};
 
-/// The paper's Figs. 6 and 7: per feature, the reference and the achieved
-/// trajectories against time, with each point's target (dots) and achieved
-/// value (crosses); a 3-feature spatial task also gets its top view.
-///
-/// # Errors
-/// Never for finite data.
-pub fn figure(
-    scene: &Scene,
-    reference: Option<(&TimeSeries, &ScenePoints)>,
-    runs: &[Run<'_>],
-    title: &str,
-) -> Result<Figure> {
-    let columns = scene.columns();
-    let mut panels: Vec<Panel> = columns
-        .iter()
-        .enumerate()
-        .map(|(f, name)| {
-            let mut series = Vec::new();
-            if let Some((r, points)) = reference {
-                if let Some(c) = r.position(name) {
-                    series.push(Series {
-                        label: Some("reference".into()),
-                        points: r.times().iter().copied().zip(r.column(c)).collect(),
-                        style: Style::Thick,
-                        color: 7,
-                    });
-                }
-                series.push(Series {
-                    label: Some(format!("targets (K = {})", points.times.len())),
-                    points: points
-                        .times
-                        .iter()
-                        .zip(&points.values)
-                        .map(|(t, v)| (*t, v[f]))
-                        .collect(),
-                    style: Style::Dots,
-                    color: 7,
-                });
-            }
-            for (i, run) in runs.iter().enumerate() {
-                let achieved = run.features;
-                series.push(Series {
-                    label: Some(run.label.to_owned()),
-                    points: achieved
-                        .times()
-                        .iter()
-                        .copied()
-                        .zip(achieved.column(f))
-                        .collect(),
-                    style: Style::Thin,
-                    color: i,
-                });
-                if let (Some(values), Some((_, points))) = (run.at_points, reference) {
-                    series.push(Series {
-                        label: None,
-                        points: points
-                            .times
-                            .iter()
-                            .zip(values.iter())
-                            .map(|(t, v)| (*t, v[f]))
-                            .collect(),
-                        style: Style::Crosses,
-                        color: i,
-                    });
-                }
-            }
-            Panel {
-                title: format!("{} against time", label_with_unit(name)),
-                x_label: "t (s)".into(),
-                y_label: label_with_unit(name),
-                series,
-                ..Panel::default()
-            }
+    /// A two-point solution file: primitives 3 then 1, 4; one point met.
+    fn file() -> Value {
+        let point = |index: usize, primitives: &[usize], met: bool| {
+            json!({
+                "index": index, "time_s": 1.5 * index as f64, "target": [10.0],
+                "achieved": [10.05], "primitives": primitives, "depth": primitives.len(),
+                "cost": 0.05, "met": met, "nodes": 12, "time_limited": false,
+            })
+        };
+        json!({
+            "format": 1,
+            "parameters": {"epsilon": 0.1},
+            "points": [point(1, &[3], true), point(2, &[1, 4], false)],
+            "sequence": [3, 1, 4], "duration_s": 1.5, "met": 1,
+            "max_cost": 0.05, "mean_cost": 0.05,
+            "stats": {
+                "nodes": 24, "primitives_executed": 30, "fk_samples": 750,
+                "seconds": 0.01, "engine": "incremental", "threads": 1,
+                "nodes_per_second": 2400.0,
+            },
         })
-        .collect();
-    if columns.len() == 3 && columns.iter().all(|c| c.ends_with("_mm")) {
-        let mut series = Vec::new();
-        if let Some((r, points)) = reference {
-            series.push(Series {
-                label: Some("reference".into()),
-                points: r.column(0).zip(r.column(1)).collect(),
-                style: Style::Thick,
-                color: 7,
-            });
-            series.push(Series {
-                label: None,
-                points: points.values.iter().map(|v| (v[0], v[1])).collect(),
-                style: Style::Dots,
-                color: 7,
-            });
-        }
-        for (i, run) in runs.iter().enumerate() {
-            series.push(Series {
-                label: Some(run.label.to_owned()),
-                points: run.features.column(0).zip(run.features.column(1)).collect(),
-                style: Style::Thin,
-                color: i,
-            });
-        }
-        panels.push(Panel {
-            title: "path, top view".into(),
-            x_label: label_with_unit(&columns[0]),
-            y_label: label_with_unit(&columns[1]),
-            series,
-            equal_axes: true,
-            y_range: None,
-        });
     }
-    Ok(Figure::new(title, panels, 2))
+
+    #[test]
+    fn solution_file_round_trips() {
+        let text = serde_json::to_string_pretty(&file()).unwrap();
+        let solution = Solution::from_json(&text, "sol.json").unwrap();
+        let written = solution.to_json();
+        assert!(
+            written.starts_with("{\n  \"format\": 1,\n  \"parameters\""),
+            "{written}"
+        );
+        assert_eq!(serde_json::from_str::<Value>(&written).unwrap(), file());
+        assert_eq!(solution.sequence, [3, 1, 4]);
+    }
+
+    #[test]
+    fn bad_solution_files_name_the_file_and_the_field() {
+        type Edit = fn(&mut Value);
+        let cases: &[(Edit, &str)] = &[
+            (
+                |v| v["points"][1]["index"] = json!(3),
+                "points[1].index is 3, should be 2",
+            ),
+            (
+                |v| v["points"][0]["depth"] = json!(2),
+                "points[0].depth is 2, but the point has 1 primitives",
+            ),
+            (
+                |v| v["points"][1]["achieved"] = json!([1.0, 2.0]),
+                "points[1].achieved has 2 values for 1 target values",
+            ),
+            (
+                |v| v["sequence"] = json!([3, 4, 1]),
+                "sequence is not the points' primitives",
+            ),
+            (|v| v["met"] = json!(2), "met is 2, but 1 points are met"),
+            (|v| v["format"] = json!(7), "search solution format 7"),
+            (
+                |v| v["points"] = json!({}),
+                "not a valid search solution: invalid type: map",
+            ),
+        ];
+        for (edit, needle) in cases {
+            let mut value = file();
+            edit(&mut value);
+            let e = Solution::from_json(&value.to_string(), "sol.json").unwrap_err();
+            let message = e.to_string();
+            assert!(
+                matches!(e, Error::InvalidValue { .. })
+                    && message.starts_with("sol.json: ")
+                    && message.contains(needle),
+                "{message} (wanted {needle})"
+            );
+        }
+        // JSON has no NaN: a non-finite value only comes from code.
+        let mut solution: Solution = serde_json::from_value(file()).unwrap();
+        solution.points[1].cost = Some(f64::NAN);
+        let e = Solution::from_body(solution, "built")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("built: points[1].cost must be a finite number"),
+            "{e}"
+        );
+    }
 }

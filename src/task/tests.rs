@@ -39,7 +39,7 @@ fn instances_of_the_embedded_tasks() {
     assert_eq!(clean.repetitions.len(), 7);
     assert_eq!(clean.scene.columns(), ["x_mm", "y_mm", "z_mm"]);
     // One point per second of the reference.
-    let d = clean.generalization.duration_s;
+    let d = clean.generalization.duration_s();
     assert_eq!(clean.points.values.len(), d.round() as usize);
 }
 
