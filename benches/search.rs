@@ -12,8 +12,9 @@ use cgda::execute::Motions;
 use cgda::guide::simulate;
 use cgda::primitives::{library, segment, xi_for_count};
 use cgda::scene::Scene;
-use cgda::search::{self, Options, ScenePoints, SceneProblem, Silent};
+use cgda::search::{self, Options, Silent};
 use cgda::task::{Instance, Task};
+use cgda::task::{ScenePoints, SceneProblem};
 
 fn paint() -> (Instance, Motions) {
     let paint = Task::load("teo-paint").unwrap().instance().unwrap();
@@ -90,7 +91,7 @@ fn bench(c: &mut Criterion) {
 
     // Full trees at depth 3 (unsnapped targets, ε so small that nothing is
     // accepted): the parallel speed-up and the FK rate.
-    let points = search::points_from_reference(
+    let points = cgda::task::points_from_reference(
         &paint.reference,
         scene.columns(),
         paint.task.search.points,

@@ -10,8 +10,8 @@ use std::sync::atomic::AtomicBool;
 use cgda::execute::{Motions, execute};
 use cgda::guide::simulate;
 use cgda::primitives::{library, segment, xi_for_count};
-use cgda::search::{self, Incremental, SceneProblem, Silent};
-use cgda::task::Task;
+use cgda::search::{self, Incremental, Silent};
+use cgda::task::{SceneProblem, Task};
 
 fn main() -> Result<(), cgda::Error> {
     // 1. The task file names the scene and every setting; its instance

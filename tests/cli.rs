@@ -376,10 +376,8 @@ mod embedded_tasks {
     use cgda::execute::Motions;
     use cgda::guide::simulate;
     use cgda::primitives::{library, segment, xi_for_count};
-    use cgda::search::{
-        self, Incremental, Naive, Options, Outcome, SceneProblem, Silent, Strategy,
-    };
-    use cgda::task::{Instance, Task};
+    use cgda::search::{self, Incremental, Naive, Options, Outcome, Silent, Strategy};
+    use cgda::task::{Instance, SceneProblem, Task};
 
     fn task(name: &str) -> Instance {
         Task::load(name).unwrap().instance().unwrap()

@@ -26,7 +26,7 @@ use cgda::execute::{Execution, Motions};
 use cgda::guide::{Guided, SimulateOptions, simulate};
 use cgda::primitives::{self, Library, Segments};
 use cgda::search::{self, Incremental, Silent};
-use cgda::task::{Instance, Task};
+use cgda::task::{self, Instance, Task};
 
 /// The libraries and depths every task is searched with.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -122,7 +122,7 @@ pub(crate) struct Demo {
 
 fn search_run(index: usize, data: &Instance, library: &Library, depth: usize) -> Result<RunResult> {
     let motions = Motions::bind(&data.scene, library, "demo library")?;
-    let problem = search::SceneProblem::new(&data.scene, &motions, &data.points);
+    let problem = task::SceneProblem::new(&data.scene, &motions, &data.points);
     let options = search::Options {
         depth,
         ..data.task.search_options()
@@ -136,7 +136,7 @@ fn search_run(index: usize, data: &Instance, library: &Library, depth: usize) ->
         &AtomicBool::new(false),
     )?;
     let seconds = started.elapsed().as_secs_f64();
-    let (execution, achieved) = search::replay(&data.scene, &motions, &outcome)?;
+    let (execution, achieved) = task::replay(&data.scene, &motions, &outcome)?;
     let costs: Vec<f64> = outcome
         .steps
         .iter()

@@ -16,9 +16,9 @@ use cgda::figures;
 use cgda::format::VersionedFile;
 use cgda::output::write_atomic;
 use cgda::scene::Scene;
-use cgda::search::{self, Observer, ScenePoints, SceneProblem, Solution, Stats, Step};
+use cgda::search::{self, Observer, Step};
 use cgda::series::{self, TimeSeries};
-use cgda::task::Task;
+use cgda::task::{ScenePoints, SceneProblem, Solution, Stats, Task};
 
 use super::scene::bind;
 
@@ -217,7 +217,7 @@ pub(crate) fn run(args: &SearchArgs) -> Result<i32> {
     let motions = bind(&scene, &args.library)?;
     let reference = series::read(&args.reference, &series::ReadOptions::default())?;
     let quanta = scene.quanta();
-    let points = search::points_from_reference(
+    let points = cgda::task::points_from_reference(
         &reference,
         scene.columns(),
         settings.points,
@@ -248,7 +248,7 @@ pub(crate) fn run(args: &SearchArgs) -> Result<i32> {
     let outcome = outcome?;
     let seconds = started.elapsed().as_secs_f64();
 
-    let (run, achieved) = search::replay(&scene, &motions, &outcome)?;
+    let (run, achieved) = cgda::task::replay(&scene, &motions, &outcome)?;
     let work = outcome.work;
     let stats = Stats {
         nodes: work.nodes,

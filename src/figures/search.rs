@@ -3,8 +3,8 @@
 use crate::error::Result;
 use crate::plot::{Figure, Panel, Series, Style, label_with_unit};
 use crate::scene::Scene;
-use crate::search::ScenePoints;
 use crate::series::TimeSeries;
+use crate::task::ScenePoints;
 
 /// One achieved trajectory to draw.
 #[derive(Debug, Clone, Copy)]

@@ -59,15 +59,10 @@
 //!   motor primitives to execute Continuous Goal-Directed Actions", IEEE
 //!   RO-MAN 2014.
 
-mod scene_problem;
 mod sics;
-mod solution;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
-
-pub use scene_problem::{ScenePoints, SceneProblem, points_from_reference, replay};
-pub use solution::{PointResult, Run, Solution, Stats, figure};
 
 use crate::error::{Error, Field, Result};
 

@@ -45,7 +45,9 @@
 //!
 //! [`Task::instance`] makes a task concrete: it loads the scene,
 //! synthesizes and generalizes the demonstrations, and cuts the reference
-//! into the search's target points.
+//! into the search's target points. [`SceneProblem`] plugs the scene and a
+//! bound library into the generic search, and [`Solution`] is what a
+//! search writes.
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -56,9 +58,15 @@ use crate::error::{Error, Result};
 use crate::generalize::{self, Generalization};
 use crate::guide::SimulateOptions;
 use crate::scene::Scene;
-use crate::search::{self, ScenePoints};
+use crate::search;
 use crate::series::TimeSeries;
 use crate::synthetic;
+
+mod problem;
+mod solution;
+
+pub use problem::{ScenePoints, SceneProblem, points_from_reference, replay};
+pub use solution::{PointResult, Solution, Stats};
 
 /// Task file format version.
 pub const FORMAT: u32 = 1;
@@ -428,10 +436,10 @@ impl Task {
     /// The search's target points on `reference` in `scene`.
     ///
     /// # Errors
-    /// As [`search::points_from_reference`].
+    /// As [`points_from_reference`].
     pub fn points(&self, scene: &Scene, reference: &TimeSeries) -> Result<ScenePoints> {
         let quanta = scene.quanta();
-        search::points_from_reference(
+        points_from_reference(
             reference,
             scene.columns(),
             self.search.points,

@@ -1,11 +1,10 @@
 //! The robot plugged into the generic search: states are scene states,
 //! actions are primitives, the cost is the feature distance to a point.
 
-use super::Outcome;
-use super::Problem;
 use crate::error::{Error, Field, Result};
 use crate::execute::{Execution, Motions, Scratch, execute, step};
 use crate::scene::{Scene, State};
+use crate::search::{Outcome, Problem};
 use crate::series::TimeSeries;
 
 /// The discretized reference: K points X_k at t_k = T·k/K.

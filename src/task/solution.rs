@@ -2,13 +2,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{Outcome, ScenePoints};
+use super::ScenePoints;
 use crate::error::Result;
 use crate::format::{self, VersionedFile, check_finite, check_number};
-
-// The result figure moved to `crate::figures`; these names stay until
-// `search/mod.rs` stops re-exporting them.
-pub use crate::figures::{Run, features as figure};
+use crate::search::Outcome;
 
 /// One point of the search, as written to `solution.json`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
