@@ -256,7 +256,7 @@ pub enum Error {
 
     /// Two inputs that must share their feature columns do not.
     #[error(
-        "{source_name}: columns {found} differ from {expected} in {reference}; every repetition needs the same feature columns (use --columns to pick them)"
+        "{source_name}: columns {found} differ from {expected} in {reference}; every repetition needs the same feature columns (pick them by name)"
     )]
     ColumnMismatch {
         /// The file that differs.
@@ -271,7 +271,7 @@ pub enum Error {
 
     /// A temporal interval received no sample.
     #[error(
-        "temporal interval {index} of {count} (rescaled time [{start:.4}, {end:.4}), about {seconds:.3} s long) holds no sample; use a larger --interval (now {interval} s) or denser recordings"
+        "temporal interval {index} of {count} (rescaled time [{start:.4}, {end:.4}), about {seconds:.3} s long) holds no sample; use a larger interval (now {interval} s) or denser recordings"
     )]
     EmptyInterval {
         /// 0-based interval index.
@@ -297,7 +297,7 @@ pub enum Error {
 
     /// A recorded joint value is outside its joint's limits.
     #[error(
-        "{source_name}: sample {sample} (t = {time} s): joint `{joint}` at {value:.6} rad is outside its limits [{lower:.6}, {upper:.6}]; check the units (--degrees for logs in degrees) or pass --allow-out-of-limits"
+        "{source_name}: sample {sample} (t = {time} s): joint `{joint}` at {value:.6} rad is outside its limits [{lower:.6}, {upper:.6}]; check the units (a log in degrees?) or allow values beyond the limits"
     )]
     BeyondLimits {
         /// The file.

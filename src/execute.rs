@@ -22,7 +22,7 @@
 //! offsets' (precomputed when the library is bound): the tool points agree
 //! with [`kinematics::tool_point`] to about 1e-15 m, not bit for bit.
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Field, Result};
 use crate::primitives::Library;
 use crate::robot::kinematics;
 use crate::scene::{MAX_JOINTS, Scene, State};
@@ -238,19 +238,19 @@ pub struct Execution {
 /// (the initial one included, at t = 0).
 ///
 /// # Errors
-/// [`Error::InvalidValue`] for an empty sequence or an id out of range;
+/// [`Error::InvalidParameter`] for an empty sequence or an id out of range;
 /// [`Error::Infeasible`] naming the primitive, the joint and the sample
 /// that left the limits.
 pub fn execute(scene: &Scene, motions: &Motions, sequence: &[usize]) -> Result<Execution> {
     if sequence.is_empty() {
-        return Err(Error::InvalidValue {
-            name: "--sequence".into(),
+        return Err(Error::InvalidParameter {
+            field: Field::Sequence,
             message: "is empty; give primitive ids such as 3,1,4".into(),
         });
     }
     if let Some(id) = sequence.iter().find(|id| **id >= motions.len()) {
-        return Err(Error::InvalidValue {
-            name: "--sequence".into(),
+        return Err(Error::InvalidParameter {
+            field: Field::Sequence,
             message: format!(
                 "primitive id {id} is out of range: the library has ids 0..{}",
                 motions.len() - 1
@@ -299,14 +299,14 @@ pub fn execute(scene: &Scene, motions: &Motions, sequence: &[usize]) -> Result<E
 /// Parses a sequence such as `3,1,4`.
 ///
 /// # Errors
-/// [`Error::InvalidValue`] for a token that is not a whole number.
+/// [`Error::InvalidParameter`] for a token that is not a whole number.
 pub fn parse_sequence(text: &str) -> Result<Vec<usize>> {
     text.split(',')
         .map(str::trim)
         .filter(|s| !s.is_empty())
         .map(|s| {
-            s.parse().map_err(|_| Error::InvalidValue {
-                name: "--sequence".into(),
+            s.parse().map_err(|_| Error::InvalidParameter {
+                field: Field::Sequence,
                 message: format!("`{s}` is not a primitive id (a whole number)"),
             })
         })

@@ -40,7 +40,7 @@ mod sidecar;
 
 pub use sidecar::GeneralizationParts;
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Field, Result};
 use crate::series::TimeSeries;
 
 /// A generalized feature trajectory: the interval averages and the linear
@@ -61,12 +61,12 @@ pub struct Generalization {
 /// # Errors
 /// [`Error::NoInput`], [`Error::TooFewSamples`],
 /// [`Error::ColumnMismatch`], [`Error::EmptyInterval`],
-/// [`Error::SingularSystem`], or [`Error::InvalidValue`] for a
+/// [`Error::SingularSystem`], or [`Error::InvalidParameter`] for a
 /// non-positive interval.
 pub fn generalize(repetitions: &[TimeSeries], interval: f64) -> Result<Generalization> {
     if !(interval.is_finite() && interval > 0.0) {
-        return Err(Error::InvalidValue {
-            name: "--interval".into(),
+        return Err(Error::InvalidParameter {
+            field: Field::Interval,
             message: format!("must be a positive number of seconds, got {interval}"),
         });
     }
@@ -207,11 +207,11 @@ impl Generalization {
     /// included.
     ///
     /// # Errors
-    /// [`Error::InvalidValue`] if `m < 2`.
+    /// [`Error::InvalidParameter`] if `m < 2`.
     pub fn sample(&self, m: usize) -> Result<TimeSeries> {
         if m < 2 {
-            return Err(Error::InvalidValue {
-                name: "--samples".into(),
+            return Err(Error::InvalidParameter {
+                field: Field::Samples,
                 message: format!("needs at least 2 samples to include both ends, got {m}"),
             });
         }
@@ -356,7 +356,7 @@ mod tests {
         let sparse = series("sparse.csv", &[0.0, 10.0], &[0.0, 1.0], 1);
         let e = generalize(&[sparse], 1.0).unwrap_err();
         assert!(matches!(e, Error::EmptyInterval { index: 1, .. }), "{e}");
-        assert!(e.to_string().contains("--interval"));
+        assert!(e.to_string().contains("larger interval (now 1 s)"), "{e}");
         assert!(generalize(&[ok], 0.0).is_err());
     }
 

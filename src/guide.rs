@@ -24,7 +24,7 @@
 //!   experimentally confirmed mathematical model", *J. Neuroscience* 5(7),
 //!   1985 (minimum-jerk profiles).
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Field, Result};
 use crate::profile::{MINIMUM_JERK_PEAK_SPEED, minimum_jerk};
 use crate::rng::Rng;
 use crate::robot::{Chain, Preset};
@@ -137,8 +137,8 @@ impl Guided {
         let rate = match options.rate {
             Some(r) if r.is_finite() && r > 0.0 => r,
             Some(r) => {
-                return Err(Error::InvalidValue {
-                    name: "--rate".into(),
+                return Err(Error::InvalidParameter {
+                    field: Field::Rate,
                     message: format!("must be a positive number of Hz, got {r}"),
                 });
             }
@@ -255,12 +255,16 @@ impl SimulateOptions {
 ///
 /// # Errors
 /// [`Error::UnknownJoint`] for a joint not in the chain,
-/// [`Error::InvalidValue`] for a non-positive duration or rate.
+/// [`Error::InvalidParameter`] for a non-positive duration or rate,
+/// [`Error::InvalidValue`] for a bad speed fraction or range.
 pub fn simulate(chain: &Chain, options: &SimulateOptions) -> Result<Guided> {
-    for (name, v) in [("--duration", options.duration), ("--rate", options.rate)] {
+    for (field, v) in [
+        (Field::Duration, options.duration),
+        (Field::Rate, options.rate),
+    ] {
         if !(v.is_finite() && v > 0.0) {
-            return Err(Error::InvalidValue {
-                name: name.into(),
+            return Err(Error::InvalidParameter {
+                field,
                 message: format!("must be positive, got {v}"),
             });
         }
@@ -280,7 +284,7 @@ pub fn simulate(chain: &Chain, options: &SimulateOptions) -> Result<Guided> {
     };
     let index: Vec<usize> = names
         .iter()
-        .map(|n| chain.joint_index(n, "--joints"))
+        .map(|n| chain.joint_index(n, "the guided joints"))
         .collect::<Result<_>>()?;
     for (name, lo, hi) in &options.ranges {
         chain.joint_index(name, "guide ranges")?;
@@ -463,7 +467,10 @@ mod tests {
         .unwrap();
         let e = Guided::from_series(&s, &chain, ReadOptions::default()).unwrap_err();
         assert!(matches!(e, Error::BeyondLimits { sample: 2, .. }), "{e}");
-        assert!(e.to_string().contains("--allow-out-of-limits"));
+        assert!(
+            e.to_string().contains("allow values beyond the limits"),
+            "{e}"
+        );
         let allowed = ReadOptions {
             allow_out_of_limits: true,
             ..ReadOptions::default()

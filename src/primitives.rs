@@ -37,7 +37,7 @@ use rayon::prelude::*;
 
 pub use library::{Library, LibraryParts, Primitive};
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Field, Result};
 use crate::guide::Guided;
 
 /// Relative segments of a guided trajectory.
@@ -87,27 +87,27 @@ impl Segments {
 /// Cuts a guided trajectory into relative segments of `tau` seconds.
 ///
 /// # Errors
-/// [`Error::InvalidValue`] if τ is not positive, is shorter than one
+/// [`Error::InvalidParameter`] if τ is not positive, is shorter than one
 /// sample, or is longer than the whole trajectory.
 pub fn segment(guided: &Guided, tau: f64) -> Result<Segments> {
     if !(tau.is_finite() && tau > 0.0) {
-        return Err(Error::InvalidValue {
-            name: "--tau".into(),
+        return Err(Error::InvalidParameter {
+            field: Field::Tau,
             message: format!("must be a positive number of seconds, got {tau}"),
         });
     }
     let step = (tau * guided.rate).round() as usize;
     if step == 0 {
-        return Err(Error::InvalidValue {
-            name: "--tau".into(),
+        return Err(Error::InvalidParameter {
+            field: Field::Tau,
             message: format!("{tau} s is shorter than one sample at {} Hz", guided.rate),
         });
     }
     let n = guided.len();
     let count = n.saturating_sub(1) / step;
     if count == 0 {
-        return Err(Error::InvalidValue {
-            name: "--tau".into(),
+        return Err(Error::InvalidParameter {
+            field: Field::Tau,
             message: format!(
                 "{}: the trajectory lasts {:.3} s, shorter than one segment of {tau} s",
                 guided.source,
@@ -217,12 +217,12 @@ pub struct CountChoice {
 /// does, the largest ξ giving the nearest count below (see module docs).
 ///
 /// # Errors
-/// [`Error::InvalidValue`] for `wanted == 0` or more than the segments.
+/// [`Error::InvalidParameter`] for `wanted == 0` or more than the segments.
 pub fn xi_for_count(segments: &Segments, wanted: usize) -> Result<CountChoice> {
     let n = segments.len();
     if wanted == 0 || wanted > n {
-        return Err(Error::InvalidValue {
-            name: "--count".into(),
+        return Err(Error::InvalidParameter {
+            field: Field::Count,
             message: format!("must be between 1 and the number of segments, {n}; got {wanted}"),
         });
     }
@@ -279,7 +279,7 @@ pub fn sweep(segments: &Segments, steps: usize) -> Vec<(f64, usize)> {
 /// Segments the trajectory and keeps the primitives at threshold ξ.
 ///
 /// # Errors
-/// As [`segment`]; [`Error::InvalidValue`] for a non-positive ξ.
+/// As [`segment`]; [`Error::InvalidParameter`] for a non-positive ξ.
 pub fn extract(guided: &Guided, tau: f64, xi: f64) -> Result<Library> {
     let segments = segment(guided, tau)?;
     library(&segments, xi, &guided.source)
@@ -288,11 +288,11 @@ pub fn extract(guided: &Guided, tau: f64, xi: f64) -> Result<Library> {
 /// The library of the segments kept at ξ.
 ///
 /// # Errors
-/// [`Error::InvalidValue`] for a non-positive ξ.
+/// [`Error::InvalidParameter`] for a non-positive ξ.
 pub fn library(segments: &Segments, xi: f64, source: &str) -> Result<Library> {
     if !(xi.is_finite() && xi > 0.0) {
-        return Err(Error::InvalidValue {
-            name: "--xi".into(),
+        return Err(Error::InvalidParameter {
+            field: Field::Xi,
             message: format!("must be a positive discrepancy in radians, got {xi}"),
         });
     }

@@ -16,7 +16,7 @@
 //!
 //! Same options and seed, same data.
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Field, Result};
 use crate::profile::minimum_jerk;
 use crate::rng::Rng;
 use crate::series::TimeSeries;
@@ -48,14 +48,14 @@ pub struct Circle {
 
 fn check(options: &Options) -> Result<()> {
     if options.repetitions == 0 {
-        return Err(Error::InvalidValue {
-            name: "--repetitions".into(),
+        return Err(Error::InvalidParameter {
+            field: Field::Repetitions,
             message: "must be at least 1".into(),
         });
     }
     if !(options.noise_mm.is_finite() && options.noise_mm >= 0.0) {
-        return Err(Error::InvalidValue {
-            name: "--noise-mm".into(),
+        return Err(Error::InvalidParameter {
+            field: Field::Noise,
             message: format!(
                 "must be a non-negative number of millimetres, got {}",
                 options.noise_mm
@@ -73,7 +73,8 @@ fn sample_times(duration: f64) -> Vec<f64> {
 /// Repetitions of going once round `circle` (see the module docs).
 ///
 /// # Errors
-/// [`Error::InvalidValue`] for zero repetitions, negative noise, or a
+/// [`Error::InvalidParameter`] for zero repetitions or negative noise;
+/// [`Error::InvalidValue`] for a
 /// circle that is not finite with a positive radius.
 pub fn circle(circle: &Circle, options: &Options) -> Result<Vec<TimeSeries>> {
     check(options)?;
@@ -115,7 +116,8 @@ pub fn circle(circle: &Circle, options: &Options) -> Result<Vec<TimeSeries>> {
 /// Repetitions of painting a wall of `cells` cells (see the module docs).
 ///
 /// # Errors
-/// [`Error::InvalidValue`] for zero repetitions or no cells.
+/// [`Error::InvalidParameter`] for zero repetitions, [`Error::InvalidValue`]
+/// for no cells.
 pub fn paint(cells: usize, options: &Options) -> Result<Vec<TimeSeries>> {
     check(options)?;
     if cells == 0 {

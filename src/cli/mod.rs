@@ -47,6 +47,10 @@ pub(crate) fn describe(error: &Error) -> String {
         Error::BudgetExceeded { .. } => {
             format!("{error} (--depth sets the depth, --max-nodes the budget)")
         }
+        Error::EmptyInterval { .. } => format!("{error} (--interval sets it)"),
+        Error::BeyondLimits { .. } => format!(
+            "{error} (--degrees reads a log in degrees; --allow-out-of-limits accepts the values with a warning)"
+        ),
         _ => error.to_string(),
     }
 }

@@ -5,7 +5,7 @@ use std::collections::HashMap;
 use nalgebra::Rotation3;
 
 use super::{Axis, Chain, Joint, JointKind, Transform};
-use crate::error::{Error, Result};
+use crate::error::{Error, Field, Result};
 
 /// Parses URDF text and extracts the chain from `base` down to `tip`.
 ///
@@ -16,7 +16,8 @@ use crate::error::{Error, Result};
 /// # Errors
 /// [`Error::MalformedUrdf`], [`Error::UnknownLink`], [`Error::NoPath`],
 /// [`Error::ZeroAxis`], [`Error::UnsupportedJoint`], or
-/// [`Error::InvalidValue`] when the defaults are ambiguous or the path has
+/// [`Error::InvalidParameter`] when the tip is ambiguous, or
+/// [`Error::InvalidValue`] when the path has
 /// no moving joint.
 pub fn parse_chain(
     text: &str,
@@ -194,8 +195,8 @@ fn default_tip<'a>(
         .collect();
     match leaves.as_slice() {
         [one] => Ok(one),
-        _ => Err(Error::InvalidValue {
-            name: "--tip".into(),
+        _ => Err(Error::InvalidParameter {
+            field: Field::Tip,
             message: format!(
                 "{source_name} has several leaf links ({}); say which one is the tip",
                 leaves.join(", ")

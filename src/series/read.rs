@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use super::{ReadOptions, Table, TimeSeries, check_unique};
-use crate::error::{Error, Result};
+use crate::error::{Error, Field, Result};
 
 /// Reads a time series from a file, detecting CSV or YARP log by content.
 ///
@@ -120,8 +120,8 @@ fn parse_log(
     }
     let names = match &options.names {
         Some(names) if names.len() != width - 2 => {
-            return Err(Error::InvalidValue {
-                name: "--names".into(),
+            return Err(Error::InvalidParameter {
+                field: Field::Names,
                 message: format!(
                     "{} names given, but {source_name} has {} value columns after seq and timestamp",
                     names.len(),

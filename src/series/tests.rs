@@ -1,4 +1,5 @@
 use super::*;
+use crate::error::Field;
 use proptest::prelude::*;
 
 fn parse_str(text: &str) -> Result<TimeSeries> {
@@ -38,7 +39,16 @@ fn wrong_number_of_names_for_log_is_refused() {
         names: Some(vec!["a".into()]),
     };
     let err = parse("0 5.0 1 2\n", "log", &options).unwrap_err();
-    assert!(err.to_string().contains("--names"), "{err}");
+    assert!(
+        matches!(
+            err,
+            Error::InvalidParameter {
+                field: Field::Names,
+                ..
+            }
+        ),
+        "{err}"
+    );
 }
 
 #[test]
