@@ -160,6 +160,28 @@ pub(crate) fn check_positive(name: &str, field: &str, value: f64) -> Result<()> 
     }
 }
 
+/// The text of `spec`: an embedded file by its name, or else a file on
+/// disk, with the name to report and the directory relative paths in it
+/// resolve against (none for an embedded file).
+///
+/// # Errors
+/// [`Error::Io`] for a file that cannot be read.
+pub(crate) fn embedded_or_file<'a>(
+    spec: &'a str,
+    embedded: &[(&'static str, &'static str)],
+) -> Result<(
+    std::borrow::Cow<'static, str>,
+    &'a str,
+    Option<&'a std::path::Path>,
+)> {
+    if let Some((_, text)) = embedded.iter().find(|(n, _)| *n == spec) {
+        return Ok(((*text).into(), spec, None));
+    }
+    let path = std::path::Path::new(spec);
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    Ok((text.into(), spec, path.parent()))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -94,24 +94,10 @@ pub fn color(i: usize) -> RGBColor {
 /// `painted (%)`; names without a known unit suffix stay as they are.
 #[must_use]
 pub fn label_with_unit(name: &str) -> String {
-    const UNITS: [(&str, &str); 8] = [
-        ("_mm", "mm"),
-        ("_pct", "%"),
-        ("_m", "m"),
-        ("_rad", "rad"),
-        ("_deg", "deg"),
-        ("_s", "s"),
-        ("_cm", "cm"),
-        ("_px", "px"),
-    ];
-    for (suffix, unit) in UNITS {
-        if let Some(base) = name.strip_suffix(suffix)
-            && !base.is_empty()
-        {
-            return format!("{base} ({unit})");
-        }
-    }
-    name.to_owned()
+    crate::series::unit(name).map_or_else(
+        || name.to_owned(),
+        |(base, unit)| format!("{base} ({unit})"),
+    )
 }
 
 fn plot_error(e: impl std::fmt::Display) -> Error {

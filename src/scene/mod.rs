@@ -154,12 +154,8 @@ impl Scene {
     /// [`Error::Io`], or [`Error::InvalidValue`] naming the file and the
     /// field at fault, or the robot model's errors.
     pub fn load(spec: &str) -> Result<Self> {
-        if let Some((name, text)) = EMBEDDED.iter().find(|(n, _)| *n == spec) {
-            return Self::parse(text, name, None);
-        }
-        let p = Path::new(spec);
-        let text = std::fs::read_to_string(p).map_err(|e| Error::io(p, e))?;
-        Self::parse(&text, spec, p.parent())
+        let (text, name, dir) = crate::format::embedded_or_file(spec, &EMBEDDED)?;
+        Self::parse(&text, name, dir)
     }
 
     /// Parses scene TOML; `dir` resolves a relative URDF path.

@@ -239,12 +239,8 @@ impl Task {
     /// [`Error::Io`], or [`Error::InvalidValue`] naming the file and the
     /// field at fault (TOML errors with line and column).
     pub fn load(spec: &str) -> Result<Self> {
-        if let Some((name, text)) = EMBEDDED.iter().find(|(n, _)| *n == spec) {
-            return Self::parse(text, name, None);
-        }
-        let path = Path::new(spec);
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-        Self::parse(&text, spec, path.parent())
+        let (text, name, dir) = crate::format::embedded_or_file(spec, &EMBEDDED)?;
+        Self::parse(&text, name, dir)
     }
 
     /// Every embedded task, in order.
