@@ -213,11 +213,12 @@ fn demonstrations_text(data: &cgda::task::Instance) -> String {
             radius,
             ..
         } => format!(
-            "{label}: {repetitions} repetitions of one revolution of a {:.0} cm circle centred at ({}, {}, {}) m, 8–12 s at 30 Hz, {} mm noise; generalized over D = {:.2} s in {} intervals.",
+            "{label}: {repetitions} repetitions of one revolution of a {:.0} cm circle centred at ({}, {}, {}) m, 8–12 s at {} Hz, {} mm noise; generalized over D = {:.2} s in {} intervals.",
             200.0 * radius,
             number(center[0]),
             number(center[1]),
             number(center[2]),
+            cgda::synthetic::TRACKER_RATE,
             number(noise_mm),
             g.duration_s(),
             g.intervals()
