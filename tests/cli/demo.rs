@@ -1,0 +1,50 @@
+//! `cgda demo`: the main job.
+
+use super::*;
+
+#[test]
+fn quick_demo_writes_the_report_and_meets_both_tasks() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = cgda(&["demo", "--quick", "-o", "out"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("| task"), "table printed");
+    let out = dir.path().join("out");
+    let svgs = [
+        "generalize_clean.svg",
+        "generalize_paint.svg",
+        "guided.svg",
+        "sweep.svg",
+        "comparison.svg",
+        "primitives.svg",
+        "clean.svg",
+        "paint.svg",
+        "wall.svg",
+    ];
+    for name in svgs
+        .iter()
+        .chain(&["results.csv", "report.md", "report.html"])
+    {
+        let len = std::fs::metadata(out.join(name)).map_or(0, |m| m.len());
+        assert!(len > 0, "{name} missing or empty");
+    }
+    for name in svgs {
+        let svg = std::fs::read_to_string(out.join(name)).unwrap();
+        roxmltree::Document::parse(&svg).unwrap_or_else(|e| panic!("{name} is not XML: {e}"));
+    }
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert_eq!(
+        html.matches("<svg").count(),
+        svgs.len(),
+        "every figure inline"
+    );
+    let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "task,tau_s,xi_rad,primitives,depth,points_met,points,max_cost,mean_cost,cost_unit,nodes,seconds"
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let all_met = |task: &str| rows.iter().any(|r| r[0] == task && r[5] == r[6]);
+    assert!(all_met("clean"), "a clean run meets every point:\n{csv}");
+    assert!(all_met("paint"), "a paint run meets every point:\n{csv}");
+}

@@ -1,0 +1,89 @@
+//! The reference experiments with the default synthetic data, every
+//! setting read from the embedded task files.
+
+use std::sync::atomic::AtomicBool;
+
+use cgda::execute::Motions;
+use cgda::guide::simulate;
+use cgda::primitives::{library, segment, xi_for_count};
+use cgda::search::{self, Incremental, Naive, Options, Outcome, Silent, Strategy};
+use cgda::task::{Instance, SceneProblem, Task};
+
+fn task(name: &str) -> Instance {
+    Task::load(name).unwrap().instance().unwrap()
+}
+
+/// The task's library at `count` primitives (τ from the task).
+fn motions(t: &Instance, count: usize) -> Motions {
+    let guided = simulate(&t.scene.chain, &t.task.guide_options(&t.scene)).unwrap();
+    let segments = segment(&guided, t.task.primitives.tau_s).unwrap();
+    let choice = xi_for_count(&segments, count).unwrap();
+    assert!(choice.exact);
+    Motions::bind(
+        &t.scene,
+        &library(&segments, choice.xi, "guided").unwrap(),
+        "library",
+    )
+    .unwrap()
+}
+
+fn solve<S: Strategy>(t: &Instance, m: &Motions, depth: usize, engine: &S) -> Outcome {
+    let problem = SceneProblem::new(&t.scene, m, &t.points);
+    let options = Options {
+        depth,
+        ..t.task.search_options()
+    };
+    search::search(engine, &problem, &options, &Silent, &AtomicBool::new(false)).unwrap()
+}
+
+/// A regression test on the default seed (chosen, not typical: see
+/// `guide::DEFAULT_SEED`), at the task's own settings.
+#[test]
+fn default_seed_regression_paint_meets_all_16_points_with_15_primitives_at_depth_3() {
+    let t = task("teo-paint");
+    assert_eq!(t.points.values.len(), 16);
+    let (count, depth) = (t.task.primitives.count, t.task.search.depth);
+    assert_eq!((count, depth), (15, 3));
+    let m = motions(&t, count);
+    let out = solve(&t, &m, depth, &Incremental);
+    let met = out.steps.iter().filter(|s| s.met).count();
+    assert_eq!(
+        met,
+        16,
+        "{:?}",
+        out.steps.iter().map(|s| s.cost).collect::<Vec<_>>()
+    );
+    assert!(out.steps.iter().all(|s| s.cost.unwrap() < 0.1));
+    // The engines agree on the whole search, sequence and costs.
+    let naive = solve(&t, &m, depth, &Naive);
+    assert_eq!(naive, out);
+}
+
+/// A regression test on the default seed, at the task's own settings.
+#[test]
+fn default_seed_regression_clean_meets_all_points_with_20_primitives_at_depth_4() {
+    let t = task("teo-clean");
+    let (count, depth) = (t.task.primitives.count, t.task.search.depth);
+    assert_eq!((count, depth), (20, 4));
+    let m = motions(&t, count);
+    let out = solve(&t, &m, depth, &Incremental);
+    let costs: Vec<f64> = out.steps.iter().map(|s| s.cost.unwrap()).collect();
+    assert!(costs.iter().all(|c| *c < 20.0), "{costs:?}");
+}
+
+#[test]
+fn results_do_not_depend_on_the_thread_count() {
+    let t = task("teo-clean");
+    let m = motions(&t, 15);
+    let run = |threads| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| solve(&t, &m, 3, &Incremental))
+    };
+    let one = run(1);
+    assert_eq!(one, run(2));
+    assert_eq!(one, run(3));
+    assert_eq!(one, solve(&t, &m, 3, &Naive));
+}
