@@ -17,14 +17,14 @@ fn configurations(chain: &robot::Chain) -> Vec<Vec<f64>> {
     (0..N)
         .map(|_| {
             chain
-                .joints
+                .joints()
                 .iter()
                 .map(|j| {
                     state ^= state << 13;
                     state ^= state >> 7;
                     state ^= state << 17;
                     let u = (state >> 11) as f64 / (1u64 << 53) as f64;
-                    j.lower + u * (j.upper - j.lower)
+                    j.lower() + u * (j.upper() - j.lower())
                 })
                 .collect()
         })

@@ -174,7 +174,7 @@ pub fn step(
         scratch.cos[j * n..(j + 1) * n].fill(c0);
     }
     for (c, &j) in motions.joints.iter().enumerate() {
-        let joint = &scene.chain.joints[j];
+        let joint = &scene.chain.joints()[j];
         let start = state.q[j];
         let (s0, c0) = (scratch.sin[j * n], scratch.cos[j * n]);
         for k in 0..n {
@@ -274,15 +274,15 @@ pub fn execute(scene: &Scene, motions: &Motions, sequence: &[usize]) -> Result<E
             path.push(point);
         })
         .map_err(|e| {
-            let joint = &scene.chain.joints[e.joint];
+            let joint = &scene.chain.joints()[e.joint];
             Error::Infeasible {
                 position,
                 primitive: e.primitive,
-                joint: joint.name.clone(),
+                joint: joint.name().to_owned(),
                 sample: e.sample,
                 value: e.value,
-                lower: joint.lower,
-                upper: joint.upper,
+                lower: joint.lower(),
+                upper: joint.upper(),
             }
         })?;
     }

@@ -113,17 +113,17 @@ impl Guided {
         let mut warnings = Vec::new();
         for i in 0..series.len() {
             for (k, &v) in series.row(i).iter().enumerate() {
-                let joint = &chain.joints[index[k]];
+                let joint = &chain.joints()[index[k]];
                 let value = v * scale;
                 if !joint.admits(value) {
                     let err = Error::BeyondLimits {
                         source_name: source.clone(),
                         sample: i + 1,
                         time: series.times()[i],
-                        joint: joint.name.clone(),
+                        joint: joint.name().to_owned(),
                         value,
-                        lower: joint.lower,
-                        upper: joint.upper,
+                        lower: joint.lower(),
+                        upper: joint.upper(),
                     };
                     if !options.allow_out_of_limits {
                         return Err(err);
@@ -297,7 +297,7 @@ pub fn simulate(chain: &Chain, options: &SimulateOptions) -> Result<Guided> {
         .collect();
     let speed: Vec<f64> = index
         .iter()
-        .map(|&j| options.speed_fraction * chain.joints[j].velocity.min(std::f64::consts::PI))
+        .map(|&j| options.speed_fraction * chain.joints()[j].velocity().min(std::f64::consts::PI))
         .collect();
 
     let mut rng = Rng::new(options.seed);
@@ -340,15 +340,16 @@ pub fn simulate(chain: &Chain, options: &SimulateOptions) -> Result<Guided> {
 }
 
 fn via_range(chain: &Chain, j: usize, ranges: &[(String, f64, f64)]) -> (f64, f64) {
-    let joint = &chain.joints[j];
-    let (lo, hi) = if joint.lower.is_finite() && joint.upper.is_finite() {
-        let span = joint.upper - joint.lower;
-        (joint.lower + 0.1 * span, joint.upper - 0.1 * span)
+    let joint = &chain.joints()[j];
+    let (lower, upper) = (joint.lower(), joint.upper());
+    let (lo, hi) = if lower.is_finite() && upper.is_finite() {
+        let span = upper - lower;
+        (lower + 0.1 * span, upper - 0.1 * span)
     } else {
         (-std::f64::consts::PI, std::f64::consts::PI)
     };
-    match ranges.iter().find(|r| r.0 == joint.name) {
-        Some(&(_, a, b)) => (a.max(joint.lower), b.min(joint.upper)),
+    match ranges.iter().find(|r| r.0 == joint.name()) {
+        Some(&(_, a, b)) => (a.max(lower), b.min(upper)),
         None => (lo, hi),
     }
 }
@@ -369,38 +370,38 @@ mod tests {
         let d = g.joints.len();
         let vmax = 30f64.to_radians();
         for j in 0..d {
-            let joint = &chain.joints[chain.joint_index(&g.joints[j], "test").unwrap()];
+            let joint = &chain.joints()[chain.joint_index(&g.joints[j], "test").unwrap()];
             let col: Vec<f64> = (0..g.len()).map(|i| g.sample(i)[j]).collect();
             assert!(
                 col.iter().all(|v| joint.admits(*v)),
                 "{} within limits",
-                joint.name
+                joint.name()
             );
             let speeds: Vec<f64> = col.windows(2).map(|w| (w[1] - w[0]) * g.rate).collect();
             assert!(
                 speeds.iter().all(|v| v.abs() <= vmax),
                 "{} under 30 deg/s",
-                joint.name
+                joint.name()
             );
             // Continuous velocity: no jump between consecutive speeds.
             let jumps = speeds
                 .windows(2)
                 .map(|w| (w[1] - w[0]).abs())
                 .fold(0.0, f64::max);
-            assert!(jumps < 0.05, "{}: velocity jump {jumps}", joint.name);
+            assert!(jumps < 0.05, "{}: velocity jump {jumps}", joint.name());
             let (lo, hi) = col
                 .iter()
                 .fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(*v), b.max(*v)));
             // Not jitter: most of the front box, which is 40–90° wide.
             let (box_lo, box_hi) = via_range(
                 &chain,
-                chain.joint_index(&joint.name, "test").unwrap(),
+                chain.joint_index(joint.name(), "test").unwrap(),
                 &options.ranges,
             );
             assert!(
                 hi - lo > 0.6 * (box_hi - box_lo) && hi - lo > 30f64.to_radians(),
                 "{} sweeps only {:.1} deg",
-                joint.name,
+                joint.name(),
                 (hi - lo).to_degrees()
             );
         }

@@ -329,7 +329,7 @@ fn sections(demo: &Demo) -> Vec<(&'static str, String, Vec<String>)> {
         })
         .collect();
     let robot = demo.tasks[0].scene.preset.map_or_else(
-        || demo.tasks[0].scene.chain.robot.clone(),
+        || demo.tasks[0].scene.chain.robot().to_owned(),
         |p| p.description.to_owned(),
     );
     let search = search_section(demo);

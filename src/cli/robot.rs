@@ -107,28 +107,28 @@ pub(crate) fn info(args: &RobotArgs) -> Result<()> {
     let chain = load_chain(args)?;
     println!(
         "robot `{}`: chain `{}` → `{}`, {} moving joints; tool point ({}, {}, {}) m in the tip frame",
-        chain.robot,
-        chain.base,
-        chain.tip,
+        chain.robot(),
+        chain.base(),
+        chain.tip(),
         chain.dof(),
-        chain.tool[0],
-        chain.tool[1],
-        chain.tool[2]
+        chain.tool()[0],
+        chain.tool()[1],
+        chain.tool()[2]
     );
     println!(
         "{:<3} {:<24} {:<10} {:<22} {:>22} {:>22} {:>12}",
         "#", "joint", "type", "axis", "limits (deg or m)", "limits (rad or m)", "max speed"
     );
-    for (i, j) in chain.joints.iter().enumerate() {
-        let a = j.axis.vector();
-        let (kind, scale, unit) = match j.kind {
+    for (i, j) in chain.joints().iter().enumerate() {
+        let a = j.axis().vector();
+        let (kind, scale, unit) = match j.kind() {
             JointKind::Revolute => ("revolute", 1f64.to_degrees(), "deg/s"),
             JointKind::Continuous => ("continuous", 1f64.to_degrees(), "deg/s"),
             JointKind::Prismatic => ("prismatic", 1.0, "m/s"),
         };
         let limits = |s: f64| {
-            if j.lower.is_finite() {
-                format!("[{:.4}, {:.4}]", j.lower * s, j.upper * s)
+            if j.lower().is_finite() {
+                format!("[{:.4}, {:.4}]", j.lower() * s, j.upper() * s)
             } else {
                 "unlimited".into()
             }
@@ -136,13 +136,13 @@ pub(crate) fn info(args: &RobotArgs) -> Result<()> {
         println!(
             "{:<3} {:<24} {:<10} {:<22} {:>22} {:>22} {:>12}",
             i,
-            j.name,
+            j.name(),
             kind,
             format!("({:.3}, {:.3}, {:.3})", a[0], a[1], a[2]),
             limits(scale),
             limits(1.0),
-            if j.velocity.is_finite() {
-                format!("{:.1} {unit}", j.velocity * scale)
+            if j.velocity().is_finite() {
+                format!("{:.1} {unit}", j.velocity() * scale)
             } else {
                 "-".into()
             }

@@ -52,9 +52,9 @@ impl Default for Options {
 }
 
 fn clamp(chain: &Chain, q: &mut [f64]) {
-    for (v, j) in q.iter_mut().zip(&chain.joints) {
-        let (lo, hi) = if j.lower.is_finite() {
-            (j.lower, j.upper)
+    for (v, j) in q.iter_mut().zip(chain.joints()) {
+        let (lo, hi) = if j.lower().is_finite() {
+            (j.lower(), j.upper())
         } else {
             (-10.0, 10.0)
         };
@@ -92,10 +92,10 @@ pub fn solve(
     for start in 0..options.starts.max(1) {
         let mut q = seed.to_vec();
         if start > 0 {
-            for ((v, j), f) in q.iter_mut().zip(&chain.joints).zip(free) {
+            for ((v, j), f) in q.iter_mut().zip(chain.joints()).zip(free) {
                 if *f {
-                    *v = if j.lower.is_finite() {
-                        rng.range(j.lower, j.upper)
+                    *v = if j.lower().is_finite() {
+                        rng.range(j.lower(), j.upper())
                     } else {
                         rng.range(-3.1, 3.1)
                     };

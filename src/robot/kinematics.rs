@@ -32,7 +32,8 @@
 // The kernel is inlined whole into its AVX2 copy, on purpose.
 #![allow(clippy::inline_always)]
 
-use super::{Axis, Chain, JointKind};
+use super::joint::Direction;
+use super::{Chain, JointKind};
 
 /// Samples per chunk in [`tool_points`]: the working set stays in L1.
 const CHUNK: usize = 64;
@@ -212,7 +213,7 @@ fn points_in_chunks(
         y.len() == n && z.len() == n && q.len() == chain.dof() * n,
         "tool_points: q must hold dof × n values and x, y, z n each"
     );
-    let start = chain.tip_offset.apply(chain.tool);
+    let start = chain.tip_offset().apply(chain.tool());
     let mut sin = [0.0; CHUNK];
     let mut cos = [0.0; CHUNK];
     let mut begin = 0;
@@ -223,13 +224,13 @@ fn points_in_chunks(
         px.fill(start[0]);
         py.fill(start[1]);
         pz.fill(start[2]);
-        for (j, joint) in chain.joints.iter().enumerate().rev() {
+        for (j, joint) in chain.joints().iter().enumerate().rev() {
             let range = j * n + begin..j * n + end;
             let qj = &q[range.clone()];
             let (s, c) = if let Some((s, c)) = trig {
                 (&s[range.clone()], &c[range])
             } else {
-                if joint.kind != JointKind::Prismatic {
+                if joint.kind() != JointKind::Prismatic {
                     for ((s, c), v) in sin.iter_mut().zip(cos.iter_mut()).zip(qj) {
                         (*s, *c) = sin_cos(*v);
                     }
@@ -256,7 +257,7 @@ fn apply_joint(
     py: &mut [f64],
     pz: &mut [f64],
 ) {
-    let t = joint.origin.translation;
+    let t = joint.origin().translation;
     let points = Points {
         q,
         sin,
@@ -265,7 +266,7 @@ fn apply_joint(
         py,
         pz,
     };
-    match joint.origin.rotation {
+    match joint.origin().rotation {
         None => move_points(joint, points, |[x, y, z]| [x + t[0], y + t[1], z + t[2]]),
         Some(r) => move_points(joint, points, |p| {
             [
@@ -289,17 +290,17 @@ struct Points<'a> {
 
 #[inline(always)]
 fn move_points(joint: &super::Joint, points: Points<'_>, origin: impl Fn([f64; 3]) -> [f64; 3]) {
-    match (joint.kind, joint.axis) {
-        (JointKind::Prismatic, axis) => {
-            let a = axis.vector();
+    match (joint.kind(), joint.axis().direction()) {
+        (JointKind::Prismatic, _) => {
+            let a = joint.axis().vector();
             sweep(points, |v, _, _, p| {
                 origin([p[0] + a[0] * v, p[1] + a[1] * v, p[2] + a[2] * v])
             });
         }
-        (_, Axis::X { sign }) => sweep(points, |_, s, c, p| origin(rotate_x(c, sign * s, p))),
-        (_, Axis::Y { sign }) => sweep(points, |_, s, c, p| origin(rotate_y(c, sign * s, p))),
-        (_, Axis::Z { sign }) => sweep(points, |_, s, c, p| origin(rotate_z(c, sign * s, p))),
-        (_, Axis::General(a)) => sweep(points, |_, s, c, p| origin(rotate_about(a, c, s, p))),
+        (_, Direction::X { sign }) => sweep(points, |_, s, c, p| origin(rotate_x(c, sign * s, p))),
+        (_, Direction::Y { sign }) => sweep(points, |_, s, c, p| origin(rotate_y(c, sign * s, p))),
+        (_, Direction::Z { sign }) => sweep(points, |_, s, c, p| origin(rotate_z(c, sign * s, p))),
+        (_, Direction::General(a)) => sweep(points, |_, s, c, p| origin(rotate_about(a, c, s, p))),
     }
 }
 
@@ -354,16 +355,16 @@ pub fn pose(chain: &Chain, q: &[f64]) -> Pose {
         rotation: Some(IDENTITY),
         translation: [0.0; 3],
     };
-    for (joint, &v) in chain.joints.iter().zip(q) {
-        acc = acc.compose(&joint.origin);
-        let motion = if joint.kind == JointKind::Prismatic {
+    for (joint, &v) in chain.joints().iter().zip(q) {
+        acc = acc.compose(joint.origin());
+        let motion = if joint.kind() == JointKind::Prismatic {
             super::Transform {
                 rotation: None,
-                translation: joint.axis.vector().map(|a| a * v),
+                translation: joint.axis().vector().map(|a| a * v),
             }
         } else {
             let (s, c) = sin_cos(v);
-            let a = joint.axis.vector();
+            let a = joint.axis().vector();
             // Row i holds R e_i, the i-th column of R: transpose after.
             let columns = IDENTITY.map(|e| rotate_about(a, c, s, e));
             super::Transform {
@@ -373,9 +374,9 @@ pub fn pose(chain: &Chain, q: &[f64]) -> Pose {
         };
         acc = acc.compose(&motion);
     }
-    acc = acc.compose(&chain.tip_offset);
+    acc = acc.compose(chain.tip_offset());
     Pose {
-        position: acc.apply(chain.tool),
+        position: acc.apply(chain.tool()),
         rotation: acc.rotation.unwrap_or(IDENTITY),
     }
 }
@@ -391,26 +392,12 @@ pub fn joint_points(chain: &Chain, q: &[f64]) -> Vec<[f64; 3]> {
     let mut points = vec![[0.0; 3]];
     for k in 0..chain.dof() {
         // The frame of joint k sits where the sub-chain up to it ends.
-        let sub = Chain {
-            joints: chain.joints[..=k].to_vec(),
-            tip_offset: super::Transform::IDENTITY,
-            tool: [0.0; 3],
-            ..chain.clone()
-        };
+        let sub = chain.prefix(k + 1);
         let mut qk = q[..=k].to_vec();
         qk[k] = 0.0; // its own motion does not move its origin
         points.push(pose(&sub, &qk).position);
     }
-    points.push(
-        pose(
-            &Chain {
-                tool: [0.0; 3],
-                ..chain.clone()
-            },
-            q,
-        )
-        .position,
-    );
+    points.push(pose(&chain.without_tool(), q).position);
     points.push(pose(chain, q).position);
     points
 }
@@ -480,9 +467,10 @@ mod tests {
             Some("tool0"),
         )
         .unwrap()
-        .with_tool([0.01, 0.02, 0.03]);
-        assert_eq!(chain.base, "world");
-        assert!(chain.joints.iter().any(|j| j.origin.rotation.is_some()));
+        .with_tool([0.01, 0.02, 0.03])
+        .unwrap();
+        assert_eq!(chain.base(), "world");
+        assert!(chain.joints().iter().any(|j| j.origin().rotation.is_some()));
         check_golden(
             &chain,
             include_str!("../../tests/fixtures/fk_ur5.csv"),
@@ -499,7 +487,8 @@ mod tests {
             Some("panda_hand"),
         )
         .unwrap()
-        .with_tool([0.0, 0.0, 0.1034]);
+        .with_tool([0.0, 0.0, 0.1034])
+        .unwrap();
         assert_eq!(chain.dof(), 7);
         check_golden(
             &chain,
@@ -570,9 +559,9 @@ mod tests {
     fn teo_configuration() -> impl Strategy<Value = Vec<f64>> {
         let chain = robot::teo();
         chain
-            .joints
+            .joints()
             .iter()
-            .map(|j| j.lower..=j.upper)
+            .map(|j| j.lower()..=j.upper())
             .collect::<Vec<_>>()
     }
 
@@ -606,9 +595,9 @@ mod tests {
             let chain = robot::teo();
             prop_assert!(chain.check_limits(&q).is_ok());
             let mut bad = q.clone();
-            let j = &chain.joints[joint];
-            bad[joint] = if below { j.lower - over } else { j.upper + over };
-            let rejected = matches!(chain.check_limits(&bad), Err(crate::Error::OutOfLimits { joint: ref name, .. }) if *name == j.name);
+            let j = &chain.joints()[joint];
+            bad[joint] = if below { j.lower() - over } else { j.upper() + over };
+            let rejected = matches!(chain.check_limits(&bad), Err(crate::Error::OutOfLimits { joint: ref name, .. }) if *name == j.name());
             prop_assert!(rejected);
         }
 

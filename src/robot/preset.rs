@@ -92,7 +92,8 @@ impl Preset {
     /// point (the tip's origin otherwise).
     ///
     /// # Errors
-    /// As [`parse_chain`], for links the model lacks.
+    /// As [`parse_chain`], for links the model lacks;
+    /// [`Error::InvalidValue`] for a non-finite `tool`.
     pub fn chain(
         &self,
         base: Option<&str>,
@@ -107,7 +108,7 @@ impl Preset {
             Some(tip),
         )?;
         let default_tool = if tip == self.tip { self.tool } else { [0.0; 3] };
-        Ok(chain.with_tool(tool.unwrap_or(default_tool)))
+        chain.with_tool(tool.unwrap_or(default_tool))
     }
 
     /// The via-point range of `joint` in radians, if the preset gives one.
@@ -128,7 +129,7 @@ mod tests {
     fn every_preset_loads_and_names_joints_of_its_chain() {
         for p in PRESETS {
             let chain = p.chain(None, None, None).unwrap();
-            assert_eq!(chain.tool, p.tool);
+            assert_eq!(chain.tool(), p.tool);
             for name in p
                 .guided
                 .iter()
@@ -154,9 +155,9 @@ mod tests {
         let chain = TEO
             .chain(None, Some("right_elbow_frontal_link"), None)
             .unwrap();
-        assert_eq!(chain.tool, [0.0; 3]);
+        assert_eq!(chain.tool(), [0.0; 3]);
         assert_eq!(chain.dof(), 4);
         let tool = [0.1, 0.2, 0.3];
-        assert_eq!(TEO.chain(None, None, Some(tool)).unwrap().tool, tool);
+        assert_eq!(TEO.chain(None, None, Some(tool)).unwrap().tool(), tool);
     }
 }

@@ -16,8 +16,10 @@ use crate::error::{Error, Result};
 /// # Errors
 /// [`Error::MalformedUrdf`], [`Error::UnknownLink`], [`Error::NoPath`],
 /// [`Error::ZeroAxis`], [`Error::UnsupportedJoint`], or
-/// [`Error::InvalidValue`] when the defaults are ambiguous or the path has
-/// no moving joint.
+/// [`Error::InvalidValue`] when the defaults are ambiguous, the path has
+/// no moving joint, or [`Joint::new`] or [`Chain::new`] refuses what the
+/// file says (limits with `lower > upper` or NaN, a NaN speed limit, a
+/// non-finite origin); the message then names the file and the joint.
 pub fn parse_chain(
     text: &str,
     source_name: &str,
@@ -83,14 +85,19 @@ pub fn parse_chain(
             message: "has no moving joint; pick a tip further from the base".into(),
         });
     }
-    Ok(Chain {
-        robot: robot.name.clone(),
-        base: base.to_owned(),
-        tip: tip.to_owned(),
-        joints,
-        tip_offset: pending,
-        tool: [0.0; 3],
-    })
+    Chain::new(&robot.name, base, tip, joints, pending, [0.0; 3])
+        .map_err(|e| in_file(e, source_name))
+}
+
+/// Puts the file's name in front of a constructor's [`Error::InvalidValue`].
+fn in_file(e: Error, source_name: &str) -> Error {
+    match e {
+        Error::InvalidValue { name, message } => Error::InvalidValue {
+            name: format!("{source_name}: {name}"),
+            message,
+        },
+        other => other,
+    }
 }
 
 /// The joints from `base` down to `tip`, base first.
@@ -160,26 +167,16 @@ fn moving_joint(j: &urdf_rs::Joint, origin: Transform, source_name: &str) -> Res
     } else {
         (j.limit.lower, j.limit.upper)
     };
-    if lower > upper {
-        return Err(Error::InvalidValue {
-            name: format!("{source_name}: joint `{}` <limit>", j.name),
-            message: format!("lower {lower} is above upper {upper}"),
-        });
-    }
-    let velocity = if j.limit.velocity > 0.0 {
-        j.limit.velocity
-    } else {
+    // URDF's default velocity of 0 means none was given; NaN goes on to be
+    // refused.
+    let velocity = if j.limit.velocity <= 0.0 {
         f64::INFINITY
+    } else {
+        j.limit.velocity
     };
-    Ok(Some(Joint {
-        name: j.name.clone(),
-        kind,
-        axis,
-        origin,
-        lower,
-        upper,
-        velocity,
-    }))
+    Joint::new(&j.name, kind, axis, origin, lower, upper, velocity)
+        .map(Some)
+        .map_err(|e| in_file(e, source_name))
 }
 
 fn default_tip<'a>(
@@ -221,6 +218,7 @@ fn transform_of(pose: &urdf_rs::Pose) -> Transform {
 
 #[cfg(test)]
 mod tests {
+    use super::super::joint::Direction;
     use super::*;
 
     const ARM: &str = r#"<?xml version="1.0"?>
@@ -241,23 +239,26 @@ mod tests {
     #[test]
     fn folds_fixed_joints_and_reads_limits() {
         let chain = parse_chain(ARM, "arm.urdf", None, Some("d")).unwrap();
-        assert_eq!(chain.base, "a");
+        assert_eq!(chain.base(), "a");
         assert_eq!(chain.dof(), 2);
-        let j2 = &chain.joints[1];
-        assert_eq!(j2.kind, JointKind::Continuous);
-        assert_eq!(j2.origin.translation, [1.0, 0.0, 0.0]);
-        assert!(j2.lower.is_infinite() && j2.upper.is_infinite());
-        assert!(matches!(j2.axis, Axis::General(_)));
-        assert_eq!((chain.joints[0].lower, chain.joints[0].upper), (-1.0, 1.0));
-        assert_eq!(chain.joints[0].velocity, 2.0);
-        assert!(chain.joints[0].origin.rotation.is_some());
+        let j2 = &chain.joints()[1];
+        assert_eq!(j2.kind(), JointKind::Continuous);
+        assert_eq!(j2.origin().translation, [1.0, 0.0, 0.0]);
+        assert!(j2.lower().is_infinite() && j2.upper().is_infinite());
+        assert!(matches!(j2.axis().direction(), Direction::General(_)));
+        assert_eq!(
+            (chain.joints()[0].lower(), chain.joints()[0].upper()),
+            (-1.0, 1.0)
+        );
+        assert_eq!(chain.joints()[0].velocity(), 2.0);
+        assert!(chain.joints()[0].origin().rotation.is_some());
     }
 
     #[test]
     fn prismatic_branch() {
         let chain = parse_chain(ARM, "arm.urdf", Some("a"), Some("side")).unwrap();
-        assert_eq!(chain.joints[0].kind, JointKind::Prismatic);
-        assert_eq!(chain.joints[0].upper, 0.5);
+        assert_eq!(chain.joints()[0].kind(), JointKind::Prismatic);
+        assert_eq!(chain.joints()[0].upper(), 0.5);
     }
 
     #[test]
@@ -307,5 +308,50 @@ mod tests {
     fn fixed_only_chain_is_refused() {
         let e = parse_chain(ARM, "arm.urdf", Some("b"), Some("c")).unwrap_err();
         assert!(e.to_string().contains("no moving joint"), "{e}");
+    }
+
+    #[test]
+    fn bad_limits_name_the_file_and_the_joint() {
+        let limit = r#"<limit lower="-1" upper="1" effort="1" velocity="2"/>"#;
+        for (bad, field, says) in [
+            (
+                r#"lower="2" upper="1""#,
+                "limits",
+                "lower 2 is above upper 1",
+            ),
+            (r#"lower="NaN" upper="1""#, "limits", "NaN"),
+            (r#"lower="-1" upper="nan""#, "limits", "NaN"),
+        ] {
+            let text = ARM.replace(limit, &limit.replace(r#"lower="-1" upper="1""#, bad));
+            let e = parse_chain(&text, "arm.urdf", None, Some("d")).unwrap_err();
+            assert!(
+                matches!(&e, Error::InvalidValue { name, .. } if name == &format!("arm.urdf: joint `j1`: {field}")),
+                "{e}"
+            );
+            assert!(e.to_string().contains(says), "{e}");
+        }
+        let text = ARM.replace(
+            limit,
+            &limit.replace(r#"velocity="2""#, r#"velocity="NaN""#),
+        );
+        let e = parse_chain(&text, "arm.urdf", None, Some("d")).unwrap_err();
+        assert!(
+            e.to_string().starts_with("arm.urdf: joint `j1`: velocity"),
+            "{e}"
+        );
+        // URDF's velocity="0" means none was given: no speed limit.
+        let text = ARM.replace(limit, &limit.replace(r#"velocity="2""#, r#"velocity="0""#));
+        let chain = parse_chain(&text, "arm.urdf", None, Some("d")).unwrap();
+        assert_eq!(chain.joints()[0].velocity(), f64::INFINITY);
+    }
+
+    #[test]
+    fn a_non_finite_origin_names_the_file_and_the_joint() {
+        let text = ARM.replace(r#"<origin xyz="1 0 0"/>"#, r#"<origin xyz="1 inf 0"/>"#);
+        let e = parse_chain(&text, "arm.urdf", None, Some("d")).unwrap_err();
+        assert!(
+            e.to_string().starts_with("arm.urdf: joint `j2`: origin"),
+            "{e}"
+        );
     }
 }
