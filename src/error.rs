@@ -20,6 +20,25 @@ pub enum Error {
         source: std::io::Error,
     },
 
+    /// An output would overwrite one of the run's inputs, or two outputs
+    /// are one file. The roles are the caller's names for the files.
+    #[error(
+        "{output} ({output_role}) is the same file as {other} ({other_role}); writing it would {}; choose another output path",
+        if *other_is_input { "overwrite that input" } else { "write both outputs to one file" }
+    )]
+    OutputIsInput {
+        /// The output.
+        output: PathBuf,
+        /// What the output is, in the caller's words.
+        output_role: String,
+        /// The input, or the other output, it is the same file as.
+        other: PathBuf,
+        /// What that file is, in the caller's words.
+        other_role: String,
+        /// Whether `other` is an input (else another output).
+        other_is_input: bool,
+    },
+
     /// A data file holds nothing but blank lines or comments.
     #[error(
         "{source_name}: the file is empty; expected a CSV with a header row `t,...` or a YARP dataDumper log"
