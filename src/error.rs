@@ -23,8 +23,12 @@ pub enum Error {
     /// An output would overwrite one of the run's inputs, or two outputs
     /// are one file. The roles are the caller's names for the files.
     #[error(
-        "{output} ({output_role}) is the same file as {other} ({other_role}); writing it would {}; choose another output path",
-        if *other_is_input { "overwrite that input" } else { "write both outputs to one file" }
+        "{output} ({output_role}) is the same file as {other} ({other_role}){}",
+        if *other_is_input {
+            ", an input: writing it would overwrite that input; choose another output path"
+        } else {
+            ": two outputs cannot share a file; give each its own path"
+        }
     )]
     OutputIsInput {
         /// The output.

@@ -4,9 +4,9 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use cgda::error::{Error, Result};
+use cgda::error::Result;
 use cgda::figures;
-use cgda::output::write_atomic;
+use cgda::output::Batch;
 use cgda::plot::Figure;
 use cgda::scene::Scene;
 use cgda::task::Demonstrations;
@@ -387,28 +387,22 @@ fn sections(demo: &Demo) -> Vec<(&'static str, String, Vec<String>)> {
 }
 
 /// Writes every figure, `results.csv`, `report.md` and `report.html` into
-/// `dir` (created if missing); returns the files written.
+/// `dir` (created if missing), all or nothing; returns the files written.
 ///
 /// # Errors
-/// [`Error::Io`] if the directory cannot be written.
+/// [`cgda::Error::Io`] if the directory or a file cannot be written;
+/// then no file of the report is created or changed.
 pub(crate) fn write(demo: &Demo, dir: &Path) -> Result<Vec<PathBuf>> {
-    std::fs::create_dir_all(dir).map_err(|source| Error::Io {
-        path: dir.to_owned(),
-        source,
-    })?;
     let figures = figures(demo)?;
-    let mut written = Vec::new();
+    let mut outputs = Batch::new();
+    outputs.dir(dir);
     let mut svgs = Vec::new();
     for (name, caption, figure) in &figures {
         let svg = figure.to_svg()?;
-        let path = dir.join(name);
-        write_atomic(&path, svg.as_bytes())?;
-        written.push(path);
+        outputs.file(dir.join(name), svg.as_bytes());
         svgs.push((name.clone(), caption.clone(), svg));
     }
-    let path = dir.join("results.csv");
-    write_atomic(&path, results_csv(demo).as_bytes())?;
-    written.push(path);
+    outputs.file(dir.join("results.csv"), results_csv(demo));
 
     let table = results_table(demo);
     let mut md = String::from("# cgda demo: both reference experiments\n\n");
@@ -475,10 +469,9 @@ pub(crate) fn write(demo: &Demo, dir: &Path) -> Result<Vec<PathBuf>> {
         );
     }
     html.push_str("</table>\n</body></html>\n");
-    for (name, text) in [("report.md", md), ("report.html", html)] {
-        let path = dir.join(name);
-        write_atomic(&path, text.as_bytes())?;
-        written.push(path);
-    }
+    outputs.file(dir.join("report.md"), md);
+    outputs.file(dir.join("report.html"), html);
+    let written = outputs.paths().map(Path::to_owned).collect();
+    outputs.commit()?;
     Ok(written)
 }

@@ -2,12 +2,15 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::{Args, Subcommand};
 
 use cgda::format::VersionedFile;
+use cgda::output::Batch;
 use cgda::series::{self, ReadOptions, TimeSeries};
 use cgda::task::{Demonstrations, Task};
+
+use super::{check_outputs, task_file};
 
 #[derive(Args)]
 pub(crate) struct GeneralizeArgs {
@@ -92,14 +95,29 @@ pub(crate) fn demos(task: &str, args: &DemosArgs) -> Result<()> {
         }
     }
     let scene = task.load_scene()?;
-    write_demos(&task.synthesize(&scene)?, &args.output)
+    write_demos(&task.synthesize(&scene)?, &args.output, &task)
 }
 
-fn write_demos(reps: &[TimeSeries], dir: &Path) -> Result<()> {
-    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    for rep in reps {
-        rep.write_csv(&dir.join(rep.source()))?;
+/// Writes the repetitions into `dir` (created if missing), all or nothing.
+fn write_demos(reps: &[TimeSeries], dir: &Path, task: &Task) -> Result<()> {
+    let paths: Vec<PathBuf> = reps.iter().map(|rep| dir.join(rep.source())).collect();
+    // The names are the task's; none may be the task or its scene.
+    check_outputs(
+        &paths
+            .iter()
+            .map(|p| ("a demonstration written to -o", Some(p.as_path())))
+            .collect::<Vec<_>>(),
+        &[
+            ("the task", task_file(&task.source)),
+            ("the task's scene", super::scene_file(&task.scene)),
+        ],
+    )?;
+    let mut outputs = Batch::new();
+    outputs.dir(dir);
+    for (rep, path) in reps.iter().zip(&paths) {
+        outputs.file(path, rep.to_csv());
     }
+    outputs.commit()?;
     println!(
         "{} repetitions written to {} ({} samples each on average)",
         reps.len(),
@@ -110,6 +128,19 @@ fn write_demos(reps: &[TimeSeries], dir: &Path) -> Result<()> {
 }
 
 pub(crate) fn generalize(args: &GeneralizeArgs) -> Result<()> {
+    let sidecar = args.output.with_extension("json");
+    check_outputs(
+        &[
+            ("-o", Some(&args.output)),
+            ("the sidecar of -o", Some(&sidecar)),
+            ("--plot", args.plot.as_deref()),
+        ],
+        &args
+            .demos
+            .iter()
+            .map(|d| ("a demonstration", Some(d.as_path())))
+            .collect::<Vec<_>>(),
+    )?;
     let options = ReadOptions {
         names: args.names.clone(),
     };
@@ -127,17 +158,15 @@ pub(crate) fn generalize(args: &GeneralizeArgs) -> Result<()> {
         .collect::<Result<Vec<_>>>()?;
     let g = cgda::generalize::generalize(&reps, args.interval)?;
     let sampled = g.sample(args.samples)?;
-    let svg = match &args.plot {
-        Some(_) => Some(cgda::figures::generalization(&reps, &g, args.samples)?.to_svg()?),
-        None => None,
-    };
-    // Everything is computed: now write, so bad input leaves no file.
-    let sidecar = args.output.with_extension("json");
-    sampled.write_csv(&args.output)?;
-    cgda::output::write_atomic(&sidecar, g.to_json().as_bytes())?;
-    if let (Some(path), Some(svg)) = (&args.plot, svg) {
-        cgda::output::write_atomic(path, svg.as_bytes())?;
+    // Everything is computed: now write, all or nothing.
+    let mut outputs = Batch::new();
+    outputs.file(&args.output, sampled.to_csv());
+    outputs.file(&sidecar, g.to_json());
+    if let Some(path) = &args.plot {
+        let figure = cgda::figures::generalization(&reps, &g, args.samples)?;
+        outputs.file(path, figure.to_svg()?);
     }
+    outputs.commit()?;
     println!(
         "{} repetitions, D = {:.3} s, N = {} intervals of {:.3} s; {} features ({}) at {} samples -> {} (+ {})",
         reps.len(),

@@ -8,7 +8,38 @@ pub(crate) mod robot;
 pub(crate) mod scene;
 pub(crate) mod search;
 
+use std::path::Path;
+
 use cgda::error::{Error, Field};
+
+/// Refuses, before any work, an output that is one of the command's inputs
+/// or another of its outputs. Each entry is `(role, path)`, the role being
+/// the flag or argument that names the file; absent options are `None`.
+pub(crate) fn check_outputs(
+    outputs: &[(&str, Option<&Path>)],
+    inputs: &[(&str, Option<&Path>)],
+) -> anyhow::Result<()> {
+    fn given<'a>(files: &[(&'a str, Option<&'a Path>)]) -> Vec<(&'a str, &'a Path)> {
+        files
+            .iter()
+            .filter_map(|&(role, path)| path.map(|p| (role, p)))
+            .collect()
+    }
+    Ok(cgda::output::check_distinct(
+        &given(outputs),
+        &given(inputs),
+    )?)
+}
+
+/// The file a scene argument names: `None` for an embedded scene.
+pub(crate) fn scene_file(spec: &str) -> Option<&Path> {
+    (!cgda::scene::is_embedded(spec)).then(|| Path::new(spec))
+}
+
+/// The file a task argument names: `None` for an embedded task.
+pub(crate) fn task_file(spec: &str) -> Option<&Path> {
+    (!cgda::task::EMBEDDED.iter().any(|(name, _)| *name == spec)).then(|| Path::new(spec))
+}
 
 /// The flag that sets `field`, for messages.
 pub(crate) fn flag(field: Field) -> &'static str {

@@ -7,10 +7,11 @@ use clap::{Args, Subcommand};
 
 use cgda::format::VersionedFile;
 use cgda::guide::{self, Guided};
-use cgda::output::write_atomic;
+use cgda::output::{Batch, write_atomic};
 use cgda::primitives::{self, Library};
 use cgda::series::{self, Table};
 
+use super::check_outputs;
 use super::robot::{RobotArgs, load_chain};
 
 #[derive(Subcommand)]
@@ -54,6 +55,10 @@ pub(crate) struct SimulateArgs {
 }
 
 pub(crate) fn simulate(args: &SimulateArgs) -> Result<()> {
+    check_outputs(
+        &[("-o", Some(&args.output)), ("--plot", args.plot.as_deref())],
+        &[("--robot", args.robot.robot.as_deref())],
+    )?;
     let chain = load_chain(&args.robot)?;
     let defaults = args.robot.preset()?.map_or_else(
         guide::SimulateOptions::default,
@@ -67,14 +72,13 @@ pub(crate) fn simulate(args: &SimulateArgs) -> Result<()> {
         ..defaults
     };
     let guided = guide::simulate(&chain, &options)?;
-    let svg = match &args.plot {
-        Some(_) => Some(cgda::figures::guided(&guided).to_svg()?),
-        None => None,
-    };
-    guided.to_series()?.write_csv(&args.output)?;
-    if let (Some(path), Some(svg)) = (&args.plot, svg) {
-        write_atomic(path, svg.as_bytes())?;
+    // Everything is computed: now write, all or nothing.
+    let mut outputs = Batch::new();
+    outputs.file(&args.output, guided.to_series()?.to_csv());
+    if let Some(path) = &args.plot {
+        outputs.file(path, cgda::figures::guided(&guided).to_svg()?);
     }
+    outputs.commit()?;
     println!(
         "{:.1} s at {} Hz of {} joints ({}) -> {}",
         guided.duration(),
@@ -140,6 +144,16 @@ pub(crate) struct PrimitivesArgs {
 }
 
 pub(crate) fn run(args: &PrimitivesArgs) -> Result<()> {
+    check_outputs(
+        &[
+            ("-o", args.output.as_deref()),
+            ("--plot", args.plot.as_deref().filter(|_| !args.sweep)),
+        ],
+        &[
+            ("the guided trajectory", Some(&args.guided)),
+            ("--robot", args.robot.robot.as_deref()),
+        ],
+    )?;
     let chain = load_chain(&args.robot)?;
     let recorded = series::read(
         &args.guided,
@@ -174,18 +188,17 @@ pub(crate) fn run(args: &PrimitivesArgs) -> Result<()> {
         (None, None) => bail!("give --xi, --count or --sweep"),
     };
     let library = primitives::library(&segments, xi, &guided.source)?;
-    let svg = match &args.plot {
-        Some(_) => Some(cgda::figures::library(&library).to_svg()?),
-        None => None,
-    };
     let output = args
         .output
         .as_ref()
         .expect("clap requires -o without --sweep");
-    write_atomic(output, library.to_json().as_bytes())?;
-    if let (Some(path), Some(svg)) = (&args.plot, svg) {
-        write_atomic(path, svg.as_bytes())?;
+    // Everything is computed: now write, all or nothing.
+    let mut outputs = Batch::new();
+    outputs.file(output, library.to_json());
+    if let Some(path) = &args.plot {
+        outputs.file(path, cgda::figures::library(&library).to_svg()?);
     }
+    outputs.commit()?;
     println!("{}{note} -> {}", summary(&library), output.display());
     Ok(())
 }

@@ -152,6 +152,13 @@ pub(crate) fn info(args: &RobotArgs) -> Result<()> {
 }
 
 pub(crate) fn fk(args: &FkArgs) -> Result<()> {
+    super::check_outputs(
+        &[("-o", Some(&args.output))],
+        &[
+            ("the configurations", Some(&args.input)),
+            ("--robot", args.robot.robot.as_deref()),
+        ],
+    )?;
     let chain = load_chain(&args.robot)?;
     let (times, configs) = read_configurations(&chain, &args.input, args.names.clone())?;
     let names: Vec<String> = ["x", "y", "z", "qx", "qy", "qz", "qw"]

@@ -8,9 +8,11 @@ use clap::{Args, Subcommand};
 use cgda::execute::{self, Motions};
 use cgda::figures;
 use cgda::format::VersionedFile;
-use cgda::output::write_atomic;
+use cgda::output::{Batch, write_atomic};
 use cgda::primitives::Library;
 use cgda::scene::Scene;
+
+use super::{check_outputs, scene_file};
 
 #[derive(Subcommand)]
 pub(crate) enum SceneCommand {
@@ -100,6 +102,13 @@ pub(crate) fn bind(scene: &Scene, path: &Path) -> Result<Motions> {
 }
 
 pub(crate) fn show(args: &ShowArgs) -> Result<()> {
+    check_outputs(
+        &[("-o", Some(&args.output))],
+        &[
+            ("the scene", scene_file(&args.scene)),
+            ("--library", args.library.as_deref()),
+        ],
+    )?;
     let scene = Scene::load(&args.scene)?;
     let svg = match (&args.library, &args.sequence) {
         (Some(lib), Some(seq)) => {
@@ -167,23 +176,34 @@ pub(crate) fn check(args: &CheckArgs) -> Result<()> {
 }
 
 pub(crate) fn run(args: &ExecuteArgs) -> Result<()> {
+    check_outputs(
+        &[
+            ("-o", args.output.as_deref()),
+            ("--joints", args.joints.as_deref()),
+            ("--plot", args.plot.as_deref()),
+        ],
+        &[
+            ("--scene", scene_file(&args.scene)),
+            ("--library", Some(&args.library)),
+        ],
+    )?;
     let scene = Scene::load(&args.scene)?;
     let motions = bind(&scene, &args.library)?;
     let sequence = execute::parse_sequence(&args.sequence)?;
     let run = execute::execute(&scene, &motions, &sequence)?;
-    let svg = match &args.plot {
-        Some(_) => Some(super::search::features_figure(&scene, &run.features)?.to_svg()?),
-        None => None,
-    };
+    // Everything is computed: now write, all or nothing.
+    let mut outputs = Batch::new();
     if let Some(path) = &args.output {
-        run.features.write_csv(path)?;
+        outputs.file(path, run.features.to_csv());
     }
     if let Some(path) = &args.joints {
-        run.joints.write_csv(path)?;
+        outputs.file(path, run.joints.to_csv());
     }
-    if let (Some(path), Some(svg)) = (&args.plot, svg) {
-        write_atomic(path, svg.as_bytes())?;
+    if let Some(path) = &args.plot {
+        let figure = super::search::features_figure(&scene, &run.features)?;
+        outputs.file(path, figure.to_svg()?);
     }
+    outputs.commit()?;
     let last = run.features.row(run.features.len() - 1);
     let described: Vec<String> = scene
         .columns()

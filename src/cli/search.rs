@@ -14,13 +14,14 @@ use indicatif::{ProgressBar, ProgressStyle};
 use cgda::execute;
 use cgda::figures;
 use cgda::format::VersionedFile;
-use cgda::output::write_atomic;
+use cgda::output::Batch;
 use cgda::scene::Scene;
 use cgda::search::{self, Observer, Step};
 use cgda::series::{self, TimeSeries};
 use cgda::task::{ScenePoints, SceneProblem, Solution, Stats, Task};
 
 use super::scene::bind;
+use super::{check_outputs, scene_file, task_file};
 
 /// The registered engines, for `--engine`: names and summaries.
 fn engines() -> PossibleValuesParser {
@@ -211,8 +212,34 @@ impl Settings {
     }
 }
 
+/// Refuses an output that is an input or another output.
+fn check_files(args: &SearchArgs, settings: &Settings) -> Result<()> {
+    check_outputs(
+        &[
+            ("-o", Some(&args.output)),
+            ("--joints", args.joints.as_deref()),
+            ("--features", args.features.as_deref()),
+            ("--plot", args.plot.as_deref()),
+        ],
+        &[
+            ("--task", args.task.as_deref().and_then(task_file)),
+            (
+                if args.scene.is_some() {
+                    "--scene"
+                } else {
+                    "the task's scene"
+                },
+                scene_file(&settings.scene),
+            ),
+            ("--library", Some(&args.library)),
+            ("--reference", Some(&args.reference)),
+        ],
+    )
+}
+
 pub(crate) fn run(args: &SearchArgs) -> Result<i32> {
     let settings = Settings::of(args)?;
+    check_files(args, &settings)?;
     let scene = Scene::load(&settings.scene)?;
     let motions = bind(&scene, &args.library)?;
     let reference = series::read(&args.reference, &series::ReadOptions::default())?;
@@ -277,24 +304,22 @@ pub(crate) fn run(args: &SearchArgs) -> Result<i32> {
         .as_ref()
         .map_or(0.0, |r| r.joints.times()[r.joints.len() - 1]);
     let solution = Solution::new(parameters, &points, &outcome, achieved, duration, stats);
-    let svg = match &args.plot {
-        Some(_) => {
-            Some(result_figure(&scene, &reference, &points, run.as_ref(), &solution)?.to_svg()?)
-        }
-        None => None,
-    };
-    write_atomic(&args.output, solution.to_json().as_bytes())?;
+    // Everything is computed: now write, all or nothing.
+    let mut outputs = Batch::new();
+    outputs.file(&args.output, solution.to_json());
     if let Some(r) = &run {
         if let Some(path) = &args.joints {
-            r.joints.write_csv(path)?;
+            outputs.file(path, r.joints.to_csv());
         }
         if let Some(path) = &args.features {
-            r.features.write_csv(path)?;
+            outputs.file(path, r.features.to_csv());
         }
     }
-    if let (Some(path), Some(svg)) = (&args.plot, svg) {
-        write_atomic(path, svg.as_bytes())?;
+    if let Some(path) = &args.plot {
+        let figure = result_figure(&scene, &reference, &points, run.as_ref(), &solution)?;
+        outputs.file(path, figure.to_svg()?);
     }
+    outputs.commit()?;
     print_summary(&solution);
     Ok(i32::from(
         args.require_all && solution.met < solution.points.len(),
