@@ -2,8 +2,9 @@
 //!
 //! Every variant names the problem and carries enough context (file, line,
 //! column, joint) for the message to tell the user what was expected and
-//! what to do. The binary maps every one of them to exit code 2: they are
-//! all bad input, never a bug.
+//! what to do. The binary maps every one of them to exit code 2, bad input
+//! and never a bug, except [`Error::Interrupted`] (130, the convention
+//! for Ctrl-C).
 
 use std::path::PathBuf;
 

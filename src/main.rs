@@ -22,6 +22,15 @@ use cli::search::SearchArgs;
 /// Units: metres and radians inside and in robot files; features in the
 /// task's units (mm, %), stated in column names. Time series are CSV with
 /// a header `t,...` (t in seconds) or YARP dataDumper logs.
+///
+/// Outputs are all or nothing: a command that writes several files writes
+/// them all or, on any error, creates and changes none of them; an output
+/// that is one of the command's inputs is refused.
+///
+/// Exit status: 0 success; 1 when `search --require-all` leaves a point
+/// unmet; 2 bad input (the message names the file, line, field or flag at
+/// fault), including usage errors; 130 interrupted by Ctrl-C (nothing is
+/// written).
 #[derive(Parser)]
 #[command(name = "cgda", version, about, long_about)]
 struct Cli {
@@ -71,21 +80,30 @@ enum Command {
     Search(Box<SearchArgs>),
 }
 
+/// Exit status of a `search --require-all` with an unmet point.
+const UNMET: u8 = 1;
+/// Exit status of bad input, as clap's usage errors.
+const BAD_INPUT: u8 = 2;
+/// Exit status after Ctrl-C: 128 + SIGINT, the shells' convention.
+const INTERRUPTED: u8 = 130;
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(cli) {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(code) => code,
         Err(e) => {
             eprintln!("error: {}", cli::report(&e));
-            // Every library error is bad input (exit 2, like clap's usage
-            // errors); the library has no other kind.
-            ExitCode::from(2)
+            // Every library error is bad input, except an interruption.
+            let interrupted = e
+                .chain()
+                .any(|c| matches!(c.downcast_ref(), Some(cgda::Error::Interrupted { .. })));
+            ExitCode::from(if interrupted { INTERRUPTED } else { BAD_INPUT })
         }
     }
 }
 
-fn run(cli: Cli) -> Result<()> {
-    match cli.command {
+fn run(cli: Cli) -> Result<ExitCode> {
+    let ran = match cli.command {
         Command::Demo(args) => cli::demo::demo(&args),
         Command::Robot(RobotCommand::Info(args)) => cli::robot::info(&args),
         Command::Robot(RobotCommand::Fk(args)) => cli::robot::fk(&args),
@@ -93,9 +111,8 @@ fn run(cli: Cli) -> Result<()> {
         Command::Scene(SceneCommand::Check(args)) => cli::scene::check(&args),
         Command::Execute(args) => cli::scene::run(&args),
         Command::Search(args) => {
-            let code = cli::search::run(&args)?;
-            if code != 0 {
-                std::process::exit(code);
+            if cli::search::run(&args)? {
+                return Ok(ExitCode::from(UNMET));
             }
             Ok(())
         }
@@ -105,5 +122,6 @@ fn run(cli: Cli) -> Result<()> {
         Command::Demos(DemosCommand::Clean(args)) => cli::generalize::demos("teo-clean", &args),
         Command::Demos(DemosCommand::Paint(args)) => cli::generalize::demos("teo-paint", &args),
         Command::Demos(DemosCommand::Task { task, args }) => cli::generalize::demos(&task, &args),
-    }
+    };
+    ran.map(|()| ExitCode::SUCCESS)
 }

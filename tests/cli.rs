@@ -1260,3 +1260,101 @@ fn outputs_that_are_inputs_or_each_other_are_refused_before_any_work() {
         );
     }
 }
+
+#[test]
+fn exit_status_is_documented_and_threads_are_bounded() {
+    let dir = pipeline_dir();
+    let d = dir.path();
+    let help = stdout(&cgda(&["--help"], d));
+    for needle in [
+        "Exit status",
+        "0 success",
+        "--require-all",
+        "2 bad input",
+        "130",
+    ] {
+        assert!(help.contains(needle), "`{needle}` not in --help:\n{help}");
+    }
+    let out = d.join("sol.json");
+    let search = |extra: &[&str]| {
+        let mut args = vec![
+            "search",
+            "--task",
+            "teo-paint",
+            "--library",
+            "lib.json",
+            "--reference",
+            "paint.csv",
+            "--depth",
+            "2",
+            "-o",
+            "sol.json",
+        ];
+        args.extend_from_slice(extra);
+        cgda(&args, d)
+    };
+    assert_bad_input(
+        &search(&["--threads", "0"]),
+        &["--threads", "1..=1024"],
+        &out,
+    );
+    assert_bad_input(
+        &search(&["--threads", "100000"]),
+        &["--threads", "1..=1024"],
+        &out,
+    );
+    let o = search(&["--threads", "1", "-q"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    std::fs::remove_file(&out).unwrap();
+
+    // The operating system's message once, not once per layer.
+    let o = search(&["--plot", "nodir/p.svg"]);
+    assert_bad_input(&o, &["nodir/p.svg"], &out);
+    assert_eq!(stderr(&o).matches("os error").count(), 1, "{}", stderr(&o));
+    let o = cgda(&["robot", "fk", "missing.csv", "-o", "p.csv"], d);
+    assert_bad_input(&o, &["missing.csv"], &d.join("p.csv"));
+    assert_eq!(stderr(&o).matches("os error").count(), 1, "{}", stderr(&o));
+}
+
+#[cfg(unix)]
+#[test]
+fn ctrl_c_exits_130_and_writes_nothing() {
+    let dir = pipeline_dir();
+    let d = dir.path();
+    // Unmeetable targets (unsnapped, ε tiny) at depth 6: every point walks
+    // its whole tree, far longer than the wait below.
+    let child = Command::new(env!("CARGO_BIN_EXE_cgda"))
+        .args([
+            "search",
+            "--task",
+            "teo-paint",
+            "--library",
+            "lib.json",
+            "--reference",
+            "paint.csv",
+            "--no-snap",
+            "--epsilon",
+            "1e-9",
+            "--depth",
+            "6",
+            "-o",
+            "sol.json",
+            "--joints",
+            "j.csv",
+        ])
+        .current_dir(d)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_secs(2));
+    let sent = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(sent.success());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(130), "stderr: {}", stderr(&o));
+    assert!(stderr(&o).contains("interrupted"), "{}", stderr(&o));
+    assert!(!d.join("sol.json").exists() && !d.join("j.csv").exists());
+}

@@ -87,17 +87,19 @@ pub(crate) fn describe(error: &Error) -> String {
 }
 
 /// An error chain as `{:#}` prints it, with the library's errors in the
-/// command line's words.
+/// command line's words. The chain ends at the first library error: its
+/// message already includes its source (an [`Error::Io`] says what the
+/// operating system said), which would otherwise be printed twice.
 pub(crate) fn report(error: &anyhow::Error) -> String {
-    error
-        .chain()
-        .map(|cause| {
-            cause
-                .downcast_ref::<Error>()
-                .map_or_else(|| cause.to_string(), describe)
-        })
-        .collect::<Vec<_>>()
-        .join(": ")
+    let mut parts = Vec::new();
+    for cause in error.chain() {
+        if let Some(e) = cause.downcast_ref::<Error>() {
+            parts.push(describe(e));
+            break;
+        }
+        parts.push(cause.to_string());
+    }
+    parts.join(": ")
 }
 
 #[cfg(test)]
@@ -141,6 +143,12 @@ mod tests {
             report(&chained),
             "searching: --epsilon: must be positive, got 0"
         );
+        let io = Error::Io {
+            path: "nodir/p.svg".into(),
+            source: std::io::Error::new(std::io::ErrorKind::NotFound, "no such directory"),
+        };
+        let text = report(&anyhow::Error::from(io).context("writing"));
+        assert_eq!(text, "writing: nodir/p.svg: no such directory");
         let e = Error::BudgetExceeded {
             nodes: 11_110,
             primitives: 10,

@@ -23,6 +23,12 @@ use cgda::task::{ScenePoints, SceneProblem, Solution, Stats, Task};
 use super::scene::bind;
 use super::{check_outputs, scene_file, task_file};
 
+/// The most worker threads `--threads` accepts. The search splits a level
+/// into subtrees, one task each, so threads beyond the cores only add
+/// overhead; a thousand covers any machine and refuses a typo like 100000
+/// (which would spawn that many threads before searching).
+const MAX_THREADS: u64 = 1024;
+
 /// The registered engines, for `--engine`: names and summaries.
 fn engines() -> PossibleValuesParser {
     PossibleValuesParser::new(
@@ -41,7 +47,7 @@ fn engines() -> PossibleValuesParser {
 /// whose features come within ε of X_k (Euclidean, in the features' units)
 /// is kept. If none does, the closest one is kept and the point is unmet.
 /// Exit status 0 even with unmet points (1 with --require-all); 2 for bad
-/// input.
+/// input; 130 when interrupted (Ctrl-C), writing nothing.
 // Command-line switches are booleans by nature.
 #[allow(clippy::struct_excessive_bools)]
 #[derive(Args)]
@@ -82,8 +88,9 @@ pub(crate) struct SearchArgs {
     /// Search engine.
     #[arg(long, value_parser = engines(), default_value = search::DEFAULT_ENGINE)]
     engine: String,
-    /// Worker threads [default: all cores]; results do not depend on it.
-    #[arg(long)]
+    /// Worker threads, 1 to 1024 [default: all cores]; results do not
+    /// depend on it.
+    #[arg(long, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=MAX_THREADS))]
     threads: Option<usize>,
     /// Refuse a point whose tree has more nodes than this.
     #[arg(long, default_value_t = 50_000_000)]
@@ -237,7 +244,9 @@ fn check_files(args: &SearchArgs, settings: &Settings) -> Result<()> {
     )
 }
 
-pub(crate) fn run(args: &SearchArgs) -> Result<i32> {
+/// Runs the search and writes its outputs; `Ok(true)` when `--require-all`
+/// was given and a point is unmet (exit status 1).
+pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
     let settings = Settings::of(args)?;
     check_files(args, &settings)?;
     let scene = Scene::load(&settings.scene)?;
@@ -321,9 +330,7 @@ pub(crate) fn run(args: &SearchArgs) -> Result<i32> {
     }
     outputs.commit()?;
     print_summary(&solution);
-    Ok(i32::from(
-        args.require_all && solution.met < solution.points.len(),
-    ))
+    Ok(args.require_all && solution.met < solution.points.len())
 }
 
 fn result_figure(
