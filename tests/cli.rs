@@ -1358,3 +1358,59 @@ fn ctrl_c_exits_130_and_writes_nothing() {
     assert!(stderr(&o).contains("interrupted"), "{}", stderr(&o));
     assert!(!d.join("sol.json").exists() && !d.join("j.csv").exists());
 }
+
+#[test]
+fn a_time_limit_that_cuts_points_short_is_recorded_as_not_deterministic() {
+    let dir = pipeline_dir();
+    let d = dir.path();
+    let help = stdout(&cgda(&["search", "--help"], d));
+    let help = help.split_whitespace().collect::<Vec<_>>().join(" ");
+    assert!(
+        help.contains("The one option whose results depend on timing"),
+        "{help}"
+    );
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "search",
+            "--task",
+            "teo-paint",
+            "--library",
+            "lib.json",
+            "--reference",
+            "paint.csv",
+            "-o",
+            "sol.json",
+        ];
+        args.extend_from_slice(extra);
+        let o = cgda(&args, d);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let text = std::fs::read_to_string(d.join("sol.json")).unwrap();
+        let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+        (o, json)
+    };
+    let (_, json) = run(&["--depth", "2"]);
+    assert_eq!(json["parameters"]["deterministic"], true);
+    // A generous limit that never runs out changes nothing.
+    let (_, json) = run(&["--depth", "2", "--time-limit", "1000"]);
+    assert_eq!(json["parameters"]["deterministic"], true);
+    // Unmeetable targets walk whole trees of 12^5 leaves; a microsecond cuts
+    // them short.
+    let (o, json) = run(&[
+        "--depth",
+        "5",
+        "--no-snap",
+        "--epsilon",
+        "1e-9",
+        "--time-limit",
+        "1e-6",
+    ]);
+    assert_eq!(json["parameters"]["deterministic"], false);
+    assert!(
+        json["points"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|p| p["time_limited"] == true)
+    );
+    assert!(stdout(&o).contains("depends on timing"), "{}", stdout(&o));
+}

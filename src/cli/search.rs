@@ -46,6 +46,14 @@ fn engines() -> PossibleValuesParser {
 /// lexicographic order, appended to the sequence chosen so far; the first
 /// whose features come within ε of X_k (Euclidean, in the features' units)
 /// is kept. If none does, the closest one is kept and the point is unmet.
+///
+/// The result is a function of the inputs and flags alone, whatever
+/// --threads or the machine, with one exception: --time-limit, the one
+/// option whose results depend on timing. A point it cuts short keeps the
+/// best sequence found by then, which depends on the machine's speed, its
+/// load and the thread count; such points have `"time_limited": true` and
+/// the solution's parameters `"deterministic": false`.
+///
 /// Exit status 0 even with unmet points (1 with --require-all); 2 for bad
 /// input; 130 when interrupted (Ctrl-C), writing nothing.
 // Command-line switches are booleans by nature.
@@ -89,13 +97,16 @@ pub(crate) struct SearchArgs {
     #[arg(long, value_parser = engines(), default_value = search::DEFAULT_ENGINE)]
     engine: String,
     /// Worker threads, 1 to 1024 [default: all cores]; results do not
-    /// depend on it.
+    /// depend on it (unless --time-limit cuts a point short).
     #[arg(long, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=MAX_THREADS))]
     threads: Option<usize>,
     /// Refuse a point whose tree has more nodes than this.
     #[arg(long, default_value_t = 50_000_000)]
     max_nodes: u64,
-    /// Stop a point's search after this many seconds, keeping the best.
+    /// Stop a point's search after this many seconds, keeping the best
+    /// found so far. The one option whose results depend on timing: a
+    /// point cut short depends on the machine, its load and --threads, and
+    /// the solution records `"deterministic": false`.
     #[arg(long)]
     time_limit: Option<f64>,
     /// Exit with status 1 unless every point is met.
@@ -285,6 +296,7 @@ pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
     let seconds = started.elapsed().as_secs_f64();
 
     let (run, achieved) = cgda::task::replay(&scene, &motions, &outcome)?;
+    let cut_short = outcome.steps.iter().filter(|s| s.time_limited).count();
     let work = outcome.work;
     let stats = Stats {
         nodes: work.nodes,
@@ -308,6 +320,9 @@ pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
         "threads": threads,
         "max_nodes": args.max_nodes,
         "time_limit_s": args.time_limit,
+        // Only a time limit that cut a point short makes the result depend
+        // on timing (the machine, its load, the thread count).
+        "deterministic": cut_short == 0,
     });
     let duration = run
         .as_ref()
@@ -330,6 +345,12 @@ pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
     }
     outputs.commit()?;
     print_summary(&solution);
+    if cut_short > 0 {
+        println!(
+            "--time-limit cut {cut_short} of {} points short: this result depends on timing (machine, load, --threads)",
+            solution.points.len()
+        );
+    }
     Ok(args.require_all && solution.met < solution.points.len())
 }
 

@@ -33,7 +33,7 @@
 //!   shallower prefixes). From depth 2 on it splits a level into subtrees
 //!   evaluated in parallel with rayon; the subtrees' results are combined
 //!   in lexicographic order, so the outcome does not depend on the thread
-//!   count or timing.
+//!   count or timing (unless a time limit cuts a point short, below).
 //!
 //! Both call the same [`Problem::apply`], so they give the same sequences
 //! and the same costs to the bit.
@@ -50,6 +50,20 @@
 //!   nothing is shared between threads.
 //! - An infeasible prefix found at one depth prunes its extensions at every
 //!   greater depth.
+//!
+//! ## Determinism
+//! A search is a function of its problem and [`Options`]: the same inputs
+//! give the same sequences, costs and node counts with any number of
+//! threads, and either engine. [`Options::time_limit`] is the one
+//! exception, the one option whose results depend on timing. When it runs
+//! out, the point keeps the best sequence seen so far, and how far the walk
+//! got depends on the machine's speed, its load and the thread count (with
+//! several threads, which subtrees were finished). Such a point is marked
+//! [`Step::time_limited`]; a search where no point is marked gives exactly
+//! the result it gives without a limit. The node budget
+//! ([`Options::max_nodes`]) is checked against the tree's size before the
+//! search starts, and does not depend on timing (only the estimate of
+//! seconds in its error message does).
 //!
 //! The search knows nothing of robots: a [`Problem`] gives states, actions
 //! and a cost, as in `pathfinding`'s closures and `argmin`'s problems.
@@ -107,7 +121,8 @@ pub struct Options {
     pub depth: usize,
     /// Refuse a point whose tree has more nodes than this.
     pub max_nodes: u64,
-    /// Stop a point's search after this long and take the best seen.
+    /// Stop a point's search after this long and take the best seen. The
+    /// one option whose results depend on timing (see the module docs).
     pub time_limit: Option<Duration>,
 }
 
@@ -133,7 +148,8 @@ pub struct Step {
     pub met: bool,
     /// Nodes evaluated (see the module docs).
     pub nodes: u64,
-    /// Whether the time limit cut the search short.
+    /// Whether the time limit cut the search short; then the step depends
+    /// on timing, not only on the inputs.
     pub time_limited: bool,
 }
 
