@@ -2,8 +2,9 @@
 //!
 //! Every variant names the problem and carries enough context (file, line,
 //! column, joint) for the message to tell the user what was expected and
-//! what to do. The binary maps every one of them to exit code 2: they are
-//! all bad input, never a bug.
+//! what to do. The binary maps every one of them to exit code 2, bad input
+//! and never a bug, except [`Error::Interrupted`] (130, the convention
+//! for Ctrl-C).
 
 use std::path::PathBuf;
 
@@ -18,6 +19,29 @@ pub enum Error {
         path: PathBuf,
         /// What the operating system said.
         source: std::io::Error,
+    },
+
+    /// An output would overwrite one of the run's inputs, or two outputs
+    /// are one file. The roles are the caller's names for the files.
+    #[error(
+        "{output} ({output_role}) is the same file as {other} ({other_role}){}",
+        if *other_is_input {
+            ", an input: writing it would overwrite that input; choose another output path"
+        } else {
+            ": two outputs cannot share a file; give each its own path"
+        }
+    )]
+    OutputIsInput {
+        /// The output.
+        output: PathBuf,
+        /// What the output is, in the caller's words.
+        output_role: String,
+        /// The input, or the other output, it is the same file as.
+        other: PathBuf,
+        /// What that file is, in the caller's words.
+        other_role: String,
+        /// Whether `other` is an input (else another output).
+        other_is_input: bool,
     },
 
     /// A data file holds nothing but blank lines or comments.

@@ -8,7 +8,38 @@ pub(crate) mod robot;
 pub(crate) mod scene;
 pub(crate) mod search;
 
+use std::path::Path;
+
 use cgda::error::{Error, Field};
+
+/// Refuses, before any work, an output that is one of the command's inputs
+/// or another of its outputs. Each entry is `(role, path)`, the role being
+/// the flag or argument that names the file; absent options are `None`.
+pub(crate) fn check_outputs(
+    outputs: &[(&str, Option<&Path>)],
+    inputs: &[(&str, Option<&Path>)],
+) -> anyhow::Result<()> {
+    fn given<'a>(files: &[(&'a str, Option<&'a Path>)]) -> Vec<(&'a str, &'a Path)> {
+        files
+            .iter()
+            .filter_map(|&(role, path)| path.map(|p| (role, p)))
+            .collect()
+    }
+    Ok(cgda::output::check_distinct(
+        &given(outputs),
+        &given(inputs),
+    )?)
+}
+
+/// The file a scene argument names: `None` for an embedded scene.
+pub(crate) fn scene_file(spec: &str) -> Option<&Path> {
+    (!cgda::scene::is_embedded(spec)).then(|| Path::new(spec))
+}
+
+/// The file a task argument names: `None` for an embedded task.
+pub(crate) fn task_file(spec: &str) -> Option<&Path> {
+    (!cgda::task::EMBEDDED.iter().any(|(name, _)| *name == spec)).then(|| Path::new(spec))
+}
 
 /// The flag that sets `field`, for messages.
 pub(crate) fn flag(field: Field) -> &'static str {
@@ -56,17 +87,19 @@ pub(crate) fn describe(error: &Error) -> String {
 }
 
 /// An error chain as `{:#}` prints it, with the library's errors in the
-/// command line's words.
+/// command line's words. The chain ends at the first library error: its
+/// message already includes its source (an [`Error::Io`] says what the
+/// operating system said), which would otherwise be printed twice.
 pub(crate) fn report(error: &anyhow::Error) -> String {
-    error
-        .chain()
-        .map(|cause| {
-            cause
-                .downcast_ref::<Error>()
-                .map_or_else(|| cause.to_string(), describe)
-        })
-        .collect::<Vec<_>>()
-        .join(": ")
+    let mut parts = Vec::new();
+    for cause in error.chain() {
+        if let Some(e) = cause.downcast_ref::<Error>() {
+            parts.push(describe(e));
+            break;
+        }
+        parts.push(cause.to_string());
+    }
+    parts.join(": ")
 }
 
 #[cfg(test)]
@@ -110,6 +143,12 @@ mod tests {
             report(&chained),
             "searching: --epsilon: must be positive, got 0"
         );
+        let io = Error::Io {
+            path: "nodir/p.svg".into(),
+            source: std::io::Error::new(std::io::ErrorKind::NotFound, "no such directory"),
+        };
+        let text = report(&anyhow::Error::from(io).context("writing"));
+        assert_eq!(text, "writing: nodir/p.svg: no such directory");
         let e = Error::BudgetExceeded {
             nodes: 11_110,
             primitives: 10,

@@ -14,13 +14,20 @@ use indicatif::{ProgressBar, ProgressStyle};
 use cgda::execute;
 use cgda::figures;
 use cgda::format::VersionedFile;
-use cgda::output::write_atomic;
+use cgda::output::Batch;
 use cgda::scene::Scene;
 use cgda::search::{self, Observer, Step};
 use cgda::series::{self, TimeSeries};
 use cgda::task::{ScenePoints, SceneProblem, Solution, Stats, Task};
 
 use super::scene::bind;
+use super::{check_outputs, scene_file, task_file};
+
+/// The most worker threads `--threads` accepts. The search splits a level
+/// into subtrees, one task each, so threads beyond the cores only add
+/// overhead; a thousand covers any machine and refuses a typo like 100000
+/// (which would spawn that many threads before searching).
+const MAX_THREADS: u64 = 1024;
 
 /// The registered engines, for `--engine`: names and summaries.
 fn engines() -> PossibleValuesParser {
@@ -39,8 +46,16 @@ fn engines() -> PossibleValuesParser {
 /// lexicographic order, appended to the sequence chosen so far; the first
 /// whose features come within ε of X_k (Euclidean, in the features' units)
 /// is kept. If none does, the closest one is kept and the point is unmet.
+///
+/// The result is a function of the inputs and flags alone, whatever
+/// --threads or the machine, with one exception: --time-limit, the one
+/// option whose results depend on timing. A point it cuts short keeps the
+/// best sequence found by then, which depends on the machine's speed, its
+/// load and the thread count; such points have `"time_limited": true` and
+/// the solution's parameters `"deterministic": false`.
+///
 /// Exit status 0 even with unmet points (1 with --require-all); 2 for bad
-/// input.
+/// input; 130 when interrupted (Ctrl-C), writing nothing.
 // Command-line switches are booleans by nature.
 #[allow(clippy::struct_excessive_bools)]
 #[derive(Args)]
@@ -81,13 +96,17 @@ pub(crate) struct SearchArgs {
     /// Search engine.
     #[arg(long, value_parser = engines(), default_value = search::DEFAULT_ENGINE)]
     engine: String,
-    /// Worker threads [default: all cores]; results do not depend on it.
-    #[arg(long)]
+    /// Worker threads, 1 to 1024 [default: all cores]; results do not
+    /// depend on it (unless --time-limit cuts a point short).
+    #[arg(long, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=MAX_THREADS))]
     threads: Option<usize>,
     /// Refuse a point whose tree has more nodes than this.
     #[arg(long, default_value_t = 50_000_000)]
     max_nodes: u64,
-    /// Stop a point's search after this many seconds, keeping the best.
+    /// Stop a point's search after this many seconds, keeping the best
+    /// found so far. The one option whose results depend on timing: a
+    /// point cut short depends on the machine, its load and --threads, and
+    /// the solution records `"deterministic": false`.
     #[arg(long)]
     time_limit: Option<f64>,
     /// Exit with status 1 unless every point is met.
@@ -211,8 +230,36 @@ impl Settings {
     }
 }
 
-pub(crate) fn run(args: &SearchArgs) -> Result<i32> {
+/// Refuses an output that is an input or another output.
+fn check_files(args: &SearchArgs, settings: &Settings) -> Result<()> {
+    check_outputs(
+        &[
+            ("-o", Some(&args.output)),
+            ("--joints", args.joints.as_deref()),
+            ("--features", args.features.as_deref()),
+            ("--plot", args.plot.as_deref()),
+        ],
+        &[
+            ("--task", args.task.as_deref().and_then(task_file)),
+            (
+                if args.scene.is_some() {
+                    "--scene"
+                } else {
+                    "the task's scene"
+                },
+                scene_file(&settings.scene),
+            ),
+            ("--library", Some(&args.library)),
+            ("--reference", Some(&args.reference)),
+        ],
+    )
+}
+
+/// Runs the search and writes its outputs; `Ok(true)` when `--require-all`
+/// was given and a point is unmet (exit status 1).
+pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
     let settings = Settings::of(args)?;
+    check_files(args, &settings)?;
     let scene = Scene::load(&settings.scene)?;
     let motions = bind(&scene, &args.library)?;
     let reference = series::read(&args.reference, &series::ReadOptions::default())?;
@@ -249,6 +296,7 @@ pub(crate) fn run(args: &SearchArgs) -> Result<i32> {
     let seconds = started.elapsed().as_secs_f64();
 
     let (run, achieved) = cgda::task::replay(&scene, &motions, &outcome)?;
+    let cut_short = outcome.steps.iter().filter(|s| s.time_limited).count();
     let work = outcome.work;
     let stats = Stats {
         nodes: work.nodes,
@@ -272,33 +320,38 @@ pub(crate) fn run(args: &SearchArgs) -> Result<i32> {
         "threads": threads,
         "max_nodes": args.max_nodes,
         "time_limit_s": args.time_limit,
+        // Only a time limit that cut a point short makes the result depend
+        // on timing (the machine, its load, the thread count).
+        "deterministic": cut_short == 0,
     });
     let duration = run
         .as_ref()
         .map_or(0.0, |r| r.joints.times()[r.joints.len() - 1]);
     let solution = Solution::new(parameters, &points, &outcome, achieved, duration, stats);
-    let svg = match &args.plot {
-        Some(_) => {
-            Some(result_figure(&scene, &reference, &points, run.as_ref(), &solution)?.to_svg()?)
-        }
-        None => None,
-    };
-    write_atomic(&args.output, solution.to_json().as_bytes())?;
+    // Everything is computed: now write, all or nothing.
+    let mut outputs = Batch::new();
+    outputs.file(&args.output, solution.to_json());
     if let Some(r) = &run {
         if let Some(path) = &args.joints {
-            r.joints.write_csv(path)?;
+            outputs.file(path, r.joints.to_csv());
         }
         if let Some(path) = &args.features {
-            r.features.write_csv(path)?;
+            outputs.file(path, r.features.to_csv());
         }
     }
-    if let (Some(path), Some(svg)) = (&args.plot, svg) {
-        write_atomic(path, svg.as_bytes())?;
+    if let Some(path) = &args.plot {
+        let figure = result_figure(&scene, &reference, &points, run.as_ref(), &solution)?;
+        outputs.file(path, figure.to_svg()?);
     }
+    outputs.commit()?;
     print_summary(&solution);
-    Ok(i32::from(
-        args.require_all && solution.met < solution.points.len(),
-    ))
+    if cut_short > 0 {
+        println!(
+            "--time-limit cut {cut_short} of {} points short: this result depends on timing (machine, load, --threads)",
+            solution.points.len()
+        );
+    }
+    Ok(args.require_all && solution.met < solution.points.len())
 }
 
 fn result_figure(

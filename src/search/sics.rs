@@ -167,12 +167,14 @@ pub(super) fn point<P: Problem>(
         pruned.extend(walk.infeasible);
         pruned.sort();
         pruned.dedup();
+        // A subtree cut short before an accepted one in lexicographic order
+        // makes the acceptance depend on timing too: mark it either way.
+        time_limited |= walk.timed_out;
         if walk.accepted.is_some() {
             accepted = walk.accepted;
             break;
         }
         if walk.timed_out {
-            time_limited = true;
             break;
         }
     }
