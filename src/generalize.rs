@@ -43,6 +43,10 @@ pub use sidecar::GeneralizationParts;
 use crate::error::{Error, Field, Result};
 use crate::series::TimeSeries;
 
+/// Most temporal intervals N a generalization may have: the RBF weights
+/// come from an N × N linear solve.
+pub const MAX_INTERVALS: usize = 1000;
+
 /// A generalized feature trajectory: the interval averages and the linear
 /// RBF through them. Written as the `action.json` sidecar.
 ///
@@ -61,8 +65,10 @@ pub struct Generalization {
 /// # Errors
 /// [`Error::NoInput`], [`Error::TooFewSamples`],
 /// [`Error::ColumnMismatch`], [`Error::EmptyInterval`],
-/// [`Error::SingularSystem`], or [`Error::InvalidParameter`] for a
-/// non-positive interval.
+/// [`Error::SingularSystem`], [`Error::InvalidValue`] for repetitions
+/// without a feature column, or [`Error::InvalidParameter`] for a
+/// non-positive interval or one that makes more than [`MAX_INTERVALS`]
+/// intervals.
 pub fn generalize(repetitions: &[TimeSeries], interval: f64) -> Result<Generalization> {
     if !(interval.is_finite() && interval > 0.0) {
         return Err(Error::InvalidParameter {
@@ -92,12 +98,28 @@ pub fn generalize(repetitions: &[TimeSeries], interval: f64) -> Result<Generaliz
             });
         }
     }
+    let width = first.width();
+    if width == 0 {
+        return Err(Error::InvalidValue {
+            name: first.source().to_owned(),
+            message: "has no feature column besides `t`: nothing to generalize".into(),
+        });
+    }
     // Times increase strictly (TimeSeries guarantees it), so with two
     // samples every duration is positive.
     let durations: Vec<f64> = repetitions.iter().map(duration).collect();
     let d = durations.iter().sum::<f64>() / durations.len() as f64;
-    let n = ((d / interval).round() as usize).max(2);
-    let width = first.width();
+    // Checked before the cast: the RBF solve is N × N.
+    let intervals = (d / interval).round();
+    if intervals.is_nan() || intervals > MAX_INTERVALS as f64 {
+        return Err(Error::InvalidParameter {
+            field: Field::Interval,
+            message: format!(
+                "{interval} s over a mean duration of {d} s makes {intervals} intervals; at most {MAX_INTERVALS} are supported"
+            ),
+        });
+    }
+    let n = (intervals as usize).max(2);
 
     let mut sums = vec![0.0; n * width];
     let mut counts = vec![0usize; n];
@@ -358,6 +380,27 @@ mod tests {
         assert!(matches!(e, Error::EmptyInterval { index: 1, .. }), "{e}");
         assert!(e.to_string().contains("larger interval (now 1 s)"), "{e}");
         assert!(generalize(&[ok], 0.0).is_err());
+        // Only a `t` column: nothing to average (was a panic in `sample`).
+        let bare = series("bare.csv", &[0.0, 1.0, 2.0], &[], 0);
+        let e = generalize(&[bare], 1.0).unwrap_err();
+        assert!(
+            matches!(e, Error::InvalidValue { .. }) && e.to_string().contains("bare.csv"),
+            "{e}"
+        );
+        // 10¹² s at 1 s would be 10¹² intervals and an N × N solve (was an
+        // allocation abort).
+        let long = series("long.csv", &[0.0, 1e12], &[0.0, 1.0], 1);
+        let e = generalize(&[long], 1.0).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                Error::InvalidParameter {
+                    field: Field::Interval,
+                    ..
+                }
+            ) && e.to_string().contains("at most 1000"),
+            "{e}"
+        );
     }
 
     fn repetition() -> impl Strategy<Value = (Vec<f64>, Vec<f64>)> {

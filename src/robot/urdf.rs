@@ -7,6 +7,12 @@ use nalgebra::Rotation3;
 use super::{Axis, Chain, Joint, JointKind, Transform};
 use crate::error::{Error, Field, Result};
 
+/// Deepest element nesting read. URDF needs about five levels (robot,
+/// link, visual, geometry, mesh); the XML parser recurses per level, so a
+/// deeper file is refused before it is parsed rather than overflowing the
+/// stack.
+pub const MAX_XML_DEPTH: usize = 64;
+
 /// Parses URDF text and extracts the chain from `base` down to `tip`.
 ///
 /// `base` defaults to the root link and `tip` to the only leaf link.
@@ -26,6 +32,7 @@ pub fn parse_chain(
     tip: Option<&str>,
 ) -> Result<Chain> {
     let src = || source_name.to_owned();
+    check_depth(text, source_name)?;
     let robot = urdf_rs::read_from_string(text).map_err(|e| Error::MalformedUrdf {
         source_name: src(),
         message: e.to_string(),
@@ -69,6 +76,7 @@ pub fn parse_chain(
     let mut joints = Vec::new();
     let mut pending = Transform::IDENTITY;
     for j in path {
+        check_joint_numbers(j, source_name)?;
         let origin = pending.compose(&transform_of(&j.origin));
         match moving_joint(j, origin, source_name)? {
             Some(joint) => {
@@ -205,6 +213,94 @@ fn default_tip<'a>(
     }
 }
 
+/// Refuses XML nested deeper than [`MAX_XML_DEPTH`] elements. A linear
+/// scan of the tags that skips comments, CDATA, processing instructions,
+/// declarations and quoted attribute values; it only has to be exact for
+/// well-formed XML, which the parser checks afterwards.
+fn check_depth(text: &str, source_name: &str) -> Result<()> {
+    let bytes = text.as_bytes();
+    let skip_past = |from: usize, end: &[u8]| {
+        bytes[from..]
+            .windows(end.len())
+            .position(|w| w == end)
+            .map_or(bytes.len(), |i| from + i + end.len())
+    };
+    let (mut depth, mut i) = (0usize, 0usize);
+    while i < bytes.len() {
+        if bytes[i] != b'<' {
+            i += 1;
+            continue;
+        }
+        let rest = &bytes[i..];
+        if rest.starts_with(b"<!--") {
+            i = skip_past(i + 4, b"-->");
+        } else if rest.starts_with(b"<![CDATA[") {
+            i = skip_past(i + 9, b"]]>");
+        } else if rest.starts_with(b"<?") {
+            i = skip_past(i + 2, b"?>");
+        } else if rest.starts_with(b"<!") {
+            i = skip_past(i + 2, b">");
+        } else {
+            // A start, end or empty-element tag: find its `>` outside quotes.
+            let (mut k, mut quote) = (i + 1, None);
+            while k < bytes.len() {
+                match (quote, bytes[k]) {
+                    (None, b'"' | b'\'') => quote = Some(bytes[k]),
+                    (Some(q), c) if c == q => quote = None,
+                    (None, b'>') => break,
+                    _ => {}
+                }
+                k += 1;
+            }
+            if rest.starts_with(b"</") {
+                depth = depth.saturating_sub(1);
+            } else if bytes[k.min(bytes.len()) - 1] != b'/' {
+                depth += 1;
+                if depth > MAX_XML_DEPTH {
+                    return Err(Error::MalformedUrdf {
+                        source_name: source_name.to_owned(),
+                        message: format!(
+                            "elements are nested more than {MAX_XML_DEPTH} deep; a URDF needs about 5 levels"
+                        ),
+                    });
+                }
+            }
+            i = k + 1;
+        }
+    }
+    Ok(())
+}
+
+/// Refuses a joint whose origin, axis or limits hold NaN or an infinity,
+/// naming the joint and the element.
+fn check_joint_numbers(j: &urdf_rs::Joint, source_name: &str) -> Result<()> {
+    let moving = !matches!(j.joint_type, urdf_rs::JointType::Fixed);
+    let limited = matches!(
+        j.joint_type,
+        urdf_rs::JointType::Revolute | urdf_rs::JointType::Prismatic
+    );
+    let checks: [(&str, bool, &[f64]); 5] = [
+        ("<origin> xyz", true, &j.origin.xyz[..]),
+        ("<origin> rpy", true, &j.origin.rpy[..]),
+        ("<axis> xyz", moving, &j.axis.xyz[..]),
+        (
+            "<limit> lower and upper",
+            limited,
+            &[j.limit.lower, j.limit.upper],
+        ),
+        ("<limit> velocity", moving, &[j.limit.velocity]),
+    ];
+    for (element, applies, values) in checks {
+        if applies && !values.iter().all(|v| v.is_finite()) {
+            return Err(Error::InvalidValue {
+                name: format!("{source_name}: joint `{}` {element}", j.name),
+                message: format!("must be finite numbers, got {values:?}"),
+            });
+        }
+    }
+    Ok(())
+}
+
 fn transform_of(pose: &urdf_rs::Pose) -> Transform {
     let [r, p, y] = *pose.rpy;
     let rotation = if r == 0.0 && p == 0.0 && y == 0.0 {
@@ -302,6 +398,63 @@ mod tests {
             matches!(&e, Error::ZeroAxis { joint, .. } if joint == "j2"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn deep_nesting_is_refused_before_parsing() {
+        let nest = |n: usize| {
+            format!(
+                "<robot name=\"r\">{}{}</robot>",
+                "<a>".repeat(n),
+                "</a>".repeat(n)
+            )
+        };
+        assert!(check_depth(&nest(MAX_XML_DEPTH - 1), "x").is_ok());
+        let e = parse_chain(&nest(20_000), "deep.urdf", None, None).unwrap_err();
+        assert!(
+            matches!(e, Error::MalformedUrdf { .. })
+                && e.to_string().contains("nested more than 64"),
+            "{e}"
+        );
+        // Comments, CDATA, declarations, empty elements and quoted `>` add
+        // no depth.
+        let text = format!(
+            "<?xml version=\"1.0\"?><!DOCTYPE robot><robot name=\"a>b\">{}</robot>",
+            "<!-- <a> --><![CDATA[<a>]]><a x='>'/><b/>".repeat(100)
+        );
+        assert!(check_depth(&text, "x").is_ok());
+        assert!(check_depth(ARM, "arm.urdf").is_ok());
+    }
+
+    #[test]
+    fn non_finite_numbers_are_refused_naming_the_joint() {
+        for (from, to, element) in [
+            (
+                r#"rpy="0 0 0.5""#,
+                r#"rpy="nan 0 0.5""#,
+                "`j1` <origin> rpy",
+            ),
+            (r#"xyz="0 0 1""#, r#"xyz="0 inf 1""#, "`j1` <origin> xyz"),
+            (
+                r#"lower="-1""#,
+                r#"lower="nan""#,
+                "`j1` <limit> lower and upper",
+            ),
+            (
+                r#"upper="1""#,
+                r#"upper="inf""#,
+                "`j1` <limit> lower and upper",
+            ),
+            (
+                r#"velocity="2""#,
+                r#"velocity="nan""#,
+                "`j1` <limit> velocity",
+            ),
+        ] {
+            let text = ARM.replacen(from, to, 1);
+            let e = parse_chain(&text, "arm.urdf", None, Some("d")).unwrap_err();
+            assert!(e.to_string().contains(element), "{e}");
+        }
     }
 
     #[test]

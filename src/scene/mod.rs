@@ -61,6 +61,8 @@ pub const FORMAT: u32 = 1;
 pub const MAX_JOINTS: usize = 16;
 /// Most features a scene may have (the state is fixed-size).
 pub const MAX_FEATURES: usize = 4;
+/// Most points a `[[reach]]` circle may have (each is an IK problem).
+pub const MAX_REACH_POINTS: usize = 3600;
 
 /// The embedded clean scene.
 pub const TEO_CLEAN: &str = include_str!("../../scenes/teo-clean.toml");
@@ -424,6 +426,11 @@ fn reach_targets(specs: &[ReachSpec]) -> std::result::Result<Vec<Target>, String
                         "reach[{i}]: a circle needs a non-zero normal, a positive radius and points"
                     ));
                 }
+                if points > MAX_REACH_POINTS {
+                    return Err(format!(
+                        "reach[{i}]: points is {points}; at most {MAX_REACH_POINTS} per circle"
+                    ));
+                }
                 let n = n.map(|v| v / norm);
                 let helper = if n[0].abs() < 0.9 {
                     [1.0, 0.0, 0.0]
@@ -536,6 +543,10 @@ mod tests {
             bad("format = 1\nfeatures = []\n[robot]\npreset = \"teo\"\n")
                 .contains("no [[features]]")
         );
+        let e = bad(&format!(
+            "{HEAD}[[features]]\nkind = \"position\"\n[[reach]]\nkind = \"circle\"\ncenter = [0.5, -0.35, 0.35]\nradius = 0.15\nnormal = [0.0, 0.0, 1.0]\npoints = 1000000000000\ntolerance = 0.005\n"
+        ));
+        assert!(e.contains("reach[0]") && e.contains("at most 3600"), "{e}");
     }
 
     #[test]

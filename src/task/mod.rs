@@ -65,7 +65,7 @@ use crate::synthetic;
 mod problem;
 mod solution;
 
-pub use problem::{ScenePoints, SceneProblem, points_from_reference, replay};
+pub use problem::{MAX_POINTS, ScenePoints, SceneProblem, points_from_reference, replay};
 pub use solution::{PointResult, Solution, Stats};
 
 /// Task file format version.
@@ -293,6 +293,12 @@ impl Task {
         }
         if s.points == Some(0) {
             return Err(bad("[search] points", "must be at least 1".into()));
+        }
+        if let Some(k) = s.points.filter(|k| *k > MAX_POINTS) {
+            return Err(bad(
+                "[search] points",
+                format!("{k} is more than the {MAX_POINTS} supported"),
+            ));
         }
         let p = &file.primitives;
         if !(p.tau_s.is_finite() && p.tau_s > 0.0) || p.count == 0 {

@@ -7,6 +7,9 @@ use crate::scene::{Scene, State};
 use crate::search::{Outcome, Problem};
 use crate::series::TimeSeries;
 
+/// Most points K a reference may be cut into (each is one search).
+pub const MAX_POINTS: usize = 100_000;
+
 /// The discretized reference: K points X_k at t_k = T·k/K.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ScenePoints {
@@ -28,7 +31,7 @@ pub struct ScenePoints {
 ///
 /// # Errors
 /// [`Error::ColumnMismatch`] when the reference lacks a scene feature,
-/// [`Error::InvalidParameter`] for K = 0.
+/// [`Error::InvalidParameter`] for K = 0 or K above [`MAX_POINTS`].
 pub fn points_from_reference(
     reference: &TimeSeries,
     columns: &[String],
@@ -53,6 +56,20 @@ pub fn points_from_reference(
         return Err(Error::InvalidParameter {
             field: Field::Points,
             message: "must be at least 1".into(),
+        });
+    }
+    // Checked before allocating one entry per point.
+    if k > MAX_POINTS {
+        return Err(Error::InvalidParameter {
+            field: Field::Points,
+            message: format!(
+                "{k} points{}; at most {MAX_POINTS} are supported",
+                if points.is_none() {
+                    format!(" (one per second of a {t_end} s reference)")
+                } else {
+                    String::new()
+                }
+            ),
         });
     }
     let mut out = ScenePoints {

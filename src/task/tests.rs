@@ -103,6 +103,9 @@ fn bad_tasks_name_the_file_and_the_field() {
     assert!(e.contains("depth") && e.contains("between 1"), "{e}");
     let e = bad(&PAINT.replace("points = 16", "points = 0"));
     assert!(e.contains("points"), "{e}");
+    // 2³² points would be a 32 GiB allocation (was an abort).
+    let e = bad(&PAINT.replace("points = 16", "points = 4294967296"));
+    assert!(e.contains("[search] points") && e.contains("100000"), "{e}");
     let e = bad(&PAINT.replace("format = 1", "format = 2"));
     assert!(e.contains("format") && e.contains('2'), "{e}");
     let e = bad(&PAINT.replace("snap = true", "snap = true\nsnp = 1"));
@@ -125,4 +128,31 @@ fn paint_demonstrations_need_a_wall() {
     let task = Task::parse(&text, "t.toml", None).unwrap();
     let e = task.instance().unwrap_err().to_string();
     assert!(e.contains("t.toml") && e.contains("paint wall"), "{e}");
+}
+
+#[test]
+fn points_are_capped_before_allocating() {
+    let reference = TimeSeries::new(
+        "long.csv",
+        vec!["painted_pct".into()],
+        vec![0.0, 1e12],
+        vec![0.0, 100.0],
+    )
+    .unwrap();
+    let columns = ["painted_pct".to_owned()];
+    for points in [None, Some(MAX_POINTS + 1), Some(usize::MAX)] {
+        let e = points_from_reference(&reference, &columns, points, None).unwrap_err();
+        assert!(
+            matches!(e, Error::InvalidParameter { field: crate::error::Field::Points, .. })
+                && e.to_string().contains("at most 100000"),
+            "{e}"
+        );
+    }
+    assert_eq!(
+        points_from_reference(&reference, &columns, Some(MAX_POINTS), None)
+            .unwrap()
+            .times
+            .len(),
+        MAX_POINTS
+    );
 }

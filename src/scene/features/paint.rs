@@ -118,11 +118,12 @@ impl Paint {
                 "a wall needs at least one cell; got {rows} rows × {columns} columns"
             ));
         }
-        if rows * columns > Cells::CAPACITY {
+        // Checked: a huge `rows` must not wrap round to a small count.
+        let cells = rows.checked_mul(columns);
+        if cells.is_none_or(|n| n > Cells::CAPACITY) {
             return Err(format!(
-                "at most {} cells in all; got {}",
+                "at most {} cells in all; got {rows} rows × {columns} columns",
                 Cells::CAPACITY,
-                rows * columns
             ));
         }
         if !(cell > 0.0 && radius > 0.0 && cell.is_finite() && radius.is_finite()) {
@@ -411,5 +412,8 @@ mod tests {
         assert!(w(4, 4, 0.2, [0.0, 0.0, 1.0], [0.0, 0.0, 2.0]).is_err());
         assert!(w(20, 20, 0.2, [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]).is_err());
         assert!(w(16, 16, 0.2, [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]).is_ok());
+        // 2⁶² × 4 wraps round to 0 cells in unchecked arithmetic.
+        let e = w(1 << 62, 4, 0.2, [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]).unwrap_err();
+        assert!(e.contains("at most 256"), "{e}");
     }
 }
