@@ -268,24 +268,16 @@ fn check_depth(text: &str, source_name: &str) -> Result<()> {
     Ok(())
 }
 
-/// Refuses a joint whose origin, axis or limits hold NaN or an infinity,
-/// naming the joint and the element.
+/// Refuses a joint whose origin rotation or axis holds NaN or an
+/// infinity, naming the joint and the element.
 fn check_joint_numbers(j: &urdf_rs::Joint, source_name: &str) -> Result<()> {
+    // Origins' xyz, limits and speeds are checked by `Joint::new`; these two
+    // are read before any constructor sees them (a NaN rpy never converges
+    // in the rotation, a NaN axis would read as a zero-length one).
     let moving = !matches!(j.joint_type, urdf_rs::JointType::Fixed);
-    let limited = matches!(
-        j.joint_type,
-        urdf_rs::JointType::Revolute | urdf_rs::JointType::Prismatic
-    );
-    let checks: [(&str, bool, &[f64]); 5] = [
-        ("<origin> xyz", true, &j.origin.xyz[..]),
+    let checks: [(&str, bool, &[f64]); 2] = [
         ("<origin> rpy", true, &j.origin.rpy[..]),
         ("<axis> xyz", moving, &j.axis.xyz[..]),
-        (
-            "<limit> lower and upper",
-            limited,
-            &[j.limit.lower, j.limit.upper],
-        ),
-        ("<limit> velocity", moving, &[j.limit.velocity]),
     ];
     for (element, applies, values) in checks {
         if applies && !values.iter().all(|v| v.is_finite()) {
@@ -435,22 +427,10 @@ mod tests {
                 r#"rpy="nan 0 0.5""#,
                 "`j1` <origin> rpy",
             ),
-            (r#"xyz="0 0 1""#, r#"xyz="0 inf 1""#, "`j1` <origin> xyz"),
-            (
-                r#"lower="-1""#,
-                r#"lower="nan""#,
-                "`j1` <limit> lower and upper",
-            ),
-            (
-                r#"upper="1""#,
-                r#"upper="inf""#,
-                "`j1` <limit> lower and upper",
-            ),
-            (
-                r#"velocity="2""#,
-                r#"velocity="nan""#,
-                "`j1` <limit> velocity",
-            ),
+            // The rest reach `Joint::new`, which names the field.
+            (r#"xyz="0 0 1""#, r#"xyz="0 inf 1""#, "`j1`: origin"),
+            (r#"lower="-1""#, r#"lower="nan""#, "`j1`: limits"),
+            (r#"velocity="2""#, r#"velocity="nan""#, "`j1`: velocity"),
         ] {
             let text = ARM.replacen(from, to, 1);
             let e = parse_chain(&text, "arm.urdf", None, Some("d")).unwrap_err();

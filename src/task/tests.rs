@@ -143,8 +143,13 @@ fn points_are_capped_before_allocating() {
     for points in [None, Some(MAX_POINTS + 1), Some(usize::MAX)] {
         let e = points_from_reference(&reference, &columns, points, None).unwrap_err();
         assert!(
-            matches!(e, Error::InvalidParameter { field: crate::error::Field::Points, .. })
-                && e.to_string().contains("at most 100000"),
+            matches!(
+                e,
+                Error::InvalidParameter {
+                    field: crate::error::Field::Points,
+                    ..
+                }
+            ) && e.to_string().contains("at most 100000"),
             "{e}"
         );
     }
