@@ -160,6 +160,17 @@ pub(crate) fn check_positive(name: &str, field: &str, value: f64) -> Result<()> 
     }
 }
 
+/// `value` for a message: as Rust writes it when that is short, else in
+/// scientific notation (`1e300`, not three hundred digits).
+pub(crate) fn number(value: f64) -> String {
+    let magnitude = value.abs();
+    if value != 0.0 && magnitude.is_finite() && !(1e-5..1e15).contains(&magnitude) {
+        format!("{value:e}")
+    } else {
+        value.to_string()
+    }
+}
+
 /// The text of `spec`: an embedded file by its name, or else a file on
 /// disk, with the name to report and the directory relative paths in it
 /// resolve against (none for an embedded file).
@@ -208,6 +219,18 @@ mod tests {
             check_positive(source_name, "value", body.value)?;
             Ok(Self(body))
         }
+    }
+
+    #[test]
+    fn numbers_in_messages_stay_short() {
+        assert_eq!(number(47.0), "47");
+        assert_eq!(number(0.5), "0.5");
+        assert_eq!(number(f64::NAN), "NaN");
+        assert_eq!(number(1e300), "1e300");
+        assert_eq!(number(-1e-300), "-1e-300");
+        assert_eq!(number(1e12), "1000000000000");
+        assert_eq!(number(f64::INFINITY), "inf");
+        assert_eq!(number(0.0), "0");
     }
 
     #[test]

@@ -41,7 +41,8 @@ mod sidecar;
 pub use sidecar::GeneralizationParts;
 
 use crate::error::{Error, Field, Result};
-use crate::series::TimeSeries;
+use crate::format::number;
+use crate::series::{MAX_SAMPLES, TimeSeries};
 
 /// Most temporal intervals N a generalization may have: the RBF weights
 /// come from an N × N linear solve.
@@ -115,7 +116,10 @@ pub fn generalize(repetitions: &[TimeSeries], interval: f64) -> Result<Generaliz
         return Err(Error::InvalidParameter {
             field: Field::Interval,
             message: format!(
-                "{interval} s over a mean duration of {d} s makes {intervals} intervals; at most {MAX_INTERVALS} are supported"
+                "{} s over a mean duration of {} s makes {} intervals; at most {MAX_INTERVALS} are supported",
+                number(interval),
+                number(d),
+                number(intervals)
             ),
         });
     }
@@ -229,12 +233,19 @@ impl Generalization {
     /// included.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] if `m < 2`.
+    /// [`Error::InvalidParameter`] if `m < 2` or `m` is above
+    /// [`MAX_SAMPLES`].
     pub fn sample(&self, m: usize) -> Result<TimeSeries> {
         if m < 2 {
             return Err(Error::InvalidParameter {
                 field: Field::Samples,
                 message: format!("needs at least 2 samples to include both ends, got {m}"),
+            });
+        }
+        if m > MAX_SAMPLES {
+            return Err(Error::InvalidParameter {
+                field: Field::Samples,
+                message: format!("{m} samples; at most {MAX_SAMPLES} are supported"),
             });
         }
         let times: Vec<f64> = (0..m)
@@ -334,6 +345,29 @@ mod tests {
         )
         .unwrap();
         assert_eq!(g.intervals(), 2);
+    }
+
+    #[test]
+    fn sample_counts_are_capped() {
+        let g = generalize(
+            &[series("b", &[0.0, 0.1, 0.2, 0.3], &[0.0, 1.0, 2.0, 3.0], 1)],
+            1.0,
+        )
+        .unwrap();
+        assert_eq!(g.sample(MAX_SAMPLES).unwrap().len(), MAX_SAMPLES);
+        for m in [MAX_SAMPLES + 1, usize::MAX] {
+            let e = g.sample(m).unwrap_err();
+            assert!(
+                matches!(
+                    e,
+                    Error::InvalidParameter {
+                        field: Field::Samples,
+                        ..
+                    }
+                ) && e.to_string().contains("at most 1000000"),
+                "{e}"
+            );
+        }
     }
 
     #[test]

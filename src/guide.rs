@@ -87,7 +87,9 @@ impl Guided {
     /// # Errors
     /// [`Error::UnknownJoint`] for a column that is no joint of the chain,
     /// [`Error::BeyondLimits`] for a value outside its joint's limits
-    /// (unless allowed), [`Error::InvalidValue`] for a bad rate.
+    /// (unless allowed), [`Error::InvalidParameter`] for a bad rate or one
+    /// that makes fewer than 2 or more than
+    /// [`MAX_SAMPLES`](crate::series::MAX_SAMPLES) samples.
     pub fn from_series(
         series: &TimeSeries,
         chain: &Chain,
@@ -144,7 +146,7 @@ impl Guided {
             }
             None => median_rate(series.times()),
         };
-        let samples = resample(series, rate, scale);
+        let samples = resample(series, rate, scale)?;
         let guided = Self {
             source,
             joints: series.names().to_vec(),
@@ -176,10 +178,14 @@ fn median_rate(times: &[f64]) -> f64 {
 }
 
 /// Linear interpolation of every column onto `t0 + i / rate`.
-fn resample(series: &TimeSeries, rate: f64, scale: f64) -> Vec<f64> {
+///
+/// # Errors
+/// [`Error::InvalidParameter`] (the rate) for fewer than 2 or more than
+/// [`MAX_SAMPLES`](crate::series::MAX_SAMPLES) samples.
+fn resample(series: &TimeSeries, rate: f64, scale: f64) -> Result<Vec<f64>> {
     let times = series.times();
     let (t0, t1) = (times[0], times[times.len() - 1]);
-    let n = ((t1 - t0) * rate + 1e-9).floor() as usize + 1;
+    let n = crate::series::sample_count(t1 - t0, rate, Field::Rate)?;
     let w = series.width();
     let mut out = Vec::with_capacity(n * w);
     let mut k = 0;
@@ -192,7 +198,7 @@ fn resample(series: &TimeSeries, rate: f64, scale: f64) -> Vec<f64> {
         let f = ((t - times[k]) / (times[k + 1] - times[k])).clamp(0.0, 1.0);
         out.extend(a.iter().zip(b).map(|(a, b)| (a + (b - a) * f) * scale));
     }
-    out
+    Ok(out)
 }
 
 /// Options of [`simulate`].
@@ -255,7 +261,9 @@ impl SimulateOptions {
 ///
 /// # Errors
 /// [`Error::UnknownJoint`] for a joint not in the chain,
-/// [`Error::InvalidParameter`] for a non-positive duration or rate,
+/// [`Error::InvalidParameter`] for a non-positive duration or rate, or
+/// fewer than 2 or more than [`MAX_SAMPLES`](crate::series::MAX_SAMPLES)
+/// samples,
 /// [`Error::InvalidValue`] for a bad speed fraction or range.
 pub fn simulate(chain: &Chain, options: &SimulateOptions) -> Result<Guided> {
     for (field, v) in [
@@ -304,8 +312,8 @@ pub fn simulate(chain: &Chain, options: &SimulateOptions) -> Result<Guided> {
         .map(|&j| options.speed_fraction * chain.joints()[j].velocity().min(std::f64::consts::PI))
         .collect();
 
+    let n = crate::series::sample_count(options.duration, options.rate, Field::Duration)?;
     let mut rng = Rng::new(options.seed);
-    let n = (options.duration * options.rate + 1e-9).floor() as usize + 1;
     let d = names.len();
     let mut samples = Vec::with_capacity(n * d);
     let mut from: Vec<f64> = ranges
@@ -488,5 +496,52 @@ mod tests {
             )
             .is_err()
         );
+    }
+
+    #[test]
+    fn sizes_are_capped_before_allocation() {
+        let chain = robot::teo();
+        // 1e9 s once aborted allocating; 1e20 s wrapped to a header-only
+        // file; a rate of 1e12 Hz aborted resampling.
+        for (duration, rate, field) in [
+            (1e9, 50.0, Field::Duration),
+            (1e20, 50.0, Field::Duration),
+            (1e-300, 50.0, Field::Duration),
+            (47.0, 1e12, Field::Duration),
+        ] {
+            let options = SimulateOptions {
+                duration,
+                rate,
+                ..SimulateOptions::for_preset(&TEO)
+            };
+            let e = simulate(&chain, &options).unwrap_err();
+            assert!(
+                matches!(e, Error::InvalidParameter { field: f, .. } if f == field),
+                "{e}"
+            );
+        }
+        let s = parse(
+            "t,FrontalRightElbow\n0,0\n1,-0.1\n",
+            "rec.csv",
+            &SeriesOptions::default(),
+        )
+        .unwrap();
+        for rate in [1e12, 1e300, 1e-300] {
+            let options = ReadOptions {
+                rate: Some(rate),
+                ..ReadOptions::default()
+            };
+            let e = Guided::from_series(&s, &chain, options).unwrap_err();
+            assert!(
+                matches!(
+                    e,
+                    Error::InvalidParameter {
+                        field: Field::Rate,
+                        ..
+                    }
+                ),
+                "{e}"
+            );
+        }
     }
 }

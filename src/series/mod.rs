@@ -24,12 +24,56 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Field, Result};
 use crate::output::write_atomic;
 
 mod read;
 
 pub use read::{has_header, parse, parse_table, read, read_table};
+
+/// Most samples in a series `cgda` computes (a simulated, resampled or
+/// generalized trajectory): over 5 hours at 50 Hz. Series read from files
+/// are bounded by the file's size instead.
+pub const MAX_SAMPLES: usize = 1_000_000;
+
+/// The number of samples at `rate` Hz over `span` seconds, both ends
+/// included: ⌊span · rate⌋ + 1, counted in `f64` so that no size
+/// overflows, and checked before anything is allocated. `field` is the
+/// parameter the error names.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for fewer than 2 samples or more than
+/// [`MAX_SAMPLES`].
+pub(crate) fn sample_count(span: f64, rate: f64, field: Field) -> Result<usize> {
+    let n = (span * rate + 1e-9).floor() + 1.0;
+    let at = || {
+        format!(
+            "{} s at {} Hz",
+            crate::format::number(span),
+            crate::format::number(rate)
+        )
+    };
+    if n.is_nan() || n > MAX_SAMPLES as f64 {
+        return Err(Error::InvalidParameter {
+            field,
+            message: format!(
+                "{} makes {} samples; at most {MAX_SAMPLES} are supported",
+                at(),
+                crate::format::number(n)
+            ),
+        });
+    }
+    if n < 2.0 {
+        return Err(Error::InvalidParameter {
+            field,
+            message: format!(
+                "{} is a single sample; a trajectory needs at least 2 (a duration of at least one sample period)",
+                at()
+            ),
+        });
+    }
+    Ok(n as usize)
+}
 
 /// Sample times in seconds plus named columns of values, row-major.
 #[derive(Debug, Clone, PartialEq)]

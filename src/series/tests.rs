@@ -197,3 +197,37 @@ proptest! {
         prop_assert_eq!(back.values(), s.values());
     }
 }
+
+#[test]
+fn sample_counts_are_capped_before_allocation() {
+    assert_eq!(sample_count(47.0, 50.0, Field::Duration).unwrap(), 2351);
+    assert_eq!(
+        sample_count(MAX_SAMPLES as f64 - 1.0, 1.0, Field::Rate).unwrap(),
+        MAX_SAMPLES
+    );
+    for (span, rate, says) in [
+        (
+            1e9,
+            50.0,
+            "1000000000 s at 50 Hz makes 50000000001 samples; at most 1000000",
+        ),
+        (1e20, 50.0, "1e20 s at 50 Hz makes 5e21 samples"),
+        (47.0, 1e300, "47 s at 1e300 Hz makes 4.7"),
+        (47.0, f64::INFINITY, "makes inf samples"),
+        (47.0, f64::NAN, "makes NaN samples"),
+        (1e-300, 50.0, "1e-300 s at 50 Hz is a single sample"),
+    ] {
+        let e = sample_count(span, rate, Field::Duration).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                Error::InvalidParameter {
+                    field: Field::Duration,
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        assert!(e.to_string().contains(says), "{e} (wanted {says})");
+    }
+}
