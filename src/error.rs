@@ -459,6 +459,8 @@ pub enum Field {
     Duration,
     /// A sample rate.
     Rate,
+    /// The number of values of a sweep.
+    Steps,
     /// The number of synthetic repetitions.
     Repetitions,
     /// The noise of synthetic demonstrations.
@@ -491,6 +493,7 @@ impl Field {
         Self::Samples,
         Self::Duration,
         Self::Rate,
+        Self::Steps,
         Self::Repetitions,
         Self::Noise,
         Self::Sequence,
@@ -518,6 +521,7 @@ impl std::fmt::Display for Field {
             Self::Samples => "number of samples",
             Self::Duration => "duration",
             Self::Rate => "sample rate",
+            Self::Steps => "number of sweep values",
             Self::Repetitions => "number of repetitions",
             Self::Noise => "noise",
             Self::Sequence => "primitive sequence",

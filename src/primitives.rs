@@ -38,6 +38,12 @@ use rayon::prelude::*;
 pub use library::{Library, LibraryParts, Primitive};
 
 use crate::error::{Error, Field, Result};
+
+/// Most segments a trajectory is cut into: choosing ξ for a count compares
+/// every pair, and evaluates the selection at every pairwise value.
+pub const MAX_SEGMENTS: usize = 1000;
+/// Most values of ξ in a [`sweep`].
+pub const MAX_SWEEP_STEPS: usize = 10_000;
 use crate::guide::Guided;
 
 /// Relative segments of a guided trajectory.
@@ -105,6 +111,16 @@ pub fn segment(guided: &Guided, tau: f64) -> Result<Segments> {
     }
     let n = guided.len();
     let count = n.saturating_sub(1) / step;
+    if count > MAX_SEGMENTS {
+        return Err(Error::InvalidParameter {
+            field: Field::Tau,
+            message: format!(
+                "{tau} s over {}'s {:.3} s makes {count} segments; at most {MAX_SEGMENTS} are supported (use a longer segment)",
+                guided.source,
+                guided.duration()
+            ),
+        });
+    }
     if count == 0 {
         return Err(Error::InvalidParameter {
             field: Field::Tau,
@@ -256,24 +272,32 @@ fn choose_xi(matrix: &[f64], n: usize, wanted: usize) -> CountChoice {
 
 /// Primitive counts for `steps` evenly spaced ξ from the smallest to just
 /// above the largest pairwise J.
-#[must_use]
-pub fn sweep(segments: &Segments, steps: usize) -> Vec<(f64, usize)> {
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for fewer than 2 or more than
+/// [`MAX_SWEEP_STEPS`] steps.
+pub fn sweep(segments: &Segments, steps: usize) -> Result<Vec<(f64, usize)>> {
+    if !(2..=MAX_SWEEP_STEPS).contains(&steps) {
+        return Err(Error::InvalidParameter {
+            field: Field::Steps,
+            message: format!("must be between 2 and {MAX_SWEEP_STEPS} values of ξ, got {steps}"),
+        });
+    }
     let n = segments.len();
     let matrix = pairwise(segments);
     let (lo, hi) = matrix
         .iter()
         .fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(*v), b.max(*v)));
     if matrix.is_empty() {
-        return vec![(0.0, n)];
+        return Ok(vec![(0.0, n)]);
     }
-    let steps = steps.max(2);
-    (0..steps)
+    Ok((0..steps)
         .into_par_iter()
         .map(|i| {
             let xi = lo + (hi * 1.02 - lo) * i as f64 / (steps - 1) as f64;
             (xi, count_with(&matrix, n, xi))
         })
-        .collect()
+        .collect())
 }
 
 /// Segments the trajectory and keeps the primitives at threshold ξ.
@@ -359,6 +383,39 @@ mod tests {
         assert_eq!((one.len(), one.samples), (47, 51));
         // Segments share their end sample with the next one's start.
         assert_eq!(half.starts[1], 25);
+    }
+
+    #[test]
+    fn segment_and_sweep_sizes_are_capped() {
+        let g = guided(1, 47.0);
+        // 47 s at 50 Hz: τ = 0.04 s gives 1175 segments, τ = 0.06 s 783.
+        let e = segment(&g, 0.04).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                Error::InvalidParameter {
+                    field: Field::Tau,
+                    ..
+                }
+            ) && e.to_string().contains("1175 segments; at most 1000"),
+            "{e}"
+        );
+        assert_eq!(segment(&g, 0.06).unwrap().len(), 783);
+        let segments = segment(&g, 0.5).unwrap();
+        assert_eq!(sweep(&segments, 2).unwrap().len(), 2);
+        for steps in [0, 1, MAX_SWEEP_STEPS + 1, usize::MAX] {
+            let e = sweep(&segments, steps).unwrap_err();
+            assert!(
+                matches!(
+                    e,
+                    Error::InvalidParameter {
+                        field: Field::Steps,
+                        ..
+                    }
+                ),
+                "{e}"
+            );
+        }
     }
 
     /// The rule as the paper states it, with nothing clever.

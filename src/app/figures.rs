@@ -70,7 +70,7 @@ pub(crate) fn scene_after_best(demo: &Demo, index: usize) -> Option<Figure> {
 }
 
 /// The ξ-versus-count sweep of every τ, at 60 values of ξ.
-pub(crate) fn sweep(demo: &Demo) -> Figure {
+pub(crate) fn sweep(demo: &Demo) -> cgda::Result<Figure> {
     figures::sweep(&demo.segments, 60)
 }
 

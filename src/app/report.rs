@@ -124,7 +124,7 @@ fn figures(demo: &Demo) -> Result<Vec<(String, String, Figure)>> {
     out.push((
         "sweep.svg".into(),
         "Primitives kept against ξ, per τ.".into(),
-        choose::sweep(demo),
+        choose::sweep(demo)?,
     ));
     out.push((
         "comparison.svg".into(),

@@ -59,6 +59,7 @@ pub(crate) fn flag(field: Field) -> &'static str {
         Field::Samples => "--samples",
         Field::Duration => "--duration",
         Field::Rate => "--rate",
+        Field::Steps => "--steps",
         Field::Repetitions => "--repetitions",
         Field::Noise => "--noise-mm",
         Field::Sequence => "--sequence",

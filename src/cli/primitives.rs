@@ -217,7 +217,7 @@ fn summary(library: &Library) -> String {
 }
 
 fn sweep(args: &PrimitivesArgs, segments: &primitives::Segments) -> Result<()> {
-    let rows = primitives::sweep(segments, args.steps);
+    let rows = primitives::sweep(segments, args.steps)?;
     println!("{} segments of {} s", segments.len(), segments.tau);
     println!("{:>14} {:>11}", "xi (rad)", "primitives");
     for (xi, n) in &rows {

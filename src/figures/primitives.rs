@@ -1,6 +1,7 @@
 //! The figures of the primitive stage: the library, the ξ sweep, and the
 //! discrepancy between two segments.
 
+use crate::error::Result;
 use crate::plot::{Figure, Panel, Series, Style};
 use crate::primitives::{self, Library, Segments};
 
@@ -78,21 +79,25 @@ pub fn library(lib: &Library) -> Figure {
 
 /// The primitives kept against ξ, one line per segmentation (one per τ),
 /// each over `steps` values of ξ ([`primitives::sweep`]).
-#[must_use]
-pub fn sweep(segmentations: &[Segments], steps: usize) -> Figure {
+///
+/// # Errors
+/// As [`primitives::sweep`], for a bad number of steps.
+pub fn sweep(segmentations: &[Segments], steps: usize) -> Result<Figure> {
     let series = segmentations
         .iter()
         .enumerate()
-        .map(|(i, s)| Series {
-            label: Some(format!("τ = {} s ({} segments)", s.tau, s.len())),
-            points: primitives::sweep(s, steps)
-                .into_iter()
-                .map(|(xi, n)| (xi, n as f64))
-                .collect(),
-            style: Style::Thin,
-            color: i,
+        .map(|(i, s)| {
+            Ok(Series {
+                label: Some(format!("τ = {} s ({} segments)", s.tau, s.len())),
+                points: primitives::sweep(s, steps)?
+                    .into_iter()
+                    .map(|(xi, n)| (xi, n as f64))
+                    .collect(),
+                style: Style::Thin,
+                color: i,
+            })
         })
-        .collect();
+        .collect::<Result<_>>()?;
     let panel = Panel {
         title: "primitives kept against ξ".into(),
         x_label: "ξ (rad)".into(),
@@ -100,7 +105,7 @@ pub fn sweep(segmentations: &[Segments], steps: usize) -> Figure {
         series,
         ..Panel::default()
     };
-    Figure::new("Choosing ξ", vec![panel], 1)
+    Ok(Figure::new("Choosing ξ", vec![panel], 1))
 }
 
 /// The paper's Fig. 3: segments `a` and `b` in the plane of the first two
