@@ -46,11 +46,23 @@ pub struct Circle {
     pub radius: f64,
 }
 
+/// Most repetitions synthesized at once (one file each).
+pub const MAX_REPETITIONS: usize = 1000;
+
 fn check(options: &Options) -> Result<()> {
     if options.repetitions == 0 {
         return Err(Error::InvalidParameter {
             field: Field::Repetitions,
             message: "must be at least 1".into(),
+        });
+    }
+    if options.repetitions > MAX_REPETITIONS {
+        return Err(Error::InvalidParameter {
+            field: Field::Repetitions,
+            message: format!(
+                "{} repetitions; at most {MAX_REPETITIONS} are supported",
+                options.repetitions
+            ),
         });
     }
     if !(options.noise_mm.is_finite() && options.noise_mm >= 0.0) {
@@ -246,5 +258,22 @@ mod tests {
             )
             .is_err()
         );
+        for repetitions in [MAX_REPETITIONS + 1, usize::MAX] {
+            let options = Options {
+                repetitions,
+                ..OPTIONS
+            };
+            let e = paint(16, &options).unwrap_err();
+            assert!(
+                matches!(
+                    e,
+                    Error::InvalidParameter {
+                        field: Field::Repetitions,
+                        ..
+                    }
+                ) && e.to_string().contains("at most 1000"),
+                "{e}"
+            );
+        }
     }
 }

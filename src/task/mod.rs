@@ -335,6 +335,7 @@ impl Task {
                 ));
             }
         }
+        check_sizes_and_numbers(&file, source_name)?;
         let scene = match dir {
             Some(d) if !crate::scene::is_embedded(&file.scene) => {
                 d.join(&file.scene).display().to_string()
@@ -479,6 +480,71 @@ impl Task {
             points,
         })
     }
+}
+
+/// The sizes a task implies, against their caps, and its numbers that
+/// no positivity check covers, for being finite: refused at load time,
+/// naming the field, before anything is synthesized or allocated.
+fn check_sizes_and_numbers(file: &TaskFile, source_name: &str) -> Result<()> {
+    use crate::format::{check_finite, check_number};
+    let bad = |field: &str, message: String| Error::InvalidValue {
+        name: format!("{source_name}: {field}"),
+        message,
+    };
+    let samples = file.generalize.samples;
+    if samples > crate::series::MAX_SAMPLES {
+        return Err(bad(
+            "[generalize] samples",
+            format!(
+                "{samples} is more than the {} supported",
+                crate::series::MAX_SAMPLES
+            ),
+        ));
+    }
+    let repetitions = file.demonstrations.repetitions();
+    if repetitions > synthetic::MAX_REPETITIONS {
+        return Err(bad(
+            "[demonstrations] repetitions",
+            format!(
+                "{repetitions} is more than the {} supported",
+                synthetic::MAX_REPETITIONS
+            ),
+        ));
+    }
+    if let Demonstrations::Circle {
+        noise_mm,
+        center,
+        radius,
+        ..
+    } = file.demonstrations
+    {
+        check_finite(source_name, "[demonstrations] center", &center)?;
+        for (field, v) in [("radius", radius), ("noise_mm", noise_mm)] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(bad(
+                    &format!("[demonstrations] {field}"),
+                    format!("must be a finite, non-negative number, got {v}"),
+                ));
+            }
+        }
+    }
+    let guide = &file.guide;
+    for (joint, range) in &guide.ranges_deg {
+        check_finite(source_name, &format!("[guide.ranges_deg] {joint}"), range)?;
+    }
+    if let Some(f) = guide.speed_fraction {
+        check_number(source_name, "[guide] speed_fraction", f)?;
+    }
+    crate::series::sample_count(
+        guide.duration_s,
+        guide.rate_hz,
+        crate::error::Field::Duration,
+    )
+    .map_err(|e| match e {
+        Error::InvalidParameter { message, .. } => bad("[guide] duration_s × rate_hz", message),
+        other => other,
+    })?;
+    Ok(())
 }
 
 #[cfg(test)]

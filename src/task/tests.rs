@@ -161,3 +161,51 @@ fn points_are_capped_before_allocating() {
         MAX_POINTS
     );
 }
+
+#[test]
+fn task_sizes_are_capped_and_numbers_finite_at_load_time() {
+    let clean = crate::task::EMBEDDED[0].1;
+    assert!(clean.contains("noise_mm = 5.0"), "the clean task");
+    for (from, to, says) in [
+        ("samples = 200", "samples = 1000001", "[generalize] samples"),
+        (
+            "repetitions = 7",
+            "repetitions = 1001",
+            "[demonstrations] repetitions",
+        ),
+        (
+            "noise_mm = 5.0",
+            "noise_mm = nan",
+            "[demonstrations] noise_mm",
+        ),
+        ("radius = 0.15", "radius = inf", "[demonstrations] radius"),
+        (
+            "center = [0.5,",
+            "center = [nan,",
+            "[demonstrations] center[0]",
+        ),
+        (
+            "duration_s = 47.0",
+            "duration_s = 1e9",
+            "[guide] duration_s × rate_hz",
+        ),
+        (
+            "seed = 11",
+            "seed = 11\nspeed_fraction = nan",
+            "[guide] speed_fraction",
+        ),
+    ] {
+        let text = clean.replace(from, to);
+        assert_ne!(text, clean, "{from}");
+        let e = Task::parse(&text, "bad.toml", None)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("bad.toml") && e.contains(says),
+            "{e} (wanted {says})"
+        );
+    }
+    let text = format!("{PAINT}\n[guide.ranges_deg]\nFrontalRightElbow = [-10.0, inf]\n");
+    let e = bad(&text);
+    assert!(e.contains("[guide.ranges_deg] FrontalRightElbow[1]"), "{e}");
+}
