@@ -275,7 +275,9 @@ pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
         depth: settings.depth,
         max_nodes: args.max_nodes,
         time_limit: match args.time_limit {
-            Some(s) if s.is_finite() && s > 0.0 => Some(Duration::from_secs_f64(s)),
+            Some(s) if s.is_finite() && s > 0.0 => Some(Duration::try_from_secs_f64(s).map_err(
+                |_| anyhow::anyhow!("--time-limit: {s:e} s is longer than any clock can count; leave the option out for no limit"),
+            )?),
             Some(s) => anyhow::bail!("--time-limit: must be a positive number of seconds, got {s}"),
             None => None,
         },

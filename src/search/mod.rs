@@ -410,7 +410,10 @@ pub fn search<S: Strategy, P: Problem>(
             prefix: &sequence,
             observer,
             stop,
-            deadline: options.time_limit.map(|t| Instant::now() + t),
+            // A limit past the clock's range is no limit.
+            deadline: options
+                .time_limit
+                .and_then(|t| Instant::now().checked_add(t)),
             met: steps.iter().filter(|s| s.met).count(),
         };
         let Found { step, applied } = strategy.point(&point)?;
