@@ -289,11 +289,12 @@ impl Joint {
         self.velocity
     }
 
-    /// Whether `value` is within `[lower, upper]`.
+    /// Whether `value` is finite and within `[lower, upper]`: an unlimited
+    /// joint admits every finite value, and no joint NaN or an infinity.
     #[inline]
     #[must_use]
     pub fn admits(&self, value: f64) -> bool {
-        value >= self.lower && value <= self.upper
+        value.is_finite() && value >= self.lower && value <= self.upper
     }
 }
 
@@ -356,7 +357,8 @@ pub(super) mod tests {
         assert!(j.admits(1.0) && !j.admits(1.5));
         assert!(joint(0.5, 0.5, 1.0).is_ok());
         let free = joint(f64::NEG_INFINITY, f64::INFINITY, f64::INFINITY).unwrap();
-        assert!(free.admits(1e9));
+        assert!(free.admits(1e9) && free.admits(-f64::MAX));
+        assert!(!free.admits(f64::INFINITY) && !free.admits(f64::NAN));
     }
 
     #[test]

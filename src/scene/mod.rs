@@ -61,7 +61,8 @@ pub const FORMAT: u32 = 1;
 pub const MAX_JOINTS: usize = 16;
 /// Most features a scene may have (the state is fixed-size).
 pub const MAX_FEATURES: usize = 4;
-/// Most points a `[[reach]]` circle may have (each is an IK problem).
+/// Most `[[reach]]` targets a scene may have in all, counting each point
+/// of a circle (each is an IK problem).
 pub const MAX_REACH_POINTS: usize = 3600;
 
 /// The embedded clean scene.
@@ -402,9 +403,51 @@ fn initial_configuration(chain: &Chain, file: &SceneFile, source_name: &str) -> 
     Ok(q)
 }
 
+/// Refuses a `[[reach]]` entry with a NaN or infinite number, naming it.
+fn check_reach_numbers(i: usize, spec: &ReachSpec) -> std::result::Result<(), String> {
+    let fields: &[(&str, &[f64])] = match spec {
+        ReachSpec::Point { point, tolerance } => &[
+            ("point", point),
+            ("tolerance", std::slice::from_ref(tolerance)),
+        ],
+        ReachSpec::Circle {
+            center,
+            radius,
+            normal,
+            tolerance,
+            ..
+        } => &[
+            ("center", center),
+            ("radius", std::slice::from_ref(radius)),
+            ("normal", normal),
+            ("tolerance", std::slice::from_ref(tolerance)),
+        ],
+    };
+    match fields
+        .iter()
+        .find(|(_, values)| values.iter().any(|v| !v.is_finite()))
+    {
+        Some((field, values)) => Err(format!(
+            "reach[{i}]: {field} {values:?} must be finite numbers"
+        )),
+        None => Ok(()),
+    }
+}
+
 fn reach_targets(specs: &[ReachSpec]) -> std::result::Result<Vec<Target>, String> {
     let mut out = Vec::new();
     for (i, spec) in specs.iter().enumerate() {
+        check_reach_numbers(i, spec)?;
+        let adds = match spec {
+            ReachSpec::Point { .. } => 1,
+            ReachSpec::Circle { points, .. } => *points,
+        };
+        if adds > MAX_REACH_POINTS - out.len() {
+            return Err(format!(
+                "reach[{i}]: {adds} more target(s) after the {} before; at most {MAX_REACH_POINTS} in all",
+                out.len()
+            ));
+        }
         match *spec {
             ReachSpec::Point { point, tolerance } => out.push(Target {
                 name: format!("point {i}"),
@@ -424,11 +467,6 @@ fn reach_targets(specs: &[ReachSpec]) -> std::result::Result<Vec<Target>, String
                 if norm == 0.0 || points == 0 || radius <= 0.0 {
                     return Err(format!(
                         "reach[{i}]: a circle needs a non-zero normal, a positive radius and points"
-                    ));
-                }
-                if points > MAX_REACH_POINTS {
-                    return Err(format!(
-                        "reach[{i}]: points is {points}; at most {MAX_REACH_POINTS} per circle"
                     ));
                 }
                 let n = n.map(|v| v / norm);
@@ -547,6 +585,82 @@ mod tests {
             "{HEAD}[[features]]\nkind = \"position\"\n[[reach]]\nkind = \"circle\"\ncenter = [0.5, -0.35, 0.35]\nradius = 0.15\nnormal = [0.0, 0.0, 1.0]\npoints = 1000000000000\ntolerance = 0.005\n"
         ));
         assert!(e.contains("reach[0]") && e.contains("at most 3600"), "{e}");
+        // In all, not per circle: a long file of small circles is refused too.
+        let circle = "[[reach]]\nkind = \"circle\"\ncenter = [0.5, -0.35, 0.35]\nradius = 0.15\nnormal = [0.0, 0.0, 1.0]\npoints = 1000\ntolerance = 0.005\n";
+        let e = bad(&format!(
+            "{HEAD}[[features]]\nkind = \"position\"\n{}",
+            circle.repeat(4)
+        ));
+        assert!(
+            e.contains("reach[3]") && e.contains("after the 3000"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn non_finite_scene_numbers_are_refused_naming_the_field() {
+        let paint = "[[features]]\nkind = \"paint\"\ncenter = [0.6, -0.5, 0.62]\nnormal = [-1.0, 0.0, 0.0]\nup = [0.0, 0.0, 1.0]\nrows = 4\ncolumns = 4\ncell = 0.2\nradius = 0.12\n";
+        let reach = "[[features]]\nkind = \"position\"\n[[reach]]\nkind = \"circle\"\ncenter = [0.5, -0.35, 0.35]\nradius = 0.15\nnormal = [0.0, 0.0, 1.0]\npoints = 36\ntolerance = 0.005\n[[reach]]\nkind = \"point\"\npoint = [0.5, -0.35, 0.35]\ntolerance = 0.01\n";
+        for (body, from, to, says) in [
+            (
+                paint,
+                "center = [0.6,",
+                "center = [inf,",
+                "features[0]: center [inf",
+            ),
+            (
+                paint,
+                "normal = [-1.0,",
+                "normal = [nan,",
+                "features[0]: normal [NaN",
+            ),
+            (
+                paint,
+                "up = [0.0, 0.0, 1.0]",
+                "up = [0.0, 0.0, -inf]",
+                "features[0]: up",
+            ),
+            (
+                paint,
+                "cell = 0.2",
+                "cell = 1e308",
+                "beyond finite coordinates",
+            ),
+            (
+                reach,
+                "center = [0.5,",
+                "center = [nan,",
+                "reach[0]: center [NaN",
+            ),
+            (
+                reach,
+                "radius = 0.15",
+                "radius = inf",
+                "reach[0]: radius [inf]",
+            ),
+            (
+                reach,
+                "tolerance = 0.005",
+                "tolerance = nan",
+                "reach[0]: tolerance",
+            ),
+            (
+                reach,
+                "point = [0.5,",
+                "point = [-inf,",
+                "reach[1]: point [-inf",
+            ),
+        ] {
+            let text = format!("{HEAD}{}", body.replacen(from, to, 1));
+            assert!(!text.contains(body), "{from}");
+            let e = bad(&text);
+            assert!(e.contains(says), "{e} (wanted {says})");
+        }
+        // No joint admits an infinite value, even an unlimited one.
+        let e = bad(&format!(
+            "{HEAD}[initial_deg]\nFrontalRightElbow = inf\n{paint}"
+        ));
+        assert!(e.contains("initial configuration"), "{e}");
     }
 
     #[test]

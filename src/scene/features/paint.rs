@@ -131,6 +131,11 @@ impl Paint {
                 "cell ({cell}) and radius ({radius}) must be positive metres"
             ));
         }
+        for (field, v) in [("center", center), ("normal", normal), ("up", up)] {
+            if v.iter().any(|x| !x.is_finite()) {
+                return Err(format!("{field} {v:?} must be three finite numbers"));
+            }
+        }
         let n = unit(normal).ok_or("normal must be a non-zero vector")?;
         let along = dot(up, n);
         let up = unit([
@@ -154,12 +159,23 @@ impl Paint {
                 centres.push([0, 1, 2].map(|k| center[k] + h * right[k] + v * up[k]));
             }
         }
+        let half = [right.map(|v| v * cell / 2.0), up.map(|v| v * cell / 2.0)];
+        // Every cell's corners, as a figure draws them, must be finite.
+        let corner = |c: &[f64; 3], k: usize| c[k].abs() + half[0][k].abs() + half[1][k].abs();
+        if centres
+            .iter()
+            .any(|c| (0..3).any(|k| !corner(c, k).is_finite()))
+        {
+            return Err(format!(
+                "{rows} rows × {columns} columns of {cell} m cells around {center:?} reach beyond finite coordinates"
+            ));
+        }
         Ok(Self {
             centres,
             columns,
             radius,
             cell,
-            half: [right.map(|v| v * cell / 2.0), up.map(|v| v * cell / 2.0)],
+            half,
             grid: Some(Grid {
                 center,
                 axes: [n, right, up],
