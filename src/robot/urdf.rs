@@ -39,6 +39,7 @@ pub fn parse_chain(
         source_name: src(),
         message: e.to_string(),
     })?;
+    check_names(&robot, source_name)?;
     let links: Vec<&str> = robot.links.iter().map(|l| l.name.as_str()).collect();
     // child link -> the joint that has it as child
     let parent_joint: HashMap<&str, &urdf_rs::Joint> = robot
@@ -174,7 +175,26 @@ fn moving_joint(j: &urdf_rs::Joint, origin: Transform, source_name: &str) -> Res
     let (lower, upper) = if kind == JointKind::Continuous {
         (f64::NEG_INFINITY, f64::INFINITY)
     } else {
-        (j.limit.lower, j.limit.upper)
+        // urdf-rs fills an absent `<limit>` with zeros; one written with
+        // `velocity` (required) 0 and every other field 0 cannot move either.
+        let l = &j.limit;
+        if [l.lower, l.upper, l.effort, l.velocity]
+            .iter()
+            .all(|v| *v == 0.0)
+        {
+            return Err(Error::InvalidValue {
+                name: format!("{source_name}: joint `{}`: limits", j.name),
+                message: format!(
+                    "a {} joint needs `<limit lower=\"…\" upper=\"…\" effort=\"…\" velocity=\"…\"/>` (URDF requires one; this joint has none, or an all-zero one); for an unlimited rotation use type=\"continuous\"",
+                    if kind == JointKind::Prismatic {
+                        "prismatic"
+                    } else {
+                        "revolute"
+                    }
+                ),
+            });
+        }
+        (l.lower, l.upper)
     };
     // URDF's default velocity of 0 means none was given; NaN goes on to be
     // refused.
@@ -208,6 +228,41 @@ fn default_tip<'a>(
             ),
         }),
     }
+}
+
+/// Refuses two links or two joints of one name, and a link that is the
+/// child of two joints: the tree would be ambiguous.
+fn check_names(robot: &urdf_rs::Robot, source_name: &str) -> Result<()> {
+    let malformed = |message: String| Error::MalformedUrdf {
+        source_name: source_name.to_owned(),
+        message,
+    };
+    let mut seen = std::collections::HashSet::new();
+    for link in &robot.links {
+        if !seen.insert(link.name.as_str()) {
+            return Err(malformed(format!(
+                "link `{}` is defined twice; link names must be unique",
+                link.name
+            )));
+        }
+    }
+    let mut names = std::collections::HashSet::new();
+    let mut parents: HashMap<&str, &str> = HashMap::new();
+    for j in &robot.joints {
+        if !names.insert(j.name.as_str()) {
+            return Err(malformed(format!(
+                "joint `{}` is defined twice; joint names must be unique",
+                j.name
+            )));
+        }
+        if let Some(other) = parents.insert(j.child.link.as_str(), j.name.as_str()) {
+            return Err(malformed(format!(
+                "link `{}` is the child of joints `{other}` and `{}`; a link has one parent joint",
+                j.child.link, j.name
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// Refuses XML nested deeper than [`MAX_XML_DEPTH`] elements. A linear
@@ -435,6 +490,53 @@ mod tests {
             let text = ARM.replacen(from, to, 1);
             let e = parse_chain(&text, "arm.urdf", None, Some("d")).unwrap_err();
             assert!(e.to_string().contains(element), "{e}");
+        }
+    }
+
+    #[test]
+    fn a_movable_joint_needs_limits_and_names_are_unique() {
+        let limit = r#"<limit lower="-1" upper="1" effort="1" velocity="2"/>"#;
+        let e = parse_chain(&ARM.replace(limit, ""), "arm.urdf", None, Some("d")).unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("arm.urdf: joint `j1`: limits: a revolute joint needs `<limit"),
+            "{e}"
+        );
+        let prismatic = r#"<limit lower="0" upper="0.5" effort="1" velocity="1"/>"#;
+        let e = parse_chain(
+            &ARM.replace(prismatic, ""),
+            "arm.urdf",
+            Some("a"),
+            Some("side"),
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("a prismatic joint needs"), "{e}");
+        // A continuous joint is unlimited by definition (j2 has no <limit>).
+        assert!(parse_chain(ARM, "arm.urdf", None, Some("d")).is_ok());
+        for (from, to, says) in [
+            (
+                r#"joint name="s""#,
+                r#"joint name="j1""#,
+                "joint `j1` is defined twice",
+            ),
+            (
+                r#"<link name="side"/>"#,
+                r#"<link name="side"/><link name="b"/>"#,
+                "link `b` is defined twice",
+            ),
+            (
+                r#"<child link="side"/>"#,
+                r#"<child link="d"/>"#,
+                "link `d` is the child of joints `j2` and `s`",
+            ),
+        ] {
+            let text = ARM.replacen(from, to, 1);
+            assert_ne!(text, ARM, "{from}");
+            let e = parse_chain(&text, "arm.urdf", None, Some("d")).unwrap_err();
+            assert!(
+                matches!(e, Error::MalformedUrdf { .. }) && e.to_string().contains(says),
+                "{e} (wanted {says})"
+            );
         }
     }
 
