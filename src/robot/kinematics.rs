@@ -20,6 +20,13 @@
 //! Sines and cosines come from [`sin_cos`], a branch-free fdlibm-style
 //! polynomial that vectorizes, unlike the platform's `sin`. It is accurate
 //! to about one ulp for |x| < 10⁵ rad, and deterministic across platforms.
+//! Its reduction breaks down past about 10¹⁵ rad, so joint values of 10⁵
+//! rad or more (only a continuous joint or an unchecked configuration has
+//! them) take the platform's `sin_cos` instead, value by value: the
+//! kinematics stays exact, and terminates, for every finite input.
+//!
+//! [`Pose::quaternion`] extracts the orientation in closed form
+//! (Shepperd's method), with no iteration to converge.
 //!
 //! [`pose`] composes full transforms base-first to also give the tool
 //! orientation; its position agrees with [`tool_point`] to rounding.
@@ -37,6 +44,21 @@ use super::{Chain, JointKind};
 
 /// Samples per chunk in [`tool_points`]: the working set stays in L1.
 const CHUNK: usize = 64;
+
+/// Below this magnitude (rad) [`sin_cos`] is accurate to about an ulp;
+/// from it on, the platform's `sin_cos` is used.
+const FAST_TRIG_LIMIT: f64 = 1e5;
+
+/// `(sin x, cos x)` for any `x`: [`sin_cos`] where it is accurate, the
+/// platform's beyond.
+#[inline]
+fn sin_cos_any(x: f64) -> (f64, f64) {
+    if x.abs() < FAST_TRIG_LIMIT {
+        sin_cos(x)
+    } else {
+        x.sin_cos()
+    }
+}
 
 /// `(sin x, cos x)`, branch-free so that loops over it vectorize.
 ///
@@ -234,6 +256,12 @@ fn points_in_chunks(
                     for ((s, c), v) in sin.iter_mut().zip(cos.iter_mut()).zip(qj) {
                         (*s, *c) = sin_cos(*v);
                     }
+                    // Rare, and kept out of the loop above so it vectorizes.
+                    if qj.iter().any(|v| v.abs() >= FAST_TRIG_LIMIT || v.is_nan()) {
+                        for ((s, c), v) in sin.iter_mut().zip(cos.iter_mut()).zip(qj) {
+                            (*s, *c) = sin_cos_any(*v);
+                        }
+                    }
                 }
                 (&sin[..len], &cos[..len])
             };
@@ -334,13 +362,64 @@ pub struct Pose {
 
 impl Pose {
     /// The rotation as a unit quaternion `[qx, qy, qz, qw]`, with `qw ≥ 0`.
+    ///
+    /// Closed form (Shepperd's method): of 4w², 4x², 4y², 4z², each a
+    /// linear function of the diagonal, the largest is square-rooted and
+    /// the other components follow from sums and differences of the
+    /// off-diagonal entries divided by it, which is never small. Rounding
+    /// in the matrix is absorbed by normalizing. No iteration, so it
+    /// terminates for any input (a non-finite matrix gives NaN).
+    ///
+    /// ## References
+    /// - S. W. Shepperd, "Quaternion from rotation matrix", *Journal of
+    ///   Guidance and Control* 1(3), 1978.
     #[must_use]
     pub fn quaternion(&self) -> [f64; 4] {
         let r = &self.rotation;
-        let m = nalgebra::Matrix3::from_fn(|i, j| r[i][j]);
-        let q = nalgebra::UnitQuaternion::from_matrix(&m);
-        let sign = if q.w < 0.0 { -1.0 } else { 1.0 };
-        [sign * q.i, sign * q.j, sign * q.k, sign * q.w]
+        let trace = r[0][0] + r[1][1] + r[2][2];
+        // 4w², 4x², 4y², 4z².
+        let squares = [
+            1.0 + trace,
+            1.0 + 2.0 * r[0][0] - trace,
+            1.0 + 2.0 * r[1][1] - trace,
+            1.0 + 2.0 * r[2][2] - trace,
+        ];
+        let largest = (1..4).fold(
+            0,
+            |best, k| {
+                if squares[k] > squares[best] { k } else { best }
+            },
+        );
+        let s = 2.0 * squares[largest].sqrt();
+        let [x, y, z, w] = match largest {
+            0 => [
+                (r[2][1] - r[1][2]) / s,
+                (r[0][2] - r[2][0]) / s,
+                (r[1][0] - r[0][1]) / s,
+                s / 4.0,
+            ],
+            1 => [
+                s / 4.0,
+                (r[0][1] + r[1][0]) / s,
+                (r[0][2] + r[2][0]) / s,
+                (r[2][1] - r[1][2]) / s,
+            ],
+            2 => [
+                (r[0][1] + r[1][0]) / s,
+                s / 4.0,
+                (r[1][2] + r[2][1]) / s,
+                (r[0][2] - r[2][0]) / s,
+            ],
+            _ => [
+                (r[0][2] + r[2][0]) / s,
+                (r[1][2] + r[2][1]) / s,
+                s / 4.0,
+                (r[1][0] - r[0][1]) / s,
+            ],
+        };
+        let norm = (x * x + y * y + z * z + w * w).sqrt();
+        let sign = if w < 0.0 { -1.0 } else { 1.0 };
+        [x, y, z, w].map(|v| sign * v / norm)
     }
 }
 
@@ -363,7 +442,7 @@ pub fn pose(chain: &Chain, q: &[f64]) -> Pose {
                 translation: joint.axis().vector().map(|a| a * v),
             }
         } else {
-            let (s, c) = sin_cos(v);
+            let (s, c) = sin_cos_any(v);
             let a = joint.axis().vector();
             // Row i holds R e_i, the i-th column of R: transpose after.
             let columns = IDENTITY.map(|e| rotate_about(a, c, s, e));
@@ -556,6 +635,87 @@ mod tests {
         }
     }
 
+    fn pose_of(rotation: nalgebra::Rotation3<f64>) -> Pose {
+        let m = rotation.matrix();
+        Pose {
+            position: [0.0; 3],
+            rotation: [0, 1, 2].map(|i| [m[(i, 0)], m[(i, 1)], m[(i, 2)]]),
+        }
+    }
+
+    #[test]
+    fn quaternions_of_known_rotations() {
+        use nalgebra::{Rotation3, Vector3};
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        let pi = std::f64::consts::PI;
+        for (rotation, expected) in [
+            (Rotation3::identity(), [0.0, 0.0, 0.0, 1.0]),
+            // Half turns: w = 0, each branch of the method in turn.
+            (
+                Rotation3::from_axis_angle(&Vector3::x_axis(), pi),
+                [1.0, 0.0, 0.0, 0.0],
+            ),
+            (
+                Rotation3::from_axis_angle(&Vector3::y_axis(), pi),
+                [0.0, 1.0, 0.0, 0.0],
+            ),
+            (
+                Rotation3::from_axis_angle(&Vector3::z_axis(), pi),
+                [0.0, 0.0, 1.0, 0.0],
+            ),
+            (
+                Rotation3::from_axis_angle(&Vector3::z_axis(), pi / 2.0),
+                [0.0, 0.0, h, h],
+            ),
+            // -90° about x: qw ≥ 0 keeps the sign of the axis negative.
+            (
+                Rotation3::from_axis_angle(&Vector3::x_axis(), -pi / 2.0),
+                [-h, 0.0, 0.0, h],
+            ),
+        ] {
+            let q = pose_of(rotation).quaternion();
+            for k in 0..4 {
+                assert!((q[k] - expected[k]).abs() < 1e-15, "{q:?} vs {expected:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn extraction_and_kinematics_terminate_for_huge_and_non_finite_values() {
+        // A joint value of 1e18 once made the iterative extraction loop
+        // forever; a matrix of garbage must not either.
+        let chain = robot::teo();
+        for v in [1e5, 1e18, -1e300, f64::MAX] {
+            let q = [v, 0.0, 0.0, 0.0, 0.0, 0.0];
+            let pose = pose(&chain, &q);
+            let quat = pose.quaternion();
+            let norm = quat.iter().map(|x| x * x).sum::<f64>();
+            assert!((norm - 1.0).abs() < 1e-12, "{v}: {quat:?}");
+            // Exact trigonometry beyond the fast kernel's range, in both forms.
+            let exact = pose.position;
+            let batched = tool_point(&chain, &q);
+            for k in 0..3 {
+                assert!((exact[k] - batched[k]).abs() < 1e-14, "{v}");
+                assert!(exact[k].abs() < 2.0, "{v}: {exact:?}");
+            }
+        }
+        let garbage = Pose {
+            position: [0.0; 3],
+            rotation: [
+                [1e22, -3e21, 7.0],
+                [f64::MAX, 0.0, -1.0],
+                [2.0, 5e300, 1e-300],
+            ],
+        };
+        let q = garbage.quaternion();
+        assert!(q.iter().all(|v| v.is_finite() || v.is_nan()), "{q:?}");
+        let nan = Pose {
+            position: [0.0; 3],
+            rotation: [[f64::NAN; 3]; 3],
+        };
+        assert!(nan.quaternion().iter().all(|v| v.is_nan()));
+    }
+
     fn teo_configuration() -> impl Strategy<Value = Vec<f64>> {
         let chain = robot::teo();
         chain
@@ -599,6 +759,25 @@ mod tests {
             bad[joint] = if below { j.lower() - over } else { j.upper() + over };
             let rejected = matches!(chain.check_limits(&bad), Err(crate::Error::OutOfLimits { joint: ref name, .. }) if *name == j.name());
             prop_assert!(rejected);
+        }
+
+        #[test]
+        fn quaternions_are_unit_and_reproduce_the_matrix(
+            axis in prop::array::uniform3(-1.0f64..1.0), angle in -10.0f64..10.0
+        ) {
+            let axis = nalgebra::Vector3::from(axis);
+            prop_assume!(axis.norm() > 1e-3);
+            let rotation = nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), angle);
+            let [x, y, z, w] = pose_of(rotation).quaternion();
+            prop_assert!(w >= 0.0);
+            prop_assert!(((x * x + y * y + z * z + w * w) - 1.0).abs() < 1e-14);
+            let back = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, x, y, z))
+                .to_rotation_matrix();
+            for i in 0..3 {
+                for j in 0..3 {
+                    prop_assert!((back[(i, j)] - rotation[(i, j)]).abs() < 1e-14);
+                }
+            }
         }
 
         #[test]
