@@ -107,7 +107,12 @@ fn plot_error(e: impl std::fmt::Display) -> Error {
     }
 }
 
-/// The data range of some values, padded by 5 %, never empty.
+/// Largest magnitude an axis reaches: its width stays finite. Values
+/// beyond it (near `f64::MAX`) are drawn at the edge.
+const AXIS_LIMIT: f64 = 1e300;
+
+/// The data range of some values, padded by 5 %, never empty, within
+/// ±[`AXIS_LIMIT`].
 fn padded(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
         (lo.min(v), hi.max(v))
@@ -115,6 +120,10 @@ fn padded(values: impl Iterator<Item = f64>) -> (f64, f64) {
     if !lo.is_finite() {
         return (0.0, 1.0);
     }
+    let (lo, hi) = (
+        lo.clamp(-AXIS_LIMIT, AXIS_LIMIT),
+        hi.clamp(-AXIS_LIMIT, AXIS_LIMIT),
+    );
     let span = (hi - lo).max(1e-9 * lo.abs().max(1.0));
     (lo - 0.05 * span, hi + 0.05 * span)
 }
@@ -200,7 +209,8 @@ impl Panel {
         let mut legend = false;
         for s in &self.series {
             let c = color(s.color);
-            let pts = s.points.iter().copied();
+            let edge = |v: f64| v.clamp(-AXIS_LIMIT, AXIS_LIMIT);
+            let pts = s.points.iter().map(|&(x, y)| (edge(x), edge(y)));
             let drawn =
                 match s.style {
                     Style::Thin => chart.draw_series(LineSeries::new(pts, c.stroke_width(1))),
@@ -340,6 +350,27 @@ mod tests {
         assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
         for text in ["fig", "panel", "t (s)", "x (mm)", "s5", "s6"] {
             assert!(svg.contains(text), "{text} missing");
+        }
+    }
+
+    #[test]
+    fn values_near_f64_max_are_drawn_at_the_edge() {
+        // A range from -1e308 to f64::MAX once hung the tick computation.
+        for points in [
+            vec![(0.0, -1e308), (1.0, f64::MAX)],
+            vec![(-f64::MAX, 1e308), (f64::MAX, 1e308)],
+        ] {
+            let panel = Panel {
+                series: vec![Series {
+                    label: None,
+                    points,
+                    style: Style::Thin,
+                    color: 0,
+                }],
+                ..Panel::default()
+            };
+            let svg = Figure::new("huge", vec![panel], 1).to_svg().unwrap();
+            assert!(svg.trim_end().ends_with("</svg>"));
         }
     }
 }
