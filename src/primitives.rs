@@ -40,8 +40,9 @@ pub use library::{Library, LibraryParts, Primitive};
 use crate::error::{Error, Field, Result};
 
 /// Most segments a trajectory is cut into: choosing ξ for a count compares
-/// every pair, and evaluates the selection at every pairwise value.
-pub const MAX_SEGMENTS: usize = 1000;
+/// every pair, and evaluates the selection at every pairwise value, which
+/// takes a few seconds at 500 segments (the reference experiments have 94).
+pub const MAX_SEGMENTS: usize = 500;
 /// Most values of ξ in a [`sweep`].
 pub const MAX_SWEEP_STEPS: usize = 10_000;
 use crate::guide::Guided;
@@ -388,8 +389,8 @@ mod tests {
     #[test]
     fn segment_and_sweep_sizes_are_capped() {
         let g = guided(1, 47.0);
-        // 47 s at 50 Hz: τ = 0.04 s gives 1175 segments, τ = 0.06 s 783.
-        let e = segment(&g, 0.04).unwrap_err();
+        // 47 s at 50 Hz: τ = 0.06 s gives 783 segments, τ = 0.1 s 470.
+        let e = segment(&g, 0.06).unwrap_err();
         assert!(
             matches!(
                 e,
@@ -397,10 +398,10 @@ mod tests {
                     field: Field::Tau,
                     ..
                 }
-            ) && e.to_string().contains("1175 segments; at most 1000"),
+            ) && e.to_string().contains("783 segments; at most 500"),
             "{e}"
         );
-        assert_eq!(segment(&g, 0.06).unwrap().len(), 783);
+        assert_eq!(segment(&g, 0.1).unwrap().len(), 470);
         let segments = segment(&g, 0.5).unwrap();
         assert_eq!(sweep(&segments, 2).unwrap().len(), 2);
         for steps in [0, 1, MAX_SWEEP_STEPS + 1, usize::MAX] {
