@@ -65,6 +65,7 @@ fn pipeline_dir() -> tempfile::TempDir {
 
 mod demo;
 mod embedded_tasks;
+mod numeric_flags;
 mod outputs;
 mod robot;
 mod search;
