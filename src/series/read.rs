@@ -159,6 +159,8 @@ fn parse_log(
 
 /// Non-blank, non-comment lines with their 1-based numbers.
 fn content_lines(text: &str) -> Vec<(usize, &str)> {
+    // A UTF-8 byte-order mark (spreadsheets write one) is no part of `t`.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     text.lines()
         .enumerate()
         .map(|(i, l)| (i + 1, l.trim()))

@@ -231,3 +231,16 @@ fn sample_counts_are_capped_before_allocation() {
         assert!(e.to_string().contains(says), "{e} (wanted {says})");
     }
 }
+
+#[test]
+fn a_utf8_byte_order_mark_is_skipped() {
+    let s = parse(
+        "\u{feff}t,x_mm\n0,1\n1,2\n",
+        "bom.csv",
+        &ReadOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(s.names(), ["x_mm"]);
+    let t = parse_table("\u{feff}a,b\n1,2\n", "bom.csv").unwrap();
+    assert_eq!(t.names(), ["a", "b"]);
+}
