@@ -21,6 +21,20 @@ pub enum Error {
         source: std::io::Error,
     },
 
+    /// A name that is neither a file nor one of the embedded files
+    /// (scenes, tasks) that may be given by name.
+    #[error(
+        "{name}: no such file ({source}), and no embedded one of that name; the embedded ones are: {available}"
+    )]
+    NotFileNorEmbedded {
+        /// The name given.
+        name: String,
+        /// The embedded names, comma-separated.
+        available: String,
+        /// What the operating system said.
+        source: std::io::Error,
+    },
+
     /// An output would overwrite one of the run's inputs, or two outputs
     /// are one file. The roles are the caller's names for the files.
     #[error(

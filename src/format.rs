@@ -176,7 +176,8 @@ pub(crate) fn number(value: f64) -> String {
 /// resolve against (none for an embedded file).
 ///
 /// # Errors
-/// [`Error::Io`] for a file that cannot be read.
+/// [`Error::NotFileNorEmbedded`], listing the embedded names, for a file
+/// that does not exist; [`Error::Io`] for one that cannot be read.
 pub(crate) fn embedded_or_file<'a>(
     spec: &'a str,
     embedded: &[(&'static str, &'static str)],
@@ -189,7 +190,21 @@ pub(crate) fn embedded_or_file<'a>(
         return Ok(((*text).into(), spec, None));
     }
     let path = std::path::Path::new(spec);
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        if e.kind() == std::io::ErrorKind::NotFound {
+            Error::NotFileNorEmbedded {
+                name: spec.to_owned(),
+                available: embedded
+                    .iter()
+                    .map(|(n, _)| *n)
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                source: e,
+            }
+        } else {
+            Error::io(path, e)
+        }
+    })?;
     Ok((text.into(), spec, path.parent()))
 }
 
@@ -219,6 +234,19 @@ mod tests {
             check_positive(source_name, "value", body.value)?;
             Ok(Self(body))
         }
+    }
+
+    #[test]
+    fn a_name_neither_file_nor_embedded_lists_the_embedded_ones() {
+        let embedded = [("teo-clean", ""), ("teo-paint", "")];
+        let e = embedded_or_file("teo-pain", &embedded).unwrap_err();
+        assert!(matches!(e, Error::NotFileNorEmbedded { .. }), "{e}");
+        let e = e.to_string();
+        assert!(
+            e.starts_with("teo-pain: no such file") && e.ends_with("teo-clean, teo-paint"),
+            "{e}"
+        );
+        assert!(embedded_or_file("teo-paint", &embedded).is_ok());
     }
 
     #[test]

@@ -154,7 +154,7 @@ impl Scene {
     /// Loads `teo-clean`, `teo-paint` or a scene file.
     ///
     /// # Errors
-    /// [`Error::Io`], or [`Error::InvalidValue`] naming the file and the
+    /// [`Error::NotFileNorEmbedded`], [`Error::Io`], or [`Error::InvalidValue`] naming the file and the
     /// field at fault, or the robot model's errors.
     pub fn load(spec: &str) -> Result<Self> {
         let (text, name, dir) = crate::format::embedded_or_file(spec, &EMBEDDED)?;

@@ -236,7 +236,7 @@ impl Task {
     /// Loads an embedded task by name, or a task file.
     ///
     /// # Errors
-    /// [`Error::Io`], or [`Error::InvalidValue`] naming the file and the
+    /// [`Error::NotFileNorEmbedded`], [`Error::Io`], or [`Error::InvalidValue`] naming the file and the
     /// field at fault (TOML errors with line and column).
     pub fn load(spec: &str) -> Result<Self> {
         let (text, name, dir) = crate::format::embedded_or_file(spec, &EMBEDDED)?;
