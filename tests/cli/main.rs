@@ -63,6 +63,7 @@ fn pipeline_dir() -> tempfile::TempDir {
     dir
 }
 
+mod audit;
 mod demo;
 mod embedded_tasks;
 mod numeric_flags;

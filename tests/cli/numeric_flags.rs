@@ -171,7 +171,7 @@ impl Rng {
 
 /// Runs the binary in `dir`, killed after [`LIMIT`]: its exit code (`None`
 /// for a signal or a kill), stderr, and the time taken.
-fn run(args: &[String], dir: &Path) -> (Option<i32>, String, Duration) {
+pub(super) fn run(args: &[String], dir: &Path) -> (Option<i32>, String, Duration) {
     let (out, err) = (dir.join("run.stdout"), dir.join("run.stderr"));
     let began = Instant::now();
     let mut child = Command::new(env!("CARGO_BIN_EXE_cgda"))
