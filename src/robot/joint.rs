@@ -122,8 +122,19 @@ impl Axis {
     /// zero (or non-finite) vector.
     #[must_use]
     pub fn from_vector(xyz: [f64; 3]) -> Option<Self> {
-        let norm = xyz.iter().map(|v| v * v).sum::<f64>().sqrt();
-        if !norm.is_finite() || norm == 0.0 {
+        if xyz.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        // Components so large that their squares overflow (1e200) are
+        // scaled down first; the usual ones are divided by the norm as is.
+        let mut xyz = xyz;
+        let mut norm = xyz.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if norm.is_infinite() {
+            let largest = xyz.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            xyz = xyz.map(|v| v / largest);
+            norm = xyz.iter().map(|v| v * v).sum::<f64>().sqrt();
+        }
+        if norm == 0.0 {
             return None;
         }
         let u = xyz.map(|v| v / norm);
@@ -317,6 +328,18 @@ pub(super) mod tests {
             Some(Axis(Direction::General(_)))
         ));
         assert_eq!(Axis::from_vector([0.0; 3]), None);
+        assert_eq!(Axis::from_vector([f64::NAN, 0.0, 1.0]), None);
+        assert_eq!(Axis::from_vector([0.0, f64::INFINITY, 0.0]), None);
+        // Squares that overflow are no zero axis.
+        assert_eq!(
+            Axis::from_vector([0.0, 0.0, 1e200]),
+            Some(Axis(Direction::Z { sign: 1.0 }))
+        );
+        let Some(Axis(Direction::General(u))) = Axis::from_vector([1e200, -1e200, 0.0]) else {
+            panic!("a general axis");
+        };
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        assert!((u[0] - h).abs() < 1e-15 && (u[1] + h).abs() < 1e-15 && u[2] == 0.0);
     }
 
     /// A revolute joint `elbow` about z with these limits.
