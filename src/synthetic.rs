@@ -65,11 +65,12 @@ fn check(options: &Options) -> Result<()> {
             ),
         });
     }
-    if !(options.noise_mm.is_finite() && options.noise_mm >= 0.0) {
+    // Above 1e300 mm the noisy positions themselves overflow to infinity.
+    if !(options.noise_mm.is_finite() && (0.0..=1e300).contains(&options.noise_mm)) {
         return Err(Error::InvalidParameter {
             field: Field::Noise,
             message: format!(
-                "must be a non-negative number of millimetres, got {}",
+                "must be a non-negative number of millimetres, at most 1e300, got {}",
                 options.noise_mm
             ),
         });
@@ -257,6 +258,25 @@ mod tests {
                 }
             )
             .is_err()
+        );
+        // Was an error about line 1 of a file that was never written.
+        let e = circle(
+            &CIRCLE,
+            &Options {
+                noise_mm: 1.7e308,
+                ..OPTIONS
+            },
+        )
+        .unwrap_err();
+        assert!(
+            matches!(
+                e,
+                Error::InvalidParameter {
+                    field: Field::Noise,
+                    ..
+                }
+            ),
+            "{e}"
         );
         for repetitions in [MAX_REPETITIONS + 1, usize::MAX] {
             let options = Options {
