@@ -109,6 +109,11 @@ pub(crate) struct SearchArgs {
     /// the solution records `"deterministic": false`.
     #[arg(long)]
     time_limit: Option<f64>,
+    /// Do not prune: walk every subtree, even those the scene's lower
+    /// bounds show cannot change the result (the result is the same; only
+    /// the nodes evaluated differ). The naive engine never prunes.
+    #[arg(long)]
+    no_prune: bool,
     /// Exit with status 1 unless every point is met.
     #[arg(long)]
     require_all: bool,
@@ -279,6 +284,7 @@ pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
             Some(s) => anyhow::bail!("--time-limit: must be a positive number of seconds, got {s}"),
             None => None,
         },
+        prune: !args.no_prune,
     };
     let threads = args.threads.unwrap_or_else(rayon::current_num_threads);
     let pool = rayon::ThreadPoolBuilder::new()

@@ -1,21 +1,37 @@
 //! SICS, incremental: the same nodes in the same order as the naive
-//! engine, at a fraction of the actions.
+//! engine, without re-executing P.
 //!
 //! Each point starts from the stored state after P. Each depth's tree is
-//! walked depth-first with a stack of states, so a node costs one action
-//! (plus, once per subtree, its shallower prefixes). From depth 2 on a
-//! level is split into subtrees (heads of one action up to depth 3, of two
-//! beyond) that run in parallel with rayon, in lexicographic batches of a
-//! few per thread; once a batch holds an accepted node, later batches are
-//! not started. The walks are combined in lexicographic order and only
-//! those up to the first accepted node count, so the outcome does not
-//! depend on the batch size, the thread count or timing.
+//! split recursively, one child per action, into subtrees of at most
+//! [`GRAIN`] nodes, evaluated in parallel with rayon (work stealing
+//! balances subtrees of unequal cost, e.g. where pruning cut one short).
+//! Each subtree is walked depth-first with a fixed-size stack of states,
+//! so a node costs one action; every parallel task has its own scratch.
+//! The first actions go in lexicographic batches of a few per thread; once
+//! a batch holds an accepted node, later batches are not started. The
+//! walks are combined in lexicographic order and only those up to the
+//! first accepted node count, so the outcome does not depend on the batch
+//! size, the thread count or timing.
+//!
+//! With [`Options::prune`](super::Options::prune), each inner node's state
+//! is offered to [`Problem::lower_bound`] before its subtree is walked (see
+//! the parent module). The best cost it is compared with is the best of
+//! the shallower depths and of the nodes walked before it in the same
+//! sequential subtree: the split depends only on the number of actions
+//! and the depth, so the pruning, and so the node counts, do not depend on
+//! the thread count either.
 
 use rayon::prelude::*;
 
 use super::sics::{self, Context, Walk, combine};
-use super::{Found, Point, Problem, Strategy};
+use super::{Found, MAX_DEPTH, Point, Problem, Strategy};
 use crate::error::Result;
+
+/// Subtrees with at most this many nodes at the walked depth are walked
+/// by one thread; larger ones are split among the threads, one child per
+/// action. Small enough to balance two threads' work on the benchmark
+/// trees, large enough to outweigh the scheduling.
+pub const GRAIN: u64 = 64;
 
 /// Stored state after P, depth-first stacks, parallel subtrees.
 #[derive(Debug, Clone, Copy, Default)]
@@ -23,7 +39,8 @@ pub struct Incremental;
 
 impl Strategy for Incremental {
     const NAME: &'static str = "incremental";
-    const SUMMARY: &'static str = "Stored state after P, depth-first stacks, parallel subtrees";
+    const SUMMARY: &'static str =
+        "Stored state after P, depth-first stacks, parallel subtrees, exact pruning";
 
     fn point<P: Problem>(&self, point: &Point<'_, P>) -> Result<Found> {
         sics::point(point, level)
@@ -32,18 +49,22 @@ impl Strategy for Incremental {
 
 /// Depth-first over all sequences of length `depth` that start with
 /// `head`, from `state` (the state after P + head), in lex order.
-fn walk<P: Problem>(ctx: &Context<'_, '_, P>, head: &[usize], state: P::State, depth: usize) -> Walk {
+fn walk<P: Problem>(
+    ctx: &Context<'_, '_, P>,
+    head: &[usize],
+    state: P::State,
+    depth: usize,
+    scratch: &mut P::Scratch,
+) -> Walk {
     let point = ctx.point;
     let problem = point.problem;
     let n = problem.actions();
-    let mut scratch = problem.scratch();
     let mut walk = Walk::default();
-    let free = depth - head.len();
-    let mut c: Vec<usize> = head.to_vec();
-    c.resize(depth, 0);
-    // stack[j] = state after P + c[..head.len() + j]
-    let mut stack: Vec<P::State> = Vec::with_capacity(free + 1);
-    stack.push(state);
+    let base = head.len();
+    let mut c = [0usize; MAX_DEPTH];
+    c[..base].copy_from_slice(head);
+    // stack[j] = state after P + c[..base + j]
+    let mut stack = [state; MAX_DEPTH + 1];
     let mut level = 0; // free positions filled so far
     let mut iterations = 0u32;
     loop {
@@ -52,38 +73,46 @@ fn walk<P: Problem>(ctx: &Context<'_, '_, P>, head: &[usize], state: P::State, d
             walk.timed_out = true;
             return walk;
         }
-        let pos = head.len() + level;
+        let pos = base + level;
         let prefix = &c[..=pos];
-        let next = if ctx.is_pruned(prefix) {
-            None
-        } else {
+        let leaf = pos + 1 == depth;
+        if !ctx.is_pruned(prefix)
+            && !ctx.skip(walk.best.as_ref(), |p, target| {
+                p.action_lower_bound(&stack[level], c[pos], target, depth - pos - 1, scratch)
+            })
+        {
             walk.applied += 1;
-            let applied = problem.apply(&stack[level], c[pos], &mut scratch);
-            if applied.is_none() {
-                // Shallower prefixes were nodes of shallower depths and
-                // are pruned before this; so this is a leaf.
-                debug_assert_eq!(pos + 1, depth);
-                walk.nodes += 1;
-                walk.infeasible.push(prefix.to_vec());
+            match problem.apply(&stack[level], c[pos], scratch) {
+                Some(s) if leaf => {
+                    if ctx.visit(&s, &c[..depth], scratch, &mut walk) {
+                        return walk;
+                    }
+                }
+                Some(s) => {
+                    let below = depth - pos - 1;
+                    if !ctx.skip(walk.best.as_ref(), |p, target| {
+                        p.lower_bound(&s, target, below, scratch)
+                    }) {
+                        stack[level + 1] = s;
+                        level += 1;
+                        continue;
+                    }
+                }
+                None => {
+                    // Without pruning, shallower prefixes were nodes of
+                    // shallower depths and are pruned before this; with
+                    // it, an inner one may be met here first. Only a leaf
+                    // is a node of this depth.
+                    if leaf {
+                        walk.nodes += 1;
+                    }
+                    walk.infeasible.push(prefix.to_vec());
+                }
             }
-            applied
-        };
-        match next {
-            Some(s) if pos + 1 == depth && ctx.visit(&s, &c, &mut scratch, &mut walk) => {
-                return walk;
-            }
-            Some(_) if pos + 1 == depth => {}
-            Some(s) => {
-                stack.truncate(level + 1);
-                stack.push(s);
-                level += 1;
-                continue;
-            }
-            None => {}
         }
         // Advance the odometer at `level`, backing up when exhausted.
         loop {
-            let pos = head.len() + level;
+            let pos = base + level;
             c[pos] += 1;
             if c[pos] < n {
                 break;
@@ -94,8 +123,74 @@ fn walk<P: Problem>(ctx: &Context<'_, '_, P>, head: &[usize], state: P::State, d
             }
             level -= 1;
         }
-        stack.truncate(level + 1);
     }
+}
+
+/// `n^k`, saturating.
+fn leaves(n: usize, k: usize) -> u64 {
+    let mut total: u64 = 1;
+    for _ in 0..k {
+        total = total.saturating_mul(n as u64);
+    }
+    total
+}
+
+/// The subtree of the sequences that start with `head`, from `parent` (the
+/// state after P + all of `head` but its last action): split among the
+/// threads while it has more than [`GRAIN`] nodes at `depth`.
+fn subtree<P: Problem>(
+    ctx: &Context<'_, '_, P>,
+    head: &[usize],
+    parent: &P::State,
+    depth: usize,
+    scratch: &mut P::Scratch,
+) -> Walk {
+    let problem = ctx.point.problem;
+    let n = problem.actions();
+    let mut out = Walk::default();
+    // Heads are shorter than the depth: an infeasible one is not a node of
+    // this depth (without pruning, it was found at a shallower one).
+    let last = head[head.len() - 1];
+    let remaining = depth - head.len();
+    if ctx.is_pruned(head)
+        || ctx.skip(None, |p, target| {
+            p.action_lower_bound(parent, last, target, remaining, scratch)
+        })
+    {
+        return out;
+    }
+    out.applied = 1;
+    let Some(state) = problem.apply(parent, last, scratch) else {
+        out.infeasible.push(head.to_vec());
+        return out;
+    };
+    if ctx.skip(None, |p, target| {
+        p.lower_bound(&state, target, remaining, scratch)
+    }) {
+        return out;
+    }
+    let mut walk = if leaves(n, remaining) <= GRAIN {
+        walk(ctx, head, state, depth, scratch)
+    } else {
+        let mut child = [0usize; MAX_DEPTH];
+        child[..head.len()].copy_from_slice(head);
+        let k = head.len() + 1;
+        combine(
+            (0..n)
+                .into_par_iter()
+                .map_init(
+                    || problem.scratch(),
+                    |scratch, a| {
+                        let mut child = child;
+                        child[k - 1] = a;
+                        subtree(ctx, &child[..k], &state, depth, scratch)
+                    },
+                )
+                .collect(),
+        )
+    };
+    walk.applied += out.applied;
+    walk
 }
 
 /// One depth level, split into subtrees run in parallel when worth it.
@@ -103,68 +198,31 @@ fn level<P: Problem>(ctx: &Context<'_, '_, P>, depth: usize) -> Walk {
     let point = ctx.point;
     let problem = point.problem;
     let n = problem.actions();
-    // Subtrees of n^(d−1) nodes up to depth 3, of n^(d−2) beyond: big
-    // enough to outweigh the scheduling.
-    let split = if depth >= 4 {
-        2
-    } else {
-        usize::from(depth >= 2)
-    };
-    if split == 0 {
-        return walk(ctx, &[], point.start, depth);
+    if depth == 1 || leaves(n, depth) <= GRAIN {
+        return walk(ctx, &[], point.start, depth, &mut problem.scratch());
     }
-    // Heads of length `split` in lex order, with their states.
-    let mut scratch = problem.scratch();
-    let mut applied = 0;
-    let mut apply = |state: &P::State, action: usize| {
-        applied += 1;
-        problem.apply(state, action, &mut scratch)
-    };
-    let mut heads: Vec<(Vec<usize>, Option<P::State>)> = Vec::new();
-    for a in 0..n {
-        let sa = if ctx.is_pruned(&[a]) {
-            None
-        } else {
-            apply(&point.start, a)
-        };
-        if split == 1 {
-            heads.push((vec![a], sa));
-        } else {
-            for b in 0..n {
-                let sb = sa.and_then(|s| {
-                    if ctx.is_pruned(&[a, b]) {
-                        None
-                    } else {
-                        apply(&s, b)
-                    }
-                });
-                heads.push((vec![a, b], sb));
-            }
-        }
-    }
-    // Subtrees go in lexicographic batches of a few per thread: once a
-    // batch holds an accepted node, later batches are not started. Only
-    // walks up to the first accepted one count, so the outcome is the
+    // The first actions go in lexicographic batches of a few per thread:
+    // once a batch holds an accepted node, later batches are not started.
+    // Only walks up to the first accepted one count, so the outcome is the
     // same whatever the batch size or thread count.
     let batch = 2 * rayon::current_num_threads().max(1);
-    let mut walks: Vec<Walk> = Vec::with_capacity(heads.len());
-    for chunk in heads.chunks(batch) {
-        let done: Vec<Walk> = chunk
-            .par_iter()
-            .map(|(head, state)| match state {
-                Some(s) => walk(ctx, head, *s, depth),
-                // Heads are shorter than the depth, so an infeasible one
-                // was a node of a shallower depth, counted and pruned.
-                None => Walk::default(),
-            })
+    let mut walks: Vec<Walk> = Vec::with_capacity(n);
+    let mut first = 0;
+    while first < n {
+        let last = (first + batch).min(n);
+        let done: Vec<Walk> = (first..last)
+            .into_par_iter()
+            .map_init(
+                || problem.scratch(),
+                |scratch, a| subtree(ctx, &[a], &point.start, depth, scratch),
+            )
             .collect();
         let accepted = done.iter().any(|w| w.accepted.is_some() || w.timed_out);
         walks.extend(done);
         if accepted {
             break;
         }
+        first = last;
     }
-    let mut out = combine(walks);
-    out.applied += applied;
-    out
+    combine(walks)
 }

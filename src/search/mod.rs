@@ -13,8 +13,26 @@
 //!   (ties: the shallower, then the lexicographically smaller) and the
 //!   point is marked unmet; if no C is feasible at all, P is unchanged.
 //!
-//! Nothing is pruned by cost: a longer sequence can cost less, because the
-//! actions live in joint space and the costs in feature space.
+//! The paper prunes nothing by cost: a longer sequence can cost less,
+//! because the actions live in joint space and the costs in feature space.
+//!
+//! ## Exact pruning
+//! A longer sequence can cost less, but not arbitrarily less: a problem may
+//! bound the cost of every node below a state ([`Problem::lower_bound`]),
+//! or below an action from a state before applying it
+//! ([`Problem::action_lower_bound`]). With [`Options::prune`] (the default)
+//! the incremental engine skips a subtree when its bound is at least ε
+//! (none of its nodes can be accepted) and at least the lowest cost seen
+//! so far (none can replace the fallback). Every node skipped then comes,
+//! in the order above, after a node that costs no more, and the best
+//! replaces only on a strictly lower cost: it would lose the tie. So the
+//! chosen sequences, their costs and the met flags are exactly those of the
+//! unpruned search; only the nodes evaluated (and the actions applied)
+//! differ. "The lowest cost seen so far" is the lowest of the shallower
+//! depths and of the nodes before it in its own sequential subtree, never
+//! one from a subtree run in parallel, so the node counts, too, do not
+//! depend on the thread count. The naive engine stays the paper's
+//! Algorithm 1, literally: it never prunes.
 //!
 //! ## Strategies
 //! The per-point loop is shared: [`search`] walks the targets in order,
@@ -30,10 +48,11 @@
 //! - [`Incremental`] (the default) starts each point from the stored state
 //!   after P and walks each depth's tree depth-first with a stack of
 //!   states, so a node costs one action (plus, once per subtree, its
-//!   shallower prefixes). From depth 2 on it splits a level into subtrees
+//!   shallower prefixes). It splits a level recursively into subtrees
 //!   evaluated in parallel with rayon; the subtrees' results are combined
 //!   in lexicographic order, so the outcome does not depend on the thread
-//!   count or timing (unless a time limit cuts a point short, below).
+//!   count or timing (unless a time limit cuts a point short, below). It
+//!   prunes exactly (above) unless told not to.
 //!
 //! Both call the same [`Problem::apply`], so they give the same sequences
 //! and the same costs to the bit.
@@ -41,15 +60,19 @@
 //! ## Our interpretations
 //! - "Nodes evaluated" counts the sequences C executed, feasible or not, up
 //!   to the accepted one in lexicographic order: what the sequential
-//!   algorithm executes. Extensions of infeasible prefixes are not counted.
-//!   Work done in parallel past the accepted node is not counted.
+//!   algorithm executes. Extensions of infeasible prefixes are not counted,
+//!   nor are nodes skipped by pruning (their bounds are computed, their
+//!   actions not applied). Work done in parallel past the accepted node is
+//!   not counted.
 //! - "Actions applied" ([`Work::applied`]) counts every call of
 //!   [`Problem::apply`]: all threads, work past the accepted node, the
 //!   naive engine's replays of P, and the appending of each point's chosen
 //!   actions. Each walk counts its own calls and the counts are summed, so
 //!   nothing is shared between threads.
 //! - An infeasible prefix found at one depth prunes its extensions at every
-//!   greater depth.
+//!   greater depth. (With pruning, an infeasible prefix inside a skipped
+//!   subtree is only found at a greater depth, as an inner node: it is not
+//!   a node of that depth and is not counted.)
 //!
 //! ## Determinism
 //! A search is a function of its problem and [`Options`]: the same inputs
@@ -110,6 +133,38 @@ pub trait Problem: Sync {
     fn samples_per_action(&self) -> u64 {
         1
     }
+    /// A lower bound on the cost, for target `target`, of every state that
+    /// `remaining` (≥ 1) more actions lead to from `state`, for the exact
+    /// pruning of [`Options::prune`]. It must never exceed the cost of any
+    /// such state, or the search may miss a node. By default 0: no bound,
+    /// nothing is pruned.
+    fn lower_bound(
+        &self,
+        _state: &Self::State,
+        _target: usize,
+        _remaining: usize,
+        _scratch: &mut Self::Scratch,
+    ) -> f64 {
+        0.0
+    }
+    /// A lower bound on the cost, for target `target`, of the state that
+    /// `action` leads to from `state` and of every state that `remaining`
+    /// more actions lead to from there (if `action` is feasible): lets the
+    /// search skip a node without applying its action, where the problem
+    /// can bound it cheaper than it can apply it. By default
+    /// [`lower_bound`](Problem::lower_bound) of `state` with
+    /// `remaining + 1`.
+    fn action_lower_bound(
+        &self,
+        state: &Self::State,
+        action: usize,
+        target: usize,
+        remaining: usize,
+        scratch: &mut Self::Scratch,
+    ) -> f64 {
+        let _ = action;
+        self.lower_bound(state, target, remaining + 1, scratch)
+    }
 }
 
 /// Search parameters, shared by every engine.
@@ -124,6 +179,10 @@ pub struct Options {
     /// Stop a point's search after this long and take the best seen. The
     /// one option whose results depend on timing (see the module docs).
     pub time_limit: Option<Duration>,
+    /// Skip the subtrees that [`Problem::lower_bound`] shows can neither
+    /// be accepted nor beat the lowest cost seen (exact pruning, see the
+    /// module docs). Engines that do not prune ignore it.
+    pub prune: bool,
 }
 
 impl Default for Options {
@@ -133,6 +192,7 @@ impl Default for Options {
             depth: 3,
             max_nodes: 50_000_000,
             time_limit: None,
+            prune: true,
         }
     }
 }
@@ -183,6 +243,23 @@ pub struct Outcome {
 impl PartialEq for Outcome {
     fn eq(&self, other: &Self) -> bool {
         self.steps == other.steps && self.sequence == other.sequence
+    }
+}
+
+impl Outcome {
+    /// Whether `other` chose the same: the same sequence and, point by
+    /// point, the same actions, costs, met flags and time-limit marks. The
+    /// node counts are not compared: they are what pruning changes.
+    #[must_use]
+    pub fn same_choices(&self, other: &Self) -> bool {
+        self.sequence == other.sequence
+            && self.steps.len() == other.steps.len()
+            && self.steps.iter().zip(&other.steps).all(|(a, b)| {
+                a.actions == b.actions
+                    && a.cost == b.cost
+                    && a.met == b.met
+                    && a.time_limited == b.time_limited
+            })
     }
 }
 

@@ -69,6 +69,8 @@ pub(super) struct Context<'a, 'p, P: Problem> {
     pub(super) point: &'a Point<'p, P>,
     /// Infeasible prefixes (relative to P) found at shallower depths.
     pruned: &'a [Vec<usize>],
+    /// The lowest cost seen at shallower depths, if any.
+    earlier: Option<f64>,
 }
 
 impl<P: Problem> Context<'_, '_, P> {
@@ -79,6 +81,33 @@ impl<P: Problem> Context<'_, '_, P> {
         self.pruned
             .binary_search_by(|p| p.as_slice().cmp(prefix))
             .is_ok()
+    }
+
+    /// Whether a subtree can be skipped without changing the outcome: when
+    /// pruning is on and `bound`, the problem's lower bound on its nodes'
+    /// costs (given the problem and the target), shows that none of them
+    /// can be accepted (cost < ε) nor cost less than the best seen so far,
+    /// at shallower depths or earlier in this walk (`best`). Every node
+    /// skipped then comes after a node of lower or equal cost, and would
+    /// lose the tie.
+    pub(super) fn skip(&self, best: Option<&Best>, bound: impl FnOnce(&P, usize) -> f64) -> bool {
+        self.seen(best)
+            .is_some_and(|seen| bound(self.point.problem, self.point.target) >= seen)
+    }
+
+    /// The cost a skipped node must not undercut: the lowest seen so far
+    /// (and at least ε), or `None` when pruning is off or nothing is seen.
+    fn seen(&self, best: Option<&Best>) -> Option<f64> {
+        if !self.point.options.prune {
+            return None;
+        }
+        let seen = match (self.earlier, best) {
+            (Some(a), Some(b)) => a.min(b.cost),
+            (Some(a), None) => a,
+            (None, Some(b)) => b.cost,
+            (None, None) => return None,
+        };
+        Some(seen.max(self.point.options.epsilon))
     }
 
     /// Evaluates the node's state: accepted, or a candidate for the best.
@@ -152,6 +181,7 @@ pub(super) fn point<P: Problem>(
             &Context {
                 point,
                 pruned: &pruned,
+                earlier: best.map(|b| b.cost),
             },
             depth,
         );

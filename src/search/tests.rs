@@ -525,3 +525,114 @@ proptest! {
         prop_assert_eq!(&one, &four);
     }
 }
+
+/// [`Sum`] with lower bounds: an action moves the sum by at most the
+/// largest |value|, and one action's own result is known exactly.
+struct Bounded(Sum);
+
+impl Bounded {
+    fn step(&self) -> f64 {
+        self.0.values.iter().fold(0.0, |a: f64, v| a.max(v.abs()))
+    }
+}
+
+impl Problem for Bounded {
+    type State = f64;
+    type Scratch = ();
+
+    fn initial(&self) -> f64 {
+        0.0
+    }
+    fn actions(&self) -> usize {
+        self.0.actions()
+    }
+    fn scratch(&self) {}
+    fn apply(&self, state: &f64, action: usize, (): &mut ()) -> Option<f64> {
+        self.0.apply(state, action, &mut ())
+    }
+    fn cost(&self, state: &f64, target: usize, (): &mut ()) -> f64 {
+        self.0.cost(state, target, &mut ())
+    }
+    fn targets(&self) -> usize {
+        self.0.targets()
+    }
+    fn lower_bound(&self, state: &f64, target: usize, remaining: usize, (): &mut ()) -> f64 {
+        ((state - self.0.targets[target]).abs() - remaining as f64 * self.step()).max(0.0)
+    }
+    fn action_lower_bound(
+        &self,
+        state: &f64,
+        action: usize,
+        target: usize,
+        remaining: usize,
+        (): &mut (),
+    ) -> f64 {
+        let next = state + self.0.values[action];
+        ((next - self.0.targets[target]).abs() - remaining as f64 * self.step()).max(0.0)
+    }
+}
+
+fn run_bounded(p: &Bounded, epsilon: f64, depth: usize, prune: bool) -> Outcome {
+    let options = Options {
+        epsilon,
+        depth,
+        prune,
+        ..Options::default()
+    };
+    search(&Incremental, p, &options, &Silent, &AtomicBool::new(false)).unwrap()
+}
+
+#[test]
+fn pruning_skips_what_cannot_win_and_keeps_the_ties() {
+    // Values ±1, target 0, ε = 0.5. Depth 1: [0] and [1] both cost 1, so
+    // [0] is the fallback and [1], which could only tie it, is skipped.
+    let p = Bounded(Sum {
+        values: vec![1.0, -1.0],
+        limit: 100.0,
+        targets: vec![0.0],
+    });
+    let pruned = run_bounded(&p, 0.5, 1, true);
+    let plain = run_bounded(&p, 0.5, 1, false);
+    assert!(pruned.same_choices(&plain));
+    assert_eq!(pruned.steps[0].actions, [0]);
+    assert!(!pruned.steps[0].met);
+    assert_eq!(plain.steps[0].nodes, 2);
+    assert_eq!(pruned.steps[0].nodes, 1, "[1] ties [0] and loses: skipped");
+    // Depth 2: (0, 0) = 2 cannot beat [0] and is skipped; (0, 1) = 0 is
+    // met.
+    let pruned = run_bounded(&p, 0.5, 2, true);
+    assert!(pruned.same_choices(&run_bounded(&p, 0.5, 2, false)));
+    assert_eq!(pruned.steps[0].actions, [0, 1]);
+    assert_eq!(pruned.steps[0].nodes, 1 + 1);
+    // Off, and for a problem without bounds, nothing is skipped.
+    assert_eq!(run(&p.0, 0.5, 1, &Naive), plain);
+    assert_eq!(run(&p.0, 0.5, 1, &Incremental), plain);
+}
+
+/// Multiples of ½ in `lo/2..=hi/2`: exact sums, many ties.
+fn halves(lo: i32, hi: i32) -> impl proptest::strategy::Strategy<Value = f64> {
+    use proptest::strategy::Strategy as _;
+    (lo..=hi).prop_map(|v| f64::from(v) / 2.0)
+}
+
+proptest! {
+    #[test]
+    fn pruning_changes_nothing_but_the_nodes(
+        values in prop::collection::vec(halves(-6, 6), 1..6),
+        limit in halves(2, 12),
+        targets in prop::collection::vec(halves(-10, 10), 1..5),
+        // From "nothing is met" (every point a fallback) to loose.
+        epsilon in prop_oneof![Just(1e-9), 0.05f64..2.0],
+        depth in 1usize..=4,
+        threads in 1usize..4,
+    ) {
+        let p = Bounded(Sum { values, limit, targets });
+        let plain = run_bounded(&p, epsilon, depth, false);
+        let pruned = in_pool(threads, || run_bounded(&p, epsilon, depth, true));
+        prop_assert_eq!(&plain, &run(&p.0, epsilon, depth, &Naive));
+        prop_assert!(pruned.same_choices(&plain), "{:?}\n{:?}", pruned.steps, plain.steps);
+        prop_assert!(pruned.work.nodes <= plain.work.nodes);
+        // Pruned node counts do not depend on the thread count either.
+        prop_assert_eq!(&pruned, &in_pool(1, || run_bounded(&p, epsilon, depth, true)));
+    }
+}

@@ -62,6 +62,7 @@ use crate::search;
 use crate::series::TimeSeries;
 use crate::synthetic;
 
+mod bound;
 mod problem;
 mod solution;
 

@@ -1,8 +1,14 @@
 //! The robot plugged into the generic search: states are scene states,
 //! actions are primitives, the cost is the feature distance to a point.
+//! Its lower bound, for the search's exact pruning, bounds how far the
+//! primitives can move the tool point and what paint can still change:
+//! the derivation is in the `bound` module's docs (in the source,
+//! `src/task/bound.rs`).
 
+use super::bound::Bounds;
 use crate::error::{Error, Field, Result};
 use crate::execute::{Execution, Motions, Scratch, execute, step};
+use crate::robot::kinematics;
 use crate::scene::{Scene, State};
 use crate::search::{Outcome, Problem};
 use crate::series::TimeSeries;
@@ -113,16 +119,19 @@ pub struct SceneProblem<'a> {
     scene: &'a Scene,
     motions: &'a Motions,
     points: &'a ScenePoints,
+    bounds: Bounds,
 }
 
 impl<'a> SceneProblem<'a> {
-    /// The problem of reaching `points` in `scene` with `motions`.
+    /// The problem of reaching `points` in `scene` with `motions`; the
+    /// lower bounds are derived from the library's offsets here.
     #[must_use]
     pub fn new(scene: &'a Scene, motions: &'a Motions, points: &'a ScenePoints) -> Self {
         Self {
             scene,
             motions,
             points,
+            bounds: Bounds::new(scene, motions),
         }
     }
 }
@@ -178,6 +187,55 @@ impl Problem for SceneProblem<'_> {
     /// Forward-kinematics samples per primitive.
     fn samples_per_action(&self) -> u64 {
         self.motions.steps as u64
+    }
+
+    /// From how far the primitives can move the tool point and what paint
+    /// can still change (see the module docs).
+    fn lower_bound(
+        &self,
+        state: &State,
+        target: usize,
+        remaining: usize,
+        scratch: &mut Self::Scratch,
+    ) -> f64 {
+        self.scene.measure(state, &mut scratch.1);
+        self.bounds.lower_bound(
+            state,
+            &scratch.1,
+            &self.points.values[target],
+            None,
+            remaining,
+        )
+    }
+
+    /// As [`lower_bound`](Problem::lower_bound), with the primitive's last
+    /// sample computed by one forward-kinematics evaluation: for position
+    /// features and no more primitives, this is the node's own cost.
+    fn action_lower_bound(
+        &self,
+        state: &State,
+        action: usize,
+        target: usize,
+        remaining: usize,
+        scratch: &mut Self::Scratch,
+    ) -> f64 {
+        let dof = self.scene.chain.dof();
+        let width = self.motions.joints.len();
+        let deltas = self.motions.deltas(action);
+        let last = &deltas[deltas.len() - width..];
+        let mut q = state.q;
+        for (d, &j) in last.iter().zip(&self.motions.joints) {
+            q[j] += d;
+        }
+        let end = kinematics::tool_point(&self.scene.chain, &q[..dof]);
+        self.scene.measure(state, &mut scratch.1);
+        self.bounds.lower_bound(
+            state,
+            &scratch.1,
+            &self.points.values[target],
+            Some((action, end)),
+            remaining,
+        )
     }
 }
 

@@ -54,9 +54,10 @@ fn default_seed_regression_paint_meets_all_16_points_with_15_primitives_at_depth
         out.steps.iter().map(|s| s.cost).collect::<Vec<_>>()
     );
     assert!(out.steps.iter().all(|s| s.cost.unwrap() < 0.1));
-    // The engines agree on the whole search, sequence and costs.
+    // The engines agree on the whole search, sequence and costs (the
+    // nodes differ: the incremental engine prunes).
     let naive = solve(&t, &m, depth, &Naive);
-    assert_eq!(naive, out);
+    assert!(naive.same_choices(&out));
 }
 
 /// A regression test on the default seed, at the task's own settings.
@@ -85,5 +86,5 @@ fn results_do_not_depend_on_the_thread_count() {
     let one = run(1);
     assert_eq!(one, run(2));
     assert_eq!(one, run(3));
-    assert_eq!(one, solve(&t, &m, 3, &Naive));
+    assert!(one.same_choices(&solve(&t, &m, 3, &Naive)));
 }
