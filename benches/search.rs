@@ -1,6 +1,12 @@
-//! SICS on the embedded paint task (its 16 points, 15 primitives, depth
-//! 3), naive and incremental, one thread and two; and the FK throughput of
-//! the incremental engine at depth 3.
+//! SICS on the embedded tasks.
+//!
+//! - paint (its 16 points, 15 primitives, depth 3): naive and incremental,
+//!   one thread and two, pruned and not;
+//! - nodes evaluated with and without pruning, at the tasks' own settings
+//!   (clean: 20 primitives, d = 4; paint: 15 primitives, d = 3) and on the
+//!   full trees (ε so small that nothing is accepted), printed once;
+//! - full trees without pruning at depth 3 (paint) and 4 (clean): the FK
+//!   rate and 2 threads against 1.
 //!
 //! Run with `cargo bench --bench search`.
 
@@ -11,21 +17,21 @@ use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use cgda::execute::Motions;
 use cgda::guide::simulate;
 use cgda::primitives::{library, segment, xi_for_count};
-use cgda::scene::Scene;
 use cgda::search::{self, Options, Silent};
 use cgda::task::{Instance, Task};
 use cgda::task::{ScenePoints, SceneProblem};
 
-fn paint() -> (Instance, Motions) {
-    let paint = Task::load("teo-paint").unwrap().instance().unwrap();
-    let task = &paint.task;
-    let guided = simulate(&paint.scene.chain, &task.guide_options(&paint.scene)).unwrap();
+/// An embedded task and its library at the task's primitive count.
+fn task(name: &str) -> (Instance, Motions) {
+    let t = Task::load(name).unwrap().instance().unwrap();
+    let task = &t.task;
+    let guided = simulate(&t.scene.chain, &task.guide_options(&t.scene)).unwrap();
     let p = task.primitives;
     let segments = segment(&guided, p.tau_s).unwrap();
     let xi = xi_for_count(&segments, p.count).unwrap().xi;
     let lib = library(&segments, xi, "guided").unwrap();
-    let motions = Motions::bind(&paint.scene, &lib, "library").unwrap();
-    (paint, motions)
+    let motions = Motions::bind(&t.scene, &lib, "library").unwrap();
+    (t, motions)
 }
 
 fn pool(threads: usize) -> rayon::ThreadPool {
@@ -35,81 +41,136 @@ fn pool(threads: usize) -> rayon::ThreadPool {
         .unwrap()
 }
 
-/// One search: its outcome and the FK samples it computed.
+/// The task's points without snapping: on the paint wall, targets between
+/// two achievable values, so that nothing is met at a tiny ε.
+fn unsnapped(t: &Instance) -> ScenePoints {
+    cgda::task::points_from_reference(&t.reference, t.scene.columns(), t.task.search.points, None)
+        .unwrap()
+}
+
+/// One search.
 fn solve(
-    scene: &Scene,
+    t: &Instance,
     motions: &Motions,
     points: &ScenePoints,
     engine: &str,
-    depth: usize,
-    epsilon: f64,
-) -> (search::Outcome, u64) {
-    let problem = SceneProblem::new(scene, motions, points);
+    options: &Options,
+) -> search::Outcome {
+    let problem = SceneProblem::new(&t.scene, motions, points);
+    search::search_named(engine, &problem, options, &Silent, &AtomicBool::new(false)).unwrap()
+}
+
+/// Prints the nodes evaluated with and without pruning.
+fn report_nodes(label: &str, t: &Instance, motions: &Motions, points: &ScenePoints, epsilon: f64) {
     let options = Options {
         epsilon,
-        depth,
-        ..Options::default()
+        ..t.task.search_options()
     };
-    let out =
-        search::search_named(engine, &problem, &options, &Silent, &AtomicBool::new(false)).unwrap();
-    let samples = out.work.samples;
-    (out, samples)
+    let plain = Options {
+        prune: false,
+        ..options
+    };
+    let pruned = solve(t, motions, points, "incremental", &options);
+    let unpruned = solve(t, motions, points, "incremental", &plain);
+    assert!(pruned.same_choices(&unpruned), "pruning is exact");
+    eprintln!(
+        "nodes {label} ({} primitives, d = {}, ε = {epsilon}, {} of {} points met): \
+         {} unpruned, {} pruned, {:.1}× fewer; actions applied {} / {}",
+        motions.len(),
+        options.depth,
+        pruned.steps.iter().filter(|s| s.met).count(),
+        pruned.steps.len(),
+        unpruned.work.nodes,
+        pruned.work.nodes,
+        unpruned.work.nodes as f64 / pruned.work.nodes.max(1) as f64,
+        unpruned.work.applied,
+        pruned.work.applied,
+    );
 }
 
 fn bench(c: &mut Criterion) {
-    let (paint, motions) = paint();
-    let (scene, points) = (&paint.scene, &paint.points);
-    let (epsilon, depth) = (paint.task.search.epsilon, paint.task.search.depth);
-    let run = |engine, depth, epsilon| solve(scene, &motions, points, engine, depth, epsilon);
-    let (reference, _) = run("naive", depth, epsilon);
+    let (paint, motions) = task("teo-paint");
+    let (clean, clean_motions) = task("teo-clean");
+    let points = &paint.points;
+    let options = paint.task.search_options();
+    let plain = Options {
+        prune: false,
+        ..options
+    };
+
+    report_nodes(
+        "clean",
+        &clean,
+        &clean_motions,
+        &clean.points,
+        clean.task.search.epsilon,
+    );
+    report_nodes("paint", &paint, &motions, points, paint.task.search.epsilon);
+    report_nodes(
+        "clean full tree",
+        &clean,
+        &clean_motions,
+        &clean.points,
+        1e-9,
+    );
+    report_nodes(
+        "paint full tree",
+        &paint,
+        &motions,
+        &unsnapped(&paint),
+        1e-9,
+    );
+
+    let reference = solve(&paint, &motions, points, "naive", &options);
     assert_eq!(
         reference.steps.iter().filter(|s| s.met).count(),
         points.values.len()
     );
     let mut group = c.benchmark_group(format!(
-        "sics_paint_{}pts_{}prims_d{depth}",
+        "sics_paint_{}pts_{}prims_d{}",
         points.values.len(),
-        motions.len()
+        motions.len(),
+        options.depth
     ));
     group.sample_size(20);
-    for (name, engine, threads) in [
-        ("naive_1t", "naive", 1),
-        ("incremental_1t", "incremental", 1),
-        ("incremental_2t", "incremental", 2),
+    for (name, engine, threads, options) in [
+        ("naive_1t", "naive", 1, &options),
+        ("incremental_unpruned_1t", "incremental", 1, &plain),
+        ("incremental_1t", "incremental", 1, &options),
+        ("incremental_2t", "incremental", 2, &options),
     ] {
         let p = pool(threads);
-        assert_eq!(
-            p.install(|| run(engine, depth, epsilon)).0,
-            reference,
-            "same output"
-        );
-        group.bench_function(name, |b| {
-            b.iter(|| p.install(|| run(engine, depth, epsilon)));
-        });
+        let run = || solve(&paint, &motions, points, engine, options);
+        assert!(p.install(run).same_choices(&reference), "same output");
+        group.bench_function(name, |b| b.iter(|| p.install(run)));
     }
     group.finish();
 
-    // Full trees at depth 3 (unsnapped targets, ε so small that nothing is
-    // accepted): the parallel speed-up and the FK rate.
-    let points = cgda::task::points_from_reference(
-        &paint.reference,
-        scene.columns(),
-        paint.task.search.points,
-        None,
-    )
-    .unwrap();
-    let run = |engine, depth, epsilon| solve(scene, &motions, &points, engine, depth, epsilon);
-    let mut group = c.benchmark_group("sics_paint_full_tree_d3");
-    group.sample_size(10);
-    let (_, samples) = pool(1).install(|| run("incremental", 3, 1e-9));
-    group.throughput(Throughput::Elements(samples));
-    for threads in [1, 2] {
-        let p = pool(threads);
-        group.bench_function(format!("incremental_{threads}t_fk_samples"), |b| {
-            b.iter(|| p.install(|| run("incremental", 3, 1e-9)));
-        });
+    // Full trees without pruning (ε so small that nothing is accepted):
+    // the parallel speed-up and the FK rate.
+    for (label, t, m, points, depth) in [
+        ("paint", &paint, &motions, unsnapped(&paint), 3),
+        ("clean", &clean, &clean_motions, clean.points.clone(), 4),
+    ] {
+        let options = Options {
+            epsilon: 1e-9,
+            depth,
+            prune: false,
+            ..Options::default()
+        };
+        let mut group = c.benchmark_group(format!("sics_{label}_full_tree_d{depth}"));
+        group.sample_size(10);
+        let samples =
+            pool(1).install(|| solve(t, m, &points, "incremental", &options).work.samples);
+        group.throughput(Throughput::Elements(samples));
+        for threads in [1, 2] {
+            let p = pool(threads);
+            group.bench_function(format!("incremental_{threads}t_fk_samples"), |b| {
+                b.iter(|| p.install(|| solve(t, m, &points, "incremental", &options)));
+            });
+        }
+        group.finish();
     }
-    group.finish();
 }
 
 criterion_group!(benches, bench);

@@ -326,6 +326,7 @@ pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
         "threads": threads,
         "max_nodes": args.max_nodes,
         "time_limit_s": args.time_limit,
+        "prune": options.prune,
         // Only a time limit that cut a point short makes the result depend
         // on timing (the machine, its load, the thread count).
         "deterministic": cut_short == 0,

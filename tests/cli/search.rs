@@ -193,6 +193,32 @@ fn search_takes_its_defaults_from_a_task_and_flags_override_them() {
         (&p["epsilon"], &p["depth"], &p["points"], &p["snap"]),
         (&7.0.into(), &1.into(), &4.into(), &false.into())
     );
+    // Pruning (on by default) changes the nodes evaluated, not the choice.
+    let plain = solve(&["--no-prune", "--threads", "2"], "plain.json");
+    let pruned = solve(&["--threads", "2"], "pruned.json");
+    assert_eq!(
+        (
+            &plain["parameters"]["prune"],
+            &pruned["parameters"]["prune"]
+        ),
+        (&false.into(), &true.into())
+    );
+    let choices =
+        |s: &serde_json::Value| -> Vec<(serde_json::Value, serde_json::Value, serde_json::Value)> {
+            s["points"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|p| (p["primitives"].clone(), p["cost"].clone(), p["met"].clone()))
+                .collect()
+        };
+    assert_eq!(choices(&plain), choices(&pruned));
+    assert!(
+        pruned["stats"]["nodes"].as_u64() < plain["stats"]["nodes"].as_u64(),
+        "{} vs {}",
+        pruned["stats"]["nodes"],
+        plain["stats"]["nodes"]
+    );
     // Without a task, the scene, ε and depth are required.
     let o = cgda(
         &[
