@@ -7,8 +7,9 @@
 //! balances subtrees of unequal cost, e.g. where pruning cut one short).
 //! Each subtree is walked depth-first with a fixed-size stack of states,
 //! so a node costs one action; every parallel task has its own scratch.
-//! The first actions go in lexicographic batches of a few per thread; once
-//! a batch holds an accepted node, later batches are not started. The
+//! The first actions go in lexicographic batches, a few per thread at first
+//! and doubling; once a batch holds an accepted node, later batches are not
+//! started. The
 //! walks are combined in lexicographic order and only those up to the
 //! first accepted node count, so the outcome does not depend on the batch
 //! size, the thread count or timing.
@@ -205,11 +206,13 @@ fn level<P: Problem>(ctx: &Context<'_, '_, P>, depth: usize) -> Walk {
     // once a batch holds an accepted node, later batches are not started.
     // Only walks up to the first accepted one count, so the outcome is the
     // same whatever the batch size or thread count.
-    let batch = 2 * rayon::current_num_threads().max(1);
+    // The batches double, so that a full tree waits at few barriers.
+    let mut batch = 2 * rayon::current_num_threads().max(1);
     let mut walks: Vec<Walk> = Vec::with_capacity(n);
     let mut first = 0;
     while first < n {
         let last = (first + batch).min(n);
+        batch *= 2;
         let done: Vec<Walk> = (first..last)
             .into_par_iter()
             .map_init(

@@ -56,7 +56,7 @@
 //! bounding the feasible ones bounds the subtree.
 
 use crate::execute::Motions;
-use crate::robot::{Chain, JointKind, Transform};
+use crate::robot::{Chain, Joint, JointKind, Transform, kinematics};
 use crate::scene::{AnyFeature, FeatureState, Scene, State};
 
 /// Relative inflation of the motion bounds.
@@ -88,6 +88,11 @@ pub(crate) struct Bounds {
     end: f64,
     /// How far any of its samples can be from its start, metres.
     any: f64,
+    /// The chain up to the last joint the library moves.
+    joints: Vec<Joint>,
+    /// The tool point in that joint's frame (before its motion): the
+    /// joints beyond it are fixed.
+    tail: [f64; 3],
 }
 
 fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
@@ -98,9 +103,20 @@ fn norm(a: [f64; 3]) -> f64 {
     dot(a, a).sqrt()
 }
 
+/// Joint `joint`'s motion by `q` and then its origin, applied to `v`.
+fn carry(joint: &Joint, q: f64, v: [f64; 3]) -> [f64; 3] {
+    let a = joint.axis().vector();
+    let moved = if joint.kind() == JointKind::Prismatic {
+        [0, 1, 2].map(|i| v[i] + q * a[i])
+    } else {
+        rotate(a, q, v)
+    };
+    joint.origin().apply(moved)
+}
+
 /// Rotates `p` by `angle` about the unit axis `a` (Rodrigues).
 fn rotate(a: [f64; 3], angle: f64, p: [f64; 3]) -> [f64; 3] {
-    let (s, c) = angle.sin_cos();
+    let (s, c) = kinematics::sin_cos(angle);
     let cross = [
         a[1] * p[2] - a[2] * p[1],
         a[2] * p[0] - a[0] * p[2],
@@ -153,13 +169,7 @@ pub(crate) fn lever_arms(chain: &Chain, initial: &[f64], moving: &[bool]) -> Vec
         let t = norm(origin.translation);
         (exact, length) = match (exact, moving[j], prismatic) {
             (Some(b), false, _) => {
-                let q = initial[j];
-                let moved = if prismatic {
-                    [0, 1, 2].map(|i| b[i] + q * a[i])
-                } else {
-                    rotate(a, q, b)
-                };
-                let v = origin.apply(moved);
+                let v = carry(joint, initial[j], b);
                 (Some(v), norm(v))
             }
             (Some(b), true, false) => (None, farthest_turn(origin, a, b)),
@@ -218,6 +228,12 @@ impl Bounds {
                 .fold(0.0, |a: f64, b| if b > a { b } else { a })
         };
         let (end, any) = (worst(|p| p.0), worst(|p| p.1));
+        let joints = scene.chain.joints();
+        let last = motions.joints.iter().copied().max().unwrap_or(0);
+        let mut tail = scene.chain.tip_offset().apply(scene.chain.tool());
+        for j in (last + 1..dof).rev() {
+            tail = carry(&joints[j], scene.initial[j], tail);
+        }
         let mut column = 0;
         let features = scene
             .features
@@ -254,15 +270,29 @@ impl Bounds {
             primitives,
             end,
             any,
+            joints: joints[..=last].to_vec(),
+            tail,
         }
+    }
+
+    /// The tool point at joint values `q` (the chain's), for the action
+    /// bound: the scalar forward kinematics from the last moving joint,
+    /// with [`kinematics::sin_cos`]. It agrees with the kernel's to
+    /// rounding, which the bound's margin covers.
+    pub(crate) fn tool_point(&self, q: &[f64]) -> [f64; 3] {
+        let mut v = self.tail;
+        for (joint, &value) in self.joints.iter().zip(q).rev() {
+            v = carry(joint, value, v);
+        }
+        v
     }
 
     /// A lower bound on the cost, for target `target`, of every state that
     /// `remaining` more primitives lead to from `state`, whose features are
     /// `measured` (as [`Scene::measure`] gives them); with `action`, first
     /// primitive `id`, whose last sample's tool point is `end` (computed by
-    /// [`kinematics::tool_point`](crate::robot::kinematics::tool_point):
-    /// one sample instead of the primitive's all), and `remaining` more.
+    /// [`Bounds::tool_point`]: one sample instead of the primitive's all),
+    /// and `remaining` more.
     pub(crate) fn lower_bound(
         &self,
         state: &State,
@@ -277,8 +307,8 @@ impl Bounds {
         // now.
         let (point, slack, travel) = match action {
             None => (state.point, m * self.end, (m - 1.0) * self.end + self.any),
-            // The kernel's tool points differ from `tool_point`'s by
-            // rounding (about 1e-15 m): one more margin covers it.
+            // The kernel's tool points differ from `Bounds::tool_point`'s
+            // by rounding (about 1e-15 m): one more margin covers it.
             Some((id, end)) => (
                 end,
                 m * self.end + ABSOLUTE,
@@ -373,6 +403,21 @@ mod tests {
             moving[j] = true;
         }
         moving
+    }
+
+    #[test]
+    fn the_bounds_tool_point_agrees_with_the_kinematics() {
+        let (t, m) = clean();
+        let b = Bounds::new(&t.scene, m);
+        let mut q = t.scene.initial.clone();
+        for (k, &j) in m.joints.iter().enumerate() {
+            q[j] += 0.1 * (k as f64 + 1.0);
+        }
+        let (a, e) = (b.tool_point(&q), tool_point(&t.scene.chain, &q));
+        assert!(
+            norm([0, 1, 2].map(|k| a[k] - e[k])) < 1e-14,
+            "{a:?} vs {e:?}"
+        );
     }
 
     #[test]

@@ -8,7 +8,6 @@
 use super::bound::Bounds;
 use crate::error::{Error, Field, Result};
 use crate::execute::{Execution, Motions, Scratch, execute, step};
-use crate::robot::kinematics;
 use crate::scene::{Scene, State};
 use crate::search::{Outcome, Problem};
 use crate::series::TimeSeries;
@@ -209,8 +208,9 @@ impl Problem for SceneProblem<'_> {
     }
 
     /// As [`lower_bound`](Problem::lower_bound), with the primitive's last
-    /// sample computed by one forward-kinematics evaluation: for position
-    /// features and no more primitives, this is the node's own cost.
+    /// sample computed by one scalar forward-kinematics evaluation: for
+    /// position features and no more primitives, this is the node's own
+    /// cost, less a margin for rounding.
     fn action_lower_bound(
         &self,
         state: &State,
@@ -219,7 +219,6 @@ impl Problem for SceneProblem<'_> {
         remaining: usize,
         scratch: &mut Self::Scratch,
     ) -> f64 {
-        let dof = self.scene.chain.dof();
         let width = self.motions.joints.len();
         let deltas = self.motions.deltas(action);
         let last = &deltas[deltas.len() - width..];
@@ -227,7 +226,7 @@ impl Problem for SceneProblem<'_> {
         for (d, &j) in last.iter().zip(&self.motions.joints) {
             q[j] += d;
         }
-        let end = kinematics::tool_point(&self.scene.chain, &q[..dof]);
+        let end = self.bounds.tool_point(&q);
         self.scene.measure(state, &mut scratch.1);
         self.bounds.lower_bound(
             state,
