@@ -149,6 +149,11 @@ fn subtree<P: Problem>(
     let problem = ctx.point.problem;
     let n = problem.actions();
     let mut out = Walk::default();
+    // Sequential walks are small: check the clock once per subtree too.
+    if ctx.point.expired() {
+        out.timed_out = true;
+        return out;
+    }
     // Heads are shorter than the depth: an infeasible one is not a node of
     // this depth (without pruning, it was found at a shallower one).
     let last = head[head.len() - 1];
