@@ -5,8 +5,8 @@
 //! split recursively, one child per action, into subtrees of at most
 //! [`GRAIN`] nodes, evaluated in parallel with rayon (work stealing
 //! balances subtrees of unequal cost, e.g. where pruning cut one short).
-//! Each subtree is walked depth-first with a fixed-size stack of states,
-//! so a node costs one action; every parallel task has its own scratch.
+//! Each subtree is walked depth-first with a stack of states, so a node
+//! costs one action; every parallel task has its own scratch and stack.
 //! The first actions go in lexicographic batches, a few per thread at first
 //! and doubling; once a batch holds an accepted node, later batches are not
 //! started. The
@@ -34,6 +34,15 @@ use crate::error::Result;
 /// trees, large enough to outweigh the scheduling.
 pub const GRAIN: u64 = 64;
 
+/// One parallel task's own buffers: the problem's scratch and the walk's
+/// stack of states (allocated once per task, not per subtree).
+type Local<P> = (<P as Problem>::Scratch, Vec<<P as Problem>::State>);
+
+/// Fresh buffers for one task.
+fn buffers<P: Problem>(problem: &P) -> Local<P> {
+    (problem.scratch(), Vec::with_capacity(MAX_DEPTH + 1))
+}
+
 /// Stored state after P, depth-first stacks, parallel subtrees.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Incremental;
@@ -55,7 +64,7 @@ fn walk<P: Problem>(
     head: &[usize],
     state: P::State,
     depth: usize,
-    scratch: &mut P::Scratch,
+    (scratch, stack): &mut Local<P>,
 ) -> Walk {
     let point = ctx.point;
     let problem = point.problem;
@@ -65,7 +74,8 @@ fn walk<P: Problem>(
     let mut c = [0usize; MAX_DEPTH];
     c[..base].copy_from_slice(head);
     // stack[j] = state after P + c[..base + j]
-    let mut stack = [state; MAX_DEPTH + 1];
+    stack.clear();
+    stack.push(state);
     let mut level = 0; // free positions filled so far
     let mut iterations = 0u32;
     loop {
@@ -94,7 +104,8 @@ fn walk<P: Problem>(
                     if !ctx.skip(walk.best.as_ref(), |p, target| {
                         p.lower_bound(&s, target, below, scratch)
                     }) {
-                        stack[level + 1] = s;
+                        stack.truncate(level + 1);
+                        stack.push(s);
                         level += 1;
                         continue;
                     }
@@ -144,9 +155,10 @@ fn subtree<P: Problem>(
     head: &[usize],
     parent: &P::State,
     depth: usize,
-    scratch: &mut P::Scratch,
+    local: &mut Local<P>,
 ) -> Walk {
     let problem = ctx.point.problem;
+    let scratch = &mut local.0;
     let n = problem.actions();
     let mut out = Walk::default();
     // Sequential walks are small: check the clock once per subtree too.
@@ -176,7 +188,7 @@ fn subtree<P: Problem>(
         return out;
     }
     let mut walk = if leaves(n, remaining) <= GRAIN {
-        walk(ctx, head, state, depth, scratch)
+        walk(ctx, head, state, depth, local)
     } else {
         let mut child = [0usize; MAX_DEPTH];
         child[..head.len()].copy_from_slice(head);
@@ -185,11 +197,11 @@ fn subtree<P: Problem>(
             (0..n)
                 .into_par_iter()
                 .map_init(
-                    || problem.scratch(),
-                    |scratch, a| {
+                    || buffers(problem),
+                    |local, a| {
                         let mut child = child;
                         child[k - 1] = a;
-                        subtree(ctx, &child[..k], &state, depth, scratch)
+                        subtree(ctx, &child[..k], &state, depth, local)
                     },
                 )
                 .collect(),
@@ -205,7 +217,7 @@ fn level<P: Problem>(ctx: &Context<'_, '_, P>, depth: usize) -> Walk {
     let problem = point.problem;
     let n = problem.actions();
     if depth == 1 || leaves(n, depth) <= GRAIN {
-        return walk(ctx, &[], point.start, depth, &mut problem.scratch());
+        return walk(ctx, &[], point.start, depth, &mut buffers(problem));
     }
     // The first actions go in lexicographic batches of a few per thread:
     // once a batch holds an accepted node, later batches are not started.
@@ -221,8 +233,8 @@ fn level<P: Problem>(ctx: &Context<'_, '_, P>, depth: usize) -> Walk {
         let done: Vec<Walk> = (first..last)
             .into_par_iter()
             .map_init(
-                || problem.scratch(),
-                |scratch, a| subtree(ctx, &[a], &point.start, depth, scratch),
+                || buffers(problem),
+                |local, a| subtree(ctx, &[a], &point.start, depth, local),
             )
             .collect();
         let accepted = done.iter().any(|w| w.accepted.is_some() || w.timed_out);

@@ -104,10 +104,13 @@ fn norm(a: [f64; 3]) -> f64 {
 }
 
 /// Joint `joint`'s motion by `q` and then its origin, applied to `v`.
+/// Written out (no `map` over the axes): it is the action bound's inner
+/// loop.
+#[inline]
 fn carry(joint: &Joint, q: f64, v: [f64; 3]) -> [f64; 3] {
     let a = joint.axis().vector();
     let moved = if joint.kind() == JointKind::Prismatic {
-        [0, 1, 2].map(|i| v[i] + q * a[i])
+        [v[0] + q * a[0], v[1] + q * a[1], v[2] + q * a[2]]
     } else {
         rotate(a, q, v)
     };
@@ -115,6 +118,7 @@ fn carry(joint: &Joint, q: f64, v: [f64; 3]) -> [f64; 3] {
 }
 
 /// Rotates `p` by `angle` about the unit axis `a` (Rodrigues).
+#[inline]
 fn rotate(a: [f64; 3], angle: f64, p: [f64; 3]) -> [f64; 3] {
     let (s, c) = kinematics::sin_cos(angle);
     let cross = [
@@ -123,7 +127,11 @@ fn rotate(a: [f64; 3], angle: f64, p: [f64; 3]) -> [f64; 3] {
         a[0] * p[1] - a[1] * p[0],
     ];
     let k = dot(a, p) * (1.0 - c);
-    [0, 1, 2].map(|i| p[i] * c + cross[i] * s + a[i] * k)
+    [
+        p[0] * c + cross[0] * s + a[0] * k,
+        p[1] * c + cross[1] * s + a[1] * k,
+        p[2] * c + cross[2] * s + a[2] * k,
+    ]
 }
 
 /// `v`'s distance from the line through the origin along unit `a`.
@@ -344,7 +352,7 @@ impl Bounds {
                         let p = state.point;
                         let mut count = cells.len();
                         for (c, centre) in centres.iter().enumerate() {
-                            let d = [0, 1, 2].map(|k| p[k] - centre[k]);
+                            let d = [p[0] - centre[0], p[1] - centre[1], p[2] - centre[2]];
                             if !cells.contains(c) && dot(d, d) < reach * reach {
                                 count += 1;
                             }
