@@ -7,9 +7,8 @@
 //! balances subtrees of unequal cost, e.g. where pruning cut one short).
 //! Each subtree is walked depth-first with a stack of states, so a node
 //! costs one action; every parallel task has its own scratch and stack.
-//! The first actions go in lexicographic batches, a few per thread at first
-//! and doubling; once a batch holds an accepted node, later batches are not
-//! started. The
+//! The first actions go in lexicographic batches of a few per thread; once
+//! a batch holds an accepted node, later batches are not started. The
 //! walks are combined in lexicographic order and only those up to the
 //! first accepted node count, so the outcome does not depend on the batch
 //! size, the thread count or timing.
@@ -223,13 +222,15 @@ fn level<P: Problem>(ctx: &Context<'_, '_, P>, depth: usize) -> Walk {
     // once a batch holds an accepted node, later batches are not started.
     // Only walks up to the first accepted one count, so the outcome is the
     // same whatever the batch size or thread count.
-    // The batches double, so that a full tree waits at few barriers.
-    let mut batch = 2 * rayon::current_num_threads().max(1);
+    // The batches stay small: the subtrees inside one are split finely
+    // enough that a thread waits little at its end, and larger batches
+    // waste more work past an accepted node (doubling them applied 15 %
+    // more actions on clean at its settings, two threads).
+    let batch = 2 * rayon::current_num_threads().max(1);
     let mut walks: Vec<Walk> = Vec::with_capacity(n);
     let mut first = 0;
     while first < n {
         let last = (first + batch).min(n);
-        batch *= 2;
         let done: Vec<Walk> = (first..last)
             .into_par_iter()
             .map_init(
