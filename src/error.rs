@@ -471,6 +471,10 @@ pub enum Field {
     Tip,
     /// A set of joints.
     Joints,
+    /// A joint acceleration limit.
+    Acceleration,
+    /// A joint speed limit.
+    Velocity,
 }
 
 impl Field {
@@ -497,6 +501,8 @@ impl Field {
         Self::Names,
         Self::Tip,
         Self::Joints,
+        Self::Acceleration,
+        Self::Velocity,
     ];
 }
 
@@ -524,6 +530,8 @@ impl std::fmt::Display for Field {
             Self::Names => "column names",
             Self::Tip => "tip link",
             Self::Joints => "joints",
+            Self::Acceleration => "acceleration limit",
+            Self::Velocity => "speed limit",
         })
     }
 }

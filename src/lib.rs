@@ -19,5 +19,6 @@ pub mod search;
 pub mod series;
 pub mod synthetic;
 pub mod task;
+pub mod timing;
 
 pub use error::{Error, Result};

@@ -65,6 +65,8 @@ pub(crate) fn flag(field: Field) -> &'static str {
         Field::Names => "--names",
         Field::Tip => "--tip",
         Field::Joints => "--joints",
+        Field::Acceleration => "--acceleration",
+        Field::Velocity => "--velocity",
         // `Field` is non-exhaustive; a new field needs its flag above (the
         // test below fails until then).
         _ => "an option",

@@ -1,0 +1,621 @@
+//! Stage 5: timing the found path under velocity and acceleration limits,
+//! on the reference's clock.
+//!
+//! The features depend only on the configurations a sequence visits, not
+//! on when. So the search works on the path (the concatenated samples of
+//! its primitives, on the robot's own clock) and this stage re-times that
+//! path: every sample is passed, the features are those the search
+//! measured, and the motion becomes one a position-controlled arm can
+//! follow.
+//!
+//! ## Algorithm
+//! 1. **Path** ([`Path`]): each joint through the samples by a monotone
+//!    cubic Hermite spline (PCHIP) in the sample index `s`: C¹, through
+//!    every sample, never outside two neighbouring samples (so within the
+//!    joint limits wherever the samples are). At a junction between
+//!    primitives the direction changes within a sample; the path turns
+//!    there, and the time scaling slows as far as the acceleration limit
+//!    requires for that turn (the path is followed, not cut).
+//! 2. **Limits.** `|q'(s) ṡ| ≤ v_j` and `|q''(s) ṡ² + q'(s) s̈| ≤ a_j`,
+//!    imposed at the start, middle and end of every step of a grid with
+//!    four steps per sample, as in TOPP-RA: the backward pass computes the controllable
+//!    sets, the largest `ṡ` from which the rest of the path can be
+//!    followed and stopped at its end.
+//! 3. **Aligned to the reference.** Point k's arrival sample (the end of
+//!    its primitives) must be reached at `t_k`, rounded to the output
+//!    clock. Between two arrivals the forward pass accelerates as hard as
+//!    allowed up to a ceiling on `ṡ`, braking as hard as needed when above
+//!    it; the ceiling is found by a safeguarded secant search so that the
+//!    stretch takes exactly the reference's time. A stretch the limits
+//!    cannot cross in time is crossed as fast as they allow, and the point
+//!    is late by the difference; an early robot is slowed, never made to
+//!    wait with a jump. A point that adds no primitive is a rest: the arm
+//!    stops at the previous arrival and waits there.
+//!
+//!    **Feasibility condition** (when every point is on time, within one
+//!    output sample): for each point, the time-optimal traversal of its
+//!    stretch, starting when and as fast as the previous point left it,
+//!    fits within `t_k − t_{k−1}`, and the stretch is long enough to shed
+//!    its entry speed if it must be slower.
+//! 4. **Output** on a fixed clock, rows at exactly `r / rate`: positions,
+//!    velocities `q' ṡ` and accelerations `q'' ṡ² + q' s̈` from the
+//!    spline, in SI units. At an arrival row the position is the arrival
+//!    sample itself, bit for bit.
+//! 5. **Verified.** The written positions are differentiated at the
+//!    output rate; a joint whose finite-difference speed or acceleration
+//!    exceeds its limit (the constraints hold at the grid points, not
+//!    strictly between them) is re-planned with its limit lowered by the
+//!    excess, so the output never exceeds the limits whatever the input.
+//!
+//! Why not Ruckig: it makes time-optimal jerk-limited motions between
+//! states, not along a given path, and the features are only those the
+//! search measured if the path's every configuration is kept. Why not
+//! minimum-jerk blends at the junctions: they cut the corner, and the
+//! painted cells would change.
+//!
+//! ## References
+//! - H. Pham, Q.-C. Pham, "A new approach to time-optimal path
+//!   parameterization based on reachability analysis", *IEEE T-RO*
+//!   34(3), 2018 (TOPP-RA).
+//! - F. N. Fritsch, R. E. Carlson, "Monotone piecewise cubic
+//!   interpolation", *SIAM J. Numer. Anal.* 17(2), 1980.
+
+mod path;
+mod scaling;
+#[cfg(test)]
+mod tests;
+
+pub use path::{Jet, Path};
+pub use scaling::STEPS_PER_SEGMENT;
+
+use scaling::Grid;
+
+use crate::error::{Error, Field, Result};
+use crate::series::TimeSeries;
+
+/// Most rows a timed trajectory may have (a day at 100 Hz is 8.6 M).
+pub const MAX_ROWS: usize = 10_000_000;
+
+/// Most verification rounds before the limits are declared unattainable.
+const MAX_ROUNDS: usize = 8;
+
+/// Velocity and acceleration limits, per joint.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Limits {
+    velocity: Vec<f64>,
+    acceleration: Vec<f64>,
+}
+
+impl Limits {
+    /// Limits from speeds (rad/s or m/s; infinite for none) and
+    /// accelerations (rad/s² or m/s², finite), one per joint.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for lengths that differ, a speed that
+    /// is not positive, or an acceleration that is not positive and
+    /// finite.
+    pub fn new(velocity: Vec<f64>, acceleration: Vec<f64>) -> Result<Self> {
+        if velocity.len() != acceleration.len() || velocity.is_empty() {
+            return Err(Error::InvalidParameter {
+                field: Field::Acceleration,
+                message: format!(
+                    "{} acceleration limits for {} joints; give one per joint",
+                    acceleration.len(),
+                    velocity.len()
+                ),
+            });
+        }
+        if let Some(v) = velocity.iter().find(|v| v.is_nan() || **v <= 0.0) {
+            return Err(Error::InvalidParameter {
+                field: Field::Velocity,
+                message: format!("{v} is not a speed limit; it must be positive"),
+            });
+        }
+        if let Some(a) = acceleration.iter().find(|a| !(a.is_finite() && **a > 0.0)) {
+            return Err(Error::InvalidParameter {
+                field: Field::Acceleration,
+                message: format!(
+                    "{a} is not an acceleration limit; it must be positive and finite"
+                ),
+            });
+        }
+        Ok(Self {
+            velocity,
+            acceleration,
+        })
+    }
+
+    /// Speed limits, per joint.
+    #[must_use]
+    pub fn velocity(&self) -> &[f64] {
+        &self.velocity
+    }
+
+    /// Acceleration limits, per joint.
+    #[must_use]
+    pub fn acceleration(&self) -> &[f64] {
+        &self.acceleration
+    }
+}
+
+/// A path sample that must be reached at a time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Waypoint {
+    /// The sample (path index).
+    pub sample: usize,
+    /// When, seconds from the start.
+    pub time_s: f64,
+}
+
+/// When a waypoint was reached.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Arrival {
+    /// The waypoint's sample.
+    pub sample: usize,
+    /// The time asked for, seconds.
+    pub target_s: f64,
+    /// The time reached, seconds (on the output clock unless the stretch
+    /// was too short to slow down).
+    pub time_s: f64,
+    /// The output row at or nearest that time.
+    pub row: usize,
+}
+
+impl Arrival {
+    /// `time_s − target_s`: positive when late, negative when early.
+    #[must_use]
+    pub fn lateness_s(&self) -> f64 {
+        self.time_s - self.target_s
+    }
+}
+
+/// A timed joint trajectory on a fixed clock.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Timed {
+    rate_hz: f64,
+    dof: usize,
+    positions: Vec<f64>,
+    velocities: Vec<f64>,
+    accelerations: Vec<f64>,
+    progress: Vec<f64>,
+    arrivals: Vec<Arrival>,
+}
+
+impl Timed {
+    /// The path parameter `s` of row `r`: where along the samples it is.
+    #[must_use]
+    pub fn progress(&self, r: usize) -> f64 {
+        self.progress[r]
+    }
+
+    /// Rows per second.
+    #[must_use]
+    pub fn rate_hz(&self) -> f64 {
+        self.rate_hz
+    }
+
+    /// Number of rows (the first at t = 0).
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.positions.len() / self.dof
+    }
+
+    /// Whether there are none (never).
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.positions.is_empty()
+    }
+
+    /// Time of the last row, seconds.
+    #[must_use]
+    pub fn duration_s(&self) -> f64 {
+        (self.len() - 1) as f64 / self.rate_hz
+    }
+
+    /// Positions of row `r`.
+    #[must_use]
+    pub fn position(&self, r: usize) -> &[f64] {
+        &self.positions[r * self.dof..(r + 1) * self.dof]
+    }
+
+    /// Velocities of row `r`, from the spline.
+    #[must_use]
+    pub fn velocity(&self, r: usize) -> &[f64] {
+        &self.velocities[r * self.dof..(r + 1) * self.dof]
+    }
+
+    /// Accelerations of row `r`, from the spline.
+    #[must_use]
+    pub fn acceleration(&self, r: usize) -> &[f64] {
+        &self.accelerations[r * self.dof..(r + 1) * self.dof]
+    }
+
+    /// When each waypoint was reached.
+    #[must_use]
+    pub fn arrivals(&self) -> &[Arrival] {
+        &self.arrivals
+    }
+
+    /// Per joint, the largest speed and acceleration measured by finite
+    /// differences of the positions at the output rate (what a controller
+    /// fed these rows would see).
+    #[must_use]
+    pub fn measured_peaks(&self) -> (Vec<f64>, Vec<f64>) {
+        let (d, n, h) = (self.dof, self.len(), self.rate_hz);
+        let mut speed = vec![0.0_f64; d];
+        let mut accel = vec![0.0_f64; d];
+        for r in 1..n {
+            let (a, b) = (self.position(r - 1), self.position(r));
+            for j in 0..d {
+                speed[j] = speed[j].max(((b[j] - a[j]) * h).abs());
+                if r + 1 < n {
+                    let c = self.position(r + 1)[j];
+                    accel[j] = accel[j].max(((c - 2.0 * b[j] + a[j]) * h * h).abs());
+                }
+            }
+        }
+        (speed, accel)
+    }
+
+    /// The trajectory as a series: `t`, then each joint (rad), each
+    /// `<joint>_vel` (rad/s) and each `<joint>_acc` (rad/s²).
+    ///
+    /// # Errors
+    /// [`Error::LengthMismatch`] when `names` is not one per joint.
+    pub fn to_series(&self, names: &[String]) -> Result<TimeSeries> {
+        if names.len() != self.dof {
+            return Err(Error::LengthMismatch {
+                what: "joint names of a timed trajectory".into(),
+                expected: self.dof,
+                found: names.len(),
+            });
+        }
+        let columns = names
+            .iter()
+            .cloned()
+            .chain(names.iter().map(|n| format!("{n}_vel")))
+            .chain(names.iter().map(|n| format!("{n}_acc")))
+            .collect();
+        let times = (0..self.len()).map(|r| r as f64 / self.rate_hz).collect();
+        let mut values = Vec::with_capacity(self.len() * 3 * self.dof);
+        for r in 0..self.len() {
+            values.extend_from_slice(self.position(r));
+            values.extend_from_slice(self.velocity(r));
+            values.extend_from_slice(self.acceleration(r));
+        }
+        TimeSeries::new("timed trajectory", columns, times, values)
+    }
+}
+
+/// Times `path` under `limits`, reaching each waypoint at its time where
+/// the limits allow, with rows at exactly `r / rate_hz`. The motion starts
+/// and ends at rest; path after the last waypoint is crossed as fast as
+/// the limits allow.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for a rate that is not positive and
+/// finite, waypoints out of order or past the path's end, limits for
+/// another number of joints, or a trajectory longer than [`MAX_ROWS`].
+pub fn retime(path: &Path, limits: &Limits, waypoints: &[Waypoint], rate_hz: f64) -> Result<Timed> {
+    if !(rate_hz.is_finite() && rate_hz > 0.0) {
+        return Err(Error::InvalidParameter {
+            field: Field::Rate,
+            message: format!("{rate_hz} Hz is not a sample rate; it must be positive"),
+        });
+    }
+    if limits.velocity.len() != path.dof() {
+        return Err(Error::InvalidParameter {
+            field: Field::Acceleration,
+            message: format!(
+                "limits for {} joints, but the path has {}",
+                limits.velocity.len(),
+                path.dof()
+            ),
+        });
+    }
+    check_waypoints(path, waypoints)?;
+    let stops = rests(waypoints);
+    let mut planning = limits.clone();
+    for _ in 0..MAX_ROUNDS {
+        let grid = Grid::new(path, &planning.velocity, &planning.acceleration, &stops);
+        let timed = sample(path, &grid, waypoints, rate_hz)?;
+        let (speed, accel) = timed.measured_peaks();
+        let mut within = true;
+        for j in 0..path.dof() {
+            // 1e-9 relative: what rounding in the positions' last digits
+            // gives at these rates, not a tolerance on the limits.
+            let over_v = speed[j] / limits.velocity[j];
+            let over_a = accel[j] / limits.acceleration[j];
+            if over_v > 1.0 + 1e-9 {
+                planning.velocity[j] *= 0.999 / over_v;
+                within = false;
+            }
+            if over_a > 1.0 + 1e-9 {
+                planning.acceleration[j] *= 0.999 / over_a;
+                within = false;
+            }
+        }
+        if within {
+            return Ok(timed);
+        }
+    }
+    Err(Error::InvalidParameter {
+        field: Field::Acceleration,
+        message: format!(
+            "the path cannot be timed within the limits in {MAX_ROUNDS} rounds of verification"
+        ),
+    })
+}
+
+fn check_waypoints(path: &Path, waypoints: &[Waypoint]) -> Result<()> {
+    let last = path.len() - 1;
+    let mut previous = Waypoint {
+        sample: 0,
+        time_s: 0.0,
+    };
+    for (i, w) in waypoints.iter().enumerate() {
+        let problem = if w.sample > last {
+            Some(format!(
+                "sample {} is past the path's last, {last}",
+                w.sample
+            ))
+        } else if w.sample < previous.sample {
+            Some(format!(
+                "sample {} comes before the previous one's",
+                w.sample
+            ))
+        } else if !(w.time_s.is_finite() && w.time_s >= previous.time_s) {
+            Some(format!(
+                "time {} s is not finite and after the previous one's",
+                w.time_s
+            ))
+        } else {
+            None
+        };
+        if let Some(problem) = problem {
+            return Err(Error::InvalidParameter {
+                field: Field::Points,
+                message: format!("waypoint {}: {problem}", i + 1),
+            });
+        }
+        previous = *w;
+    }
+    Ok(())
+}
+
+/// Grid points where the arm must rest: a waypoint at the same sample as
+/// the one before it (or as the start) waits there.
+fn rests(waypoints: &[Waypoint]) -> Vec<usize> {
+    let mut previous = 0;
+    let mut stops = Vec::new();
+    for w in waypoints {
+        if w.sample == previous {
+            stops.push(w.sample * STEPS_PER_SEGMENT);
+        }
+        previous = w.sample;
+    }
+    stops
+}
+
+/// The schedule: when each grid point is entered and left, and `ṡ²` there.
+struct Schedule {
+    xs: Vec<f64>,
+    enter: Vec<f64>,
+    leave: Vec<f64>,
+    arrivals: Vec<Arrival>,
+}
+
+/// Fits each stretch between waypoints to its time.
+fn schedule(grid: &Grid, waypoints: &[Waypoint], rate: f64) -> Result<Schedule> {
+    let steps = grid.steps();
+    let mut xs = vec![0.0; steps + 1];
+    let mut enter = vec![0.0; steps + 1];
+    let mut leave = vec![0.0; steps + 1];
+    let mut arrivals = Vec::with_capacity(waypoints.len());
+    let (mut g, mut clock) = (0, 0.0_f64);
+    let mut buffer = Vec::new();
+    let end = Waypoint {
+        sample: steps / STEPS_PER_SEGMENT,
+        time_s: 0.0,
+    };
+    let last_is_end = waypoints.last().is_some_and(|w| w.sample == end.sample);
+    let all = waypoints
+        .iter()
+        .copied()
+        .chain((!last_is_end).then_some(end));
+    for (i, w) in all.enumerate() {
+        let b = w.sample * STEPS_PER_SEGMENT;
+        let wanted = (w.time_s * rate).round() / rate;
+        let arrive = if b == g {
+            // A rest (the arm is stopped here): wait for the time.
+            let arrive = clock.max(wanted);
+            leave[g] = arrive;
+            arrive
+        } else {
+            let x = xs[g];
+            let fastest = grid.forward(g, b, x, f64::INFINITY, None);
+            let earliest = clock + fastest;
+            let target = if wanted > earliest {
+                wanted
+            } else {
+                (earliest * rate - 1e-9).ceil() / rate
+            };
+            let (ceiling, _) = fit(grid, g, b, x, target - clock);
+            grid.forward(g, b, x, ceiling, Some(&mut buffer));
+            let mut t = clock;
+            for (k, pair) in buffer.windows(2).enumerate() {
+                t += grid.step_time(pair[0], pair[1]);
+                let at = g + k + 1;
+                xs[at] = pair[1];
+                enter[at] = t;
+                leave[at] = t;
+            }
+            if !t.is_finite() {
+                return Err(Error::InvalidParameter {
+                    field: Field::Acceleration,
+                    message: format!(
+                        "the motion stalls before sample {}: no admissible speed",
+                        w.sample
+                    ),
+                });
+            }
+            // Within 1e-12 of the time asked for: land it on the clock.
+            let arrive = if (t - target).abs() <= 1e-9 * target.max(1.0) {
+                target
+            } else {
+                t
+            };
+            enter[b] = arrive;
+            leave[b] = arrive;
+            arrive
+        };
+        if i < waypoints.len() {
+            arrivals.push(Arrival {
+                sample: w.sample,
+                target_s: w.time_s,
+                time_s: arrive,
+                row: (arrive * rate).round() as usize,
+            });
+        }
+        g = b;
+        clock = arrive;
+        if (clock * rate).ceil() > MAX_ROWS as f64 {
+            return Err(too_long(rate));
+        }
+    }
+    Ok(Schedule {
+        xs,
+        enter,
+        leave,
+        arrivals,
+    })
+}
+
+fn too_long(rate: f64) -> Error {
+    Error::InvalidParameter {
+        field: Field::Rate,
+        message: format!(
+            "the timed trajectory would have more than {MAX_ROWS} rows at {rate} Hz; \
+             use a lower rate"
+        ),
+    }
+}
+
+/// The ceiling under which the forward pass over `from..to` from `x` takes
+/// `duration`, and the duration it takes; the fastest if `duration` is
+/// shorter, the slowest tried if it is longer than the limits allow.
+fn fit(grid: &Grid, from: usize, to: usize, x: f64, duration: f64) -> (f64, f64) {
+    let fastest = grid.forward(from, to, x, f64::INFINITY, None);
+    if duration <= fastest * (1.0 + 1e-13) {
+        return (f64::INFINITY, fastest);
+    }
+    let top = grid.k_max(from, to).max(x);
+    // f(y) = ln D(e^y) − ln duration, positive when too slow.
+    let f = |y: f64| {
+        let d = grid.forward(from, to, x, y.exp(), None);
+        (d.ln() - duration.ln(), d)
+    };
+    let (mut y_hi, mut f_hi) = (top.ln(), fastest.ln() - duration.ln());
+    let mut y_lo = y_hi - 60.0;
+    let (mut f_lo, d_lo) = f(y_lo);
+    if f_lo <= 0.0 {
+        return (y_lo.exp(), d_lo);
+    }
+    let mut best = (y_hi.exp(), fastest);
+    // Illinois regula falsi on the bracket [y_lo, y_hi].
+    let mut side = 0;
+    for _ in 0..100 {
+        let mut y = y_hi - f_hi * (y_hi - y_lo) / (f_hi - f_lo);
+        if !(y > y_lo && y < y_hi) {
+            y = 0.5 * (y_lo + y_hi);
+        }
+        let (fy, d) = f(y);
+        best = (y.exp(), d);
+        if fy.abs() <= 1e-13 {
+            break;
+        }
+        if fy > 0.0 {
+            (y_lo, f_lo) = (y, fy);
+            if side == -1 {
+                f_hi *= 0.5;
+            }
+            side = -1;
+        } else {
+            (y_hi, f_hi) = (y, fy);
+            if side == 1 {
+                f_lo *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    best
+}
+
+/// Samples the scheduled path at the output clock.
+fn sample(path: &Path, grid: &Grid, waypoints: &[Waypoint], rate: f64) -> Result<Timed> {
+    let plan = schedule(grid, waypoints, rate)?;
+    let steps = grid.steps();
+    let end = plan.leave[steps];
+    let rows = (end * rate - 1e-9).ceil().max(0.0) as usize + 1;
+    if rows > MAX_ROWS {
+        return Err(too_long(rate));
+    }
+    let dof = path.dof();
+    let mut positions = Vec::with_capacity(rows * dof);
+    let mut velocities = Vec::with_capacity(rows * dof);
+    let mut accelerations = Vec::with_capacity(rows * dof);
+    let mut progress = Vec::with_capacity(rows);
+    let delta = grid.delta();
+    let mut g = 0;
+    for r in 0..rows {
+        let t = r as f64 / rate;
+        while g < steps && t >= plan.enter[g + 1] {
+            g += 1;
+        }
+        // (s, ṡ, s̈) at t.
+        let (s, s_dot, s_ddot) = if g == steps || t <= plan.leave[g] {
+            let resting = plan.leave[g] > plan.enter[g] || g == steps;
+            let x = if resting { 0.0 } else { plan.xs[g] };
+            let u = if resting || g == steps {
+                0.0
+            } else {
+                (plan.xs[g + 1] - plan.xs[g]) / (2.0 * delta)
+            };
+            (g as f64 * delta, x.sqrt(), u)
+        } else {
+            let (x0, x1) = (plan.xs[g], plan.xs[g + 1]);
+            let u = (x1 - x0) / (2.0 * delta);
+            let tau = t - plan.leave[g];
+            let s = (g as f64 * delta + x0.sqrt() * tau + 0.5 * u * tau * tau)
+                .min((g + 1) as f64 * delta);
+            (s, x0.sqrt() + u * tau, u)
+        };
+        progress.push(s);
+        let last = path.len() - 1;
+        let segment = (s.floor() as usize).min(last.saturating_sub(1));
+        let local = s - segment as f64;
+        for j in 0..dof {
+            let jet = if last == 0 {
+                Jet {
+                    q: path.sample(0)[j],
+                    dq: 0.0,
+                    ddq: 0.0,
+                }
+            } else {
+                path.jet(segment, local, j)
+            };
+            positions.push(jet.q);
+            velocities.push(jet.dq * s_dot);
+            accelerations.push(jet.ddq * s_dot * s_dot + jet.dq * s_ddot);
+        }
+    }
+    Ok(Timed {
+        rate_hz: rate,
+        dof,
+        positions,
+        velocities,
+        accelerations,
+        progress,
+        arrivals: plan.arrivals,
+    })
+}
