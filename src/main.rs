@@ -11,6 +11,7 @@ use clap::{Parser, Subcommand};
 use cli::demo::DemoArgs;
 use cli::generalize::{DemosCommand, GeneralizeArgs};
 use cli::primitives::{GuideCommand, PrimitivesArgs};
+use cli::retime::RetimeArgs;
 use cli::robot::RobotCommand;
 use cli::scene::{ExecuteArgs, SceneCommand};
 use cli::search::SearchArgs;
@@ -78,6 +79,10 @@ enum Command {
     /// Find primitive sequences whose effects follow a reference (SICS).
     #[command(long_about = None, allow_negative_numbers = true)]
     Search(Box<SearchArgs>),
+    /// Re-time a solution's path within the joints' speed and acceleration
+    /// limits, on the reference's clock.
+    #[command(long_about = None, allow_negative_numbers = true)]
+    Retime(Box<RetimeArgs>),
 }
 
 /// Exit status of a `search --require-all` with an unmet point.
@@ -116,6 +121,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             }
             Ok(())
         }
+        Command::Retime(args) => cli::retime::run(&args),
         Command::Guide(GuideCommand::Simulate(args)) => cli::primitives::simulate(&args),
         Command::Primitives(args) => cli::primitives::run(&args),
         Command::Generalize(args) => cli::generalize::generalize(&args),

@@ -26,7 +26,7 @@ use cgda::execute::{Execution, Motions};
 use cgda::guide::{Guided, SimulateOptions, simulate};
 use cgda::primitives::{self, Library, Segments};
 use cgda::search::{self, Incremental, Silent};
-use cgda::task::{self, Instance, Task};
+use cgda::task::{self, Instance, PointPath, Task, TimedSolution};
 
 /// The libraries and depths every task is searched with.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -91,10 +91,10 @@ pub(crate) struct RunResult {
     pub nodes: u64,
     /// Wall time, seconds.
     pub seconds: f64,
-    /// The features after each point.
-    pub achieved: Vec<Vec<f64>>,
     /// The executed sequence (none if empty).
     pub execution: Option<Execution>,
+    /// Its path timed on the reference's clock within the joint limits.
+    pub timed: TimedSolution,
 }
 
 /// Everything the demo computed, for the report.
@@ -137,6 +137,23 @@ fn search_run(index: usize, data: &Instance, library: &Library, depth: usize) ->
     )?;
     let seconds = started.elapsed().as_secs_f64();
     let (execution, achieved) = task::replay(&data.scene, &motions, &outcome)?;
+    let points: Vec<PointPath<'_>> = outcome
+        .steps
+        .iter()
+        .zip(&data.points.times)
+        .zip(&achieved)
+        .map(|((step, &time_s), achieved)| PointPath {
+            primitives: &step.actions,
+            time_s,
+            achieved,
+        })
+        .collect();
+    let specs = [
+        (format!("task {}", data.task.name), &data.task.limits),
+        (format!("scene {}", data.scene.name), &data.scene.limits),
+    ];
+    let specs: Vec<(&str, _)> = specs.iter().map(|(n, s)| (n.as_str(), *s)).collect();
+    let timed = task::time_path(&data.scene, library, &points, &specs, None)?;
     let costs: Vec<f64> = outcome
         .steps
         .iter()
@@ -154,8 +171,8 @@ fn search_run(index: usize, data: &Instance, library: &Library, depth: usize) ->
         mean_cost: costs.iter().sum::<f64>() / costs.len() as f64,
         nodes: outcome.steps.iter().map(|s| s.nodes).sum(),
         seconds,
-        achieved,
         execution,
+        timed,
     })
 }
 

@@ -2,7 +2,6 @@
 //! drawing itself is the library's `figures` module.
 
 use cgda::error::Result;
-use cgda::execute::Execution;
 use cgda::figures::{self, Run};
 use cgda::plot::Figure;
 
@@ -17,31 +16,42 @@ pub(crate) fn task(demo: &Demo, index: usize) -> Result<Figure> {
     let data = &demo.tasks[index];
     let tau = data.task.primitives.tau_s;
     let depth = demo.grid.deepest();
-    let chosen: Vec<(&RunResult, &Execution)> = demo
+    let chosen: Vec<&RunResult> = demo
         .runs_of(index)
-        .filter(|r| same_tau(r.tau, tau) && r.depth == depth)
-        .filter_map(|r| r.execution.as_ref().map(|e| (r, e)))
+        .filter(|r| same_tau(r.tau, tau) && r.depth == depth && r.execution.is_some())
         .collect();
     let labels: Vec<String> = chosen
         .iter()
-        .map(|(r, _)| {
+        .map(|r| {
             format!(
                 "{} primitives, d = {}: {}/{} met",
                 r.primitives, r.depth, r.met, r.points
             )
         })
         .collect();
+    let at: Vec<(Vec<Vec<f64>>, Vec<f64>)> = chosen
+        .iter()
+        .map(|r| {
+            let points = &r.timed.points;
+            (
+                points.iter().map(|p| p.remeasured.clone()).collect(),
+                points.iter().map(|p| p.arrival_s).collect(),
+            )
+        })
+        .collect();
     let runs: Vec<Run<'_>> = chosen
         .iter()
         .zip(&labels)
-        .map(|((r, e), label)| Run {
+        .zip(&at)
+        .map(|((r, label), (values, arrivals))| Run {
             label,
-            features: &e.features,
-            at_points: Some(r.achieved.as_slice()),
+            features: &r.timed.features,
+            at_points: Some(values.as_slice()),
+            arrivals: Some(arrivals.as_slice()),
         })
         .collect();
     let title = format!(
-        "SICS on {}: reference and achieved (τ = {tau} s libraries)",
+        "SICS on {}: reference and achieved, timed (τ = {tau} s libraries)",
         data.task.label
     );
     figures::features(
@@ -50,6 +60,23 @@ pub(crate) fn task(demo: &Demo, index: usize) -> Result<Figure> {
         &runs,
         &title,
     )
+}
+
+/// The joint speeds and accelerations of a task's best run, against the
+/// limits; `None` when the task has no run with motion.
+pub(crate) fn timing_of_best(demo: &Demo, index: usize) -> Option<Figure> {
+    let best = demo.best(index)?;
+    best.execution.as_ref()?;
+    let title = format!(
+        "{}: joint speeds and accelerations of the best run ({} primitives, d = {}), timed",
+        demo.tasks[index].task.label, best.primitives, best.depth
+    );
+    Some(figures::timing(
+        &demo.tasks[index].scene.chain,
+        &best.timed.timed,
+        &best.timed.resolved.limits,
+        &title,
+    ))
 }
 
 /// Fig. 8: a task's scene after its best run, with the hand path; `None`

@@ -15,7 +15,7 @@ use super::demo::{Demo, RunResult};
 use super::figures as choose;
 
 /// Columns of `results.csv`.
-pub(crate) const COLUMNS: [&str; 12] = [
+pub(crate) const COLUMNS: [&str; 16] = [
     "task",
     "tau_s",
     "xi_rad",
@@ -28,6 +28,10 @@ pub(crate) const COLUMNS: [&str; 12] = [
     "cost_unit",
     "nodes",
     "seconds",
+    "timed_s",
+    "late_points",
+    "peak_velocity_ratio",
+    "peak_acceleration_ratio",
 ];
 
 /// The unit of a scene's costs: the one its feature columns share (`mm`,
@@ -49,9 +53,10 @@ pub(crate) fn results_csv(demo: &Demo) -> String {
     let mut out = COLUMNS.join(",");
     out.push('\n');
     for r in runs {
+        let t = r.timed.summary(&demo.tasks[r.task].scene);
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             demo.tasks[r.task].task.label,
             r.tau,
             r.xi,
@@ -63,7 +68,11 @@ pub(crate) fn results_csv(demo: &Demo) -> String {
             r.mean_cost,
             cost_unit(&demo.tasks[r.task].scene),
             r.nodes,
-            r.seconds
+            r.seconds,
+            t.duration_s,
+            t.late_points,
+            t.peak_velocity_ratio,
+            t.peak_acceleration_ratio
         );
     }
     out
@@ -73,13 +82,14 @@ pub(crate) fn results_csv(demo: &Demo) -> String {
 pub(crate) fn results_table(demo: &Demo) -> String {
     let runs: &[RunResult] = &demo.runs;
     let mut out = String::from(
-        "| task  | τ (s) | ξ (rad) | primitives | d | met     | max cost   | mean cost  | nodes     | seconds |\n\
-         |-------|-------|---------|------------|---|---------|------------|------------|-----------|---------|\n",
+        "| task  | τ (s) | ξ (rad) | primitives | d | met     | max cost   | mean cost  | nodes     | seconds | timed (s) | late |\n\
+         |-------|-------|---------|------------|---|---------|------------|------------|-----------|---------|-----------|------|\n",
     );
     for r in runs {
+        let t = r.timed.summary(&demo.tasks[r.task].scene);
         let _ = writeln!(
             out,
-            "| {:<5} | {:>5} | {:>7.3} | {:>10} | {} | {:>3}/{:<3} | {:>7.2} {:<2} | {:>7.2} {:<2} | {:>9} | {:>7.3} |",
+            "| {:<5} | {:>5} | {:>7.3} | {:>10} | {} | {:>3}/{:<3} | {:>7.2} {:<2} | {:>7.2} {:<2} | {:>9} | {:>7.3} | {:>9.2} | {:>4} |",
             demo.tasks[r.task].task.label,
             r.tau,
             r.xi,
@@ -92,7 +102,9 @@ pub(crate) fn results_table(demo: &Demo) -> String {
             r.mean_cost,
             cost_unit(&demo.tasks[r.task].scene),
             r.nodes,
-            r.seconds
+            r.seconds,
+            t.duration_s,
+            t.late_points
         );
     }
     out
@@ -151,11 +163,21 @@ fn figures(demo: &Demo) -> Result<Vec<(String, String, Figure)>> {
         out.push((
             format!("{label}.svg"),
             format!(
-                "{}: the reference and the trajectories achieved by several libraries ({what}).",
+                "{}: the reference and the trajectories achieved by several libraries ({what}), on the reference's clock: each run's path timed within the joint limits, its features measured on the timed trajectory; crosses at each point's arrival.",
                 capitalized(label)
             ),
             choose::task(demo, i)?,
         ));
+        if let Some(f) = choose::timing_of_best(demo, i) {
+            out.push((
+                format!("timing_{label}.svg"),
+                format!(
+                    "{}: joint speeds and accelerations of the best run's timed trajectory, with the limits (dotted).",
+                    capitalized(label)
+                ),
+                f,
+            ));
+        }
     }
     let walls: Vec<usize> = (0..demo.tasks.len())
         .filter(|&i| has_wall(&demo.tasks[i].scene))
@@ -383,7 +405,56 @@ fn sections(demo: &Demo) -> Vec<(&'static str, String, Vec<String>)> {
                 .chain(labels.iter().map(|l| format!("wall_{l}.svg")))
                 .collect(),
         ),
+        (
+            "Timing",
+            timing_section(demo),
+            labels.iter().map(|l| format!("timing_{l}.svg")).collect(),
+        ),
     ]
+}
+
+/// What timing did to each task's best run.
+fn timing_section(demo: &Demo) -> String {
+    let mut text = String::from(
+        "Each run's path (the plain concatenation of its primitives, on the robot's own clock) is re-timed on the reference's clock: a monotone cubic through every sample, time-scaled under the joints' speed and acceleration limits so that each point's configuration is reached at its time, or as soon as the limits allow (then it is late). The features are measured again on the timed trajectory.",
+    );
+    for (i, data) in demo.tasks.iter().enumerate() {
+        let Some(best) = demo.best(i) else { continue };
+        let t = best.timed.summary(&data.scene);
+        let sources: std::collections::BTreeSet<&str> =
+            t.acceleration_source.iter().map(String::as_str).collect();
+        let _ = write!(
+            text,
+            " {}: the best run ({} primitives, d = {}, {}/{} met) lasts {:.2} s on its own clock and {:.2} s timed at {} Hz, for a {:.2} s reference; peak speed {:.1} % and acceleration {:.1} % of the limits (acceleration: {}); {} of {} points late{}; the re-measured features {}.",
+            capitalized(&data.task.label),
+            best.primitives,
+            best.depth,
+            best.met,
+            best.points,
+            best.execution
+                .as_ref()
+                .map_or(0.0, |e| e.joints.times()[e.joints.len() - 1]),
+            t.duration_s,
+            t.rate_hz,
+            data.points.times.last().copied().unwrap_or(0.0),
+            100.0 * t.peak_velocity_ratio,
+            100.0 * t.peak_acceleration_ratio,
+            sources.into_iter().collect::<Vec<_>>().join("; "),
+            t.late_points,
+            best.points,
+            if t.late_points > 0 {
+                format!(", the latest by {:.2} s", t.max_lateness_s)
+            } else {
+                String::new()
+            },
+            if t.remeasure_differences == 0 && t.same_order {
+                "agree with the search's at every point".to_owned()
+            } else {
+                format!("differ at {} points", t.remeasure_differences)
+            }
+        );
+    }
+    text
 }
 
 /// Writes every figure, `results.csv`, `report.md` and `report.html` into

@@ -4,6 +4,7 @@
 pub(crate) mod demo;
 pub(crate) mod generalize;
 pub(crate) mod primitives;
+pub(crate) mod retime;
 pub(crate) mod robot;
 pub(crate) mod scene;
 pub(crate) mod search;

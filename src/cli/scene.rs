@@ -12,6 +12,7 @@ use cgda::output::{Batch, write_atomic};
 use cgda::primitives::Library;
 use cgda::scene::Scene;
 
+use super::retime::load_solution;
 use super::{check_outputs, scene_file};
 
 #[derive(Subcommand)]
@@ -36,11 +37,14 @@ pub(crate) struct ShowArgs {
     #[arg(short, long)]
     output: PathBuf,
     /// A primitive library, to draw a sequence's result.
-    #[arg(long, requires = "sequence")]
+    #[arg(long)]
     library: Option<PathBuf>,
     /// Primitive ids to execute, comma-separated.
-    #[arg(long, requires = "library")]
+    #[arg(long, requires = "library", conflicts_with = "solution")]
     sequence: Option<String>,
+    /// A solution (from `cgda search`) whose sequence to execute.
+    #[arg(long, requires = "library")]
+    solution: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -73,8 +77,15 @@ pub(crate) struct ExecuteArgs {
     #[arg(long)]
     library: PathBuf,
     /// Primitive ids, comma-separated, e.g. 3,1,4.
+    #[arg(
+        long,
+        required_unless_present = "solution",
+        conflicts_with = "solution"
+    )]
+    sequence: Option<String>,
+    /// A solution (from `cgda search`): execute its sequence.
     #[arg(long)]
-    sequence: String,
+    solution: Option<PathBuf>,
     /// Feature trajectory: `t` (s) plus the scene's feature columns.
     #[arg(short, long)]
     output: Option<PathBuf>,
@@ -101,21 +112,54 @@ pub(crate) fn bind(scene: &Scene, path: &Path) -> Result<Motions> {
     )?)
 }
 
+/// The sequence of `--sequence` or of `--solution`'s file, and how to
+/// name it in titles.
+fn sequence_of(
+    sequence: Option<&str>,
+    solution: Option<&Path>,
+) -> Result<Option<(Vec<usize>, String)>> {
+    match (sequence, solution) {
+        (Some(text), _) => Ok(Some((
+            execute::parse_sequence(text)?,
+            format!("sequence {text}"),
+        ))),
+        (None, Some(path)) => {
+            let solution = load_solution(path)?;
+            if solution.sequence.is_empty() {
+                anyhow::bail!(
+                    "{}: the solution's sequence is empty: nothing to execute",
+                    path.display()
+                );
+            }
+            Ok(Some((
+                solution.sequence,
+                format!("the solution {}", path.display()),
+            )))
+        }
+        (None, None) => Ok(None),
+    }
+}
+
 pub(crate) fn show(args: &ShowArgs) -> Result<()> {
     check_outputs(
         &[("-o", Some(&args.output))],
         &[
             ("the scene", scene_file(&args.scene)),
             ("--library", args.library.as_deref()),
+            ("--solution", args.solution.as_deref()),
         ],
     )?;
     let scene = Scene::load(&args.scene)?;
-    let svg = match (&args.library, &args.sequence) {
-        (Some(lib), Some(seq)) => {
+    let sequence = sequence_of(args.sequence.as_deref(), args.solution.as_deref())?;
+    let svg = match (&args.library, sequence) {
+        (Some(lib), Some((sequence, what))) => {
             let motions = bind(&scene, lib)?;
-            let run = execute::execute(&scene, &motions, &execute::parse_sequence(seq)?)?;
-            let title = format!("{} after sequence {seq}", scene.name);
+            let run = execute::execute(&scene, &motions, &sequence)?;
+            let title = format!("{} after {what}", scene.name);
             figures::scene(&scene, &run.state, Some(&run.path), &title).to_svg()?
+        }
+        (Some(_), None) => {
+            anyhow::bail!("--library: give --sequence or --solution to draw a result")
         }
         _ => figures::scene(&scene, &scene.initial_state(), None, &scene.name).to_svg()?,
     };
@@ -185,11 +229,13 @@ pub(crate) fn run(args: &ExecuteArgs) -> Result<()> {
         &[
             ("--scene", scene_file(&args.scene)),
             ("--library", Some(&args.library)),
+            ("--solution", args.solution.as_deref()),
         ],
     )?;
     let scene = Scene::load(&args.scene)?;
     let motions = bind(&scene, &args.library)?;
-    let sequence = execute::parse_sequence(&args.sequence)?;
+    let (sequence, _) = sequence_of(args.sequence.as_deref(), args.solution.as_deref())?
+        .context("give --sequence or --solution")?;
     let run = execute::execute(&scene, &motions, &sequence)?;
     // Everything is computed: now write, all or nothing.
     let mut outputs = Batch::new();

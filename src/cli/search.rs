@@ -11,16 +11,17 @@ use clap::Args;
 use clap::builder::{PossibleValue, PossibleValuesParser};
 use indicatif::{ProgressBar, ProgressStyle};
 
-use cgda::execute;
+use cgda::execute::{self, Motions};
 use cgda::figures;
 use cgda::format::VersionedFile;
 use cgda::output::Batch;
 use cgda::scene::Scene;
 use cgda::search::{self, Observer, Step};
 use cgda::series::{self, TimeSeries};
-use cgda::task::{ScenePoints, SceneProblem, Solution, Stats, Task};
+use cgda::task::{ScenePoints, SceneProblem, Solution, Stats, Task, TimedSolution};
 
-use super::scene::bind;
+use super::retime::{TimingArgs, summary_line, time};
+use super::scene::load_library;
 use super::{check_outputs, scene_file, task_file};
 
 /// The most worker threads `--threads` accepts. The search splits a level
@@ -118,15 +119,33 @@ pub(crate) struct SearchArgs {
     /// The solution (JSON).
     #[arg(short, long)]
     output: PathBuf,
-    /// The joint trajectory of the solution (CSV), ready for a robot.
+    /// The timed joint trajectory (CSV), ready for a position-controlled
+    /// arm: the found path on the reference's clock within the joints'
+    /// speed and acceleration limits (see `cgda retime --help`). Columns
+    /// `t` (s, rows at exactly k/rate), each joint (rad), `<joint>_vel`
+    /// (rad/s), `<joint>_acc` (rad/s²).
     #[arg(long)]
     joints: Option<PathBuf>,
-    /// The features the solution achieves (CSV).
+    /// The paper's plain concatenation of primitives (CSV): `t` (s) on the
+    /// robot's own clock at the library's rate, each joint (rad).
+    #[arg(long)]
+    joints_raw: Option<PathBuf>,
+    /// The features measured on the timed trajectory (CSV), on its clock.
     #[arg(long)]
     features: Option<PathBuf>,
-    /// Reference against achieved features (SVG; the paper's Figs. 6–7).
+    /// The features along the plain concatenation (CSV), on its clock.
+    #[arg(long)]
+    features_raw: Option<PathBuf>,
+    /// Reference against achieved features on the reference's clock (SVG;
+    /// the paper's Figs. 6–7).
     #[arg(long)]
     plot: Option<PathBuf>,
+    /// Joint speeds and accelerations of the timed trajectory against their
+    /// limits (SVG).
+    #[arg(long)]
+    plot_timing: Option<PathBuf>,
+    #[command(flatten)]
+    timing: TimingArgs,
 }
 
 /// A progress bar on stderr, hidden when that is not a terminal.
@@ -197,6 +216,7 @@ fn interrupt_flag() -> Arc<AtomicBool> {
 
 /// The search's settings: the flags, then the task's.
 struct Settings {
+    task: Option<Task>,
     scene: String,
     epsilon: f64,
     depth: usize,
@@ -211,6 +231,7 @@ impl Settings {
             |what: &str| anyhow::anyhow!("give --{what} or a --task whose settings have it");
         let search = task.as_ref().map(|t| t.search);
         Ok(Self {
+            task: task.clone(),
             scene: match (&args.scene, &task) {
                 (Some(s), _) => s.clone(),
                 (None, Some(t)) => t.scene.clone(),
@@ -236,8 +257,11 @@ fn check_files(args: &SearchArgs, settings: &Settings) -> Result<()> {
         &[
             ("-o", Some(&args.output)),
             ("--joints", args.joints.as_deref()),
+            ("--joints-raw", args.joints_raw.as_deref()),
             ("--features", args.features.as_deref()),
+            ("--features-raw", args.features_raw.as_deref()),
             ("--plot", args.plot.as_deref()),
+            ("--plot-timing", args.plot_timing.as_deref()),
         ],
         &[
             ("--task", args.task.as_deref().and_then(task_file)),
@@ -261,7 +285,9 @@ pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
     let settings = Settings::of(args)?;
     check_files(args, &settings)?;
     let scene = Scene::load(&settings.scene)?;
-    let motions = bind(&scene, &args.library)?;
+    let library = load_library(&args.library)?;
+    let library_name = args.library.display().to_string();
+    let motions = Motions::bind(&scene, &library, &library_name)?;
     let reference = series::read(&args.reference, &series::ReadOptions::default())?;
     let quanta = scene.quanta();
     let points = cgda::task::points_from_reference(
@@ -327,24 +353,26 @@ pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
     let duration = run
         .as_ref()
         .map_or(0.0, |r| r.joints.times()[r.joints.len() - 1]);
-    let solution = Solution::new(parameters, &points, &outcome, achieved, duration, stats);
-    // Everything is computed: now write, all or nothing.
-    let mut outputs = Batch::new();
-    outputs.file(&args.output, solution.to_json());
-    if let Some(r) = &run {
-        if let Some(path) = &args.joints {
-            outputs.file(path, r.joints.to_csv());
-        }
-        if let Some(path) = &args.features {
-            outputs.file(path, r.features.to_csv());
-        }
-    }
-    if let Some(path) = &args.plot {
-        let figure = result_figure(&scene, &reference, &points, run.as_ref(), &solution)?;
-        outputs.file(path, figure.to_svg()?);
-    }
-    outputs.commit()?;
+    let mut solution = Solution::new(parameters, &points, &outcome, achieved, duration, stats);
+    let timed = time(
+        &scene,
+        &library,
+        &library_name,
+        settings.task.as_ref(),
+        &solution,
+        &args.timing,
+    )?;
+    timed.record(&scene, &mut solution);
+    write_outputs(
+        args,
+        &scene,
+        (&reference, &points),
+        run.as_ref(),
+        &timed,
+        &solution,
+    )?;
     print_summary(&solution);
+    println!("{}", summary_line(&scene, &timed));
     if cut_short > 0 {
         println!(
             "--time-limit cut {cut_short} of {} points short: this result depends on timing (machine, load, --threads)",
@@ -354,27 +382,65 @@ pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
     Ok(args.require_all && solution.met < solution.points.len())
 }
 
+/// Writes every output, all or nothing.
+fn write_outputs(
+    args: &SearchArgs,
+    scene: &Scene,
+    (reference, points): (&TimeSeries, &ScenePoints),
+    run: Option<&execute::Execution>,
+    timed: &TimedSolution,
+    solution: &Solution,
+) -> Result<()> {
+    // Everything is computed: now write, all or nothing.
+    let mut outputs = Batch::new();
+    outputs.file(&args.output, solution.to_json());
+    if let Some(path) = &args.joints {
+        outputs.file(path, timed.joints.to_csv());
+    }
+    if let Some(path) = &args.features {
+        outputs.file(path, timed.features.to_csv());
+    }
+    if let Some(r) = run {
+        if let Some(path) = &args.joints_raw {
+            outputs.file(path, r.joints.to_csv());
+        }
+        if let Some(path) = &args.features_raw {
+            outputs.file(path, r.features.to_csv());
+        }
+    }
+    if let Some(path) = &args.plot {
+        let figure = result_figure(scene, reference, points, timed, solution)?;
+        outputs.file(path, figure.to_svg()?);
+    }
+    if let Some(path) = &args.plot_timing {
+        let title = format!("{}: joint speeds and accelerations", scene.name);
+        let figure = figures::timing(&scene.chain, &timed.timed, &timed.resolved.limits, &title);
+        outputs.file(path, figure.to_svg()?);
+    }
+    outputs.commit()?;
+    Ok(())
+}
+
 fn result_figure(
     scene: &Scene,
     reference: &TimeSeries,
     points: &ScenePoints,
-    run: Option<&execute::Execution>,
+    timed: &TimedSolution,
     solution: &Solution,
 ) -> Result<cgda::plot::Figure> {
-    let achieved: Vec<Vec<f64>> = solution.points.iter().map(|p| p.achieved.clone()).collect();
+    let achieved: Vec<Vec<f64>> = timed.points.iter().map(|p| p.remeasured.clone()).collect();
+    let arrivals: Vec<f64> = timed.points.iter().map(|p| p.arrival_s).collect();
     let label = format!(
-        "achieved ({} of {} met)",
+        "achieved, timed ({} of {} met)",
         solution.met,
         solution.points.len()
     );
-    let runs: Vec<figures::Run<'_>> = run
-        .map(|r| figures::Run {
-            label: &label,
-            features: &r.features,
-            at_points: Some(achieved.as_slice()),
-        })
-        .into_iter()
-        .collect();
+    let runs = [figures::Run {
+        label: &label,
+        features: &timed.features,
+        at_points: Some(achieved.as_slice()),
+        arrivals: Some(arrivals.as_slice()),
+    }];
     let title = format!(
         "SICS on {}: {} primitives",
         scene.name,
@@ -394,6 +460,7 @@ pub(crate) fn features_figure(scene: &Scene, features: &TimeSeries) -> Result<cg
         label: "achieved",
         features,
         at_points: None,
+        arrivals: None,
     }];
     Ok(figures::features(
         scene,

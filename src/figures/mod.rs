@@ -15,6 +15,7 @@
 //! | [`sweep`] | primitives kept against ξ | |
 //! | [`features`] | reference and achieved features of searches | Figs. 6, 7 |
 //! | [`scene`] | the arm, the wall and the hand's path | Fig. 8 |
+//! | [`timing`] | joint speeds and accelerations against their limits | |
 //!
 //! [`Figure`]: crate::plot::Figure
 
@@ -23,9 +24,11 @@ mod guide;
 mod primitives;
 mod scene;
 mod search;
+mod timing;
 
 pub use generalize::generalization;
 pub use guide::guided;
 pub use primitives::{comparison, library, sweep};
 pub use scene::scene;
 pub use search::{Run, features};
+pub use timing::timing;

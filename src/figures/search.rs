@@ -15,6 +15,9 @@ pub struct Run<'a> {
     pub features: &'a TimeSeries,
     /// The features after each point's primitives, if known.
     pub at_points: Option<&'a [Vec<f64>]>,
+    /// When each point was reached on this run's clock [default: the
+    /// points' times].
+    pub arrivals: Option<&'a [f64]>,
 }
 
 /// The paper's Figs. 6 and 7: per feature, the reference and the achieved
@@ -72,8 +75,9 @@ pub fn features(
                 if let (Some(values), Some((_, points))) = (run.at_points, reference) {
                     series.push(Series {
                         label: None,
-                        points: points
-                            .times
+                        points: run
+                            .arrivals
+                            .unwrap_or(&points.times)
                             .iter()
                             .zip(values.iter())
                             .map(|(t, v)| (*t, v[f]))

@@ -32,6 +32,9 @@ pub struct Preset {
     /// workspace a person would explore. Joints not listed use the central
     /// 80 % of their range.
     pub guide_ranges_deg: &'static [(&'static str, f64, f64)],
+    /// Acceleration limit of every joint, deg/s², where the maker gives
+    /// none in the URDF: a stated assumption (see `timing::limits`).
+    pub acceleration_deg_s2: Option<f64>,
 }
 
 /// The right arm of the humanoid TEO, from its public `OpenRAVE` model (see
@@ -62,6 +65,12 @@ pub const TEO: Preset = Preset {
         ("AxialRightWrist", -60.0, 60.0),
         ("FrontalRightWrist", -60.0, 30.0),
     ],
+    // An assumption: TEO's drivers publish no acceleration limit. 100
+    // deg/s² reaches the 30 deg/s speed limit in 0.3 s: a third of the
+    // 300 deg/s² (full speed in 0.1 s) past which it is not credible for
+    // these joints, and above the 67 deg/s² the simulated guide itself
+    // reaches with the embedded tasks' settings.
+    acceleration_deg_s2: Some(100.0),
 };
 
 /// Every embedded robot.

@@ -26,6 +26,8 @@
 //! columns = 4
 //! cell = 0.2
 //! radius = 0.12
+//! [limits]                 # optional: see `timing::limits`
+//! acceleration_deg_s2 = 100.0
 //! [[reach]]                # optional targets for `cgda scene check`
 //! kind = "circle"          # or kind = "point", point = [x, y, z]
 //! center = [0.5, -0.35, 0.35]
@@ -54,6 +56,7 @@ pub use features::{
 
 use crate::error::{Error, Result};
 use crate::robot::{self, Chain, Preset, RobotSource, ik, kinematics};
+use crate::timing::limits::LimitSpec;
 
 /// Scene file format version.
 pub const FORMAT: u32 = 1;
@@ -102,6 +105,8 @@ pub struct Scene {
     column_names: Vec<String>,
     /// Extra reachability targets from `[[reach]]`.
     pub reach: Vec<Target>,
+    /// Declared joint limits (`[limits]`), for timing.
+    pub limits: LimitSpec,
 }
 
 #[derive(Deserialize)]
@@ -115,6 +120,8 @@ struct SceneFile {
     features: Vec<FeatureSpec>,
     #[serde(default)]
     reach: Vec<ReachSpec>,
+    #[serde(default)]
+    limits: LimitSpec,
 }
 
 #[derive(Deserialize)]
@@ -185,6 +192,8 @@ impl Scene {
             )));
         }
         let initial = initial_configuration(&chain, &file, source_name)?;
+        file.limits
+            .check(&chain, &format!("{source_name}: [limits]"))?;
         if file.features.is_empty() {
             return Err(bad("no [[features]]: say what the scene measures".into()));
         }
@@ -214,6 +223,7 @@ impl Scene {
             widths,
             column_names,
             reach,
+            limits: file.limits,
         })
     }
 

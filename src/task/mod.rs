@@ -41,6 +41,9 @@
 //! # speed_fraction = 0.9                    of each joint's speed limit
 //! # [guide.ranges_deg]                      default: the preset's
 //! # shoulder_pan_joint = [-90.0, 90.0]
+//!
+//! [limits]                   # optional: timing limits, over the scene's
+//! acceleration_deg_s2 = 60.0 # (see timing::limits)
 //! ```
 //!
 //! [`Task::instance`] makes a task concrete: it loads the scene,
@@ -61,12 +64,17 @@ use crate::scene::Scene;
 use crate::search;
 use crate::series::TimeSeries;
 use crate::synthetic;
+use crate::timing::limits::LimitSpec;
 
 mod problem;
 mod solution;
+mod timed;
 
 pub use problem::{MAX_POINTS, ScenePoints, SceneProblem, points_from_reference, replay};
-pub use solution::{PointResult, Solution, Stats};
+pub use solution::{PointResult, Solution, Stats, TimingSummary};
+pub use timed::{
+    PointPath, PointTiming, REMEASURE_TOLERANCE, TimedSolution, time_path, time_solution,
+};
 
 /// Task file format version.
 pub const FORMAT: u32 = 1;
@@ -99,6 +107,8 @@ pub struct Task {
     pub demonstrations: Demonstrations,
     /// The simulated guided motion.
     pub guide: GuideSettings,
+    /// Declared joint limits for timing, over the scene's.
+    pub limits: LimitSpec,
 }
 
 /// The search's settings.
@@ -212,6 +222,8 @@ struct TaskFile {
     generalize: GeneralizeSettings,
     demonstrations: Demonstrations,
     guide: GuideSettings,
+    #[serde(default)]
+    limits: LimitSpec,
 }
 
 /// A task made concrete: its scene, demonstrations, their generalization,
@@ -352,15 +364,21 @@ impl Task {
             generalize: file.generalize,
             demonstrations: file.demonstrations,
             guide: file.guide,
+            limits: file.limits,
         })
     }
 
-    /// Loads the task's scene.
+    /// Loads the task's scene, and checks the task's `[limits]` against
+    /// its robot.
     ///
     /// # Errors
-    /// As [`Scene::load`].
+    /// As [`Scene::load`], or [`Error::InvalidValue`] for limits that name
+    /// no joint of the scene's robot or are not positive.
     pub fn load_scene(&self) -> Result<Scene> {
-        Scene::load(&self.scene)
+        let scene = Scene::load(&self.scene)?;
+        self.limits
+            .check(&scene.chain, &format!("{}: [limits]", self.source))?;
+        Ok(scene)
     }
 
     /// Synthesizes the task's demonstrations in `scene`.

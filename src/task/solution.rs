@@ -30,6 +30,19 @@ pub struct PointResult {
     pub nodes: u64,
     /// Whether the time limit stopped this point's search.
     pub time_limited: bool,
+    /// When the point's configuration is reached on the robot's own clock
+    /// (the plain concatenation of primitives), seconds.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub search_time_s: Option<f64>,
+    /// When it is reached on the timed trajectory, seconds.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub arrival_s: Option<f64>,
+    /// `arrival_s − time_s`: positive when late.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lateness_s: Option<f64>,
+    /// The features re-measured on the timed trajectory at the arrival.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub remeasured: Option<Vec<f64>>,
 }
 
 /// Search statistics.
@@ -72,6 +85,40 @@ pub struct Solution {
     pub mean_cost: Option<f64>,
     /// Statistics.
     pub stats: Stats,
+    /// The timed trajectory's summary, when it was made.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub timing: Option<TimingSummary>,
+}
+
+/// What timing the found path gave, as written to `solution.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TimingSummary {
+    /// Output rate, Hz.
+    pub rate_hz: f64,
+    /// Duration of the timed trajectory, seconds.
+    pub duration_s: f64,
+    /// Per chain joint, the speed limit, deg/s (mm/s for prismatic joints;
+    /// `null` for none).
+    pub velocity_limit_deg_s: Vec<Option<f64>>,
+    /// Per chain joint, the acceleration limit, deg/s² (mm/s²).
+    pub acceleration_limit_deg_s2: Vec<f64>,
+    /// Per chain joint, where the acceleration limit came from.
+    pub acceleration_source: Vec<String>,
+    /// Largest speed over its limit, by finite differences of the written
+    /// positions (at most 1).
+    pub peak_velocity_ratio: f64,
+    /// Largest acceleration over its limit, likewise (at most 1).
+    pub peak_acceleration_ratio: f64,
+    /// Points reached more than one output sample after their time.
+    pub late_points: usize,
+    /// The largest lateness, seconds (0 when none is late).
+    pub max_lateness_s: f64,
+    /// Points whose re-measured features differ from the search's (beyond
+    /// 1e-6 in the features' units, or another feature state).
+    pub remeasure_differences: usize,
+    /// Whether the features change in the same order on the timed
+    /// trajectory as on the plain one (paint: the same cells, in order).
+    pub same_order: bool,
 }
 
 impl Solution {
@@ -102,6 +149,10 @@ impl Solution {
                 met: step.met,
                 nodes: step.nodes,
                 time_limited: step.time_limited,
+                search_time_s: None,
+                arrival_s: None,
+                lateness_s: None,
+                remeasured: None,
             })
             .collect();
         let costs: Vec<f64> = results.iter().filter_map(|p| p.cost).collect();
@@ -116,6 +167,7 @@ impl Solution {
             max_cost,
             mean_cost,
             stats,
+            timing: None,
         }
     }
 }
@@ -166,6 +218,18 @@ impl VersionedFile for Solution {
             check_finite(source_name, &field("achieved"), &p.achieved)?;
             if let Some(cost) = p.cost {
                 check_number(source_name, &field("cost"), cost)?;
+            }
+            for (name, value) in [
+                ("search_time_s", p.search_time_s),
+                ("arrival_s", p.arrival_s),
+                ("lateness_s", p.lateness_s),
+            ] {
+                if let Some(v) = value {
+                    check_number(source_name, &field(name), v)?;
+                }
+            }
+            if let Some(values) = &p.remeasured {
+                check_finite(source_name, &field("remeasured"), values)?;
             }
             sequence.extend_from_slice(&p.primitives);
         }

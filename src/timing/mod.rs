@@ -60,6 +60,7 @@
 //! - F. N. Fritsch, R. E. Carlson, "Monotone piecewise cubic
 //!   interpolation", *SIAM J. Numer. Anal.* 17(2), 1980.
 
+pub mod limits;
 mod path;
 mod scaling;
 #[cfg(test)]
@@ -241,19 +242,15 @@ impl Timed {
     /// fed these rows would see).
     #[must_use]
     pub fn measured_peaks(&self) -> (Vec<f64>, Vec<f64>) {
-        let (d, n, h) = (self.dof, self.len(), self.rate_hz);
-        let mut speed = vec![0.0_f64; d];
-        let mut accel = vec![0.0_f64; d];
-        for r in 1..n {
-            let (a, b) = (self.position(r - 1), self.position(r));
-            for j in 0..d {
-                speed[j] = speed[j].max(((b[j] - a[j]) * h).abs());
-                if r + 1 < n {
-                    let c = self.position(r + 1)[j];
-                    accel[j] = accel[j].max(((c - 2.0 * b[j] + a[j]) * h * h).abs());
-                }
-            }
-        }
+        let mut speed = vec![0.0; self.dof];
+        let mut accel = vec![0.0; self.dof];
+        peaks(
+            &self.positions,
+            self.dof,
+            self.rate_hz,
+            &mut speed,
+            &mut accel,
+        );
         (speed, accel)
     }
 
@@ -284,6 +281,31 @@ impl Timed {
             values.extend_from_slice(self.acceleration(r));
         }
         TimeSeries::new("timed trajectory", columns, times, values)
+    }
+}
+
+/// Raises `speed` and `acceleration` (one per joint) to the largest first
+/// and second differences of `positions` (row-major, `dof` per row) at
+/// `rate` rows per second.
+pub fn peaks(
+    positions: &[f64],
+    dof: usize,
+    rate: f64,
+    speed: &mut [f64],
+    acceleration: &mut [f64],
+) {
+    let rows = positions.len() / dof.max(1);
+    let row = |r: usize| &positions[r * dof..(r + 1) * dof];
+    for r in 1..rows {
+        let (a, b) = (row(r - 1), row(r));
+        for j in 0..dof {
+            speed[j] = speed[j].max(((b[j] - a[j]) * rate).abs());
+            if r + 1 < rows {
+                let c = row(r + 1)[j];
+                acceleration[j] =
+                    acceleration[j].max(((c - 2.0 * b[j] + a[j]) * rate * rate).abs());
+            }
+        }
     }
 }
 

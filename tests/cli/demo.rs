@@ -18,6 +18,8 @@ fn quick_demo_writes_the_report_and_meets_both_tasks() {
         "primitives.svg",
         "clean.svg",
         "paint.svg",
+        "timing_clean.svg",
+        "timing_paint.svg",
         "wall.svg",
     ];
     for name in svgs
@@ -41,10 +43,19 @@ fn quick_demo_writes_the_report_and_meets_both_tasks() {
     let mut lines = csv.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "task,tau_s,xi_rad,primitives,depth,points_met,points,max_cost,mean_cost,cost_unit,nodes,seconds"
+        "task,tau_s,xi_rad,primitives,depth,points_met,points,max_cost,mean_cost,cost_unit,nodes,seconds,\
+         timed_s,late_points,peak_velocity_ratio,peak_acceleration_ratio"
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     let all_met = |task: &str| rows.iter().any(|r| r[0] == task && r[5] == r[6]);
     assert!(all_met("clean"), "a clean run meets every point:\n{csv}");
     assert!(all_met("paint"), "a paint run meets every point:\n{csv}");
+    // Every run's timed trajectory keeps to the limits, measured by finite
+    // differences of its rows.
+    for r in &rows {
+        for column in [14, 15] {
+            let ratio: f64 = r[column].parse().unwrap();
+            assert!(ratio > 0.0 && ratio <= 1.0 + 1e-9, "{r:?}");
+        }
+    }
 }

@@ -69,3 +69,4 @@ mod outputs;
 mod robot;
 mod search;
 mod stages;
+mod timing;

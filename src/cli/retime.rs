@@ -1,0 +1,272 @@
+//! `cgda retime`, and the timing flags `search` shares.
+
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use clap::Args;
+
+use cgda::figures;
+use cgda::format::VersionedFile;
+use cgda::output::Batch;
+use cgda::primitives::Library;
+use cgda::scene::Scene;
+use cgda::task::{Solution, Task, TimedSolution, time_solution};
+use cgda::timing::limits::{self, LimitSpec, PerJoint};
+
+use super::scene::load_library;
+use super::{check_outputs, scene_file, task_file};
+
+/// How the found path is timed: the output clock and the limits.
+#[derive(Args, Debug, Clone, Default)]
+pub(crate) struct TimingArgs {
+    /// Rows per second of the timed trajectory [default: the library's
+    /// rate]; rows are at exactly k/rate seconds.
+    #[arg(long, value_name = "HZ")]
+    pub(crate) rate: Option<f64>,
+    /// Acceleration limit of every joint, deg/s² (mm/s² for prismatic
+    /// joints), over the task's, the scene's `[limits]` and the robot
+    /// preset's [default: those, else the largest the guided recording
+    /// reached].
+    #[arg(long, value_name = "DEG_PER_S2")]
+    pub(crate) acceleration: Option<f64>,
+    /// Speed limit of every joint, deg/s (mm/s), when below the URDF's
+    /// `<limit velocity>` (never above it).
+    #[arg(long, value_name = "DEG_PER_S")]
+    pub(crate) velocity: Option<f64>,
+}
+
+impl TimingArgs {
+    /// The flags as a `[limits]` section.
+    fn spec(&self) -> LimitSpec {
+        LimitSpec {
+            velocity_deg_s: self.velocity.map(PerJoint::All),
+            acceleration_deg_s2: self.acceleration.map(PerJoint::All),
+        }
+    }
+}
+
+/// Times `solution`'s path (see [`time_solution`]) under the flags, the
+/// task's and the scene's limits, warning on stderr about library joints
+/// faster than their speed limits.
+pub(crate) fn time(
+    scene: &Scene,
+    library: &Library,
+    library_name: &str,
+    task: Option<&Task>,
+    solution: &Solution,
+    args: &TimingArgs,
+) -> Result<TimedSolution> {
+    for (flag, value) in [
+        ("--acceleration", args.acceleration),
+        ("--velocity", args.velocity),
+    ] {
+        if let Some(v) = value.filter(|v| !(v.is_finite() && *v > 0.0)) {
+            anyhow::bail!(
+                "{flag}: {v} is not a limit; give a positive number of degrees per second"
+            );
+        }
+    }
+    if let Some(t) = task {
+        t.limits
+            .check(&scene.chain, &format!("{}: [limits]", t.source))?;
+    }
+    let flags = args.spec();
+    let task_name = task.map(|t| format!("task {}", t.name));
+    let scene_name = format!("scene {}", scene.name);
+    let mut specs: Vec<(&str, &LimitSpec)> = vec![("the command line", &flags)];
+    if let (Some(t), Some(name)) = (task, &task_name) {
+        specs.push((name, &t.limits));
+    }
+    specs.push((&scene_name, &scene.limits));
+    let (speeds, _) = limits::library_peaks(library);
+    for e in limits::speeding(&scene.chain, library.joints(), &speeds) {
+        eprintln!(
+            "warning: {library_name}: joint {} moves at {:.1} deg/s, above its limit of {:.1} deg/s; \
+             the timed trajectory keeps to the limit",
+            e.joint,
+            e.speed.to_degrees(),
+            e.limit.to_degrees()
+        );
+    }
+    Ok(time_solution(scene, library, solution, &specs, args.rate)?)
+}
+
+/// One line on the timed trajectory, for the commands' summaries.
+pub(crate) fn summary_line(scene: &Scene, timed: &TimedSolution) -> String {
+    let s = timed.summary(scene);
+    let sources: BTreeSet<&str> = s.acceleration_source.iter().map(String::as_str).collect();
+    let remeasure = if s.remeasure_differences == 0 && s.same_order {
+        "features re-measured on it agree at every point".to_owned()
+    } else {
+        format!(
+            "features re-measured on it differ at {} points{}",
+            s.remeasure_differences,
+            if s.same_order {
+                ""
+            } else {
+                ", and change in another order"
+            }
+        )
+    };
+    format!(
+        "timed: {:.2} s at {} Hz; peak speed {:.0} % and acceleration {:.0} % of the limits \
+         (acceleration: {}); {} late points{}; {remeasure}",
+        s.duration_s,
+        s.rate_hz,
+        100.0 * s.peak_velocity_ratio,
+        100.0 * s.peak_acceleration_ratio,
+        sources.into_iter().collect::<Vec<_>>().join("; "),
+        s.late_points,
+        if s.late_points > 0 {
+            format!(" (at most {:.3} s)", s.max_lateness_s)
+        } else {
+            String::new()
+        }
+    )
+}
+
+/// Re-time a solution's path: a joint trajectory on the reference's clock
+/// within the joints' speed and acceleration limits.
+///
+/// The features depend only on the configurations the path visits, so the
+/// path the search found is kept (a monotone cubic through every sample)
+/// and only its timing changes: point k's configuration is reached at the
+/// reference's time t_k where the limits allow, and as soon as they allow
+/// otherwise (its lateness is reported). Speed limits come from the URDF;
+/// acceleration limits from --acceleration, the task's or the scene's
+/// `[limits]`, the robot preset, or the guided recording's own largest.
+///
+/// OUTPUT has `t` (s, rows at exactly k/rate), each joint (rad), each
+/// `<joint>_vel` (rad/s) and each `<joint>_acc` (rad/s²).
+#[derive(Args)]
+pub(crate) struct RetimeArgs {
+    /// The solution (from `cgda search`).
+    #[arg(long)]
+    solution: PathBuf,
+    /// A task whose scene and `[limits]` apply [default: the solution's].
+    #[arg(long)]
+    task: Option<String>,
+    /// `teo-clean`, `teo-paint`, or a scene TOML file [default: the task's,
+    /// or the solution's].
+    #[arg(long)]
+    scene: Option<String>,
+    /// The primitive library the solution was searched with.
+    #[arg(long)]
+    library: PathBuf,
+    #[command(flatten)]
+    timing: TimingArgs,
+    /// The timed joint trajectory (CSV).
+    #[arg(short, long)]
+    output: PathBuf,
+    /// The features measured on it (CSV), on the same clock.
+    #[arg(long)]
+    features: Option<PathBuf>,
+    /// Joint speeds and accelerations against their limits (SVG).
+    #[arg(long)]
+    plot: Option<PathBuf>,
+}
+
+/// Reads a solution file.
+pub(crate) fn load_solution(path: &Path) -> Result<Solution> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    Ok(Solution::from_json(&text, &path.display().to_string())?)
+}
+
+/// The scene of a solution: the flag's, the task's or the one it records.
+fn solution_scene(given: Option<&str>, task: Option<&Task>, solution: &Solution) -> Result<String> {
+    if let Some(s) = given {
+        return Ok(s.to_owned());
+    }
+    if let Some(t) = task {
+        return Ok(t.scene.clone());
+    }
+    solution
+        .parameters
+        .get("scene")
+        .and_then(|s| s.as_str())
+        .map(str::to_owned)
+        .context("the solution does not record its scene; give --scene or --task")
+}
+
+pub(crate) fn run(args: &RetimeArgs) -> Result<()> {
+    let solution = load_solution(&args.solution)?;
+    let task = args.task.as_deref().map(Task::load).transpose()?;
+    let recorded_task = solution
+        .parameters
+        .get("task")
+        .and_then(|t| t.as_str())
+        .filter(|_| args.task.is_none() && args.scene.is_none());
+    let task = match (task, recorded_task) {
+        (Some(t), _) => Some(t),
+        (None, Some(name)) => Some(Task::load(name).with_context(|| {
+            format!("loading the task the solution records, {name} (give --scene to skip it)")
+        })?),
+        (None, None) => None,
+    };
+    let scene_spec = solution_scene(args.scene.as_deref(), task.as_ref(), &solution)?;
+    check_outputs(
+        &[
+            ("-o", Some(&args.output)),
+            ("--features", args.features.as_deref()),
+            ("--plot", args.plot.as_deref()),
+        ],
+        &[
+            ("--solution", Some(&args.solution)),
+            ("--task", args.task.as_deref().and_then(task_file)),
+            ("the scene", scene_file(&scene_spec)),
+            ("--library", Some(&args.library)),
+        ],
+    )?;
+    let scene = match &task {
+        Some(t) if args.scene.is_none() => t.load_scene()?,
+        _ => Scene::load(&scene_spec)?,
+    };
+    let library = load_library(&args.library)?;
+    let name = args.library.display().to_string();
+    let timed = time(
+        &scene,
+        &library,
+        &name,
+        task.as_ref(),
+        &solution,
+        &args.timing,
+    )?;
+    let mut outputs = Batch::new();
+    outputs.file(&args.output, timed.joints.to_csv());
+    if let Some(path) = &args.features {
+        outputs.file(path, timed.features.to_csv());
+    }
+    if let Some(path) = &args.plot {
+        let title = format!("{}: joint speeds and accelerations", scene.name);
+        let figure = figures::timing(&scene.chain, &timed.timed, &timed.resolved.limits, &title);
+        outputs.file(path, figure.to_svg()?);
+    }
+    outputs.commit()?;
+    print_points(&timed);
+    println!("{}", summary_line(&scene, &timed));
+    Ok(())
+}
+
+/// Per point: when the plain path and the timed one reach it.
+pub(crate) fn print_points(timed: &TimedSolution) {
+    println!(
+        "{:>5} {:>13} {:>11} {:>11}  features",
+        "point", "plain t (s)", "arrival (s)", "late (s)"
+    );
+    for (i, p) in timed.points.iter().enumerate() {
+        println!(
+            "{:>5} {:>13.3} {:>11.3} {:>11.3}  {}",
+            i + 1,
+            p.search_time_s,
+            p.arrival_s,
+            p.lateness_s,
+            if p.same_state && p.deviation <= cgda::task::REMEASURE_TOLERANCE {
+                "as searched".to_owned()
+            } else {
+                format!("differ by {:.3e}", p.deviation)
+            }
+        );
+    }
+}
