@@ -77,6 +77,11 @@ use crate::series::TimeSeries;
 /// Most rows a timed trajectory may have (a day at 100 Hz is 8.6 M).
 pub const MAX_ROWS: usize = 10_000_000;
 
+/// The share of the acceleration limits the first plan uses.
+pub const PLANNING_MARGIN: f64 = 0.99;
+/// The share of the speed limits the first plan uses.
+pub const SPEED_PLANNING_MARGIN: f64 = 0.999;
+
 /// Most verification rounds before the limits are declared unattainable.
 const MAX_ROUNDS: usize = 8;
 
@@ -337,7 +342,17 @@ pub fn retime(path: &Path, limits: &Limits, waypoints: &[Waypoint], rate_hz: f64
     }
     check_waypoints(path, waypoints)?;
     let stops = rests(waypoints);
+    // Plan a little below the limits: between constraint points the
+    // acceleration exceeded its limit by at most 1 % and the speed by
+    // 0.002 % (see `scaling::STEPS_PER_SEGMENT`), so verification rarely
+    // re-plans.
     let mut planning = limits.clone();
+    for a in &mut planning.acceleration {
+        *a *= PLANNING_MARGIN;
+    }
+    for v in &mut planning.velocity {
+        *v *= SPEED_PLANNING_MARGIN;
+    }
     for _ in 0..MAX_ROUNDS {
         let grid = Grid::new(path, &planning.velocity, &planning.acceleration, &stops);
         let timed = sample(path, &grid, waypoints, rate_hz)?;
@@ -481,7 +496,8 @@ fn schedule(grid: &Grid, waypoints: &[Waypoint], rate: f64) -> Result<Schedule> 
                     ),
                 });
             }
-            // Within 1e-12 of the time asked for: land it on the clock.
+            // Within 1e-9 of the time asked for (the fit stops at 1e-10):
+            // land it on the clock.
             let arrive = if (t - target).abs() <= 1e-9 * target.max(1.0) {
                 target
             } else {
@@ -531,46 +547,74 @@ fn fit(grid: &Grid, from: usize, to: usize, x: f64, duration: f64) -> (f64, f64)
     if duration <= fastest * (1.0 + 1e-13) {
         return (f64::INFINITY, fastest);
     }
-    let top = grid.k_max(from, to).max(x);
-    // f(y) = ln D(e^y) − ln duration, positive when too slow.
+    let top = grid.peak(from, to, x);
+    // f(y) = ln D(e^y) − ln duration: positive when too slow, negative at
+    // the unbounded peak. Brent's method on the bracket [top − 60, top].
+    let goal = duration.ln();
     let f = |y: f64| {
         let d = grid.forward(from, to, x, y.exp(), None);
-        (d.ln() - duration.ln(), d)
+        (d.ln() - goal, d)
     };
-    let (mut y_hi, mut f_hi) = (top.ln(), fastest.ln() - duration.ln());
-    let mut y_lo = y_hi - 60.0;
-    let (mut f_lo, d_lo) = f(y_lo);
-    if f_lo <= 0.0 {
-        return (y_lo.exp(), d_lo);
-    }
-    let mut best = (y_hi.exp(), fastest);
-    // Illinois regula falsi on the bracket [y_lo, y_hi].
-    let mut side = 0;
-    for _ in 0..100 {
-        let mut y = y_hi - f_hi * (y_hi - y_lo) / (f_hi - f_lo);
-        if !(y > y_lo && y < y_hi) {
-            y = 0.5 * (y_lo + y_hi);
+    let (mut b, mut fb, mut db) = (top.ln(), fastest.ln() - goal, fastest);
+    // Most stretches slow by less than half (a ceiling of e⁻² on ṡ²); the
+    // rest are bracketed down to e⁻⁶⁰.
+    let mut a = b - 2.0;
+    let (mut fa, mut da) = f(a);
+    if fa <= 0.0 {
+        a = b - 60.0;
+        (fa, da) = f(a);
+        if fa <= 0.0 {
+            return (a.exp(), da);
         }
-        let (fy, d) = f(y);
-        best = (y.exp(), d);
-        if fy.abs() <= 1e-13 {
+    }
+    if fa.abs() < fb.abs() {
+        std::mem::swap(&mut a, &mut b);
+        std::mem::swap(&mut fa, &mut fb);
+        db = da;
+    }
+    let (mut c, mut fc) = (a, fa);
+    let mut d = c;
+    let mut bisected = true;
+    for _ in 0..200 {
+        if fb.abs() <= 1e-10 || (b - a).abs() <= 1e-15 * b.abs().max(1.0) {
             break;
         }
-        if fy > 0.0 {
-            (y_lo, f_lo) = (y, fy);
-            if side == -1 {
-                f_hi *= 0.5;
-            }
-            side = -1;
+        let distinct = |p: f64, q: f64| p.total_cmp(&q).is_ne();
+        let mut y = if distinct(fa, fc) && distinct(fb, fc) {
+            // Inverse quadratic interpolation.
+            a * fb * fc / ((fa - fb) * (fa - fc))
+                + b * fa * fc / ((fb - fa) * (fb - fc))
+                + c * fa * fb / ((fc - fa) * (fc - fb))
         } else {
-            (y_hi, f_hi) = (y, fy);
-            if side == 1 {
-                f_lo *= 0.5;
-            }
-            side = 1;
+            b - fb * (b - a) / (fb - fa)
+        };
+        let quarter = (3.0 * a + b) / 4.0;
+        let outside = !((y > quarter.min(b)) && (y < quarter.max(b)));
+        let slow = if bisected {
+            (y - b).abs() >= (b - c).abs() / 2.0
+        } else {
+            (y - b).abs() >= (c - d).abs() / 2.0
+        };
+        bisected = outside || slow || !y.is_finite();
+        if bisected {
+            y = 0.5 * (a + b);
+        }
+        let (fy, dy) = f(y);
+        d = c;
+        (c, fc) = (b, fb);
+        if fa * fy < 0.0 {
+            (b, fb, db) = (y, fy, dy);
+        } else {
+            (a, fa) = (y, fy);
+        }
+        if fa.abs() < fb.abs() {
+            // Keep b the better end; its duration is recomputed lazily.
+            std::mem::swap(&mut a, &mut b);
+            std::mem::swap(&mut fa, &mut fb);
+            db = (fb + goal).exp();
         }
     }
-    best
+    (b.exp(), db)
 }
 
 /// Samples the scheduled path at the output clock.

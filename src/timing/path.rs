@@ -21,6 +21,7 @@ pub struct Path {
     dof: usize,
     samples: Vec<f64>,
     slopes: Vec<f64>,
+    moving: Vec<bool>,
 }
 
 /// A joint's value and its first and second derivatives in `s`.
@@ -74,10 +75,14 @@ impl Path {
                 };
             }
         }
+        let moving = (0..dof)
+            .map(|j| (1..n).any(|i| samples[i * dof + j].to_bits() != samples[j].to_bits()))
+            .collect();
         Ok(Self {
             dof,
             samples,
             slopes,
+            moving,
         })
     }
 
@@ -97,6 +102,13 @@ impl Path {
     #[must_use]
     pub fn is_empty(&self) -> bool {
         self.samples.is_empty()
+    }
+
+    /// Whether joint `j` ever moves (a joint that does not constrains
+    /// nothing).
+    #[must_use]
+    pub fn moves(&self, j: usize) -> bool {
+        self.moving[j]
     }
 
     /// Sample `i`.

@@ -31,18 +31,20 @@ pub const STEPS_PER_SEGMENT: usize = 4;
 /// samples per second.
 const X_MAX: f64 = 1e12;
 
-/// One constraint `α x + β u ≤ γ` of a step.
+/// A bound `u ≤ g − a x` (upper) or `u ≥ g − a x` (lower) of a step: a
+/// constraint `α x + β u ≤ γ` divided by `β`, once, so that the passes
+/// need no division.
 #[derive(Debug, Clone, Copy)]
-struct Row {
-    alpha: f64,
-    beta: f64,
-    gamma: f64,
+struct Line {
+    a: f64,
+    g: f64,
 }
 
-impl Row {
-    /// The bound on `u` at `x` (`β ≠ 0`).
+impl Line {
+    /// The bound on `u` at `x`.
+    #[inline]
     fn u_at(self, x: f64) -> f64 {
-        (self.gamma - self.alpha * x) / self.beta
+        self.g - self.a * x
     }
 }
 
@@ -50,8 +52,11 @@ impl Row {
 #[derive(Debug, Clone)]
 pub struct Grid {
     delta: f64,
-    rows: Vec<Row>,
-    offsets: Vec<usize>,
+    /// Per step, the bounds above `u` (`β > 0`) and below it (`β < 0`).
+    upper: Vec<Line>,
+    upper_at: Vec<usize>,
+    lower: Vec<Line>,
+    lower_at: Vec<usize>,
     /// Bound on `x_g` from the constraints without `u` (velocity at the
     /// step's start, acceleration where the path does not move).
     x_cap: Vec<f64>,
@@ -64,8 +69,8 @@ pub struct Grid {
 struct Window {
     lo: f64,
     hi: f64,
-    lo_row: Row,
-    hi_row: Row,
+    lo_line: Line,
+    hi_line: Line,
 }
 
 impl Grid {
@@ -77,15 +82,21 @@ impl Grid {
         let m = STEPS_PER_SEGMENT;
         let steps = (path.len() - 1) * m;
         let delta = 1.0 / m as f64;
-        let mut rows = Vec::with_capacity(steps * 4 * path.dof());
-        let mut offsets = Vec::with_capacity(steps + 1);
+        let mut upper = Vec::with_capacity(steps * 4 * path.dof());
+        let mut lower = Vec::with_capacity(steps * 4 * path.dof());
+        let mut upper_at = Vec::with_capacity(steps + 1);
+        let mut lower_at = Vec::with_capacity(steps + 1);
         let mut x_cap = vec![X_MAX; steps];
+        let (mut step_upper, mut step_lower) = (Vec::new(), Vec::new());
         for (g, cap) in x_cap.iter_mut().enumerate() {
-            offsets.push(rows.len());
+            upper_at.push(upper.len());
+            lower_at.push(lower.len());
+            step_upper.clear();
+            step_lower.clear();
             let (segment, sub) = (g / m, g % m);
             let (u0, u1) = (sub as f64 / m as f64, (sub + 1) as f64 / m as f64);
             let um = 0.5 * (u0 + u1);
-            for j in 0..path.dof() {
+            for j in (0..path.dof()).filter(|&j| path.moves(j)) {
                 let (start, end) = (path.jet(segment, u0, j), path.jet(segment, u1, j));
                 let mid = path.jet(segment, um, j);
                 let (v, a) = (velocity[j], acceleration[j]);
@@ -95,14 +106,24 @@ impl Grid {
                             *cap = cap.min(gamma / alpha);
                         }
                     } else {
-                        rows.push(Row { alpha, beta, gamma });
+                        let line = Line {
+                            a: alpha / beta,
+                            g: gamma / beta,
+                        };
+                        if beta > 0.0 {
+                            step_upper.push(line);
+                        } else {
+                            step_lower.push(line);
+                        }
                     }
                 };
                 // At fraction f of the step, x(f) = x + 2 f Δ u.
-                let points = [(0.0, start), (0.5, mid), (1.0, end)];
-                for (f, jet) in points {
+                let points = [(0.0, start, true), (0.5, mid, false), (1.0, end, true)];
+                for (f, jet, at_an_end) in points {
                     let reach = 2.0 * f * delta;
-                    if v.is_finite() {
+                    // Speed at the ends only: between them it exceeds its
+                    // limit by far less than the planning margin on speed.
+                    if v.is_finite() && at_an_end {
                         let w = jet.dq * jet.dq;
                         push(w, reach * w, v * v);
                     }
@@ -112,12 +133,18 @@ impl Grid {
                     }
                 }
             }
+            // Only the lines that bound u somewhere in [0, x_cap] matter.
+            envelope(&step_upper, *cap, 1.0, &mut upper);
+            envelope(&step_lower, *cap, -1.0, &mut lower);
         }
-        offsets.push(rows.len());
+        upper_at.push(upper.len());
+        lower_at.push(lower.len());
         let mut grid = Self {
             delta,
-            rows,
-            offsets,
+            upper,
+            upper_at,
+            lower,
+            lower_at,
             x_cap,
             k: vec![0.0; steps + 1],
         };
@@ -131,38 +158,53 @@ impl Grid {
     }
 
     /// The admissible `u` of step `g` from `x`, given that the next point
-    /// must land in `[0, k_next]`.
+    /// must land in `[0, k_next]`, with the lines that bound it.
     fn window(&self, g: usize, x: f64, k_next: f64) -> Window {
         let two_delta = 2.0 * self.delta;
-        let floor = Row {
-            alpha: -1.0,
-            beta: -two_delta,
-            gamma: 0.0,
+        // x + 2Δu ≥ 0 and x + 2Δu ≤ k_next.
+        let floor = Line {
+            a: 1.0 / two_delta,
+            g: 0.0,
         };
-        let ceiling = Row {
-            alpha: 1.0,
-            beta: two_delta,
-            gamma: k_next,
+        let ceiling = Line {
+            a: 1.0 / two_delta,
+            g: k_next / two_delta,
         };
         let mut w = Window {
             lo: floor.u_at(x),
             hi: ceiling.u_at(x),
-            lo_row: floor,
-            hi_row: ceiling,
+            lo_line: floor,
+            hi_line: ceiling,
         };
-        for &row in &self.rows[self.offsets[g]..self.offsets[g + 1]] {
-            let u = row.u_at(x);
-            if row.beta > 0.0 {
-                if u < w.hi {
-                    w.hi = u;
-                    w.hi_row = row;
-                }
-            } else if u > w.lo {
+        for &line in &self.upper[self.upper_at[g]..self.upper_at[g + 1]] {
+            let u = line.u_at(x);
+            if u < w.hi {
+                w.hi = u;
+                w.hi_line = line;
+            }
+        }
+        for &line in &self.lower[self.lower_at[g]..self.lower_at[g + 1]] {
+            let u = line.u_at(x);
+            if u > w.lo {
                 w.lo = u;
-                w.lo_row = row;
+                w.lo_line = line;
             }
         }
         w
+    }
+
+    /// The admissible `u` of step `g` from `x` (the bounds only: the hot
+    /// loop of the forward pass).
+    #[inline]
+    fn bounds(&self, g: usize, x: f64, k_next: f64) -> (f64, f64) {
+        let inv = 0.5 / self.delta;
+        let hi = self.upper[self.upper_at[g]..self.upper_at[g + 1]]
+            .iter()
+            .fold((k_next - x) * inv, |m, l| m.min(l.u_at(x)));
+        let lo = self.lower[self.lower_at[g]..self.lower_at[g + 1]]
+            .iter()
+            .fold(-x * inv, |m, l| m.max(l.u_at(x)));
+        (lo, hi)
     }
 
     /// The largest `x` at grid point `g` from which step `g` can land in
@@ -178,9 +220,10 @@ impl Grid {
             if w.hi - w.lo >= -1e-12 * scale {
                 return x;
             }
-            let (h, l) = (w.hi_row, w.lo_row);
-            let slope = h.alpha / h.beta - l.alpha / l.beta;
-            let root = (h.gamma / h.beta - l.gamma / l.beta) / slope;
+            // hi − lo = (h.g − l.g) − (h.a − l.a) x.
+            let (h, l) = (w.hi_line, w.lo_line);
+            let slope = h.a - l.a;
+            let root = (h.g - l.g) / slope;
             if !(slope > 0.0 && root < x) {
                 break;
             }
@@ -226,10 +269,10 @@ impl Grid {
     /// the next `x`.
     pub fn advance(&self, g: usize, x: f64, c: f64) -> f64 {
         let k_next = self.k[g + 1];
-        let w = self.window(g, x, k_next);
+        let (lo, hi) = self.bounds(g, x, k_next);
         let two_delta = 2.0 * self.delta;
-        let fastest = x + two_delta * w.hi;
-        let slowest = (x + two_delta * w.lo).max(0.0);
+        let fastest = x + two_delta * hi;
+        let slowest = (x + two_delta * lo).max(0.0);
         fastest.min(c).max(slowest).min(k_next).max(0.0)
     }
 
@@ -272,9 +315,68 @@ impl Grid {
         total
     }
 
-    /// The largest `k` over grid points `from..=to`: a ceiling at or above
-    /// it never binds.
-    pub fn k_max(&self, from: usize, to: usize) -> f64 {
-        self.k[from..=to].iter().copied().fold(0.0, f64::max)
+    /// The largest `x` of the unbounded forward pass over `from..to` from
+    /// `x`: a ceiling at or above it never binds, and just below it does.
+    pub fn peak(&self, from: usize, to: usize, x: f64) -> f64 {
+        let (mut x, mut top) = (x, x);
+        for g in from..to {
+            x = self.advance(g, x, f64::INFINITY);
+            top = top.max(x);
+        }
+        top
+    }
+}
+
+/// Appends to `kept` the lines of `lines` that are the tightest bound
+/// somewhere on `[0, x_max]`: the lowest for `side = 1` (upper bounds on
+/// `u`), the highest for `side = −1`. The passes then evaluate a few lines
+/// per step instead of all of them, with the same result.
+fn envelope(lines: &[Line], x_max: f64, side: f64, kept: &mut Vec<Line>) {
+    // In the upper-bound orientation: the minimum of g − a x.
+    let oriented = |l: &Line| (side * l.g, side * l.a);
+    let value = |l: &Line, x: f64| {
+        let (g, a) = oriented(l);
+        g - a * x
+    };
+    let Some(mut current) = (0..lines.len()).min_by(|&i, &j| {
+        let (vi, vj) = (value(&lines[i], 0.0), value(&lines[j], 0.0));
+        vi.total_cmp(&vj)
+            .then(oriented(&lines[j]).1.total_cmp(&oriented(&lines[i]).1))
+    }) else {
+        return;
+    };
+    // Usually one line is the tightest at both ends, hence everywhere.
+    let at_end = value(&lines[current], x_max);
+    if lines.iter().all(|l| value(l, x_max) >= at_end) {
+        kept.push(lines[current]);
+        return;
+    }
+    let mut x = 0.0;
+    for _ in 0..lines.len() {
+        kept.push(lines[current]);
+        let (g0, a0) = oriented(&lines[current]);
+        // The next line to take over: the first crossing to the right, by
+        // a line that falls faster.
+        let mut next: Option<(f64, usize)> = None;
+        for (j, l) in lines.iter().enumerate() {
+            let (g, a) = oriented(l);
+            if a <= a0 {
+                continue;
+            }
+            let cross = ((g - g0) / (a - a0)).max(x);
+            let better = next.is_none_or(|(c, k)| {
+                cross < c || (cross.total_cmp(&c).is_eq() && a > oriented(&lines[k]).1)
+            });
+            if better {
+                next = Some((cross, j));
+            }
+        }
+        match next {
+            Some((cross, j)) if cross < x_max => {
+                x = cross;
+                current = j;
+            }
+            _ => return,
+        }
     }
 }
