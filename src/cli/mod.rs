@@ -4,6 +4,7 @@
 pub(crate) mod demo;
 pub(crate) mod generalize;
 pub(crate) mod primitives;
+pub(crate) mod retime;
 pub(crate) mod robot;
 pub(crate) mod scene;
 pub(crate) mod search;
@@ -66,6 +67,8 @@ pub(crate) fn flag(field: Field) -> &'static str {
         Field::Names => "--names",
         Field::Tip => "--tip",
         Field::Joints => "--joints",
+        Field::Acceleration => "--acceleration",
+        Field::Velocity => "--velocity",
         // `Field` is non-exhaustive; a new field needs its flag above (the
         // test below fails until then).
         _ => "an option",

@@ -71,3 +71,4 @@ mod outputs;
 mod robot;
 mod search;
 mod stages;
+mod timing;
