@@ -63,6 +63,17 @@ const SEARCH: &[&str] = &[
     "sol.json",
 ];
 
+/// Re-timing the solution the test's setup writes.
+const RETIME: &[&str] = &[
+    "retime",
+    "--solution",
+    "base.json",
+    "--library",
+    "lib.json",
+    "-o",
+    "r.csv",
+];
+
 /// Every numeric flag of every command (`demo` and `scene check` have
 /// none); `every_numeric_flag_is_covered` checks the list against clap.
 fn cases() -> Vec<Case> {
@@ -92,6 +103,12 @@ fn cases() -> Vec<Case> {
         case(SEARCH, "--threads"),
         case(SEARCH, "--time-limit"),
         case(&SEARCH[..8], "--max-nodes"),
+        case(SEARCH, "--rate"),
+        case(SEARCH, "--acceleration"),
+        case(SEARCH, "--velocity"),
+        case(RETIME, "--rate"),
+        case(RETIME, "--acceleration"),
+        case(RETIME, "--velocity"),
         case(
             &["execute", "--scene", "teo-paint", "--library", "lib.json"],
             "--sequence",
@@ -206,6 +223,12 @@ fn every_numeric_flag_exits_0_or_2_quickly_for_any_value() {
         "t,FrontalRightShoulder,FrontalRightElbow\n0,0.1,-0.5\n1,0.2,-0.6\n",
     )
     .unwrap();
+    let setup: Vec<String> = SEARCH[..8]
+        .iter()
+        .map(|a| (*a).to_owned())
+        .chain(["-o".to_owned(), "base.json".to_owned()])
+        .collect();
+    assert_eq!(run(&setup, dir.path()).0, Some(0), "the setup's search");
     let mut rng = Rng(13);
     let mut failures = Vec::new();
     let (mut runs, mut refused, mut slowest) = (0, 0, (Duration::ZERO, String::new()));
@@ -297,6 +320,9 @@ fn every_numeric_flag_is_covered() {
         "<SEQUENCE>",
         "<REPETITIONS>",
         "<NOISE_MM>",
+        "<HZ>",
+        "<DEG_PER_S2>",
+        "<DEG_PER_S>",
     ];
     let commands = [
         "generalize",
@@ -305,6 +331,7 @@ fn every_numeric_flag_is_covered() {
         "robot info",
         "robot fk",
         "search",
+        "retime",
         "execute",
         "scene show",
         "scene check",
