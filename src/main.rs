@@ -77,11 +77,44 @@ enum Command {
     #[command(long_about = None)]
     Execute(ExecuteArgs),
     /// Find primitive sequences whose effects follow a reference (SICS).
-    #[command(long_about = None, allow_negative_numbers = true)]
+    ///
+    /// The reference (from `cgda generalize`, or any CSV with `t` and the
+    /// scene's feature columns) is cut into K points X_k at t_k = T·k/K. For
+    /// each point in turn, every sequence of 1..d primitives is tried in
+    /// lexicographic order, appended to the sequence chosen so far; the first
+    /// whose features come within ε of X_k (Euclidean, in the features' units)
+    /// is kept. If none does, the closest one is kept and the point is unmet.
+    ///
+    /// The result is a function of the inputs and flags alone, whatever
+    /// --threads or the machine, with one exception: --time-limit, the one
+    /// option whose results depend on timing. A point it cuts short keeps the
+    /// best sequence found by then, which depends on the machine's speed, its
+    /// load and the thread count; such points have `"time_limited": true` and
+    /// the solution's parameters `"deterministic": false`.
+    ///
+    /// --joints writes the found path timed on the reference's clock within
+    /// the joints' speed and acceleration limits (see `cgda retime --help`);
+    /// --joints-raw the paper's plain concatenation of primitives.
+    ///
+    /// Exit status 0 even with unmet points (1 with --require-all); 2 for bad
+    /// input; 130 when interrupted (Ctrl-C), writing nothing.
+    #[command(allow_negative_numbers = true)]
     Search(Box<SearchArgs>),
     /// Re-time a solution's path within the joints' speed and acceleration
     /// limits, on the reference's clock.
-    #[command(long_about = None, allow_negative_numbers = true)]
+    ///
+    /// The features depend only on the configurations the path visits, so
+    /// the path the search found is kept (a monotone cubic through every
+    /// sample) and only its timing changes: point k's configuration is
+    /// reached at the reference's time t_k where the limits allow, and as
+    /// soon as they allow otherwise (its lateness is reported). Speed limits
+    /// come from the URDF; acceleration limits from --acceleration, the
+    /// task's or the scene's `[limits]`, the robot preset, or the guided
+    /// recording's own largest.
+    ///
+    /// OUTPUT has `t` (s, rows at exactly k/rate), each joint (rad), each
+    /// `<joint>_vel` (rad/s) and each `<joint>_acc` (rad/s²).
+    #[command(allow_negative_numbers = true)]
     Retime(Box<RetimeArgs>),
 }
 

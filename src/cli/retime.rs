@@ -126,19 +126,7 @@ pub(crate) fn summary_line(scene: &Scene, timed: &TimedSolution) -> String {
     )
 }
 
-/// Re-time a solution's path: a joint trajectory on the reference's clock
-/// within the joints' speed and acceleration limits.
-///
-/// The features depend only on the configurations the path visits, so the
-/// path the search found is kept (a monotone cubic through every sample)
-/// and only its timing changes: point k's configuration is reached at the
-/// reference's time t_k where the limits allow, and as soon as they allow
-/// otherwise (its lateness is reported). Speed limits come from the URDF;
-/// acceleration limits from --acceleration, the task's or the scene's
-/// `[limits]`, the robot preset, or the guided recording's own largest.
-///
-/// OUTPUT has `t` (s, rows at exactly k/rate), each joint (rad), each
-/// `<joint>_vel` (rad/s) and each `<joint>_acc` (rad/s²).
+/// `cgda retime`'s arguments (the help text is on the subcommand).
 #[derive(Args)]
 pub(crate) struct RetimeArgs {
     /// The solution (from `cgda search`).

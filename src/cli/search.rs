@@ -39,24 +39,7 @@ fn engines() -> PossibleValuesParser {
     )
 }
 
-/// Find primitive sequences whose effects follow a reference (SICS).
-///
-/// The reference (from `cgda generalize`, or any CSV with `t` and the
-/// scene's feature columns) is cut into K points X_k at t_k = T·k/K. For
-/// each point in turn, every sequence of 1..d primitives is tried in
-/// lexicographic order, appended to the sequence chosen so far; the first
-/// whose features come within ε of X_k (Euclidean, in the features' units)
-/// is kept. If none does, the closest one is kept and the point is unmet.
-///
-/// The result is a function of the inputs and flags alone, whatever
-/// --threads or the machine, with one exception: --time-limit, the one
-/// option whose results depend on timing. A point it cuts short keeps the
-/// best sequence found by then, which depends on the machine's speed, its
-/// load and the thread count; such points have `"time_limited": true` and
-/// the solution's parameters `"deterministic": false`.
-///
-/// Exit status 0 even with unmet points (1 with --require-all); 2 for bad
-/// input; 130 when interrupted (Ctrl-C), writing nothing.
+/// `cgda search`'s arguments (the help text is on the subcommand).
 // Command-line switches are booleans by nature.
 #[allow(clippy::struct_excessive_bools)]
 #[derive(Args)]
