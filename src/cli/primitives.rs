@@ -170,6 +170,19 @@ pub(crate) fn run(args: &PrimitivesArgs) -> Result<()> {
     for w in &warnings {
         eprintln!("warning: {w}");
     }
+    let dof = guided.joints.len();
+    let (mut speed, mut accel) = (vec![0.0; dof], vec![0.0; dof]);
+    cgda::timing::peaks(&guided.samples, dof, guided.rate, &mut speed, &mut accel);
+    for e in cgda::timing::limits::speeding(&chain, &guided.joints, &speed) {
+        eprintln!(
+            "warning: {}: joint {} moves at {:.1} deg/s, above its limit of {:.1} deg/s; \
+             `search` keeps its timed trajectory to the limit",
+            args.guided.display(),
+            e.joint,
+            e.speed.to_degrees(),
+            e.limit.to_degrees()
+        );
+    }
     let segments = primitives::segment(&guided, args.tau)?;
     if args.sweep {
         return sweep(args, &segments);

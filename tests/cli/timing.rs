@@ -397,3 +397,55 @@ fn bad_timing_inputs_exit_2_without_output() {
         stdout(&o)
     );
 }
+
+#[test]
+fn a_guided_recording_faster_than_the_limits_is_warned_about() {
+    let dir = pipeline_dir();
+    let d = dir.path();
+    // The guided recording four times faster: up to 108 deg/s.
+    let text = std::fs::read_to_string(d.join("guided.csv")).unwrap();
+    let mut lines = text.lines();
+    let mut fast = format!("{}\n", lines.next().unwrap());
+    for line in lines {
+        let (t, rest) = line.split_once(',').unwrap();
+        let t: f64 = t.parse().unwrap();
+        let _ = writeln!(fast, "{},{rest}", t / 4.0);
+    }
+    std::fs::write(d.join("fast.csv"), fast).unwrap();
+    let o = cgda(
+        &[
+            "primitives",
+            "fast.csv",
+            "--tau",
+            "0.125",
+            "--count",
+            "10",
+            "-o",
+            "fast.json",
+        ],
+        d,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("warning: fast.csv: joint")
+            && stderr(&o).contains("above its limit of 30.0 deg/s"),
+        "{}",
+        stderr(&o)
+    );
+    let o = cgda(
+        &[
+            "primitives",
+            "guided.csv",
+            "--count",
+            "10",
+            "-o",
+            "slow.json",
+        ],
+        d,
+    );
+    assert!(
+        o.status.success() && !stderr(&o).contains("warning"),
+        "{}",
+        stderr(&o)
+    );
+}
