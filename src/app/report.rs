@@ -15,7 +15,7 @@ use super::demo::{Demo, RunResult};
 use super::figures as choose;
 
 /// Columns of `results.csv`.
-pub(crate) const COLUMNS: [&str; 16] = [
+pub(crate) const COLUMNS: [&str; 17] = [
     "task",
     "tau_s",
     "xi_rad",
@@ -32,6 +32,7 @@ pub(crate) const COLUMNS: [&str; 16] = [
     "late_points",
     "peak_velocity_ratio",
     "peak_acceleration_ratio",
+    "remeasure_differences",
 ];
 
 /// The unit of a scene's costs: the one its feature columns share (`mm`,
@@ -56,7 +57,7 @@ pub(crate) fn results_csv(demo: &Demo) -> String {
         let t = r.timed.summary(&demo.tasks[r.task].scene);
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             demo.tasks[r.task].task.label,
             r.tau,
             r.xi,
@@ -72,7 +73,8 @@ pub(crate) fn results_csv(demo: &Demo) -> String {
             t.duration_s,
             t.late_points,
             t.peak_velocity_ratio,
-            t.peak_acceleration_ratio
+            t.peak_acceleration_ratio,
+            t.remeasure_differences
         );
     }
     out
