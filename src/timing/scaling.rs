@@ -100,36 +100,44 @@ impl Grid {
                 let (start, end) = (path.jet(segment, u0, j), path.jet(segment, u1, j));
                 let mid = path.jet(segment, um, j);
                 let (v, a) = (velocity[j], acceleration[j]);
-                let mut push = |alpha: f64, beta: f64, gamma: f64| {
-                    if beta == 0.0 {
-                        if alpha > 0.0 {
-                            *cap = cap.min(gamma / alpha);
-                        }
-                    } else {
-                        let line = Line {
-                            a: alpha / beta,
-                            g: gamma / beta,
-                        };
-                        if beta > 0.0 {
-                            step_upper.push(line);
-                        } else {
-                            step_lower.push(line);
-                        }
-                    }
-                };
                 // At fraction f of the step, x(f) = x + 2 f Δ u.
                 let points = [(0.0, start, true), (0.5, mid, false), (1.0, end, true)];
                 for (f, jet, at_an_end) in points {
                     let reach = 2.0 * f * delta;
                     // Speed at the ends only: between them it exceeds its
                     // limit by far less than the planning margin on speed.
-                    if v.is_finite() && at_an_end {
-                        let w = jet.dq * jet.dq;
-                        push(w, reach * w, v * v);
+                    // w (x + 2fΔu) ≤ v²: at f = 0 a bound on x alone.
+                    let w = jet.dq * jet.dq;
+                    if v.is_finite() && at_an_end && w > 0.0 {
+                        if reach == 0.0 {
+                            *cap = cap.min(v * v / w);
+                        } else {
+                            let inv = 1.0 / reach;
+                            step_upper.push(Line {
+                                a: inv,
+                                g: v * v / w * inv,
+                            });
+                        }
                     }
+                    // |α x + β u| ≤ a: one division for the pair.
                     let (alpha, beta) = (jet.ddq, reach * jet.ddq + jet.dq);
-                    for sign in [1.0, -1.0] {
-                        push(sign * alpha, sign * beta, a);
+                    if beta == 0.0 {
+                        if alpha != 0.0 {
+                            *cap = cap.min(a / alpha.abs());
+                        }
+                    } else {
+                        let inv = 1.0 / beta;
+                        // Either sign of β: a/|β| − (α/β) x above u, and
+                        // −a/|β| − (α/β) x below it.
+                        let (slope, reach_u) = (alpha * inv, a * inv.abs());
+                        step_upper.push(Line {
+                            a: slope,
+                            g: reach_u,
+                        });
+                        step_lower.push(Line {
+                            a: slope,
+                            g: -reach_u,
+                        });
                     }
                 }
             }
