@@ -7,14 +7,13 @@ use anyhow::{Context, Result};
 use clap::Args;
 
 use cgda::figures;
-use cgda::format::VersionedFile;
 use cgda::output::Batch;
 use cgda::primitives::Library;
 use cgda::scene::Scene;
 use cgda::task::{Solution, Task, TimedSolution, time_solution};
 use cgda::timing::limits::{self, LimitSpec, PerJoint};
 
-use super::scene::load_library;
+use super::scene::{load_json, load_library};
 use super::{check_outputs, scene_file, task_file};
 
 /// How the found path is timed: the output clock and the limits.
@@ -157,9 +156,7 @@ pub(crate) struct RetimeArgs {
 
 /// Reads a solution file.
 pub(crate) fn load_solution(path: &Path) -> Result<Solution> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-    Ok(Solution::from_json(&text, &path.display().to_string())?)
+    load_json(path)
 }
 
 /// The scene of a solution: the flag's, the task's or the one it records.

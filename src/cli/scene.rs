@@ -98,10 +98,15 @@ pub(crate) struct ExecuteArgs {
     plot: Option<PathBuf>,
 }
 
-pub(crate) fn load_library(path: &Path) -> Result<Library> {
+/// Reads a versioned JSON file (a library, a solution).
+pub(crate) fn load_json<T: VersionedFile>(path: &Path) -> Result<T> {
     let text =
         std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-    Ok(Library::from_json(&text, &path.display().to_string())?)
+    Ok(T::from_json(&text, &path.display().to_string())?)
+}
+
+pub(crate) fn load_library(path: &Path) -> Result<Library> {
+    load_json(path)
 }
 
 pub(crate) fn bind(scene: &Scene, path: &Path) -> Result<Motions> {

@@ -68,36 +68,43 @@ fn check_timed_csv(path: &Path, plain: &[Vec<f64>], rate: f64, speed: f64, accel
     );
 }
 
+/// The pipeline's directory after a paint search writing `sol.json` and
+/// the outputs `extra` names.
+fn searched(extra: &[&str]) -> tempfile::TempDir {
+    let dir = pipeline_dir();
+    let mut args = vec![
+        "search",
+        "--task",
+        "teo-paint",
+        "--library",
+        "lib.json",
+        "--reference",
+        "paint.csv",
+        "-o",
+        "sol.json",
+    ];
+    args.extend_from_slice(extra);
+    let o = cgda(&args, dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("\ntimed: "), "{}", stdout(&o));
+    dir
+}
+
 #[test]
 fn search_writes_the_path_timed_on_the_reference_clock_within_the_limits() {
-    let dir = pipeline_dir();
+    let dir = searched(&[
+        "--joints",
+        "j.csv",
+        "--joints-raw",
+        "raw.csv",
+        "--features",
+        "f.csv",
+        "--features-raw",
+        "fraw.csv",
+        "--plot-timing",
+        "t.svg",
+    ]);
     let d = dir.path();
-    let o = cgda(
-        &[
-            "search",
-            "--task",
-            "teo-paint",
-            "--library",
-            "lib.json",
-            "--reference",
-            "paint.csv",
-            "-o",
-            "sol.json",
-            "--joints",
-            "j.csv",
-            "--joints-raw",
-            "raw.csv",
-            "--features",
-            "f.csv",
-            "--features-raw",
-            "fraw.csv",
-            "--plot-timing",
-            "t.svg",
-        ],
-        d,
-    );
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stdout(&o).contains("timed: "), "{}", stdout(&o));
     let (raw_header, plain) = read_csv(&d.join("raw.csv"));
     assert_eq!(
         raw_header.len(),
@@ -148,26 +155,8 @@ fn search_writes_the_path_timed_on_the_reference_clock_within_the_limits() {
 
 #[test]
 fn retime_re_times_a_solution_for_other_limits_and_rates() {
-    let dir = pipeline_dir();
+    let dir = searched(&["--joints-raw", "raw.csv", "-q"]);
     let d = dir.path();
-    let o = cgda(
-        &[
-            "search",
-            "--task",
-            "teo-paint",
-            "--library",
-            "lib.json",
-            "--reference",
-            "paint.csv",
-            "-o",
-            "sol.json",
-            "--joints-raw",
-            "raw.csv",
-            "-q",
-        ],
-        d,
-    );
-    assert!(o.status.success(), "{}", stderr(&o));
     let (_, plain) = read_csv(&d.join("raw.csv"));
     let o = cgda(
         &[
@@ -252,26 +241,8 @@ fn retime_re_times_a_solution_for_other_limits_and_rates() {
 
 #[test]
 fn execute_and_scene_show_replay_a_solution() {
-    let dir = pipeline_dir();
+    let dir = searched(&["--features-raw", "fraw.csv", "-q"]);
     let d = dir.path();
-    let o = cgda(
-        &[
-            "search",
-            "--task",
-            "teo-paint",
-            "--library",
-            "lib.json",
-            "--reference",
-            "paint.csv",
-            "-o",
-            "sol.json",
-            "--features-raw",
-            "fraw.csv",
-            "-q",
-        ],
-        d,
-    );
-    assert!(o.status.success(), "{}", stderr(&o));
     let o = cgda(
         &[
             "execute",
@@ -312,24 +283,8 @@ fn execute_and_scene_show_replay_a_solution() {
 
 #[test]
 fn bad_timing_inputs_exit_2_without_output() {
-    let dir = pipeline_dir();
+    let dir = searched(&["-q"]);
     let d = dir.path();
-    let o = cgda(
-        &[
-            "search",
-            "--task",
-            "teo-paint",
-            "--library",
-            "lib.json",
-            "--reference",
-            "paint.csv",
-            "-o",
-            "sol.json",
-            "-q",
-        ],
-        d,
-    );
-    assert!(o.status.success(), "{}", stderr(&o));
     let retime = |extra: &[&str]| {
         let mut args = vec![
             "retime",
