@@ -88,7 +88,20 @@ pub(crate) fn time(
             e.limit.to_degrees()
         );
     }
-    Ok(time_solution(scene, library, solution, &specs, args.rate)?)
+    time_solution(scene, library, solution, &specs, args.rate).map_err(|e| match e {
+        // The solution's ids, not a --sequence flag: say so.
+        cgda::Error::InvalidParameter {
+            field: cgda::error::Field::Sequence,
+            message,
+        } => anyhow::anyhow!(
+            "the solution's sequence does not fit {library_name}: {message}; give the library it was searched with"
+        ),
+        cgda::Error::Infeasible { .. } => anyhow::Error::from(e).context(format!(
+            "the solution's sequence in scene {} with {library_name} (the scene or library it was searched with?)",
+            scene.name
+        )),
+        e => e.into(),
+    })
 }
 
 /// One line on the timed trajectory, for the commands' summaries.

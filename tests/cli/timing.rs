@@ -325,6 +325,32 @@ fn bad_timing_inputs_exit_2_without_output() {
         d,
     );
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    // A library the solution was not searched with (its ids reach 11).
+    let o = cgda(
+        &[
+            "primitives",
+            "guided.csv",
+            "--count",
+            "3",
+            "-o",
+            "lib3.json",
+        ],
+        d,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = cgda(
+        &[
+            "retime",
+            "--solution",
+            "sol.json",
+            "--library",
+            "lib3.json",
+            "-o",
+            "out.csv",
+        ],
+        d,
+    );
+    assert_bad_input(&o, &["does not fit lib3.json", "out of range"], &out);
     // Limits a scene declares are checked when it is read.
     let scene = std::fs::read_to_string(
         Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/teo-paint.toml"),
