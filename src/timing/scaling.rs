@@ -342,20 +342,23 @@ impl Grid {
 fn envelope(lines: &[Line], x_max: f64, side: f64, kept: &mut Vec<Line>) {
     // In the upper-bound orientation: the minimum of g − a x.
     let oriented = |l: &Line| (side * l.g, side * l.a);
-    let value = |l: &Line, x: f64| {
+    // One pass: the tightest line at 0 (ties: the one falling faster) and
+    // the tightest value at x_max.
+    let (mut current, mut at_zero, mut slope, mut at_end) =
+        (usize::MAX, f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY);
+    for (i, l) in lines.iter().enumerate() {
         let (g, a) = oriented(l);
-        g - a * x
-    };
-    let Some(mut current) = (0..lines.len()).min_by(|&i, &j| {
-        let (vi, vj) = (value(&lines[i], 0.0), value(&lines[j], 0.0));
-        vi.total_cmp(&vj)
-            .then(oriented(&lines[j]).1.total_cmp(&oriented(&lines[i]).1))
-    }) else {
+        if g < at_zero || (g.total_cmp(&at_zero).is_eq() && a > slope) {
+            (current, at_zero, slope) = (i, g, a);
+        }
+        at_end = at_end.min(g - a * x_max);
+    }
+    if current == usize::MAX {
         return;
-    };
-    // Usually one line is the tightest at both ends, hence everywhere.
-    let at_end = value(&lines[current], x_max);
-    if lines.iter().all(|l| value(l, x_max) >= at_end) {
+    }
+    // Usually the line tightest at 0 is tightest at x_max too, hence on
+    // the whole interval (the envelope is concave).
+    if at_zero - slope * x_max <= at_end {
         kept.push(lines[current]);
         return;
     }
