@@ -17,8 +17,9 @@
 //!    there, and the time scaling slows as far as the acceleration limit
 //!    requires for that turn (the path is followed, not cut).
 //! 2. **Limits.** `|q'(s) ṡ| ≤ v_j` and `|q''(s) ṡ² + q'(s) s̈| ≤ a_j`,
-//!    imposed at the start, middle and end of every step of a grid with
-//!    four steps per sample, as in TOPP-RA: the backward pass computes the controllable
+//!    the acceleration imposed at the start, middle and end and the speed
+//!    at both ends of every step of a grid with four steps per sample, as
+//!    in TOPP-RA: the backward pass computes the controllable
 //!    sets, the largest `ṡ` from which the rest of the path can be
 //!    followed and stopped at its end.
 //! 3. **Aligned to the reference.** Point k's arrival sample (the end of

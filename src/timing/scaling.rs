@@ -4,10 +4,10 @@
 //! The grid has `M` steps per path segment, `s_g = g / M`. The unknowns
 //! are `x_g = ṡ²` at each grid point and a constant `u_g = s̈` on each
 //! step, so `x_{g+1} = x_g + 2 Δ u_g`. Joint `j` then moves at
-//! `q'(s) ṡ` and accelerates at `q''(s) ṡ² + q'(s) s̈`; both limits are
-//! imposed at the start, middle and end of every step (`ṡ²` is linear in
-//! `s` within a step), which makes each step's feasible
-//! `(x_g, u_g)` a convex polygon. The backward pass computes, for every
+//! `q'(s) ṡ` and accelerates at `q''(s) ṡ² + q'(s) s̈`; the acceleration
+//! limit is imposed at the start, middle and end of every step and the
+//! speed limit at both ends (`ṡ²` is linear in `s` within a step), which
+//! makes each step's feasible `(x_g, u_g)` a convex polygon. The backward pass computes, for every
 //! grid point, the largest `x` from which the rest of the path can still
 //! be followed and stopped at its end (the controllable set `[0, k_g]`);
 //! `max_x` finds it exactly by Newton's method on the concave,
