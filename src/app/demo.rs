@@ -148,11 +148,7 @@ fn search_run(index: usize, data: &Instance, library: &Library, depth: usize) ->
             achieved,
         })
         .collect();
-    let specs = [
-        (format!("task {}", data.task.name), &data.task.limits),
-        (format!("scene {}", data.scene.name), &data.scene.limits),
-    ];
-    let specs: Vec<(&str, _)> = specs.iter().map(|(n, s)| (n.as_str(), *s)).collect();
+    let specs = task::limit_specs(Some(&data.task), &data.scene);
     let timed = task::time_path(&data.scene, library, &points, &specs, None)?;
     let costs: Vec<f64> = outcome
         .steps

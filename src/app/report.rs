@@ -423,8 +423,6 @@ fn timing_section(demo: &Demo) -> String {
     for (i, data) in demo.tasks.iter().enumerate() {
         let Some(best) = demo.best(i) else { continue };
         let t = best.timed.summary(&data.scene);
-        let sources: std::collections::BTreeSet<&str> =
-            t.acceleration_source.iter().map(String::as_str).collect();
         let _ = write!(
             text,
             " {}: the best run ({} primitives, d = {}, {}/{} met) lasts {:.2} s on its own clock and {:.2} s timed at {} Hz, for a {:.2} s reference; peak speed {:.1} % and acceleration {:.1} % of the limits (acceleration: {}); {} of {} points late{}; the re-measured features {}.",
@@ -441,7 +439,7 @@ fn timing_section(demo: &Demo) -> String {
             data.points.times.last().copied().unwrap_or(0.0),
             100.0 * t.peak_velocity_ratio,
             100.0 * t.peak_acceleration_ratio,
-            sources.into_iter().collect::<Vec<_>>().join("; "),
+            t.acceleration_sources(),
             t.late_points,
             best.points,
             if t.late_points > 0 {

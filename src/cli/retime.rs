@@ -1,6 +1,5 @@
 //! `cgda retime`, and the timing flags `search` shares.
 
-use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
@@ -10,7 +9,7 @@ use cgda::figures;
 use cgda::output::Batch;
 use cgda::primitives::Library;
 use cgda::scene::Scene;
-use cgda::task::{Solution, Task, TimedSolution, time_solution};
+use cgda::task::{Solution, Task, TimedSolution, limit_specs, time_solution};
 use cgda::timing::limits::{self, LimitSpec, PerJoint};
 
 use super::scene::{load_json, load_library};
@@ -71,13 +70,8 @@ pub(crate) fn time(
             .check(&scene.chain, &format!("{}: [limits]", t.source))?;
     }
     let flags = args.spec();
-    let task_name = task.map(|t| format!("task {}", t.name));
-    let scene_name = format!("scene {}", scene.name);
-    let mut specs: Vec<(&str, &LimitSpec)> = vec![("the command line", &flags)];
-    if let (Some(t), Some(name)) = (task, &task_name) {
-        specs.push((name, &t.limits));
-    }
-    specs.push((&scene_name, &scene.limits));
+    let mut specs = vec![("the command line".to_owned(), &flags)];
+    specs.extend(limit_specs(task, scene));
     let (speeds, _) = limits::library_peaks(library);
     for e in limits::speeding(&scene.chain, library.joints(), &speeds) {
         eprintln!(
@@ -107,7 +101,6 @@ pub(crate) fn time(
 /// One line on the timed trajectory, for the commands' summaries.
 pub(crate) fn summary_line(scene: &Scene, timed: &TimedSolution) -> String {
     let s = timed.summary(scene);
-    let sources: BTreeSet<&str> = s.acceleration_source.iter().map(String::as_str).collect();
     let remeasure = if s.remeasure_differences == 0 && s.same_order {
         "features re-measured on it agree at every point".to_owned()
     } else {
@@ -128,7 +121,7 @@ pub(crate) fn summary_line(scene: &Scene, timed: &TimedSolution) -> String {
         s.rate_hz,
         100.0 * s.peak_velocity_ratio,
         100.0 * s.peak_acceleration_ratio,
-        sources.into_iter().collect::<Vec<_>>().join("; "),
+        s.acceleration_sources(),
         s.late_points,
         if s.late_points > 0 {
             format!(" (at most {:.3} s)", s.max_lateness_s)

@@ -74,7 +74,8 @@ mod timed;
 pub use problem::{MAX_POINTS, ScenePoints, SceneProblem, points_from_reference, replay};
 pub use solution::{PointResult, Solution, Stats, TimingSummary};
 pub use timed::{
-    PointPath, PointTiming, REMEASURE_TOLERANCE, TimedSolution, time_path, time_solution,
+    PointPath, PointTiming, REMEASURE_TOLERANCE, TimedSolution, limit_specs, time_path,
+    time_solution,
 };
 
 /// Task file format version.

@@ -121,6 +121,20 @@ pub struct TimingSummary {
     pub same_order: bool,
 }
 
+impl TimingSummary {
+    /// Where the acceleration limits came from, each source once, joined
+    /// by `; ` (for summaries).
+    #[must_use]
+    pub fn acceleration_sources(&self) -> String {
+        let sources: std::collections::BTreeSet<&str> = self
+            .acceleration_source
+            .iter()
+            .map(String::as_str)
+            .collect();
+        sources.into_iter().collect::<Vec<_>>().join("; ")
+    }
+}
+
 impl Solution {
     /// Assembles the solution; `achieved` are the features after each
     /// point's primitives.

@@ -13,7 +13,7 @@
 //! so a cell grazed by one sample only could be missed. Any difference is
 //! reported per point.
 
-use super::{Solution, TimingSummary};
+use super::{Solution, Task, TimingSummary};
 use crate::error::Result;
 use crate::execute::{Execution, Motions, execute};
 use crate::primitives::Library;
@@ -137,6 +137,17 @@ impl TimedSolution {
     }
 }
 
+/// The `[limits]` sections that apply to a run in `scene`, highest
+/// precedence first and named for the summary: the task's, then the
+/// scene's.
+#[must_use]
+pub fn limit_specs<'a>(task: Option<&'a Task>, scene: &'a Scene) -> Vec<(String, &'a LimitSpec)> {
+    task.map(|t| (format!("task {}", t.name), &t.limits))
+        .into_iter()
+        .chain([(format!("scene {}", scene.name), &scene.limits)])
+        .collect()
+}
+
 /// What timing needs of one point of a search.
 #[derive(Debug, Clone, Copy)]
 pub struct PointPath<'a> {
@@ -156,7 +167,7 @@ pub fn time_solution(
     scene: &Scene,
     library: &Library,
     solution: &Solution,
-    specs: &[(&str, &LimitSpec)],
+    specs: &[(String, &LimitSpec)],
     rate_hz: Option<f64>,
 ) -> Result<TimedSolution> {
     let points: Vec<PointPath<'_>> = solution
@@ -183,7 +194,7 @@ pub fn time_path(
     scene: &Scene,
     library: &Library,
     points: &[PointPath<'_>],
-    specs: &[(&str, &LimitSpec)],
+    specs: &[(String, &LimitSpec)],
     rate_hz: Option<f64>,
 ) -> Result<TimedSolution> {
     let motions = Motions::bind(scene, library, library.source())?;

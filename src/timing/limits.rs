@@ -148,7 +148,7 @@ fn declared(spec: Option<&PerJoint>, joint: &str) -> Option<f64> {
 pub fn resolve(
     chain: &Chain,
     preset: Option<&Preset>,
-    specs: &[(&str, &LimitSpec)],
+    specs: &[(String, &LimitSpec)],
     library: &Library,
 ) -> Result<Resolved> {
     let library_peak = library_acceleration(library);
@@ -164,7 +164,7 @@ pub fn resolve(
         let (a, source) = if let Some((name, a)) = specs.iter().find_map(|(name, s)| {
             declared(s.acceleration_deg_s2.as_ref(), joint.name()).map(|a| (name, a))
         }) {
-            (a * to_si, Source::Declared((*name).to_owned()))
+            (a * to_si, Source::Declared(name.clone()))
         } else if let Some(a) = preset.and_then(|p| p.acceleration_deg_s2) {
             (a * to_si, Source::Preset(preset.map_or("", |p| p.name)))
         } else if library_peak > 0.0 {

@@ -90,6 +90,22 @@ fn searched(extra: &[&str]) -> tempfile::TempDir {
     dir
 }
 
+/// `cgda retime --solution sol.json --library LIBRARY -o OUTPUT EXTRA…` in
+/// `d`.
+fn retime(d: &Path, library: &str, output: &str, extra: &[&str]) -> Output {
+    let mut args = vec![
+        "retime",
+        "--solution",
+        "sol.json",
+        "--library",
+        library,
+        "-o",
+        output,
+    ];
+    args.extend_from_slice(extra);
+    cgda(&args, d)
+}
+
 #[test]
 fn search_writes_the_path_timed_on_the_reference_clock_within_the_limits() {
     let dir = searched(&[
@@ -158,15 +174,11 @@ fn retime_re_times_a_solution_for_other_limits_and_rates() {
     let dir = searched(&["--joints-raw", "raw.csv", "-q"]);
     let d = dir.path();
     let (_, plain) = read_csv(&d.join("raw.csv"));
-    let o = cgda(
+    let o = retime(
+        d,
+        "lib.json",
+        "slow.csv",
         &[
-            "retime",
-            "--solution",
-            "sol.json",
-            "--library",
-            "lib.json",
-            "-o",
-            "slow.csv",
             "--rate",
             "100",
             "--acceleration",
@@ -176,7 +188,6 @@ fn retime_re_times_a_solution_for_other_limits_and_rates() {
             "--plot",
             "slow.svg",
         ],
-        d,
     );
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(
@@ -187,20 +198,7 @@ fn retime_re_times_a_solution_for_other_limits_and_rates() {
     check_timed_csv(&d.join("slow.csv"), &plain, 100.0, 20.0, 40.0);
     // The solution names its task: its scene and limits apply unless
     // --scene or --task say otherwise.
-    let o = cgda(
-        &[
-            "retime",
-            "--solution",
-            "sol.json",
-            "--scene",
-            "teo-paint",
-            "--library",
-            "lib.json",
-            "-o",
-            "j.csv",
-        ],
-        d,
-    );
+    let o = retime(d, "lib.json", "j.csv", &["--scene", "teo-paint"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(
         stdout(&o).contains("the teo preset's assumption"),
@@ -215,20 +213,7 @@ fn retime_re_times_a_solution_for_other_limits_and_rates() {
     lib["rate_hz"] = serde_json::json!(lib["rate_hz"].as_f64().unwrap() * 4.0);
     lib["tau_s"] = serde_json::json!(lib["tau_s"].as_f64().unwrap() / 4.0);
     std::fs::write(d.join("fast.json"), lib.to_string()).unwrap();
-    let o = cgda(
-        &[
-            "retime",
-            "--solution",
-            "sol.json",
-            "--library",
-            "fast.json",
-            "-o",
-            "fast.csv",
-            "--rate",
-            "50",
-        ],
-        d,
-    );
+    let o = retime(d, "fast.json", "fast.csv", &["--rate", "50"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(
         stderr(&o).contains("warning: fast.json: joint")
@@ -285,19 +270,7 @@ fn execute_and_scene_show_replay_a_solution() {
 fn bad_timing_inputs_exit_2_without_output() {
     let dir = searched(&["-q"]);
     let d = dir.path();
-    let retime = |extra: &[&str]| {
-        let mut args = vec![
-            "retime",
-            "--solution",
-            "sol.json",
-            "--library",
-            "lib.json",
-            "-o",
-            "out.csv",
-        ];
-        args.extend_from_slice(extra);
-        cgda(&args, d)
-    };
+    let to_out = |extra: &[&str]| retime(d, "lib.json", "out.csv", extra);
     let out = d.join("out.csv");
     for (flag, value) in [
         ("--acceleration", "-1"),
@@ -305,26 +278,25 @@ fn bad_timing_inputs_exit_2_without_output() {
         ("--velocity", "0"),
         ("--acceleration", "inf"),
     ] {
-        assert_bad_input(&retime(&[flag, value]), &[flag, "not a limit"], &out);
+        assert_bad_input(&to_out(&[flag, value]), &[flag, "not a limit"], &out);
     }
     for rate in ["0", "-50", "inf"] {
-        assert_bad_input(&retime(&["--rate", rate]), &["--rate", "sample rate"], &out);
+        assert_bad_input(&to_out(&["--rate", rate]), &["--rate", "sample rate"], &out);
     }
-    assert_bad_input(&retime(&["--rate", "1e12"]), &["--rate", "rows"], &out);
+    assert_bad_input(&to_out(&["--rate", "1e12"]), &["--rate", "rows"], &out);
     // The output is an input.
-    let o = cgda(
-        &[
-            "retime",
-            "--solution",
-            "sol.json",
-            "--library",
-            "lib.json",
-            "-o",
-            "sol.json",
-        ],
-        d,
-    );
+    let o = retime(d, "lib.json", "sol.json", &[]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    // A failing last output leaves the earlier ones as they were.
+    std::fs::write(d.join("kept.csv"), "kept").unwrap();
+    let o = retime(
+        d,
+        "lib.json",
+        "kept.csv",
+        &["--features", "f.csv", "--plot", "nodir/p.svg"],
+    );
+    assert_bad_input(&o, &["nodir/p.svg"], &d.join("f.csv"));
+    assert_eq!(std::fs::read_to_string(d.join("kept.csv")).unwrap(), "kept");
     // A library the solution was not searched with (its ids reach 11).
     let o = cgda(
         &[
@@ -338,18 +310,7 @@ fn bad_timing_inputs_exit_2_without_output() {
         d,
     );
     assert!(o.status.success(), "{}", stderr(&o));
-    let o = cgda(
-        &[
-            "retime",
-            "--solution",
-            "sol.json",
-            "--library",
-            "lib3.json",
-            "-o",
-            "out.csv",
-        ],
-        d,
-    );
+    let o = retime(d, "lib3.json", "out.csv", &[]);
     assert_bad_input(&o, &["does not fit lib3.json", "out of range"], &out);
     // Limits a scene declares are checked when it is read.
     let scene = std::fs::read_to_string(
@@ -362,7 +323,7 @@ fn bad_timing_inputs_exit_2_without_output() {
         ("acceleration = 5.0", "unknown field `acceleration`"),
     ] {
         std::fs::write(d.join("s.toml"), format!("{scene}\n[limits]\n{limits}\n")).unwrap();
-        let o = retime(&["--scene", "s.toml"]);
+        let o = to_out(&["--scene", "s.toml"]);
         assert_bad_input(&o, &["s.toml", needle], &out);
     }
     std::fs::write(
@@ -370,7 +331,7 @@ fn bad_timing_inputs_exit_2_without_output() {
         format!("{scene}\n[limits]\nacceleration_deg_s2 = {{ FrontalRightElbow = 20.0 }}\n"),
     )
     .unwrap();
-    let o = retime(&["--scene", "s.toml"]);
+    let o = to_out(&["--scene", "s.toml"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(
         stdout(&o).contains("declared in scene teo-paint"),
