@@ -43,6 +43,7 @@ fn library() -> Library {
                 segment: id,
                 start_s: 0.0,
                 samples,
+                derived: None,
             })
             .collect(),
     };

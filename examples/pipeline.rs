@@ -25,7 +25,11 @@ fn main() -> Result<(), cgda::Error> {
     let guided = simulate(&paint.scene.chain, &task.guide_options(&paint.scene))?;
     let p = task.primitives;
     let segments = segment(&guided, p.tau_s)?;
-    let lib = library(&segments, xi_for_count(&segments, p.count)?.xi, "simulated")?;
+    let lib = p.derive(library(
+        &segments,
+        xi_for_count(&segments, p.count)?.xi,
+        "simulated",
+    )?);
     let motions = Motions::bind(&paint.scene, &lib, "library")?;
 
     // 3. Search, point by point, within the task's ε (0.1 %) to its depth.

@@ -96,6 +96,19 @@ impl Motions {
         let size = self.steps * self.joints.len();
         &self.deltas[id * size..(id + 1) * size]
     }
+
+    /// The offsets of primitive `id`'s last sample, with their sines and
+    /// cosines: where it ends, relative to where it starts.
+    pub(crate) fn last(&self, id: usize) -> (&[f64], &[f64], &[f64]) {
+        let width = self.joints.len();
+        let end = (id + 1) * self.steps * width;
+        let range = end - width..end;
+        (
+            &self.deltas[range.clone()],
+            &self.sin_deltas[range.clone()],
+            &self.cos_deltas[range],
+        )
+    }
 }
 
 /// Why a primitive cannot run from a state.

@@ -35,7 +35,7 @@ mod library;
 
 use rayon::prelude::*;
 
-pub use library::{Library, LibraryParts, Primitive};
+pub use library::{Derivation, Library, LibraryParts, Primitive};
 
 use crate::error::{Error, Field, Result};
 
@@ -342,6 +342,7 @@ pub fn library(segments: &Segments, xi: f64, source: &str) -> Result<Library> {
                 .chunks_exact(d)
                 .map(<[f64]>::to_vec)
                 .collect(),
+            derived: None,
         })
         .collect();
     Library::new(

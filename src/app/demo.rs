@@ -268,7 +268,8 @@ pub(crate) fn run(quick: bool, progress: &mut dyn FnMut(&str)) -> Result<Demo> {
     for (i, data) in tasks.iter().enumerate() {
         let p = data.task.primitives;
         let depth = data.task.search.depth;
-        if grid.contains(p.tau_s, p.count, depth) {
+        // The grid's libraries are the paper's: no derived primitives.
+        if !(p.reversible || p.hold) && grid.contains(p.tau_s, p.count, depth) {
             continue;
         }
         let library = if let Some(l) = find_library(&libraries, p.tau_s, p.count) {
@@ -278,7 +279,7 @@ pub(crate) fn run(quick: bool, progress: &mut dyn FnMut(&str)) -> Result<Demo> {
             let xi = primitives::xi_for_count(&s, p.count)?.xi;
             primitives::library(&s, xi, "simulated guided trajectory")?
         };
-        report(search_run(i, data, &library, depth)?, &mut runs);
+        report(search_run(i, data, &p.derive(library), depth)?, &mut runs);
     }
     Ok(Demo {
         grid,

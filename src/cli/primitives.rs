@@ -141,6 +141,24 @@ pub(crate) struct PrimitivesArgs {
     /// Also draw the primitives (SVG; the paper's Fig. 4).
     #[arg(long)]
     plot: Option<PathBuf>,
+    #[command(flatten)]
+    derive: DeriveArgs,
+}
+
+/// Primitives derived from the extracted ones, beyond the paper.
+#[derive(Args)]
+pub(crate) struct DeriveArgs {
+    /// Beyond the paper: append a time-reversed copy of every primitive
+    /// kept (a guided motion played backwards is as valid a motion), marked
+    /// in the library as derived from its source. Doubles the actions the
+    /// search branches on; --count counts the extracted ones.
+    #[arg(long, conflicts_with = "sweep")]
+    reversible: bool,
+    /// Beyond the paper: append a hold primitive (the arm still for τ), so
+    /// the search can wait where the reference does not move instead of
+    /// being forced to move; for recordings with idle stretches.
+    #[arg(long, conflicts_with = "sweep")]
+    hold: bool,
 }
 
 pub(crate) fn run(args: &PrimitivesArgs) -> Result<()> {
@@ -200,7 +218,13 @@ pub(crate) fn run(args: &PrimitivesArgs) -> Result<()> {
         }
         (None, None) => bail!("give --xi, --count or --sweep"),
     };
-    let library = primitives::library(&segments, xi, &guided.source)?;
+    let mut library = primitives::library(&segments, xi, &guided.source)?;
+    if args.derive.reversible {
+        library = library.with_reversed();
+    }
+    if args.derive.hold {
+        library = library.with_hold();
+    }
     let output = args
         .output
         .as_ref()
@@ -220,11 +244,20 @@ fn summary(library: &Library) -> String {
     let range = library
         .kept_j_range()
         .map_or_else(|| "-".into(), |(lo, hi)| format!("{lo:.4}–{hi:.4} rad"));
+    let derived = library.len() - library.extracted();
+    let derived = if derived == 0 {
+        String::new()
+    } else {
+        format!(
+            ", and {derived} derived (reversed, hold): {} in all",
+            library.len()
+        )
+    };
     format!(
-        "{} segments of {} s, {} primitives kept at ξ = {:.6} rad; J among kept: {range}",
+        "{} segments of {} s, {} primitives kept at ξ = {:.6} rad{derived}; J among kept: {range}",
         library.segments(),
         library.tau_s(),
-        library.len(),
+        library.extracted(),
         library.xi_rad()
     )
 }

@@ -98,6 +98,14 @@ pub(crate) struct SearchArgs {
     /// the nodes evaluated differ). The naive engine never prunes.
     #[arg(long)]
     no_prune: bool,
+    /// Candidate sequences the look-ahead engines (`--engine pilot`) try
+    /// per point, M, 1 to 1000: the first M acceptable ones (or, when none
+    /// is, the M lowest-cost), each rolled out over the following points.
+    /// Larger M searches more futures at up to M times the cost. Other
+    /// engines ignore it.
+    #[arg(long, default_value_t = search::Options::default().candidates,
+          value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1000))]
+    candidates: usize,
     /// Exit with status 1 unless every point is met.
     #[arg(long)]
     require_all: bool,
@@ -284,19 +292,7 @@ pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
         settings.points,
         settings.snap.then_some(quanta.as_slice()),
     )?;
-    let options = search::Options {
-        epsilon: settings.epsilon,
-        depth: settings.depth,
-        max_nodes: args.max_nodes,
-        time_limit: match args.time_limit {
-            Some(s) if s.is_finite() && s > 0.0 => Some(Duration::try_from_secs_f64(s).map_err(
-                |_| anyhow::anyhow!("--time-limit: {s:e} s is longer than any clock can count; leave the option out for no limit"),
-            )?),
-            Some(s) => anyhow::bail!("--time-limit: must be a positive number of seconds, got {s}"),
-            None => None,
-        },
-        prune: !args.no_prune,
-    };
+    let options = options(args, &settings)?;
     let threads = args.threads.unwrap_or_else(rayon::current_num_threads);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -338,6 +334,7 @@ pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
         "max_nodes": args.max_nodes,
         "time_limit_s": args.time_limit,
         "prune": options.prune,
+        "candidates": options.candidates,
         // Only a time limit that cut a point short makes the result depend
         // on timing (the machine, its load, the thread count).
         "deterministic": cut_short == 0,
@@ -494,4 +491,22 @@ fn print_summary(s: &Solution) {
         s.stats.threads,
         s.stats.engine
     );
+}
+
+/// The search options: the task's settings and the flags.
+fn options(args: &SearchArgs, settings: &Settings) -> Result<search::Options> {
+    Ok(search::Options {
+        epsilon: settings.epsilon,
+        depth: settings.depth,
+        max_nodes: args.max_nodes,
+        time_limit: match args.time_limit {
+            Some(s) if s.is_finite() && s > 0.0 => Some(Duration::try_from_secs_f64(s).map_err(
+                |_| anyhow::anyhow!("--time-limit: {s:e} s is longer than any clock can count; leave the option out for no limit"),
+            )?),
+            Some(s) => anyhow::bail!("--time-limit: must be a positive number of seconds, got {s}"),
+            None => None,
+        },
+        prune: !args.no_prune,
+        candidates: args.candidates,
+    })
 }

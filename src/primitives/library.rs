@@ -18,6 +18,39 @@ pub struct Primitive {
     /// Relative joint offsets, one row per sample, radians; the first row
     /// is zero.
     pub samples: Vec<Vec<f64>>,
+    /// How it was made from the extracted ones, if it was (beyond the
+    /// paper, see [`Library::with_reversed`] and [`Library::with_hold`]);
+    /// absent for an extracted primitive.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub derived: Option<Derivation>,
+}
+
+/// How a derived primitive was made (the library file's `derived`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Derivation {
+    /// Primitive `of`, an extracted one, played backwards: sample k is its
+    /// sample m−k minus its last, so it undoes `of`'s motion along the same
+    /// path. A guided motion played backwards is as much a motion the arm
+    /// can make.
+    Reversed {
+        /// The id of the primitive reversed.
+        of: usize,
+    },
+    /// The arm held still for τ: every sample zero. Lets the search wait
+    /// where the reference does not move, instead of being forced to move.
+    Hold,
+}
+
+/// `samples` played backwards, relative to the new start: row k is row
+/// m−k minus row m.
+fn reversed(samples: &[Vec<f64>]) -> Vec<Vec<f64>> {
+    let last = &samples[samples.len() - 1];
+    samples
+        .iter()
+        .rev()
+        .map(|row| row.iter().zip(last).map(|(v, l)| v - l).collect())
+        .collect()
 }
 
 /// The fields of a primitive library, unchecked: what [`Library::new`]
@@ -135,6 +168,29 @@ impl Library {
                     ".samples[0] is not all zeros: a primitive is relative to its first sample",
                 ));
             }
+            match p.derived {
+                Some(Derivation::Hold) if p.samples.iter().flatten().any(|v| *v != 0.0) => {
+                    return Err(at(
+                        ".samples: a hold primitive (derived.kind = \"hold\") is all zeros",
+                    ));
+                }
+                None | Some(Derivation::Hold) => {}
+                Some(Derivation::Reversed { of }) => {
+                    let source = parts.primitives[..i]
+                        .get(of)
+                        .filter(|q| q.derived.is_none())
+                        .ok_or_else(|| {
+                            at(&format!(
+                                ".derived.of is {of}: it names an extracted primitive before this one"
+                            ))
+                        })?;
+                    if reversed(&source.samples) != p.samples {
+                        return Err(at(&format!(
+                            ".samples are not primitives[{of}] played backwards, as derived says"
+                        )));
+                    }
+                }
+            }
         }
         Ok(Self { parts })
     }
@@ -204,6 +260,64 @@ impl Library {
     #[must_use]
     pub fn len(&self) -> usize {
         self.parts.primitives.len()
+    }
+
+    /// The library with a time-reversed copy of each extracted primitive
+    /// appended, in id order, marked [`Derivation::Reversed`] (beyond the
+    /// paper: its libraries hold extracted primitives only). A library that
+    /// already has them is returned unchanged.
+    #[must_use]
+    pub fn with_reversed(mut self) -> Self {
+        let p = &self.parts.primitives;
+        if p.iter()
+            .any(|q| matches!(q.derived, Some(Derivation::Reversed { .. })))
+        {
+            return self;
+        }
+        let copies: Vec<Primitive> = p
+            .iter()
+            .filter(|q| q.derived.is_none())
+            .enumerate()
+            .map(|(k, q)| Primitive {
+                id: p.len() + k,
+                segment: q.segment,
+                start_s: q.start_s,
+                samples: reversed(&q.samples),
+                derived: Some(Derivation::Reversed { of: q.id }),
+            })
+            .collect();
+        self.parts.primitives.extend(copies);
+        self
+    }
+
+    /// The library with a hold primitive appended (all zeros, τ long),
+    /// marked [`Derivation::Hold`] (beyond the paper). A library that
+    /// already has one is returned unchanged.
+    #[must_use]
+    pub fn with_hold(mut self) -> Self {
+        let p = &self.parts.primitives;
+        if p.iter().any(|q| q.derived == Some(Derivation::Hold)) {
+            return self;
+        }
+        let hold = Primitive {
+            id: p.len(),
+            segment: p[0].segment,
+            start_s: p[0].start_s,
+            samples: vec![vec![0.0; self.parts.joints.len()]; p[0].samples.len()],
+            derived: Some(Derivation::Hold),
+        };
+        self.parts.primitives.push(hold);
+        self
+    }
+
+    /// How many primitives were extracted, not derived.
+    #[must_use]
+    pub fn extracted(&self) -> usize {
+        self.parts
+            .primitives
+            .iter()
+            .filter(|q| q.derived.is_none())
+            .count()
     }
 
     /// Whether the library is empty: never, it is checked.
@@ -336,5 +450,79 @@ mod tests {
         parts.kept_j_range = Some((0.5, f64::INFINITY));
         let e = Library::new(parts, "built").unwrap_err().to_string();
         assert!(e.contains("kept_j_range[1] must be a finite number"), "{e}");
+    }
+
+    #[test]
+    fn reversed_copies_undo_their_source_and_are_checked() {
+        let lib = extracted();
+        let n = lib.len();
+        let both = lib.clone().with_reversed();
+        assert_eq!(both.len(), 2 * n);
+        assert_eq!(both.extracted(), n);
+        assert_eq!(both.clone().with_reversed(), both, "added once");
+        for (p, r) in both.primitives()[..n].iter().zip(&both.primitives()[n..]) {
+            assert_eq!(r.derived, Some(Derivation::Reversed { of: p.id }));
+            assert_eq!(r.segment, p.segment);
+            // Played after its source, the copy brings the joints back along
+            // the same samples: source end + copy's k-th = source's (m−k)-th.
+            let m = p.samples.len() - 1;
+            for (k, row) in r.samples.iter().enumerate() {
+                for (j, v) in row.iter().enumerate() {
+                    let back = p.samples[m][j] + v;
+                    assert!((back - p.samples[m - k][j]).abs() < 1e-15, "{back}");
+                }
+            }
+        }
+        // The file keeps the mark, and extracted primitives have none.
+        let json = both.to_json();
+        assert!(json.contains("\"kind\": \"reversed\""), "{json}");
+        assert_eq!(Library::from_json(&json, "lib.json").unwrap(), both);
+        assert!(!lib.to_json().contains("derived"));
+        // A copy that is not its source reversed, or names a later or
+        // derived primitive, is refused with the field.
+        let tampered = edited(&json, |v| v["primitives"][n]["samples"][1][0] = 0.5.into());
+        let e = Library::from_json(&tampered, "lib.json").unwrap_err();
+        assert!(
+            e.to_string().contains(&format!(
+                "primitives[{n}].samples are not primitives[0] played backwards"
+            )),
+            "{e}"
+        );
+        for of in [n, n + 1, 10 * n] {
+            let bad = edited(&json, |v| v["primitives"][n]["derived"]["of"] = of.into());
+            let e = Library::from_json(&bad, "lib.json").unwrap_err();
+            assert!(
+                e.to_string()
+                    .contains(&format!("primitives[{n}].derived.of is {of}")),
+                "{e}"
+            );
+        }
+        let bad = edited(&json, |v| {
+            v["primitives"][n]["derived"]["kind"] = "mirror".into();
+        });
+        assert!(Library::from_json(&bad, "lib.json").is_err());
+    }
+
+    #[test]
+    fn a_hold_keeps_the_arm_still_and_is_checked() {
+        let lib = extracted().with_hold();
+        let hold = lib.primitives().last().unwrap();
+        assert_eq!(hold.derived, Some(Derivation::Hold));
+        assert_eq!(hold.samples.len(), lib.samples());
+        assert!(hold.samples.iter().flatten().all(|v| *v == 0.0));
+        assert_eq!(lib.clone().with_hold(), lib, "added once");
+        assert_eq!(lib.extracted(), lib.len() - 1);
+        // Reversing after a hold copies the extracted ones only.
+        let both = lib.clone().with_reversed();
+        assert_eq!(both.len(), 2 * lib.len() - 1);
+        let json = lib.to_json();
+        let k = lib.len() - 1;
+        let moved = edited(&json, |v| v["primitives"][k]["samples"][2][1] = 0.01.into());
+        let e = Library::from_json(&moved, "lib.json").unwrap_err();
+        assert!(
+            e.to_string()
+                .contains(&format!("primitives[{k}].samples: a hold primitive")),
+            "{e}"
+        );
     }
 }

@@ -33,13 +33,22 @@ use crate::error::Result;
 /// trees, large enough to outweigh the scheduling.
 pub const GRAIN: u64 = 64;
 
-/// One parallel task's own buffers: the problem's scratch and the walk's
-/// stack of states (allocated once per task, not per subtree).
-type Local<P> = (<P as Problem>::Scratch, Vec<<P as Problem>::State>);
+/// One parallel task's own buffers: the problem's scratch, the walk's
+/// stack of states, and each level's action bounds (allocated once per
+/// task, not per subtree).
+type Local<P> = (
+    <P as Problem>::Scratch,
+    Vec<<P as Problem>::State>,
+    Vec<f64>,
+);
 
 /// Fresh buffers for one task.
 fn buffers<P: Problem>(problem: &P) -> Local<P> {
-    (problem.scratch(), Vec::with_capacity(MAX_DEPTH + 1))
+    (
+        problem.scratch(),
+        Vec::with_capacity(MAX_DEPTH + 1),
+        vec![0.0; MAX_DEPTH * problem.actions()],
+    )
 }
 
 /// Stored state after P, depth-first stacks, parallel subtrees.
@@ -51,7 +60,9 @@ impl Strategy for Incremental {
     const SUMMARY: &'static str =
         "Stored state after P, depth-first stacks, parallel subtrees, exact pruning";
 
-    fn point<P: Problem>(&self, point: &Point<'_, P>) -> Result<Found> {
+    type Memory = ();
+
+    fn point<P: Problem>(&self, point: &Point<'_, P>, (): &mut ()) -> Result<Found> {
         sics::point(point, level)
     }
 }
@@ -63,7 +74,7 @@ fn walk<P: Problem>(
     head: &[usize],
     state: P::State,
     depth: usize,
-    (scratch, stack): &mut Local<P>,
+    (scratch, stack, bounds): &mut Local<P>,
 ) -> Walk {
     let point = ctx.point;
     let problem = point.problem;
@@ -76,6 +87,9 @@ fn walk<P: Problem>(
     stack.clear();
     stack.push(state);
     let mut level = 0; // free positions filled so far
+    // Whether `bounds[level * n..]` holds the action bounds from
+    // `stack[level]`: computed for all actions at once, when first needed.
+    let mut bounded = [false; MAX_DEPTH];
     let mut iterations = 0u32;
     loop {
         iterations = iterations.wrapping_add(1);
@@ -88,7 +102,12 @@ fn walk<P: Problem>(
         let leaf = pos + 1 == depth;
         if !ctx.is_pruned(prefix)
             && !ctx.skip(walk.best.as_ref(), |p, target| {
-                p.action_lower_bound(&stack[level], c[pos], target, depth - pos - 1, scratch)
+                let row = &mut bounds[level * n..(level + 1) * n];
+                if !bounded[level] {
+                    p.action_lower_bounds(&stack[level], target, depth - pos - 1, row, scratch);
+                    bounded[level] = true;
+                }
+                row[c[pos]]
             })
         {
             walk.applied += 1;
@@ -106,6 +125,7 @@ fn walk<P: Problem>(
                         stack.truncate(level + 1);
                         stack.push(s);
                         level += 1;
+                        bounded[level] = false;
                         continue;
                     }
                 }
@@ -159,6 +179,8 @@ fn subtree<P: Problem>(
     let problem = ctx.point.problem;
     let scratch = &mut local.0;
     let n = problem.actions();
+    // One action's bound: the batched ones would bound all the siblings,
+    // each walked by its own subtree.
     let mut out = Walk::default();
     // Sequential walks are small: check the clock once per subtree too.
     if ctx.point.expired() {
@@ -211,7 +233,7 @@ fn subtree<P: Problem>(
 }
 
 /// One depth level, split into subtrees run in parallel when worth it.
-fn level<P: Problem>(ctx: &Context<'_, '_, P>, depth: usize) -> Walk {
+pub(super) fn level<P: Problem>(ctx: &Context<'_, '_, P>, depth: usize) -> Walk {
     let point = ctx.point;
     let problem = point.problem;
     let n = problem.actions();

@@ -165,6 +165,22 @@ pub trait Problem: Sync {
         let _ = action;
         self.lower_bound(state, target, remaining + 1, scratch)
     }
+    /// [`action_lower_bound`](Problem::action_lower_bound) of every action
+    /// from `state` into `out` (one per action): lets a problem share the
+    /// work between them, as a batched evaluation. By default one call
+    /// each.
+    fn action_lower_bounds(
+        &self,
+        state: &Self::State,
+        target: usize,
+        remaining: usize,
+        out: &mut [f64],
+        scratch: &mut Self::Scratch,
+    ) {
+        for (action, bound) in out.iter_mut().enumerate() {
+            *bound = self.action_lower_bound(state, action, target, remaining, scratch);
+        }
+    }
 }
 
 /// Search parameters, shared by every engine.
@@ -183,6 +199,9 @@ pub struct Options {
     /// be accepted nor beat the lowest cost seen (exact pruning, see the
     /// module docs). Engines that do not prune ignore it.
     pub prune: bool,
+    /// How many candidate sequences a look-ahead engine ([`Pilot`]) tries
+    /// per point, M. Engines that do not look ahead ignore it.
+    pub candidates: usize,
 }
 
 impl Default for Options {
@@ -193,6 +212,9 @@ impl Default for Options {
             max_nodes: 50_000_000,
             time_limit: None,
             prune: true,
+            // The prototype study's M (see the pilot module docs), not
+            // tuned on the tests.
+            candidates: 10,
         }
     }
 }
@@ -311,13 +333,18 @@ pub trait Strategy: Default + Send + Sync {
     const NAME: &'static str;
     /// One line on what it does.
     const SUMMARY: &'static str;
+    /// What the strategy carries from one point to the next within one
+    /// search (a look-ahead's plan, say); [`search`] makes a fresh one per
+    /// search, so a strategy itself holds no state. `()` for none.
+    type Memory: Default + Send;
 
     /// Searches `point`: the actions to append, their cost, and the work.
+    /// `memory` is this search's, as the previous points left it.
     ///
     /// # Errors
     /// [`Error::Interrupted`] (from [`Point::interrupted`]) once
     /// [`Point::stopped`] says so.
-    fn point<P: Problem>(&self, point: &Point<'_, P>) -> Result<Found>;
+    fn point<P: Problem>(&self, point: &Point<'_, P>, memory: &mut Self::Memory) -> Result<Found>;
 
     /// The most nodes one point's search can evaluate with `actions`
     /// actions to depth `depth`; [`search`] refuses to start when it is
@@ -344,6 +371,10 @@ pub struct Point<'a, P: Problem> {
     stop: &'a AtomicBool,
     deadline: Option<Instant>,
     met: usize,
+    /// Whether the lowest-cost node matters when none is accepted: false
+    /// in a look-ahead's rollouts, which stop at their first miss, so
+    /// pruning may skip every subtree that cannot be accepted.
+    fallback: bool,
 }
 
 impl<P: Problem> Point<'_, P> {
@@ -446,6 +477,7 @@ macro_rules! engines {
 engines! {
     incremental::Incremental,
     naive::Naive,
+    pilot::Pilot,
 }
 
 /// The name of the default engine, the first in [`ENGINES`].
@@ -477,6 +509,7 @@ pub fn search<S: Strategy, P: Problem>(
     let mut state = problem.initial();
     let mut steps: Vec<Step> = Vec::with_capacity(problem.targets());
     let mut scratch = problem.scratch();
+    let mut memory = S::Memory::default();
     for target in 0..problem.targets() {
         observer.point_started(target, problem.targets());
         let point = Point {
@@ -492,8 +525,9 @@ pub fn search<S: Strategy, P: Problem>(
                 .time_limit
                 .and_then(|t| Instant::now().checked_add(t)),
             met: steps.iter().filter(|s| s.met).count(),
+            fallback: true,
         };
-        let Found { step, applied } = strategy.point(&point)?;
+        let Found { step, applied } = strategy.point(&point, &mut memory)?;
         work.nodes += step.nodes;
         work.applied += applied;
         for &a in &step.actions {

@@ -16,7 +16,9 @@ impl Strategy for Naive {
     const SUMMARY: &'static str =
         "Re-execute P+C from the start for every node (the paper, literally)";
 
-    fn point<P: Problem>(&self, point: &Point<'_, P>) -> Result<Found> {
+    type Memory = ();
+
+    fn point<P: Problem>(&self, point: &Point<'_, P>, (): &mut ()) -> Result<Found> {
         sics::point(point, walk)
     }
 }

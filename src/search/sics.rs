@@ -97,9 +97,14 @@ impl<P: Problem> Context<'_, '_, P> {
 
     /// The cost a skipped node must not undercut: the lowest seen so far
     /// (and at least ε), or `None` when pruning is off or nothing is seen.
+    /// Where the fallback does not matter (a look-ahead's rollout), ε: only
+    /// the first accepted node must be found.
     fn seen(&self, best: Option<&Best>) -> Option<f64> {
         if !self.point.options.prune {
             return None;
+        }
+        if !self.point.fallback {
+            return Some(self.point.options.epsilon);
         }
         let seen = match (self.earlier, best) {
             (Some(a), Some(b)) => a.min(b.cost),

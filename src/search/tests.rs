@@ -216,7 +216,9 @@ impl Strategy for Greedy {
     const NAME: &'static str = "greedy";
     const SUMMARY: &'static str = "The lowest-cost single action";
 
-    fn point<P: Problem>(&self, point: &Point<'_, P>) -> Result<Found> {
+    type Memory = ();
+
+    fn point<P: Problem>(&self, point: &Point<'_, P>, (): &mut ()) -> Result<Found> {
         if point.stopped() {
             return Err(point.interrupted(1));
         }
@@ -429,7 +431,7 @@ fn the_engines_count_their_work() {
 #[test]
 fn engines_are_registered_once_and_run_by_name() {
     let names: Vec<&str> = ENGINES.iter().map(|e| e.name).collect();
-    assert_eq!(names, ["incremental", "naive"]);
+    assert_eq!(names, ["incremental", "naive", "pilot"]);
     assert_eq!(DEFAULT_ENGINE, Incremental::NAME);
     assert!(ENGINES.iter().all(|e| !e.summary.is_empty()));
     let p = Sum {
@@ -444,7 +446,11 @@ fn engines_are_registered_once_and_run_by_name() {
         ..Options::default()
     };
     let reference = search(&Naive, &p, &options, &Silent, &stop).unwrap();
-    for engine in ENGINES {
+    // The pilot looks further, and meets at least what SICS does in a row.
+    let pilot = search_named("pilot", &p, &options, &Silent, &stop).unwrap();
+    assert!(met_in_a_row(&pilot) >= met_in_a_row(&reference));
+    assert_eq!(pilot.work.engine, "pilot");
+    for engine in ENGINES.iter().filter(|e| e.name != "pilot") {
         let out = search_named(engine.name, &p, &options, &Silent, &stop).unwrap();
         assert_eq!(out, reference, "{} agrees with naive", engine.name);
         assert_eq!(out.work.engine, engine.name);
@@ -452,7 +458,7 @@ fn engines_are_registered_once_and_run_by_name() {
     }
     let e = search_named("beam", &p, &options, &Silent, &stop).unwrap_err();
     assert!(
-        matches!(&e, Error::UnknownEngine { name, available } if name == "beam" && available == "incremental, naive"),
+        matches!(&e, Error::UnknownEngine { name, available } if name == "beam" && available == "incremental, naive, pilot"),
         "{e}"
     );
 }
@@ -634,5 +640,130 @@ proptest! {
         prop_assert!(pruned.work.nodes <= plain.work.nodes);
         // Pruned node counts do not depend on the thread count either.
         prop_assert_eq!(&pruned, &in_pool(1, || run_bounded(&p, epsilon, depth, true)));
+    }
+}
+
+/// The pilot on [`Sum`] (or [`Bounded`]) with `m` candidates.
+fn run_pilot<P: Problem>(p: &P, epsilon: f64, depth: usize, m: usize, prune: bool) -> Outcome {
+    let options = Options {
+        epsilon,
+        depth,
+        prune,
+        candidates: m,
+        ..Options::default()
+    };
+    search(&Pilot, p, &options, &Silent, &AtomicBool::new(false)).unwrap()
+}
+
+/// How many points from the first are met in a row.
+fn met_in_a_row(o: &Outcome) -> usize {
+    o.steps.iter().take_while(|s| s.met).count()
+}
+
+#[test]
+fn the_pilot_avoids_the_dead_end_that_greedy_sics_commits_to() {
+    // Steps of +1 or +2, ε = 0.6. Point 1 (1.5) accepts both 1 and 2, and
+    // SICS takes the first, 1; from there point 2 (4) is out of reach in
+    // one step (2 or 3, the fallback). From 2 it is not: the pilot sees it
+    // in the rollouts and commits 2.
+    let p = Sum {
+        values: vec![1.0, 2.0],
+        limit: 10.0,
+        targets: vec![1.5, 4.0],
+    };
+    let sics = run(&p, 0.6, 1, &Incremental);
+    assert_eq!(sics.sequence, [0, 1]);
+    assert_eq!(sics.steps.iter().filter(|s| s.met).count(), 1);
+    let pilot = run_pilot(&p, 0.6, 1, 10, true);
+    assert_eq!(pilot.sequence, [1, 1]);
+    assert!(pilot.steps.iter().all(|s| s.met));
+    // Nodes: point 1 walks both actions (two acceptable) and rolls each
+    // out (2 nodes each: point 2 is missed from 1, met at its second
+    // node from 2); point 2 is the last and only walks its tree, which has
+    // one acceptable node, the second.
+    assert_eq!(pilot.steps[0].nodes, 2 + 2 + 2);
+    assert_eq!(pilot.steps[1].nodes, 2);
+    // One candidate is SICS.
+    assert!(run_pilot(&p, 0.6, 1, 1, true).same_choices(&sics));
+}
+
+#[test]
+fn the_pilot_reuses_the_rollout_it_commits() {
+    // SICS meets all four points with one +1 each: the first point's
+    // rollout of its first candidate meets the other three, so it is
+    // committed and no later point rolls out again.
+    let p = Sum {
+        values: vec![1.0, 5.0],
+        limit: 100.0,
+        targets: vec![1.0, 2.0, 3.0, 4.0],
+    };
+    let sics = run(&p, 0.5, 1, &Incremental);
+    assert!(sics.steps.iter().all(|s| s.met));
+    let pilot = run_pilot(&p, 0.5, 1, 10, true);
+    assert!(pilot.same_choices(&sics));
+    // One acceptable node per point: it is committed without a rollout,
+    // and every point walks its two actions, nothing more.
+    assert_eq!(
+        pilot.steps.iter().map(|s| s.nodes).collect::<Vec<_>>(),
+        [2, 2, 2, 2]
+    );
+    // With two acceptable candidates per point, the first point rolls its
+    // first out (3 points, met after one node each), and the later points
+    // reuse that rollout: they only walk their trees.
+    let p = Sum {
+        values: vec![1.0, 1.25],
+        limit: 100.0,
+        targets: vec![1.0, 2.0, 3.0, 4.0],
+    };
+    let sics = run(&p, 0.5, 1, &Incremental);
+    assert!(sics.steps.iter().all(|s| s.met));
+    let pilot = run_pilot(&p, 0.5, 1, 10, true);
+    assert!(pilot.same_choices(&sics));
+    assert_eq!(
+        pilot.steps.iter().map(|s| s.nodes).collect::<Vec<_>>(),
+        [2 + 3, 2, 2, 2]
+    );
+}
+
+#[test]
+fn the_pilot_stops_when_asked() {
+    let p = Sum {
+        values: vec![1.0; 8],
+        limit: 100.0,
+        targets: vec![100.0; 3],
+    };
+    let stop = AtomicBool::new(true);
+    let e = search(&Pilot, &p, &Options::default(), &Silent, &stop).unwrap_err();
+    assert!(matches!(e, Error::Interrupted { point: 1, .. }), "{e}");
+}
+
+proptest! {
+    #[test]
+    fn the_pilot_keeps_what_sics_meets_and_is_deterministic(
+        values in prop::collection::vec(halves(-6, 6), 1..6),
+        limit in halves(2, 12),
+        targets in prop::collection::vec(halves(-10, 10), 1..6),
+        epsilon in prop_oneof![Just(1e-9), 0.05f64..2.0],
+        depth in 1usize..=3,
+        m in 1usize..5,
+        threads in 2usize..4,
+    ) {
+        let p = Bounded(Sum { values, limit, targets });
+        let sics = run(&p.0, epsilon, depth, &Incremental);
+        let pilot = run_pilot(&p, epsilon, depth, m, true);
+        // Up to SICS's first miss, and where SICS meets all, the same.
+        prop_assert!(met_in_a_row(&pilot) >= met_in_a_row(&sics));
+        if sics.steps.iter().all(|s| s.met) {
+            prop_assert!(pilot.same_choices(&sics));
+        }
+        // Pruning changes only the nodes; threads change nothing.
+        let plain = run_pilot(&p, epsilon, depth, m, false);
+        prop_assert!(pilot.same_choices(&plain), "{:?}\n{:?}", pilot.steps, plain.steps);
+        prop_assert!(pilot.work.nodes <= plain.work.nodes);
+        let many = in_pool(threads, || run_pilot(&p, epsilon, depth, m, true));
+        prop_assert_eq!(&pilot, &many);
+        prop_assert_eq!(pilot.work.nodes, many.work.nodes);
+        // A problem without bounds gives the same.
+        prop_assert!(run_pilot(&p.0, epsilon, depth, m, true).same_choices(&pilot));
     }
 }

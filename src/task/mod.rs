@@ -136,6 +136,30 @@ pub struct PrimitiveSettings {
     pub tau_s: f64,
     /// Primitives kept (ξ is chosen to keep exactly this many).
     pub count: usize,
+    /// Beyond the paper: add a time-reversed copy of each primitive
+    /// ([`Library::with_reversed`](crate::primitives::Library::with_reversed));
+    /// off by default, as in the paper.
+    #[serde(default)]
+    pub reversible: bool,
+    /// Beyond the paper: add a hold primitive
+    /// ([`Library::with_hold`](crate::primitives::Library::with_hold)), for
+    /// references with idle stretches; off by default, as in the paper.
+    #[serde(default)]
+    pub hold: bool,
+}
+
+impl PrimitiveSettings {
+    /// `library` with the primitives these settings derive appended.
+    #[must_use]
+    pub fn derive(&self, mut library: crate::primitives::Library) -> crate::primitives::Library {
+        if self.reversible {
+            library = library.with_reversed();
+        }
+        if self.hold {
+            library = library.with_hold();
+        }
+        library
+    }
 }
 
 /// How demonstrations are generalized.

@@ -8,6 +8,7 @@
 use super::bound::Bounds;
 use crate::error::{Error, Field, Result};
 use crate::execute::{Execution, Motions, Scratch, execute, step};
+use crate::robot::kinematics;
 use crate::scene::{Scene, State};
 use crate::search::{Outcome, Problem};
 use crate::series::TimeSeries;
@@ -135,9 +136,70 @@ impl<'a> SceneProblem<'a> {
     }
 }
 
+/// Buffers for the action bounds of every primitive at once: one sample
+/// per primitive (its last), joint-major, for the batched kinematics.
+#[derive(Debug, Clone)]
+pub struct Ends {
+    q: Vec<f64>,
+    sin: Vec<f64>,
+    cos: Vec<f64>,
+    x: Vec<f64>,
+    y: Vec<f64>,
+    z: Vec<f64>,
+}
+
+impl Ends {
+    fn new(scene: &Scene, motions: &Motions) -> Self {
+        let (dof, n) = (scene.chain.dof(), motions.len());
+        Self {
+            q: vec![0.0; dof * n],
+            sin: vec![0.0; dof * n],
+            cos: vec![0.0; dof * n],
+            x: vec![0.0; n],
+            y: vec![0.0; n],
+            z: vec![0.0; n],
+        }
+    }
+}
+
+impl SceneProblem<'_> {
+    /// The tool point at every primitive's last sample from `state`, into
+    /// `ends.x/y/z`, by the batched kinematics (joint limits are not
+    /// checked: an infeasible primitive's bound is never used). The trig
+    /// of each end comes by angle addition, as in [`step`].
+    fn end_points(&self, state: &State, ends: &mut Ends) {
+        let (dof, n) = (self.scene.chain.dof(), self.motions.len());
+        for j in 0..dof {
+            let (s0, c0) = kinematics::sin_cos(state.q[j]);
+            ends.q[j * n..(j + 1) * n].fill(state.q[j]);
+            ends.sin[j * n..(j + 1) * n].fill(s0);
+            ends.cos[j * n..(j + 1) * n].fill(c0);
+        }
+        for (c, &j) in self.motions.joints.iter().enumerate() {
+            let (s0, c0) = (ends.sin[j * n], ends.cos[j * n]);
+            for a in 0..n {
+                let (deltas, sin_d, cos_d) = self.motions.last(a);
+                let i = j * n + a;
+                ends.q[i] = state.q[j] + deltas[c];
+                ends.sin[i] = s0 * cos_d[c] + c0 * sin_d[c];
+                ends.cos[i] = c0 * cos_d[c] - s0 * sin_d[c];
+            }
+        }
+        kinematics::tool_points_with_trig(
+            &self.scene.chain,
+            &ends.q,
+            &ends.sin,
+            &ends.cos,
+            &mut ends.x,
+            &mut ends.y,
+            &mut ends.z,
+        );
+    }
+}
+
 impl Problem for SceneProblem<'_> {
     type State = State;
-    type Scratch = (Scratch, Vec<f64>);
+    type Scratch = (Scratch, Vec<f64>, Ends);
 
     fn initial(&self) -> State {
         self.scene.initial_state()
@@ -151,6 +213,7 @@ impl Problem for SceneProblem<'_> {
         (
             Scratch::new(self.scene, self.motions),
             vec![0.0; self.scene.width()],
+            Ends::new(self.scene, self.motions),
         )
     }
 
@@ -235,6 +298,32 @@ impl Problem for SceneProblem<'_> {
             Some((action, end)),
             remaining,
         )
+    }
+
+    /// As [`action_lower_bound`](Problem::action_lower_bound) for every
+    /// primitive, with their last samples' tool points in one batched
+    /// kinematics call instead of one scalar evaluation each.
+    fn action_lower_bounds(
+        &self,
+        state: &State,
+        target: usize,
+        remaining: usize,
+        out: &mut [f64],
+        scratch: &mut Self::Scratch,
+    ) {
+        let (_, measured, ends) = scratch;
+        self.end_points(state, ends);
+        self.scene.measure(state, measured);
+        for (a, bound) in out.iter_mut().enumerate() {
+            let end = [ends.x[a], ends.y[a], ends.z[a]];
+            *bound = self.bounds.lower_bound(
+                state,
+                measured,
+                &self.points.values[target],
+                Some((a, end)),
+                remaining,
+            );
+        }
     }
 }
 

@@ -1,0 +1,421 @@
+//! The pilot method: at each point, look ahead before committing.
+//!
+//! ## Algorithm
+//! SICS commits, at each point, the first acceptable sequence it meets,
+//! however badly it leaves the arm for the points after it. The pilot
+//! method (Duin & Voß 1999) tries several and commits the one whose
+//! future looks best, where the future is judged by running the greedy
+//! heuristic itself, the *pilot*, to the end. For point i, with P chosen so
+//! far:
+//! 1. **Candidates.** Walk the point's tree in SICS's order (depth 1..d,
+//!    each depth in lexicographic order) and keep the first M sequences C
+//!    with cost < ε ([`Options::candidates`]). If none has, the point cannot
+//!    be met: keep instead the M lowest-cost ones (ties: the earlier in that
+//!    order), which SICS's fallback is the first of.
+//! 2. **Rollouts.** For each candidate in turn, roll SICS out from the
+//!    state after P + C over points i+1, i+2, … and count how many it meets
+//!    in a row before the first it misses: the candidate's *reach*.
+//! 3. **Commit** the candidate with the longest reach (ties: the earlier
+//!    candidate). A rollout that meets every remaining point cannot be
+//!    beaten, so the candidates after it are not rolled out.
+//!
+//! The last point has no future and commits SICS's choice.
+//!
+//! ## Reuse
+//! The rollout of the committed candidate is kept in the search's
+//! [`Memory`](super::Strategy::Memory). At the next point, the first
+//! candidate is the one SICS picks (the first acceptable), which is that
+//! rollout's own next step, so its rollout is the rest of the stored one and
+//! is not run again. The candidates' enumeration and the rollouts use the
+//! incremental engine's walk, its exact pruning included; rollouts run
+//! their points one after another, each point parallel inside.
+//!
+//! ## What it guarantees
+//! - The first candidate's rollout is SICS from here, and a committed
+//!   rollout's reach only grows from point to point (its tail is the next
+//!   point's first candidate). So the pilot meets every point up to where
+//!   SICS first misses, and at least one more wherever any candidate
+//!   reaches further: where SICS meets every point, so does the pilot, with
+//!   the same sequences. It does not promise to meet as many points in
+//!   total, after its first miss, as SICS.
+//! - Deterministic whatever the thread count: candidates are rolled out in
+//!   order, and every walk inside is the incremental engine's.
+//!
+//! ## What it costs
+//! Up to M rollouts per point, each up to the remaining points' SICS
+//! searches: O(M·K) SICS searches per point in the worst case, O(M·K²) in
+//! all. In practice a rollout ends at its first miss and the candidates
+//! stop at the first full reach, so where SICS succeeds the pilot costs
+//! SICS plus the candidates' enumeration. [`Options::max_nodes`] bounds
+//! each tree searched (the point's and every rollout point's), not their
+//! sum; [`Options::time_limit`] bounds the point with its rollouts: when it
+//! runs out, the best candidate rolled out so far is committed and the
+//! point is marked time-limited.
+//!
+//! ## Our interpretations
+//! - The reach counts the points met *in a row*: "the one that gets
+//!   furthest", in the prototype study's words; a rollout stops at its
+//!   first miss.
+//! - A point's nodes ([`Step::nodes`]) are every node evaluated for it: the
+//!   candidates' walk, up to the M-th acceptable node, and every rollout run
+//!   for it (a reused rollout's nodes were counted where it was run).
+//! - M = 10 by default, the prototype study's value (not tuned here).
+//!
+//! ## References
+//! - C. Duin, S. Voß, "The pilot method: a strategy for heuristic
+//!   repetition with application to the Steiner problem in graphs",
+//!   Networks 34(3), 1999.
+
+use super::sics::{self, Seq};
+use super::{Found, MAX_DEPTH, Observer, Point, Problem, Step, Strategy, incremental};
+use crate::error::Result;
+
+/// SICS with look-ahead by SICS rollouts over the following points.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Pilot;
+
+/// The committed candidate's rollout, for the next point.
+#[derive(Debug, Clone, Default)]
+pub struct Plan {
+    /// The point the rollout starts at.
+    target: usize,
+    /// The sequence (P + C) the rollout starts after.
+    after: Vec<usize>,
+    /// The steps it met, in a row, from `target` on.
+    steps: Vec<Step>,
+}
+
+impl Strategy for Pilot {
+    const NAME: &'static str = "pilot";
+    const SUMMARY: &'static str =
+        "Pilot method: try M acceptable sequences per point, commit the one whose SICS rollout meets most points in a row";
+
+    type Memory = Plan;
+
+    fn point<P: Problem>(&self, point: &Point<'_, P>, plan: &mut Plan) -> Result<Found> {
+        let found = candidates(point, point.options.candidates.max(1))?;
+        let mut nodes = found.nodes;
+        let mut applied = found.applied;
+        let mut time_limited = found.timed_out;
+        let remaining = point.problem.targets() - point.target - 1;
+        let mut chosen: Option<(usize, Vec<Step>)> = None;
+        for (k, candidate) in found.list.iter().enumerate() {
+            // Nothing to compare: no future, or no other candidate.
+            if remaining == 0 || found.list.len() == 1 {
+                chosen = Some((k, Vec::new()));
+                break;
+            }
+            if k > 0 && point.expired() {
+                time_limited = true;
+                break;
+            }
+            let mut after = point.prefix.to_vec();
+            after.extend(candidate.seq.to_vec());
+            let steps = if let Some(steps) = reuse(plan, point.target, &after) {
+                steps
+            } else {
+                let r = rollout(point, candidate.state, &mut after)?;
+                nodes += r.nodes;
+                applied += r.applied;
+                time_limited |= r.timed_out;
+                r.steps
+            };
+            let reach = steps.len();
+            if chosen.as_ref().is_none_or(|(_, best)| reach > best.len()) {
+                chosen = Some((k, steps));
+            }
+            if reach == remaining || time_limited {
+                break;
+            }
+        }
+        let Some((k, steps)) = chosen else {
+            *plan = Plan::default();
+            return Ok(Found {
+                step: Step {
+                    actions: Vec::new(),
+                    cost: None,
+                    met: false,
+                    nodes,
+                    time_limited,
+                },
+                applied,
+            });
+        };
+        let candidate = &found.list[k];
+        let actions = candidate.seq.to_vec();
+        let mut after = point.prefix.to_vec();
+        after.extend_from_slice(&actions);
+        *plan = Plan {
+            target: point.target + 1,
+            after,
+            steps,
+        };
+        Ok(Found {
+            step: Step {
+                actions,
+                cost: Some(candidate.cost),
+                met: found.met,
+                nodes,
+                time_limited,
+            },
+            applied,
+        })
+    }
+}
+
+/// The stored rollout's rest, if it starts where the candidate leaves the
+/// search: the plan's first step is the candidate.
+fn reuse(plan: &Plan, target: usize, after: &[usize]) -> Option<Vec<Step>> {
+    let (first, rest) = plan.steps.split_first()?;
+    let n = plan.after.len();
+    (plan.target == target
+        && after.len() == n + first.actions.len()
+        && after[..n] == plan.after[..]
+        && after[n..] == first.actions[..])
+        .then(|| rest.to_vec())
+}
+
+/// A candidate for one point: its actions, its cost and the state after.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Candidate<S> {
+    pub(super) seq: Seq,
+    pub(super) cost: f64,
+    pub(super) state: S,
+}
+
+/// A point's candidates in SICS's order.
+#[derive(Debug, Clone)]
+pub(super) struct Candidates<S> {
+    /// The first M acceptable ones; if none is, the M lowest-cost ones.
+    pub(super) list: Vec<Candidate<S>>,
+    /// Whether they are acceptable.
+    pub(super) met: bool,
+    /// Nodes evaluated, up to the M-th acceptable one.
+    pub(super) nodes: u64,
+    /// Calls of [`Problem::apply`].
+    pub(super) applied: u64,
+    /// The time limit ran out during the walk.
+    pub(super) timed_out: bool,
+}
+
+/// The walk of one point's tree that collects its candidates.
+struct Collect<'a, 'p, P: Problem> {
+    point: &'a Point<'p, P>,
+    m: usize,
+    accepted: Vec<Candidate<P::State>>,
+    /// The lowest-cost nodes, sorted by cost, at most `m`, ties in order.
+    lowest: Vec<Candidate<P::State>>,
+    nodes: u64,
+    applied: u64,
+    timed_out: bool,
+    iterations: u32,
+    scratch: P::Scratch,
+    c: [usize; MAX_DEPTH],
+    /// Each level's action bounds, computed for all actions at once.
+    bounds: Vec<f64>,
+}
+
+impl<P: Problem> Collect<'_, '_, P> {
+    /// The lower bound on a subtree's costs that shows it holds nothing to
+    /// collect: none acceptable (≥ ε) and, while none is, none among the
+    /// lowest-cost kept (≥ the worst kept: a tie loses, it comes later in
+    /// the order). `None` when pruning is off or nothing can be skipped.
+    fn needed(&self) -> Option<f64> {
+        let options = self.point.options;
+        if !options.prune {
+            return None;
+        }
+        if !self.accepted.is_empty() {
+            return Some(options.epsilon);
+        }
+        (self.lowest.len() == self.m)
+            .then(|| self.lowest.last().map(|w| w.cost.max(options.epsilon)))
+            .flatten()
+    }
+
+    /// Visits a node of the walked depth; true once M are accepted.
+    fn visit(&mut self, state: P::State, len: usize) -> bool {
+        let point = self.point;
+        self.nodes += 1;
+        let cost = point.problem.cost(&state, point.target, &mut self.scratch);
+        let candidate = Candidate {
+            seq: Seq::of(&self.c[..len]),
+            cost,
+            state,
+        };
+        if cost < point.options.epsilon {
+            self.accepted.push(candidate);
+            return self.accepted.len() >= self.m;
+        }
+        if self.accepted.is_empty() {
+            let at = self.lowest.partition_point(|w| w.cost <= cost);
+            if at < self.m {
+                self.lowest.insert(at, candidate);
+                self.lowest.truncate(self.m);
+            }
+        }
+        false
+    }
+
+    /// Depth-first over the sequences of length `depth` below `state`, the
+    /// state after the first `len` actions of `c`; true when done.
+    fn walk(&mut self, state: &P::State, len: usize, depth: usize) -> bool {
+        let point = self.point;
+        let problem = point.problem;
+        let n = problem.actions();
+        let mut bounded = false;
+        for a in 0..n {
+            self.iterations = self.iterations.wrapping_add(1);
+            if self.iterations.is_multiple_of(1024) && point.expired() {
+                self.timed_out = true;
+                return true;
+            }
+            self.c[len] = a;
+            let below = depth - len - 1;
+            if let Some(needed) = self.needed() {
+                let row = &mut self.bounds[len * n..(len + 1) * n];
+                if !bounded {
+                    problem.action_lower_bounds(state, point.target, below, row, &mut self.scratch);
+                    bounded = true;
+                }
+                if row[a] >= needed {
+                    continue;
+                }
+            }
+            self.applied += 1;
+            let Some(next) = problem.apply(state, a, &mut self.scratch) else {
+                // An infeasible leaf is a node; an infeasible inner prefix
+                // is not (it was a node of a shallower depth).
+                self.nodes += u64::from(below == 0);
+                continue;
+            };
+            let done = if below == 0 {
+                self.visit(next, len + 1)
+            } else {
+                let skip = self.needed().is_some_and(|needed| {
+                    problem.lower_bound(&next, point.target, below, &mut self.scratch) >= needed
+                });
+                !skip && self.walk(&next, len + 1, depth)
+            };
+            if done {
+                return true;
+            }
+        }
+        false
+    }
+}
+
+/// The point's candidates: the first `m` acceptable sequences in SICS's
+/// order or, if none is, the `m` lowest-cost ones.
+///
+/// # Errors
+/// [`crate::Error::Interrupted`] when a stop is requested.
+pub(super) fn candidates<P: Problem>(
+    point: &Point<'_, P>,
+    m: usize,
+) -> Result<Candidates<P::State>> {
+    let mut collect = Collect {
+        point,
+        m,
+        accepted: Vec::with_capacity(m),
+        lowest: Vec::with_capacity(m + 1),
+        nodes: 0,
+        applied: 0,
+        timed_out: false,
+        iterations: 0,
+        scratch: point.problem.scratch(),
+        c: [0; MAX_DEPTH],
+        bounds: vec![0.0; MAX_DEPTH * point.problem.actions()],
+    };
+    for depth in 1..=point.options.depth {
+        point.observer().depth_started(depth);
+        let before = collect.nodes;
+        let done = collect.walk(&point.start, 0, depth);
+        point.observer().nodes_evaluated(collect.nodes - before);
+        if point.stopped() {
+            return Err(point.interrupted(depth));
+        }
+        if done {
+            break;
+        }
+    }
+    let met = !collect.accepted.is_empty();
+    Ok(Candidates {
+        list: if met {
+            collect.accepted
+        } else {
+            collect.lowest
+        },
+        met,
+        nodes: collect.nodes,
+        applied: collect.applied,
+        timed_out: collect.timed_out,
+    })
+}
+
+/// What a rollout found.
+#[derive(Debug, Clone, Default)]
+pub(super) struct Rollout {
+    /// The steps met in a row, from the point after the candidate's.
+    pub(super) steps: Vec<Step>,
+    pub(super) nodes: u64,
+    pub(super) applied: u64,
+    pub(super) timed_out: bool,
+}
+
+/// Passes a rollout's node counts to the search's observer, and nothing
+/// else: the progress shown stays the committed point's.
+struct Lookahead<'a>(&'a dyn Observer);
+
+impl Observer for Lookahead<'_> {
+    fn nodes_evaluated(&self, nodes: u64) {
+        self.0.nodes_evaluated(nodes);
+    }
+}
+
+/// SICS (the incremental engine) from `state`, the state after `after`
+/// (P + a candidate for `point`), over the points after `point`, until
+/// the first it misses. `after` is extended with the met steps' actions.
+///
+/// # Errors
+/// [`crate::Error::Interrupted`] when a stop is requested.
+pub(super) fn rollout<P: Problem>(
+    point: &Point<'_, P>,
+    mut state: P::State,
+    after: &mut Vec<usize>,
+) -> Result<Rollout> {
+    let problem = point.problem;
+    let observer = Lookahead(point.observer);
+    let mut scratch = problem.scratch();
+    let mut out = Rollout::default();
+    for target in point.target + 1..problem.targets() {
+        let ahead = Point {
+            problem,
+            options: point.options,
+            target,
+            start: state,
+            prefix: after,
+            observer: &observer,
+            stop: point.stop,
+            deadline: point.deadline,
+            met: point.met,
+            fallback: false,
+        };
+        let found = sics::point(&ahead, incremental::level)?;
+        out.nodes += found.step.nodes;
+        out.applied += found.applied;
+        out.timed_out |= found.step.time_limited;
+        if !found.step.met || found.step.time_limited {
+            break;
+        }
+        for &a in &found.step.actions {
+            state = problem
+                .apply(&state, a, &mut scratch)
+                .expect("a met step is feasible");
+            out.applied += 1;
+        }
+        after.extend_from_slice(&found.step.actions);
+        out.steps.push(found.step);
+    }
+    Ok(out)
+}
