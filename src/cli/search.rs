@@ -106,6 +106,12 @@ pub(crate) struct SearchArgs {
     #[arg(long, default_value_t = search::Options::default().candidates,
           value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1000))]
     candidates: usize,
+    /// Partial solutions the beam engine (`--engine beam`) keeps side by
+    /// side, W, 1 to 1000: those that met most points so far, then cost
+    /// least. Other engines ignore it.
+    #[arg(long, default_value_t = search::Options::default().width,
+          value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1000))]
+    width: usize,
     /// Exit with status 1 unless every point is met.
     #[arg(long)]
     require_all: bool,
@@ -335,6 +341,7 @@ pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
         "time_limit_s": args.time_limit,
         "prune": options.prune,
         "candidates": options.candidates,
+        "width": options.width,
         // Only a time limit that cut a point short makes the result depend
         // on timing (the machine, its load, the thread count).
         "deterministic": cut_short == 0,
@@ -508,5 +515,6 @@ fn options(args: &SearchArgs, settings: &Settings) -> Result<search::Options> {
         },
         prune: !args.no_prune,
         candidates: args.candidates,
+        width: args.width,
     })
 }

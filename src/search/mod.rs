@@ -202,6 +202,9 @@ pub struct Options {
     /// How many candidate sequences a look-ahead engine ([`Pilot`]) tries
     /// per point, M. Engines that do not look ahead ignore it.
     pub candidates: usize,
+    /// How many partial solutions the beam engine ([`Beam`]) keeps, W.
+    /// Other engines ignore it.
+    pub width: usize,
 }
 
 impl Default for Options {
@@ -215,6 +218,8 @@ impl Default for Options {
             // The prototype study's M (see the pilot module docs), not
             // tuned on the tests.
             candidates: 10,
+            // The prototype study's width (see the beam module docs).
+            width: 8,
         }
     }
 }
@@ -478,6 +483,7 @@ engines! {
     incremental::Incremental,
     naive::Naive,
     pilot::Pilot,
+    beam::Beam,
 }
 
 /// The name of the default engine, the first in [`ENGINES`].

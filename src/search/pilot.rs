@@ -74,15 +74,39 @@ use crate::error::Result;
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Pilot;
 
-/// The committed candidate's rollout, for the next point.
+/// Steps found ahead of the point being searched, for the points after:
+/// the pilot's committed rollout, the beam's best partial.
 #[derive(Debug, Clone, Default)]
 pub struct Plan {
-    /// The point the rollout starts at.
+    /// The point the steps start at.
     target: usize,
-    /// The sequence (P + C) the rollout starts after.
+    /// The sequence (P) they start after.
     after: Vec<usize>,
-    /// The steps it met, in a row, from `target` on.
+    /// The steps, from `target` on.
     steps: Vec<Step>,
+}
+
+impl Plan {
+    /// The plan of `steps` from point `target`, after `after`.
+    pub(super) fn of(target: usize, after: Vec<usize>, steps: Vec<Step>) -> Self {
+        Self {
+            target,
+            after,
+            steps,
+        }
+    }
+
+    /// The planned step for point `target` after `prefix`, if the plan
+    /// holds one there; the plan then moves on to the next point.
+    pub(super) fn next(&mut self, target: usize, prefix: &[usize]) -> Option<Step> {
+        if self.target != target || self.after != prefix || self.steps.is_empty() {
+            return None;
+        }
+        let step = self.steps.remove(0);
+        self.after.extend_from_slice(&step.actions);
+        self.target += 1;
+        Some(step)
+    }
 }
 
 impl Strategy for Pilot {
@@ -145,11 +169,7 @@ impl Strategy for Pilot {
         let actions = candidate.seq.to_vec();
         let mut after = point.prefix.to_vec();
         after.extend_from_slice(&actions);
-        *plan = Plan {
-            target: point.target + 1,
-            after,
-            steps,
-        };
+        *plan = Plan::of(point.target + 1, after, steps);
         Ok(Found {
             step: Step {
                 actions,
@@ -365,7 +385,7 @@ pub(super) struct Rollout {
 
 /// Passes a rollout's node counts to the search's observer, and nothing
 /// else: the progress shown stays the committed point's.
-struct Lookahead<'a>(&'a dyn Observer);
+pub(super) struct Lookahead<'a>(pub(super) &'a dyn Observer);
 
 impl Observer for Lookahead<'_> {
     fn nodes_evaluated(&self, nodes: u64) {

@@ -431,7 +431,7 @@ fn the_engines_count_their_work() {
 #[test]
 fn engines_are_registered_once_and_run_by_name() {
     let names: Vec<&str> = ENGINES.iter().map(|e| e.name).collect();
-    assert_eq!(names, ["incremental", "naive", "pilot"]);
+    assert_eq!(names, ["incremental", "naive", "pilot", "beam"]);
     assert_eq!(DEFAULT_ENGINE, Incremental::NAME);
     assert!(ENGINES.iter().all(|e| !e.summary.is_empty()));
     let p = Sum {
@@ -450,15 +450,20 @@ fn engines_are_registered_once_and_run_by_name() {
     let pilot = search_named("pilot", &p, &options, &Silent, &stop).unwrap();
     assert!(met_in_a_row(&pilot) >= met_in_a_row(&reference));
     assert_eq!(pilot.work.engine, "pilot");
-    for engine in ENGINES.iter().filter(|e| e.name != "pilot") {
+    let beam = search_named("beam", &p, &options, &Silent, &stop).unwrap();
+    assert_eq!(beam.work.engine, "beam");
+    for engine in ENGINES
+        .iter()
+        .filter(|e| !["pilot", "beam"].contains(&e.name))
+    {
         let out = search_named(engine.name, &p, &options, &Silent, &stop).unwrap();
         assert_eq!(out, reference, "{} agrees with naive", engine.name);
         assert_eq!(out.work.engine, engine.name);
         assert_eq!(out.work.nodes, reference.work.nodes);
     }
-    let e = search_named("beam", &p, &options, &Silent, &stop).unwrap_err();
+    let e = search_named("tabu", &p, &options, &Silent, &stop).unwrap_err();
     assert!(
-        matches!(&e, Error::UnknownEngine { name, available } if name == "beam" && available == "incremental, naive, pilot"),
+        matches!(&e, Error::UnknownEngine { name, available } if name == "tabu" && available == "incremental, naive, pilot, beam"),
         "{e}"
     );
 }
@@ -765,5 +770,81 @@ proptest! {
         prop_assert_eq!(pilot.work.nodes, many.work.nodes);
         // A problem without bounds gives the same.
         prop_assert!(run_pilot(&p.0, epsilon, depth, m, true).same_choices(&pilot));
+    }
+}
+
+/// The beam on `p` with `m` candidates and width `w`.
+fn run_beam<P: Problem>(p: &P, epsilon: f64, depth: usize, m: usize, w: usize) -> Outcome {
+    let options = Options {
+        epsilon,
+        depth,
+        candidates: m,
+        width: w,
+        ..Options::default()
+    };
+    search(&Beam, p, &options, &Silent, &AtomicBool::new(false)).unwrap()
+}
+
+#[test]
+fn the_beam_keeps_the_line_that_greedy_sics_drops() {
+    // As for the pilot: point 1 accepts 1 and 2, and only 2 leads to point
+    // 2. The beam keeps both children and ranks them at point 2.
+    let p = Sum {
+        values: vec![1.0, 2.0],
+        limit: 10.0,
+        targets: vec![1.5, 4.0],
+    };
+    let beam = run_beam(&p, 0.6, 1, 10, 8);
+    assert_eq!(beam.sequence, [1, 1]);
+    assert!(beam.steps.iter().all(|s| s.met));
+    // Point 1: one walk of 2 nodes. Point 2: a walk from each of the two
+    // partials (both actions each).
+    assert_eq!(beam.steps[0].nodes, 2);
+    assert_eq!(beam.steps[1].nodes, 4);
+    // One partial and one candidate is SICS.
+    assert!(run_beam(&p, 0.6, 1, 1, 1).same_choices(&run(&p, 0.6, 1, &Incremental)));
+}
+
+#[test]
+fn the_beam_stops_when_asked() {
+    let p = Sum {
+        values: vec![1.0; 8],
+        limit: 100.0,
+        targets: vec![100.0; 3],
+    };
+    let stop = AtomicBool::new(true);
+    let e = search(&Beam, &p, &Options::default(), &Silent, &stop).unwrap_err();
+    assert!(matches!(e, Error::Interrupted { point: 1, .. }), "{e}");
+}
+
+proptest! {
+    #[test]
+    fn the_beam_is_sics_when_narrow_and_deterministic(
+        values in prop::collection::vec(halves(-6, 6), 1..6),
+        limit in halves(2, 12),
+        targets in prop::collection::vec(halves(-10, 10), 1..6),
+        epsilon in prop_oneof![Just(1e-9), 0.05f64..2.0],
+        depth in 1usize..=3,
+        m in 1usize..5,
+        w in 1usize..5,
+        threads in 2usize..4,
+    ) {
+        let p = Bounded(Sum { values, limit, targets });
+        let sics = run(&p.0, epsilon, depth, &Incremental);
+        prop_assert!(run_beam(&p, epsilon, depth, 1, 1).same_choices(&sics));
+        let beam = run_beam(&p, epsilon, depth, m, w);
+        let many = in_pool(threads, || run_beam(&p, epsilon, depth, m, w));
+        prop_assert_eq!(&beam, &many);
+        prop_assert_eq!(beam.work.nodes, many.work.nodes);
+        // Bounds change only the nodes.
+        prop_assert!(run_beam(&p.0, epsilon, depth, m, w).same_choices(&beam));
+        // The sequence replays to the steps' costs.
+        let mut state = p.0.initial();
+        for step in &beam.steps {
+            for &a in &step.actions {
+                state = p.0.apply(&state, a, &mut ()).unwrap();
+            }
+        }
+        prop_assert_eq!(state, beam.sequence.iter().map(|&a| p.0.values[a]).sum::<f64>());
     }
 }
