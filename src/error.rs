@@ -433,6 +433,15 @@ pub enum Error {
         /// What was expected.
         message: String,
     },
+
+    /// An output format's encoder failed (an MCAP writer).
+    #[error("could not encode {what}: {message}")]
+    Encode {
+        /// What was being encoded.
+        what: String,
+        /// What the encoder said.
+        message: String,
+    },
 }
 
 /// A user parameter of the library, as named in [`Error::InvalidParameter`].

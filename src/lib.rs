@@ -4,6 +4,7 @@
 
 pub mod error;
 pub mod execute;
+pub mod export;
 pub mod figures;
 pub mod format;
 pub mod generalize;

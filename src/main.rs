@@ -9,8 +9,10 @@ use anyhow::Result;
 use clap::{Parser, Subcommand};
 
 use cli::demo::DemoArgs;
+use cli::export::ExportArgs;
 use cli::generalize::{DemosCommand, GeneralizeArgs};
 use cli::primitives::{GuideCommand, PrimitivesArgs};
+use cli::replay::ReplayArgs;
 use cli::retime::RetimeArgs;
 use cli::robot::RobotCommand;
 use cli::scene::{ExecuteArgs, SceneCommand};
@@ -116,6 +118,32 @@ enum Command {
     /// `<joint>_vel` (rad/s) and each `<joint>_acc` (rad/s²).
     #[command(allow_negative_numbers = true)]
     Retime(Box<RetimeArgs>),
+    /// Export a solution's timed trajectory for robots: a ROS 2
+    /// FollowJointTrajectory goal or JointTrajectory (YAML, JSON), CSV, or
+    /// MCAP.
+    ///
+    /// The trajectory is the one `cgda retime` writes for the same inputs
+    /// and flags (rows at exactly k/rate seconds, radians, rad/s, rad/s²);
+    /// `--to csv` is that file byte for byte. `--to ros2-yaml` writes the
+    /// goal by default (`--message trajectory` for the message alone) and
+    /// prints the `ros2 action send_goal` command line that sends it; each
+    /// row is a point, time_from_start in exact integer nanoseconds
+    /// (`--every N` keeps every N-th). `--to mcap` writes /joint_states
+    /// (sensor_msgs/msg/JointState), /tool_point
+    /// (geometry_msgs/msg/PointStamped), /features, /paint/cells,
+    /// /targets and /scene/targets as JSON messages with JSON schemas,
+    /// logged on the trajectory's clock from 0.
+    #[command(allow_negative_numbers = true)]
+    Export(Box<ExportArgs>),
+    /// Write an animated replay of a solution's timed trajectory: one
+    /// self-contained HTML page.
+    ///
+    /// Front and side views of the arm moving, the wall cells turning red
+    /// as they are painted, the hand's trail and the targets, with a time
+    /// slider and play/pause; the time is on the reference's clock. Open
+    /// it at a time with `replay.html#t=12.5`.
+    #[command(allow_negative_numbers = true)]
+    Replay(Box<ReplayArgs>),
 }
 
 /// Exit status of a `search --require-all` with an unmet point.
@@ -155,6 +183,8 @@ fn run(cli: Cli) -> Result<ExitCode> {
             Ok(())
         }
         Command::Retime(args) => cli::retime::run(&args),
+        Command::Export(args) => cli::export::run(&args),
+        Command::Replay(args) => cli::replay::run(&args),
         Command::Guide(GuideCommand::Simulate(args)) => cli::primitives::simulate(&args),
         Command::Primitives(args) => cli::primitives::run(&args),
         Command::Generalize(args) => cli::generalize::generalize(&args),

@@ -4,4 +4,5 @@
 
 pub(crate) mod demo;
 mod figures;
+mod replays;
 pub(crate) mod report;

@@ -493,6 +493,13 @@ pub(crate) fn write(demo: &Demo, dir: &Path) -> Result<Vec<PathBuf>> {
             );
         }
     }
+    let replays = super::replays::pages(demo);
+    let (replay_md, replay_html) = super::replays::section(&replays);
+    md.push_str(&replay_md);
+    html.push_str(&replay_html);
+    for (name, page) in replays {
+        outputs.file(dir.join(name), page);
+    }
     let units: Vec<String> = demo
         .tasks
         .iter()

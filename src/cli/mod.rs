@@ -2,8 +2,10 @@
 //! the command line.
 
 pub(crate) mod demo;
+pub(crate) mod export;
 pub(crate) mod generalize;
 pub(crate) mod primitives;
+pub(crate) mod replay;
 pub(crate) mod retime;
 pub(crate) mod robot;
 pub(crate) mod scene;

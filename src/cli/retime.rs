@@ -131,24 +131,39 @@ pub(crate) fn summary_line(scene: &Scene, timed: &TimedSolution) -> String {
     )
 }
 
-/// `cgda retime`'s arguments (the help text is on the subcommand).
+/// A solution and what timing it needs: the scene, the task, the library
+/// and the timing flags (`retime`, `export` and `replay` share them).
 #[derive(Args)]
-pub(crate) struct RetimeArgs {
+pub(crate) struct SolutionArgs {
     /// The solution (from `cgda search`).
     #[arg(long)]
-    solution: PathBuf,
+    pub(crate) solution: PathBuf,
     /// A task whose scene and `[limits]` apply [default: the solution's].
     #[arg(long)]
-    task: Option<String>,
+    pub(crate) task: Option<String>,
     /// `teo-clean`, `teo-paint`, or a scene TOML file [default: the task's,
     /// or the solution's].
     #[arg(long)]
-    scene: Option<String>,
+    pub(crate) scene: Option<String>,
     /// The primitive library the solution was searched with.
     #[arg(long)]
-    library: PathBuf,
+    pub(crate) library: PathBuf,
     #[command(flatten)]
-    timing: TimingArgs,
+    pub(crate) timing: TimingArgs,
+}
+
+/// A solution timed: what [`SolutionArgs::load`] returns.
+pub(crate) struct Loaded {
+    pub(crate) scene: Scene,
+    pub(crate) solution: Solution,
+    pub(crate) timed: TimedSolution,
+}
+
+/// `cgda retime`'s arguments (the help text is on the subcommand).
+#[derive(Args)]
+pub(crate) struct RetimeArgs {
+    #[command(flatten)]
+    input: SolutionArgs,
     /// The timed joint trajectory (CSV).
     #[arg(short, long)]
     output: PathBuf,
@@ -181,49 +196,62 @@ fn solution_scene(given: Option<&str>, task: Option<&Task>, solution: &Solution)
         .context("the solution does not record its scene; give --scene or --task")
 }
 
+impl SolutionArgs {
+    /// Loads the solution, its task and scene and the library, refusing
+    /// first any of `outputs` that is one of them, and times the solution.
+    pub(crate) fn load(&self, outputs: &[(&str, Option<&Path>)]) -> Result<Loaded> {
+        let solution = load_solution(&self.solution)?;
+        let task = self.task.as_deref().map(Task::load).transpose()?;
+        let recorded_task = solution
+            .parameters
+            .get("task")
+            .and_then(|t| t.as_str())
+            .filter(|_| self.task.is_none() && self.scene.is_none());
+        let task = match (task, recorded_task) {
+            (Some(t), _) => Some(t),
+            (None, Some(name)) => Some(Task::load(name).with_context(|| {
+                format!("loading the task the solution records, {name} (give --scene to skip it)")
+            })?),
+            (None, None) => None,
+        };
+        let scene_spec = solution_scene(self.scene.as_deref(), task.as_ref(), &solution)?;
+        check_outputs(
+            outputs,
+            &[
+                ("--solution", Some(&self.solution)),
+                ("--task", self.task.as_deref().and_then(task_file)),
+                ("the scene", scene_file(&scene_spec)),
+                ("--library", Some(&self.library)),
+            ],
+        )?;
+        let scene = match &task {
+            Some(t) if self.scene.is_none() => t.load_scene()?,
+            _ => Scene::load(&scene_spec)?,
+        };
+        let library = load_library(&self.library)?;
+        let name = self.library.display().to_string();
+        let timed = time(
+            &scene,
+            &library,
+            &name,
+            task.as_ref(),
+            &solution,
+            &self.timing,
+        )?;
+        Ok(Loaded {
+            scene,
+            solution,
+            timed,
+        })
+    }
+}
+
 pub(crate) fn run(args: &RetimeArgs) -> Result<()> {
-    let solution = load_solution(&args.solution)?;
-    let task = args.task.as_deref().map(Task::load).transpose()?;
-    let recorded_task = solution
-        .parameters
-        .get("task")
-        .and_then(|t| t.as_str())
-        .filter(|_| args.task.is_none() && args.scene.is_none());
-    let task = match (task, recorded_task) {
-        (Some(t), _) => Some(t),
-        (None, Some(name)) => Some(Task::load(name).with_context(|| {
-            format!("loading the task the solution records, {name} (give --scene to skip it)")
-        })?),
-        (None, None) => None,
-    };
-    let scene_spec = solution_scene(args.scene.as_deref(), task.as_ref(), &solution)?;
-    check_outputs(
-        &[
-            ("-o", Some(&args.output)),
-            ("--features", args.features.as_deref()),
-            ("--plot", args.plot.as_deref()),
-        ],
-        &[
-            ("--solution", Some(&args.solution)),
-            ("--task", args.task.as_deref().and_then(task_file)),
-            ("the scene", scene_file(&scene_spec)),
-            ("--library", Some(&args.library)),
-        ],
-    )?;
-    let scene = match &task {
-        Some(t) if args.scene.is_none() => t.load_scene()?,
-        _ => Scene::load(&scene_spec)?,
-    };
-    let library = load_library(&args.library)?;
-    let name = args.library.display().to_string();
-    let timed = time(
-        &scene,
-        &library,
-        &name,
-        task.as_ref(),
-        &solution,
-        &args.timing,
-    )?;
+    let Loaded { scene, timed, .. } = args.input.load(&[
+        ("-o", Some(&args.output)),
+        ("--features", args.features.as_deref()),
+        ("--plot", args.plot.as_deref()),
+    ])?;
     let mut outputs = Batch::new();
     outputs.file(&args.output, timed.joints.to_csv());
     if let Some(path) = &args.features {

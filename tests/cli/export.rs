@@ -1,0 +1,289 @@
+//! `cgda export` and `cgda replay`: the timed trajectory for robots and
+//! browsers, checked against `cgda search --joints` and `cgda retime`.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use yaml_rust2::{Yaml, YamlLoader};
+
+use super::{assert_bad_input, cgda, pipeline_dir, stderr, stdout};
+
+/// The header and rows of a CSV of numbers.
+fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+fn field<'a>(y: &'a Yaml, name: &str) -> &'a Yaml {
+    &y[name]
+}
+
+fn reals(y: &Yaml) -> Vec<f64> {
+    y.as_vec()
+        .unwrap()
+        .iter()
+        .map(|v| match v {
+            Yaml::Real(t) => t.parse().unwrap(),
+            other => panic!("not a float: {other:?}"),
+        })
+        .collect()
+}
+
+/// Every point of a JointTrajectory (parsed from YAML or JSON) is the row
+/// of `joints.csv` at its time_from_start, to 1e-12.
+fn matches_joints_csv(trajectory: &Yaml, header: &[String], rows: &[Vec<f64>], every: usize) {
+    let dof = (header.len() - 1) / 3;
+    let names: Vec<&str> = field(trajectory, "joint_names")
+        .as_vec()
+        .unwrap()
+        .iter()
+        .map(|n| n.as_str().unwrap())
+        .collect();
+    assert_eq!(names, header[1..=dof]);
+    let points = field(trajectory, "points").as_vec().unwrap();
+    assert_eq!(points.len(), (rows.len() - 1).div_ceil(every) + 1);
+    for (k, p) in points.iter().enumerate() {
+        let t = &p["time_from_start"];
+        let (Yaml::Integer(sec), Yaml::Integer(nanosec)) = (&t["sec"], &t["nanosec"]) else {
+            panic!("time_from_start is not two integers: {t:?}")
+        };
+        let time = *sec as f64 + *nanosec as f64 * 1e-9;
+        let r = (k * every).min(rows.len() - 1);
+        assert!((time - rows[r][0]).abs() < 1e-12, "point {k}: {time} s");
+        for (name, range) in [
+            ("positions", 1..=dof),
+            ("velocities", dof + 1..=2 * dof),
+            ("accelerations", 2 * dof + 1..=3 * dof),
+        ] {
+            let values = reals(&p[name]);
+            assert_eq!(values.len(), dof);
+            for (v, csv) in values.iter().zip(&rows[r][range.clone()]) {
+                assert!((v - csv).abs() <= 1e-12, "point {k} {name}: {v} vs {csv}");
+            }
+        }
+        assert!(p["effort"].as_vec().unwrap().is_empty());
+    }
+}
+
+#[test]
+fn export_writes_the_timed_trajectory_for_ros2_csv_and_mcap() {
+    let dir = pipeline_dir();
+    let d = dir.path();
+    let o = cgda(
+        &[
+            "search",
+            "--task",
+            "teo-paint",
+            "--library",
+            "lib.json",
+            "--reference",
+            "paint.csv",
+            "-o",
+            "sol.json",
+            "--joints",
+            "joints.csv",
+        ],
+        d,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let export = |to: &str, output: &str, extra: &[&str]| {
+        let mut args = vec![
+            "export",
+            "--solution",
+            "sol.json",
+            "--library",
+            "lib.json",
+            "--to",
+            to,
+            "-o",
+            output,
+        ];
+        args.extend_from_slice(extra);
+        let o = cgda(&args, d);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        o
+    };
+
+    // CSV: the very bytes of --joints, and of retime at another rate.
+    export("csv", "export.csv", &[]);
+    assert_eq!(
+        std::fs::read(d.join("export.csv")).unwrap(),
+        std::fs::read(d.join("joints.csv")).unwrap()
+    );
+    export("csv", "export100.csv", &["--rate", "100"]);
+    let o = cgda(
+        &[
+            "retime",
+            "--solution",
+            "sol.json",
+            "--library",
+            "lib.json",
+            "-o",
+            "retime100.csv",
+            "--rate",
+            "100",
+        ],
+        d,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read(d.join("export100.csv")).unwrap(),
+        std::fs::read(d.join("retime100.csv")).unwrap()
+    );
+
+    // ROS 2 YAML goal: the send_goal line, and every point is joints.csv's.
+    let (header, rows) = read_csv(&d.join("joints.csv"));
+    let o = export(
+        "ros2-yaml",
+        "goal.yaml",
+        &["--controller", "arm_controller"],
+    );
+    assert!(
+        stdout(&o).contains(
+            "ros2 action send_goal /arm_controller/follow_joint_trajectory \
+             control_msgs/action/FollowJointTrajectory \"$(cat goal.yaml)\""
+        ),
+        "{}",
+        stdout(&o)
+    );
+    // 801 points do not fit one shell argument: it says what to do.
+    assert!(stderr(&o).contains("--every"), "{}", stderr(&o));
+    let goal = YamlLoader::load_from_str(&std::fs::read_to_string(d.join("goal.yaml")).unwrap())
+        .unwrap()
+        .remove(0);
+    matches_joints_csv(&goal["trajectory"], &header, &rows, 1);
+    assert_eq!(
+        goal["goal_time_tolerance"]["nanosec"].as_i64(),
+        Some(500_000_000)
+    );
+    assert_eq!(
+        goal["goal_tolerance"][0]["position"].as_f64(),
+        Some(1f64.to_radians())
+    );
+
+    // ROS 2 JSON message, decimated: still joints.csv's rows, exact times.
+    let o = export(
+        "ros2-json",
+        "trajectory.json",
+        &["--message", "trajectory", "--every", "10"],
+    );
+    assert!(stdout(&o).contains("ros2 topic pub --once /joint_trajectory_controller/joint_trajectory trajectory_msgs/msg/JointTrajectory"));
+    assert!(!stderr(&o).contains("warning"), "{}", stderr(&o));
+    let text = std::fs::read_to_string(d.join("trajectory.json")).unwrap();
+    let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(json["header"]["frame_id"], "world");
+    let trajectory = YamlLoader::load_from_str(&text).unwrap().remove(0);
+    matches_joints_csv(&trajectory, &header, &rows, 10);
+
+    // MCAP: the channels and a message per row.
+    export("mcap", "run.mcap", &[]);
+    let bytes = std::fs::read(d.join("run.mcap")).unwrap();
+    let mut counts: BTreeMap<String, usize> = BTreeMap::new();
+    let mut painted_at_end = 0;
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        *counts.entry(m.channel.topic.clone()).or_default() += 1;
+        if m.channel.topic == "/paint/cells" {
+            let v: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+            painted_at_end = v["painted_count"].as_u64().unwrap();
+        }
+    }
+    let solution: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("sol.json")).unwrap()).unwrap();
+    let points = solution["points"].as_array().unwrap();
+    let expected: BTreeMap<String, usize> = [
+        ("/features", rows.len()),
+        ("/joint_states", rows.len()),
+        ("/paint/cells", rows.len()),
+        ("/scene/targets", 1),
+        ("/targets", points.len()),
+        ("/tool_point", rows.len()),
+    ]
+    .into_iter()
+    .map(|(t, n)| (t.to_owned(), n))
+    .collect();
+    assert_eq!(counts, expected);
+    let last_pct = points.last().unwrap()["achieved"][0].as_f64().unwrap();
+    assert!((painted_at_end as f64 * 6.25 - last_pct).abs() < 1e-9);
+}
+
+#[test]
+fn replay_writes_a_page_and_says_what_it_shows_at_a_time() {
+    let dir = pipeline_dir();
+    let d = dir.path();
+    let o = cgda(
+        &[
+            "search",
+            "--task",
+            "teo-paint",
+            "--library",
+            "lib.json",
+            "--reference",
+            "paint.csv",
+            "-o",
+            "sol.json",
+            "--features",
+            "features.csv",
+        ],
+        d,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let replay = |extra: &[&str]| {
+        let mut args = vec!["replay", "--solution", "sol.json", "--library", "lib.json"];
+        args.extend_from_slice(extra);
+        cgda(&args, d)
+    };
+    let o = replay(&["-o", "replay.html", "--state-at", "12.5"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let line = stdout(&o).lines().last().unwrap().to_owned();
+    let state: serde_json::Value = serde_json::from_str(&line).unwrap();
+    // 50 Hz shown at 25 frames per second: t = 12.5 s is frame 313, row 626.
+    assert_eq!(state["frame"], 313);
+    assert_eq!(state["time"], 12.52);
+    let (_, features) = read_csv(&d.join("features.csv"));
+    let painted = state["painted"].as_array().unwrap().len() as f64;
+    assert!((painted * 6.25 - features[626][1]).abs() < 1e-9);
+    let html = std::fs::read_to_string(d.join("replay.html")).unwrap();
+    assert!(html.contains(r#"<div id="state""#));
+
+    for (extra, needles) in [
+        (&["--fps", "0"][..], &["--fps", "positive"][..]),
+        (&["--state-at", "-1"][..], &["--state-at"][..]),
+    ] {
+        let mut args = vec!["-o", "bad.html"];
+        args.extend_from_slice(extra);
+        assert_bad_input(&replay(&args), needles, &d.join("bad.html"));
+    }
+    let o = replay(&["-o", "sol.json"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("sol.json"), "{}", stderr(&o));
+    let export = |extra: &[&str]| {
+        let mut args = vec![
+            "export",
+            "--solution",
+            "sol.json",
+            "--library",
+            "lib.json",
+            "-o",
+            "bad.yaml",
+        ];
+        args.extend_from_slice(extra);
+        cgda(&args, d)
+    };
+    assert_bad_input(
+        &export(&["--to", "ros2-yaml", "--every", "0"]),
+        &["--every"],
+        &d.join("bad.yaml"),
+    );
+    assert_bad_input(
+        &export(&["--to", "ros2-yaml", "--goal-tolerance", "-1"]),
+        &["--goal-tolerance"],
+        &d.join("bad.yaml"),
+    );
+    assert_bad_input(&export(&["--to", "bag"]), &["bag"], &d.join("bad.yaml"));
+}
