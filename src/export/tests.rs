@@ -10,10 +10,15 @@ use crate::task::{PointPath, limit_specs, time_path};
 
 /// A paint scene and three points of one primitive each, timed at 50 Hz.
 fn timed_paint() -> (Scene, TimedSolution, Vec<PointTarget>) {
-    let scene = Scene::load("teo-paint").unwrap();
+    timed_in("teo-paint")
+}
+
+/// Three points of one primitive each in an embedded scene, timed at 50 Hz.
+fn timed_in(scene: &str) -> (Scene, TimedSolution, Vec<PointTarget>) {
+    let scene = Scene::load(scene).unwrap();
     let guided = simulate(&scene.chain, &SimulateOptions::for_preset(&TEO)).unwrap();
     let library = extract(&guided, 0.5, 1.2).unwrap();
-    let achieved = [0.0];
+    let achieved = vec![0.0; scene.width()];
     let sequences = [[0], [1], [2]];
     let points: Vec<PointPath<'_>> = sequences
         .iter()
@@ -29,7 +34,7 @@ fn timed_paint() -> (Scene, TimedSolution, Vec<PointTarget>) {
     let targets = (0..3)
         .map(|k| PointTarget {
             time_s: 1.0 + f64::from(k),
-            values: vec![6.25 * f64::from(k)],
+            values: vec![6.25 * f64::from(k); scene.width()],
         })
         .collect();
     (scene, timed, targets)
@@ -331,4 +336,47 @@ fn the_replay_page_is_self_contained_and_carries_every_frame() {
     assert_eq!(data["tool"].as_array().unwrap().len(), frames);
     assert_eq!(data["cells"].as_array().unwrap().len(), 16);
     assert_eq!(data["step"], 2);
+}
+
+#[test]
+fn a_scene_without_a_wall_has_no_cells_channel_and_positions_as_targets() {
+    let (scene, timed, targets) = timed_in("teo-clean");
+    assert!(Track::new(&scene, &timed).walls.is_empty());
+    let bytes = mcap::to_mcap(&scene, &timed, &targets).unwrap();
+    let summary = ::mcap::Summary::read(&bytes).unwrap().unwrap();
+    let mut topics: Vec<&str> = summary
+        .channels
+        .values()
+        .map(|c| c.topic.as_str())
+        .collect();
+    topics.sort_unstable();
+    assert_eq!(
+        topics,
+        [
+            "/features",
+            "/joint_states",
+            "/scene/targets",
+            "/targets",
+            "/tool_point"
+        ]
+    );
+    let rows = timed.timed.len();
+    assert_eq!(
+        summary.stats.unwrap().message_count,
+        (3 * rows + targets.len() + 1) as u64
+    );
+    let options = replay::Options {
+        title: "clean".into(),
+        fps: 25.0,
+    };
+    let html = replay::to_html(&scene, &timed, &targets, &options);
+    let (_, _, painted) = replay::state_at(&Track::new(&scene, &timed), 25.0, 1.0);
+    assert!(painted.is_empty());
+    // The circle's points and the three position targets.
+    let circle = scene.targets().len();
+    let start = html.find(r#"id="data">"#).unwrap() + 10;
+    let end = start + html[start..].find("</script>").unwrap();
+    let data: serde_json::Value = serde_json::from_str(&html[start..end]).unwrap();
+    assert_eq!(data["targets"].as_array().unwrap().len(), circle + 3);
+    assert!(data["cells"].as_array().unwrap().is_empty());
 }
