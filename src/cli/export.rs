@@ -8,6 +8,7 @@ use clap::{Args, ValueEnum};
 
 use cgda::export::{self, PointTarget, ros2};
 use cgda::output::Batch;
+use cgda::scene::AnyFeature;
 
 use super::retime::{Loaded, SolutionArgs, summary_line};
 
@@ -27,8 +28,9 @@ pub(crate) enum Format {
     Ros2Json,
     /// The timed trajectory as CSV, as `cgda search --joints` writes it.
     Csv,
-    /// An MCAP file (Foxglove, ROS 2 bags): joint states, tool point,
-    /// features, painted cells, targets.
+    /// An MCAP file for Foxglove: joint states, tool point, features,
+    /// painted cells, targets (JSON messages, so not a bag `ros2 bag play`
+    /// replays).
     Mcap,
 }
 
@@ -148,10 +150,14 @@ pub(crate) fn run(args: &ExportArgs) -> Result<()> {
         Format::Csv => println!("{file}: {} rows, {size} bytes", timed.joints.len()),
         Format::Mcap => println!(
             "{file}: {size} bytes; /joint_states, /tool_point, /features{} at {} Hz, /targets, /scene/targets",
-            if export::Track::new(&scene, &timed).walls.is_empty() {
-                ""
-            } else {
+            if scene
+                .features
+                .iter()
+                .any(|f| matches!(f, AnyFeature::Paint(_)))
+            {
                 ", /paint/cells"
+            } else {
+                ""
             },
             timed.timed.rate_hz()
         ),

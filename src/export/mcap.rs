@@ -1,5 +1,5 @@
-//! The timed trajectory as an MCAP file, for Foxglove and the ROS 2 bag
-//! tools.
+//! The timed trajectory as an MCAP file, for Foxglove and any MCAP
+//! reader.
 //!
 //! Every channel's messages are JSON (message encoding `json`) described
 //! by a JSON Schema (schema encoding `jsonschema`): Foxglove shows them
@@ -20,6 +20,11 @@
 //! The JointState and PointStamped messages have the ROS 2 messages'
 //! field names (`header.stamp.sec`, `nanosec`, `frame_id`), so tools that
 //! know those schemas by name read them as such.
+//!
+//! It is not a ROS 2 bag that `ros2 bag play` replays: that needs CDR
+//! messages with `ros2msg` schemas, which would need a CDR encoder and
+//! the full message definitions; JSON is what Foxglove reads without
+//! either.
 //!
 //! **Clock.** Log and publish times are the trajectory's own clock,
 //! starting at 0 (the Unix epoch): row `r` is logged at `r / rate` exactly
