@@ -57,10 +57,26 @@
 //! Both call the same [`Problem::apply`], so they give the same sequences
 //! and the same costs to the bit.
 //!
+//! Beyond the paper, two engines look past the point being searched, for
+//! the greedy commitments that make SICS fail (an early point met by a
+//! sequence that leaves no way to the later ones); their module docs say
+//! what each guarantees and costs:
+//! - [`Pilot`], the pilot method: tries the first M acceptable sequences
+//!   ([`Options::candidates`]) and commits the one whose SICS rollout over
+//!   the following points meets most in a row. It meets every point up to
+//!   SICS's first miss, and where SICS meets all, it chooses as SICS does.
+//! - [`Beam`]: keeps W partial solutions ([`Options::width`]) over the
+//!   points, ranked by points met and then cost, M candidates each.
+//!
+//! A strategy may carry what it learnt from one point to the next in its
+//! [`Strategy::Memory`], fresh for each search: both keep there the steps
+//! they found ahead (a rollout, the best partial).
+//!
 //! ## Our interpretations
 //! - "Nodes evaluated" counts the sequences C executed, feasible or not, up
 //!   to the accepted one in lexicographic order: what the sequential
-//!   algorithm executes. Extensions of infeasible prefixes are not counted,
+//!   algorithm executes (for the look-ahead engines, every node they
+//!   evaluate for a point, rollouts and partials included). Extensions of infeasible prefixes are not counted,
 //!   nor are nodes skipped by pruning (their bounds are computed, their
 //!   actions not applied). Work done in parallel past the accepted node is
 //!   not counted.

@@ -74,6 +74,30 @@ const RETIME: &[&str] = &[
     "r.csv",
 ];
 
+/// Exporting the solution the test's setup writes.
+const EXPORT: &[&str] = &[
+    "export",
+    "--solution",
+    "base.json",
+    "--library",
+    "lib.json",
+    "--to",
+    "ros2-yaml",
+    "-o",
+    "e.yaml",
+];
+
+/// Replaying the solution the test's setup writes.
+const REPLAY: &[&str] = &[
+    "replay",
+    "--solution",
+    "base.json",
+    "--library",
+    "lib.json",
+    "-o",
+    "r.html",
+];
+
 /// Every numeric flag of every command (`demo` and `scene check` have
 /// none); `every_numeric_flag_is_covered` checks the list against clap.
 fn cases() -> Vec<Case> {
@@ -109,6 +133,19 @@ fn cases() -> Vec<Case> {
         case(RETIME, "--rate"),
         case(RETIME, "--acceleration"),
         case(RETIME, "--velocity"),
+        case(SEARCH, "--candidates"),
+        case(SEARCH, "--width"),
+        case(EXPORT, "--rate"),
+        case(EXPORT, "--acceleration"),
+        case(EXPORT, "--velocity"),
+        case(EXPORT, "--every"),
+        case(EXPORT, "--goal-tolerance"),
+        case(EXPORT, "--goal-time-tolerance"),
+        case(REPLAY, "--rate"),
+        case(REPLAY, "--acceleration"),
+        case(REPLAY, "--velocity"),
+        case(REPLAY, "--fps"),
+        case(REPLAY, "--state-at"),
         case(
             &["execute", "--scene", "teo-paint", "--library", "lib.json"],
             "--sequence",
@@ -323,6 +360,13 @@ fn every_numeric_flag_is_covered() {
         "<HZ>",
         "<DEG_PER_S2>",
         "<DEG_PER_S>",
+        "<CANDIDATES>",
+        "<WIDTH>",
+        "<N>",
+        "<DEG>",
+        "<S>",
+        "<FPS>",
+        "<SECONDS>",
     ];
     let commands = [
         "generalize",
@@ -332,6 +376,8 @@ fn every_numeric_flag_is_covered() {
         "robot fk",
         "search",
         "retime",
+        "export",
+        "replay",
         "execute",
         "scene show",
         "scene check",

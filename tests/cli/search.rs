@@ -405,3 +405,87 @@ fn search_bad_inputs_exit_2_without_output() {
         assert_bad_input(&cgda(&all, dir.path()), needles, &out);
     }
 }
+
+/// Beyond the paper: derived primitives in the library, and the look-ahead
+/// engines on the command line (their search results are tested on toy
+/// problems in the library and measured over seeds with `cgda sweep`).
+#[test]
+fn reversible_and_hold_primitives_and_the_look_ahead_engines() {
+    let dir = pipeline_dir();
+    let o = cgda(
+        &[
+            "primitives",
+            "guided.csv",
+            "--count",
+            "12",
+            "--reversible",
+            "--hold",
+            "-o",
+            "derived.json",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("12 primitives kept") && stdout(&o).contains("25 in all"),
+        "{}",
+        stdout(&o)
+    );
+    let lib: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("derived.json")).unwrap())
+            .unwrap();
+    let p = lib["primitives"].as_array().unwrap();
+    assert_eq!(p.len(), 25);
+    assert!(p[..12].iter().all(|q| q.get("derived").is_none()));
+    assert_eq!(p[12]["derived"]["kind"], "reversed");
+    assert_eq!(p[12]["derived"]["of"], 0);
+    assert_eq!(p[24]["derived"]["kind"], "hold");
+    for (engine, flag, value) in [("pilot", "--candidates", "3"), ("beam", "--width", "2")] {
+        let o = cgda(
+            &[
+                "search",
+                "--task",
+                "teo-paint",
+                "--library",
+                "derived.json",
+                "--reference",
+                "paint.csv",
+                "--engine",
+                engine,
+                flag,
+                value,
+                "-q",
+                "-o",
+                "s.json",
+            ],
+            dir.path(),
+        );
+        assert!(o.status.success(), "{engine}: {}", stderr(&o));
+        let s: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.path().join("s.json")).unwrap())
+                .unwrap();
+        let key = flag.trim_start_matches("--");
+        assert_eq!(s["parameters"]["engine"], engine);
+        assert_eq!(s["parameters"][key], value.parse::<u64>().unwrap());
+    }
+    // Out of range: refused before anything runs.
+    let o = cgda(
+        &[
+            "search",
+            "--task",
+            "teo-paint",
+            "--library",
+            "derived.json",
+            "--reference",
+            "paint.csv",
+            "--engine",
+            "pilot",
+            "--candidates",
+            "0",
+            "-o",
+            "zero.json",
+        ],
+        dir.path(),
+    );
+    assert_bad_input(&o, &["--candidates", "0"], &dir.path().join("zero.json"));
+}
