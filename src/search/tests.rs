@@ -731,15 +731,21 @@ fn the_pilot_reuses_the_rollout_it_commits() {
 }
 
 #[test]
-fn the_pilot_stops_when_asked() {
+fn every_engine_stops_when_asked() {
     let p = Sum {
         values: vec![1.0; 8],
         limit: 100.0,
         targets: vec![100.0; 3],
     };
     let stop = AtomicBool::new(true);
-    let e = search(&Pilot, &p, &Options::default(), &Silent, &stop).unwrap_err();
-    assert!(matches!(e, Error::Interrupted { point: 1, .. }), "{e}");
+    for engine in ENGINES {
+        let e = search_named(engine.name, &p, &Options::default(), &Silent, &stop).unwrap_err();
+        assert!(
+            matches!(e, Error::Interrupted { point: 1, .. }),
+            "{}: {e}",
+            engine.name
+        );
+    }
 }
 
 proptest! {
@@ -803,18 +809,6 @@ fn the_beam_keeps_the_line_that_greedy_sics_drops() {
     assert_eq!(beam.steps[1].nodes, 4);
     // One partial and one candidate is SICS.
     assert!(run_beam(&p, 0.6, 1, 1, 1).same_choices(&run(&p, 0.6, 1, &Incremental)));
-}
-
-#[test]
-fn the_beam_stops_when_asked() {
-    let p = Sum {
-        values: vec![1.0; 8],
-        limit: 100.0,
-        targets: vec![100.0; 3],
-    };
-    let stop = AtomicBool::new(true);
-    let e = search(&Beam, &p, &Options::default(), &Silent, &stop).unwrap_err();
-    assert!(matches!(e, Error::Interrupted { point: 1, .. }), "{e}");
 }
 
 proptest! {
