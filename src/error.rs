@@ -433,6 +433,47 @@ pub enum Error {
         /// What was expected.
         message: String,
     },
+
+    /// A sweep's results file holds rows of another grid.
+    #[error(
+        "{path}: holds {found}, but expected {expected}: it was written for another grid (or the grid or the files it names changed since)"
+    )]
+    GridMismatch {
+        /// The results file.
+        path: PathBuf,
+        /// What it holds.
+        found: String,
+        /// What the grid (or the first part) has.
+        expected: String,
+    },
+
+    /// Merged sweep parts do not hold every run of their grid.
+    #[error(
+        "{missing_count} of the grid's {runs} runs are in no part: {missing}; run (or resume) the shards that hold them, then merge again"
+    )]
+    MissingRuns {
+        /// Runs of the grid.
+        runs: usize,
+        /// Runs missing.
+        missing_count: usize,
+        /// Their ids, as ranges (`3, 7-9`).
+        missing: String,
+    },
+
+    /// Two sweep parts hold different rows for one run.
+    #[error(
+        "run {run} is in {parts} with different results (column `{column}`: {values}): the parts were not computed alike; rerun the run's shard"
+    )]
+    ConflictingRows {
+        /// The run id.
+        run: usize,
+        /// The two files holding it: "a.csv and b.csv".
+        parts: String,
+        /// The first column that differs.
+        column: String,
+        /// Its two values: "`15` and `16`".
+        values: String,
+    },
 }
 
 /// A user parameter of the library, as named in [`Error::InvalidParameter`].

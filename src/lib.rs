@@ -17,6 +17,7 @@ pub mod robot;
 pub mod scene;
 pub mod search;
 pub mod series;
+pub mod sweep;
 pub mod synthetic;
 pub mod task;
 pub mod timing;

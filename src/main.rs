@@ -15,6 +15,7 @@ use cli::retime::RetimeArgs;
 use cli::robot::RobotCommand;
 use cli::scene::{ExecuteArgs, SceneCommand};
 use cli::search::SearchArgs;
+use cli::sweep::SweepArgs;
 
 /// Continuous Goal-Directed Actions: teach a robot a task by what a
 /// person's actions do to objects, then find its own motions (guided motor
@@ -116,6 +117,21 @@ enum Command {
     /// `<joint>_vel` (rad/s) and each `<joint>_acc` (rad/s²).
     #[command(allow_negative_numbers = true)]
     Retime(Box<RetimeArgs>),
+    /// Run a grid of searches (guided seeds or files × τ × library sizes ×
+    /// engines × tasks × depths) and tabulate how often each meets every
+    /// point.
+    ///
+    /// Writes one CSV row per run as it finishes: the inputs, points met,
+    /// every-point-met, nodes, actions applied, and last `seconds` (the
+    /// only column that depends on the machine). Rows already in the output
+    /// are skipped, so running the same command again resumes; a partial
+    /// last row (a killed run) is dropped. When every run is in, the file
+    /// is rewritten in run order. `--shard I/N` runs one of N disjoint
+    /// parts; `cgda sweep merge` joins them into the file one run writes.
+    ///
+    /// Exit status 0; 2 for bad input (the grid's file, line and key); 130
+    /// when interrupted (Ctrl-C), keeping the rows written.
+    Sweep(Box<SweepArgs>),
 }
 
 /// Exit status of a `search --require-all` with an unmet point.
@@ -155,6 +171,12 @@ fn run(cli: Cli) -> Result<ExitCode> {
             Ok(())
         }
         Command::Retime(args) => cli::retime::run(&args),
+        Command::Sweep(args) => {
+            if cli::sweep::run(&args)? {
+                return Ok(ExitCode::from(INTERRUPTED));
+            }
+            Ok(())
+        }
         Command::Guide(GuideCommand::Simulate(args)) => cli::primitives::simulate(&args),
         Command::Primitives(args) => cli::primitives::run(&args),
         Command::Generalize(args) => cli::generalize::generalize(&args),

@@ -22,10 +22,10 @@ use std::sync::atomic::AtomicBool;
 use std::time::Instant;
 
 use cgda::error::{Error, Result};
-use cgda::execute::{Execution, Motions};
+use cgda::execute::Execution;
 use cgda::guide::{Guided, SimulateOptions, simulate};
 use cgda::primitives::{self, Library, Segments};
-use cgda::search::{self, Incremental, Silent};
+use cgda::search::{self, Incremental, Silent, Strategy};
 use cgda::task::{self, Instance, PointPath, Task, TimedSolution};
 
 /// The libraries and depths every task is searched with.
@@ -116,21 +116,22 @@ pub(crate) struct Demo {
     pub libraries: Vec<Library>,
     /// Every search.
     pub runs: Vec<RunResult>,
+    /// Each engine's success rate over many guided seeds.
+    pub robustness: super::robustness::Robustness,
     /// Total wall time, seconds.
     pub seconds: f64,
 }
 
 fn search_run(index: usize, data: &Instance, library: &Library, depth: usize) -> Result<RunResult> {
-    let motions = Motions::bind(&data.scene, library, "demo library")?;
-    let problem = task::SceneProblem::new(&data.scene, &motions, &data.points);
     let options = search::Options {
         depth,
         ..data.task.search_options()
     };
     let started = Instant::now();
-    let outcome = search::search(
-        &Incremental,
-        &problem,
+    let (motions, outcome) = data.search(
+        library,
+        "demo library",
+        Incremental::NAME,
         &options,
         &Silent,
         &AtomicBool::new(false),
@@ -280,6 +281,13 @@ pub(crate) fn run(quick: bool, progress: &mut dyn FnMut(&str)) -> Result<Demo> {
         };
         report(search_run(i, data, &library, depth)?, &mut runs);
     }
+    let robustness = super::robustness::run(quick)?;
+    progress(&format!(
+        "robustness: every task over guide seeds {}–{} in {:.1} s",
+        robustness.seeds.start(),
+        robustness.seeds.end(),
+        robustness.seconds
+    ));
     Ok(Demo {
         grid,
         quick,
@@ -289,6 +297,7 @@ pub(crate) fn run(quick: bool, progress: &mut dyn FnMut(&str)) -> Result<Demo> {
         segments,
         libraries,
         runs,
+        robustness,
         seconds: started.elapsed().as_secs_f64(),
     })
 }

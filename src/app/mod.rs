@@ -5,3 +5,4 @@
 pub(crate) mod demo;
 mod figures;
 pub(crate) mod report;
+pub(crate) mod robustness;

@@ -8,6 +8,7 @@ pub(crate) mod retime;
 pub(crate) mod robot;
 pub(crate) mod scene;
 pub(crate) mod search;
+pub(crate) mod sweep;
 
 use std::path::Path;
 

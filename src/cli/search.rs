@@ -194,7 +194,7 @@ impl Observer for Progress {
 }
 
 /// Set by Ctrl-C; the search polls it.
-fn interrupt_flag() -> Arc<AtomicBool> {
+pub(crate) fn interrupt_flag() -> Arc<AtomicBool> {
     let flag = Arc::new(AtomicBool::new(false));
     let f = Arc::clone(&flag);
     // If a handler is already installed (tests, demo), keep going without.

@@ -16,6 +16,7 @@
 //! | [`features`] | reference and achieved features of searches | Figs. 6, 7 |
 //! | [`scene`] | the arm, the wall and the hand's path | Fig. 8 |
 //! | [`timing`] | joint speeds and accelerations against their limits | |
+//! | [`success_rate`] | a sweep's runs meeting every point against the library's size | |
 //!
 //! [`Figure`]: crate::plot::Figure
 
@@ -24,6 +25,7 @@ mod guide;
 mod primitives;
 mod scene;
 mod search;
+mod success;
 mod timing;
 
 pub use generalize::generalization;
@@ -31,4 +33,5 @@ pub use guide::guided;
 pub use primitives::{comparison, library, sweep};
 pub use scene::scene;
 pub use search::{Run, features};
+pub use success::success_rate;
 pub use timing::timing;

@@ -68,6 +68,7 @@ use crate::timing::limits::LimitSpec;
 
 mod bound;
 mod problem;
+mod run;
 mod solution;
 mod timed;
 

@@ -71,4 +71,5 @@ mod outputs;
 mod robot;
 mod search;
 mod stages;
+mod sweep;
 mod timing;

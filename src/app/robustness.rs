@@ -1,0 +1,136 @@
+//! The report's robustness section: each engine's success rate over many
+//! simulated guided recordings, computed with the sweep
+//! ([`cgda::sweep::search_runs`]), so that the default seed is an example
+//! and not the evidence.
+//!
+//! Each task runs at its own setting (its τ, primitive count and depth)
+//! over `guide simulate` seeds [`SEEDS`] ([`QUICK_SEEDS`] with `--quick`),
+//! with every registered engine but `naive`, which makes the same choices
+//! as `incremental` by construction and only costs more. Ten seeds cost
+//! SICS about 3.5 s on two cores (clean's 20 primitives at d = 4 most of
+//! it), which leaves the demo's 60 s room for engines ten times costlier;
+//! `sweeps/seeds-1-40.toml` is the full table.
+
+use std::fmt::Write as _;
+use std::ops::RangeInclusive;
+use std::sync::atomic::AtomicBool;
+use std::time::Instant;
+
+use cgda::error::Result;
+use cgda::search::{self, Naive, Strategy};
+use cgda::sweep::{self, Grid, GridTask, LibraryOptions, Selection, Source, Summary};
+use cgda::task::Task;
+
+/// The seeds of the full demo.
+pub(crate) const SEEDS: RangeInclusive<u64> = 1..=10;
+/// The seeds of `--quick`.
+pub(crate) const QUICK_SEEDS: RangeInclusive<u64> = 1..=3;
+
+/// What the robustness sweep found.
+#[derive(Debug, Clone)]
+pub(crate) struct Robustness {
+    /// The seeds searched.
+    pub seeds: RangeInclusive<u64>,
+    /// Per task and engine (each task at its own setting), in task order.
+    pub summaries: Vec<Summary>,
+    /// The tasks' labels, by their names.
+    pub labels: Vec<(String, String)>,
+    /// Wall time, seconds.
+    pub seconds: f64,
+}
+
+/// The engines compared: every registered one but `naive`.
+fn engines() -> Vec<String> {
+    search::ENGINES
+        .iter()
+        .filter(|e| e.name != Naive::NAME)
+        .map(|e| e.name.to_owned())
+        .collect()
+}
+
+/// Runs every embedded task at its own setting over the seeds.
+///
+/// # Errors
+/// Only if an embedded default is broken.
+pub(crate) fn run(quick: bool) -> Result<Robustness> {
+    let started = Instant::now();
+    let seeds = if quick { QUICK_SEEDS } else { SEEDS };
+    let mut summaries = Vec::new();
+    let mut labels = Vec::new();
+    for task in Task::embedded() {
+        let p = task.primitives;
+        let grid = Grid {
+            name: format!("the robustness sweep of {}", task.name),
+            tasks: vec![GridTask::embedded(&task.name, &[task.search.depth])?],
+            sources: seeds.clone().map(Source::Seed).collect(),
+            taus: vec![p.tau_s],
+            selections: vec![Selection::Count(p.count)],
+            library: vec![LibraryOptions::default()],
+            engines: engines(),
+            max_nodes: search::Options::default().max_nodes,
+        };
+        let found = sweep::search_runs(&grid, &grid.runs(), &AtomicBool::new(false), &|_| Ok(()))?;
+        summaries.extend(sweep::summarize(&found.records));
+        labels.push((task.name.clone(), task.label.clone()));
+    }
+    Ok(Robustness {
+        seeds,
+        summaries,
+        labels,
+        seconds: started.elapsed().as_secs_f64(),
+    })
+}
+
+/// The section's text.
+pub(crate) fn section(r: &Robustness) -> String {
+    let (first, last) = (r.seeds.start(), r.seeds.end());
+    let n = last - first + 1;
+    let mut text = format!(
+        "The default guided seed, {}, is a documented example: it was chosen from seeds 1–40 because both tasks meet every point with it, and is not typical. The evidence is the rate over many recordings: each task at its own setting (τ, primitive count, depth) with the libraries of `guide simulate` seeds {first}–{last}, by `cgda sweep`.",
+        cgda::guide::DEFAULT_SEED
+    );
+    for s in &r.summaries {
+        let label = r
+            .labels
+            .iter()
+            .find(|(name, _)| *name == s.task)
+            .map_or(s.task.as_str(), |(_, l)| l.as_str());
+        let _ = write!(
+            text,
+            " {label} ({} primitives, d = {}), {}: every point met on {} of {n} seeds ({:.0} %), median {:.0} nodes and {:.3} s per run (at most {:.3} s).",
+            s.count.unwrap_or_default(),
+            s.depth,
+            s.engine,
+            s.all_met,
+            100.0 * s.all_met as f64 / s.runs.max(1) as f64,
+            s.median_nodes,
+            s.median_seconds,
+            s.max_seconds
+        );
+    }
+    let _ = write!(
+        text,
+        " The naive engine is left out: it makes the same choices as incremental, only with more nodes. `cgda sweep sweeps/seeds-1-40.toml` gives the full table (seeds 1–40, 10 to 30 primitives). This section took {:.1} s.",
+        r.seconds
+    );
+    text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quick_robustness_runs_every_task_and_engine_on_each_seed() {
+        let r = run(true).unwrap();
+        let tasks = Task::embedded().len();
+        assert_eq!(r.summaries.len(), tasks * engines().len());
+        let seeds = (QUICK_SEEDS.end() - QUICK_SEEDS.start() + 1) as usize;
+        assert!(r.summaries.iter().all(|s| s.runs == seeds));
+        let text = section(&r);
+        assert!(
+            text.contains("seeds 1–3") && text.contains("is a documented example"),
+            "{text}"
+        );
+    }
+}

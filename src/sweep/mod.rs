@@ -1,0 +1,711 @@
+//! Sweeps: one experiment over a population of inputs, so that a result
+//! is a rate over many guided recordings rather than one seed's outcome.
+//!
+//! ## The grid
+//! A grid is a TOML file ([`Grid::load`]):
+//!
+//! ```toml
+//! format = 1
+//!
+//! [guided]                  # the guided recordings the libraries come from
+//! seeds = "1..40"           # `guide simulate` seeds: a list [1, 2, 5] or an inclusive range
+//! files = ["guided.csv"]    # recorded guided trajectories, relative to this file
+//!
+//! [primitives]
+//! tau_s = [0.5]             # segment lengths τ, s
+//! counts = [10, 15, 20]     # primitives kept (ξ chosen for each count)
+//! xi_rad = [0.5]            # and/or thresholds ξ, rad
+//!
+//! [search]
+//! engines = ["incremental"] # names from `search::ENGINES`
+//! max_nodes = 50000000      # optional: the node budget per point
+//!
+//! [[tasks]]
+//! task = "teo-paint"        # an embedded task or a task file, relative to this file
+//! depths = [3]              # optional: the task's own depth
+//!
+//! [[tasks]]
+//! task = "teo-clean"
+//! depths = [4]
+//! ```
+//!
+//! Unknown keys, values listed twice, and engines, tasks or depths that do
+//! not exist are refused, naming the file and the key (TOML errors with
+//! line and column). A seed source is `guide simulate --seed N` with the
+//! task's `[guide]` settings (for the embedded tasks, `guide simulate`'s
+//! defaults); a file source is read like `cgda primitives` reads it, for
+//! the task's robot. Each task's ε, points and snapping are its own.
+//!
+//! ## Runs and their order
+//! The runs are the cartesian product, nested in this order, outermost
+//! first: task (in the file's order), guided source (files, then seeds,
+//! each in the file's order), τ, library size (counts, then ξ), library
+//! options, engine, depth (the task's list). A run's id is its index in
+//! that order, from 0; the same grid always gives the same ids.
+//!
+//! A library is a function of the robot, the source, τ, the size and the
+//! library options: runs that share them (engines, depths, tasks of one
+//! robot and guided motion) share one library, built once. A count that
+//! no ξ gives exactly gets the nearest count below
+//! ([`primitives::xi_for_count`]); the run goes ahead with that library,
+//! and `library_primitives` records how many it really has.
+//!
+//! ## Results
+//! One CSV row per run ([`results`]): its inputs, then what it found
+//! (points, points met, every point met, nodes, actions applied, the
+//! library's real size and ξ, the largest point cost), then `seconds`,
+//! the search's wall time, the last column and the only one that depends
+//! on the machine. The `grid` column holds the grid's fingerprint: a hash
+//! of its runs, of the task files' text and of the guided files' bytes, so
+//! rows of different grids are never mixed. The `runs` column holds the
+//! grid's number of runs, so a merge can tell which are missing.
+//!
+//! ## Resuming, shards and merging
+//! Rows are appended to the output as runs finish, each written whole and
+//! flushed; a run whose row is already there (same id, same inputs) is
+//! skipped, so a sweep stopped by Ctrl-C, a kill or a lost machine goes on
+//! where it stopped when run again. A kill can leave a partial last line:
+//! it is dropped (and said so) before resuming. When every run of the
+//! sweep is in the file, it is rewritten in run order (atomically), so the
+//! finished file does not depend on which run finished first.
+//!
+//! A shard `i/n` runs the runs whose id is congruent to i modulo n
+//! (round-robin rather than contiguous blocks: neighbouring runs share a
+//! task and a source and so cost alike, and every shard gets a fair part
+//! of each). [`results::merge`] joins the parts into the file a single run
+//! writes: the same header, the rows in run order, refusing parts of
+//! other grids, overlapping rows that disagree, and gaps.
+//!
+//! ## Determinism
+//! Every column but `seconds` is a function of the grid and the files it
+//! names: the search is deterministic whatever the thread count
+//! ([`crate::search`]), the guided motion is seeded, and the runs are
+//! independent. Runs go in parallel over the rayon pool the caller
+//! installs, and each search's own parallelism nests inside it; with one
+//! thread, `seconds` is a run's time on one core.
+
+mod grid;
+pub mod results;
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+pub use grid::FORMAT;
+pub use results::{Record, Summary, summarize};
+
+use crate::error::{Error, Result};
+use crate::guide::{self, Guided};
+use crate::primitives::{self, Library};
+use crate::search::{self, Silent};
+use crate::series;
+use crate::task::{Instance, Task};
+
+/// The most runs a grid may have: refuses a typo like `seeds = "1..4000000"`
+/// before anything is built.
+pub const MAX_RUNS: usize = 1_000_000;
+
+/// A sweep: the lists whose product is its runs (see the module docs).
+#[derive(Debug, Clone)]
+pub struct Grid {
+    /// Where it came from, for messages.
+    pub name: String,
+    /// The tasks, each with its depths.
+    pub tasks: Vec<GridTask>,
+    /// The guided sources.
+    pub sources: Vec<Source>,
+    /// Segment lengths τ, seconds.
+    pub taus: Vec<f64>,
+    /// Library sizes.
+    pub selections: Vec<Selection>,
+    /// Library options, each combination once.
+    pub library: Vec<LibraryOptions>,
+    /// Engine names, registered in [`search::ENGINES`].
+    pub engines: Vec<String>,
+    /// The node budget per point ([`search::Options::max_nodes`]).
+    pub max_nodes: u64,
+}
+
+/// A task of a grid.
+#[derive(Debug, Clone)]
+pub struct GridTask {
+    /// The task as the grid names it (the `task` column).
+    pub spec: String,
+    /// The task.
+    pub task: Task,
+    /// Its depths d.
+    pub depths: Vec<usize>,
+    /// FNV-1a of the task file's text, for the fingerprint.
+    pub digest: u64,
+}
+
+impl GridTask {
+    /// An embedded task at `depths` (its own depth if empty).
+    ///
+    /// # Errors
+    /// [`Error::NotFileNorEmbedded`] for a name that is not embedded.
+    pub fn embedded(name: &str, depths: &[usize]) -> Result<Self> {
+        let (_, text) = crate::task::EMBEDDED
+            .iter()
+            .find(|(n, _)| *n == name)
+            .ok_or_else(|| Error::NotFileNorEmbedded {
+                name: name.to_owned(),
+                available: crate::task::EMBEDDED
+                    .iter()
+                    .map(|(n, _)| *n)
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                source: std::io::ErrorKind::NotFound.into(),
+            })?;
+        let task = Task::parse(text, name, None)?;
+        Ok(Self {
+            spec: name.to_owned(),
+            depths: if depths.is_empty() {
+                vec![task.search.depth]
+            } else {
+                depths.to_vec()
+            },
+            task,
+            digest: fnv1a(text.as_bytes()),
+        })
+    }
+}
+
+/// Where a library's guided trajectory comes from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Source {
+    /// `guide simulate` with this seed and the task's `[guide]` settings.
+    Seed(u64),
+    /// A recorded guided trajectory.
+    File {
+        /// As the grid names it (the `source` column).
+        name: String,
+        /// Resolved against the grid's directory.
+        path: PathBuf,
+        /// FNV-1a of its bytes, for the fingerprint.
+        digest: u64,
+    },
+}
+
+/// How a library's size is chosen.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Selection {
+    /// The largest ξ that keeps this many primitives.
+    Count(usize),
+    /// This ξ, radians.
+    Xi(f64),
+}
+
+/// Library options beyond τ and the size: one value of each. A new option
+/// is a field here, its column in [`LibraryOptions::COLUMNS`] and
+/// [`LibraryOptions::cells`], its parsing in [`LibraryOptions::parse`],
+/// its grid key, and its use in [`LibraryOptions::build`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub struct LibraryOptions {}
+
+impl LibraryOptions {
+    /// The options' columns in `results.csv`, after `xi_rad`.
+    pub const COLUMNS: &'static [&'static str] = &[];
+
+    /// The cells of [`Self::COLUMNS`].
+    #[must_use]
+    pub fn cells(&self) -> Vec<String> {
+        Vec::new()
+    }
+
+    /// The options from the cells of [`Self::COLUMNS`] (one per column).
+    ///
+    /// # Errors
+    /// [`Error::InvalidValue`] for a cell that is no value of its option.
+    pub fn parse(cells: &[&str]) -> Result<Self> {
+        let _ = cells;
+        Ok(Self {})
+    }
+
+    /// The library of `segments` at threshold `xi` with these options.
+    ///
+    /// # Errors
+    /// As [`primitives::library`].
+    pub fn build(&self, segments: &primitives::Segments, xi: f64, source: &str) -> Result<Library> {
+        primitives::library(segments, xi, source)
+    }
+}
+
+/// One run: indices into the grid's lists.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Run {
+    /// Its id: its index in the grid's order.
+    pub id: usize,
+    /// Index into [`Grid::tasks`].
+    pub task: usize,
+    /// Index into [`Grid::sources`].
+    pub source: usize,
+    /// Index into [`Grid::taus`].
+    pub tau: usize,
+    /// Index into [`Grid::selections`].
+    pub selection: usize,
+    /// Index into [`Grid::library`].
+    pub library: usize,
+    /// Index into [`Grid::engines`].
+    pub engine: usize,
+    /// The depth d.
+    pub depth: usize,
+}
+
+/// A part of a grid: the runs whose id is `index` modulo `count`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    /// Which part, 0 ≤ index < count.
+    pub index: usize,
+    /// How many parts.
+    pub count: usize,
+}
+
+impl Shard {
+    /// The whole grid.
+    pub const ALL: Self = Self { index: 0, count: 1 };
+
+    /// Parses `i/n`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidValue`] unless it is two whole numbers with
+    /// 0 ≤ i < n.
+    pub fn parse(text: &str) -> Result<Self> {
+        let bad = |message: String| Error::InvalidValue {
+            name: format!("shard `{text}`"),
+            message,
+        };
+        let (i, n) = text
+            .split_once('/')
+            .ok_or_else(|| bad("expected i/n, like 0/4: part i of n, counted from 0".into()))?;
+        let (Ok(index), Ok(count)) = (i.trim().parse::<usize>(), n.trim().parse::<usize>()) else {
+            return Err(bad("expected i/n with whole numbers, like 0/4".into()));
+        };
+        if count == 0 || index >= count {
+            return Err(bad(format!(
+                "expected 0 ≤ i < n, got i = {index}, n = {count} (parts are counted from 0)"
+            )));
+        }
+        Ok(Self { index, count })
+    }
+
+    /// Whether run `id` is in this part.
+    #[must_use]
+    pub fn contains(&self, id: usize) -> bool {
+        id % self.count == self.index
+    }
+}
+
+/// FNV-1a, 64 bits: a hash that is the same on every machine and version.
+#[must_use]
+pub fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
+impl Grid {
+    /// How many runs the grid has.
+    #[must_use]
+    pub fn run_count(&self) -> usize {
+        let per_task = self.sources.len()
+            * self.taus.len()
+            * self.selections.len()
+            * self.library.len()
+            * self.engines.len();
+        self.tasks
+            .iter()
+            .map(|t| per_task.saturating_mul(t.depths.len()))
+            .fold(0, usize::saturating_add)
+    }
+
+    /// Every run, in the grid's order (see the module docs).
+    #[must_use]
+    pub fn runs(&self) -> Vec<Run> {
+        let mut runs = Vec::with_capacity(self.run_count());
+        for (task, t) in self.tasks.iter().enumerate() {
+            for source in 0..self.sources.len() {
+                for tau in 0..self.taus.len() {
+                    for selection in 0..self.selections.len() {
+                        for library in 0..self.library.len() {
+                            for engine in 0..self.engines.len() {
+                                for &depth in &t.depths {
+                                    runs.push(Run {
+                                        id: runs.len(),
+                                        task,
+                                        source,
+                                        tau,
+                                        selection,
+                                        library,
+                                        engine,
+                                        depth,
+                                    });
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        runs
+    }
+
+    /// The grid's fingerprint: 16 hex digits of FNV-1a over its runs'
+    /// inputs, its node budget, the task files' text and the guided
+    /// files' bytes.
+    #[must_use]
+    pub fn fingerprint(&self) -> String {
+        use std::fmt::Write as _;
+        let mut text = format!("cgda sweep grid {FORMAT}\nmax_nodes {}\n", self.max_nodes);
+        for t in &self.tasks {
+            let _ = writeln!(text, "task {} {:016x}", t.spec, t.digest);
+        }
+        for s in &self.sources {
+            if let Source::File { name, digest, .. } = s {
+                let _ = writeln!(text, "file {name} {digest:016x}");
+            }
+        }
+        for run in self.runs() {
+            text.push_str(&self.input_cells(&run).join(","));
+            text.push('\n');
+        }
+        format!("{:016x}", fnv1a(text.as_bytes()))
+    }
+
+    /// The input cells of a run, after `run`, `grid` and `runs`: task,
+    /// source, seed, tau_s, count, xi_rad, the library options, engine,
+    /// depth.
+    fn input_cells(&self, run: &Run) -> Vec<String> {
+        let (source, seed) = match &self.sources[run.source] {
+            Source::Seed(s) => ("simulate".to_owned(), s.to_string()),
+            Source::File { name, .. } => (name.clone(), String::new()),
+        };
+        let (count, xi) = match self.selections[run.selection] {
+            Selection::Count(n) => (n.to_string(), String::new()),
+            Selection::Xi(x) => (String::new(), x.to_string()),
+        };
+        let mut cells = vec![
+            self.tasks[run.task].spec.clone(),
+            source,
+            seed,
+            self.taus[run.tau].to_string(),
+            count,
+            xi,
+        ];
+        cells.extend(self.library[run.library].cells());
+        cells.push(self.engines[run.engine].clone());
+        cells.push(run.depth.to_string());
+        cells
+    }
+}
+
+/// What [`run`] did.
+#[derive(Debug, Clone)]
+pub struct Done {
+    /// Every row now in the output, in run order.
+    pub records: Vec<Record>,
+    /// Runs of the shard run now.
+    pub ran: usize,
+    /// Runs of the shard skipped because their row was there.
+    pub skipped: usize,
+    /// Runs of the shard in all.
+    pub shard_runs: usize,
+    /// Whether a stop request cut the sweep short.
+    pub interrupted: bool,
+    /// Things the user should know (a dropped partial row, libraries
+    /// smaller than asked).
+    pub notes: Vec<String>,
+}
+
+/// Runs the shard's runs of `grid` not yet in `output`, appending a row
+/// to it as each finishes (see the module docs); `progress` hears of each
+/// row with the count done and the count to do. Set `stop` to end early:
+/// the runs in flight stop and the rows written stay.
+///
+/// # Errors
+/// [`Error::GridMismatch`] if `output` holds rows of another grid; the
+/// errors of reading it; as [`search_runs`]; [`Error::Io`] for the output.
+///
+/// # Panics
+/// Never: the lock is only held to write a row.
+pub fn run(
+    grid: &Grid,
+    output: &Path,
+    shard: Shard,
+    stop: &AtomicBool,
+    progress: &(dyn Fn(&Record, usize, usize) + Sync),
+) -> Result<Done> {
+    let fingerprint = grid.fingerprint();
+    let mut notes = Vec::new();
+    let existing = results::resume(output, &fingerprint, &mut notes)?;
+    let all = grid.runs();
+    let runs: Vec<Run> = all
+        .iter()
+        .filter(|r| shard.contains(r.id))
+        .copied()
+        .collect();
+    let mut done: BTreeMap<usize, Record> = BTreeMap::new();
+    for record in existing {
+        // The fingerprint matched; the inputs are checked all the same.
+        let expected = all.get(record.run).map(|r| grid.input_cells(r));
+        if expected.as_ref() != Some(&record.input_cells()) {
+            return Err(Error::GridMismatch {
+                path: output.to_owned(),
+                found: format!(
+                    "run {} with inputs {}",
+                    record.run,
+                    record.input_cells().join(",")
+                ),
+                expected: expected.map_or_else(
+                    || format!("at most {} runs", all.len()),
+                    |e| format!("{} for this grid", e.join(",")),
+                ),
+            });
+        }
+        done.insert(record.run, record);
+    }
+    let pending: Vec<Run> = runs
+        .iter()
+        .filter(|r| !done.contains_key(&r.id))
+        .copied()
+        .collect();
+    let skipped = runs.len() - pending.len();
+    // Opened at the first row: a grid that fails before any run leaves
+    // no file.
+    let appender: Mutex<Option<results::Appender>> = Mutex::new(None);
+    let finished = AtomicUsize::new(0);
+    let searched = search_runs(grid, &pending, stop, &|record| {
+        let mut file = appender.lock().expect("not poisoned");
+        if file.is_none() {
+            *file = Some(results::Appender::open(output)?);
+        }
+        file.as_mut().expect("opened above").append(record)?;
+        drop(file);
+        let n = finished.fetch_add(1, Ordering::Relaxed) + 1;
+        progress(record, n, pending.len());
+        Ok(())
+    })?;
+    drop(appender);
+    notes.extend(searched.notes);
+    let ran = searched.records.len();
+    done.extend(searched.records.into_iter().map(|r| (r.run, r)));
+    let records: Vec<Record> = done.into_values().collect();
+    if !searched.interrupted {
+        // Every run of the shard is in: the file in run order.
+        results::write(output, &records)?;
+    }
+    Ok(Done {
+        records,
+        ran,
+        skipped,
+        shard_runs: runs.len(),
+        interrupted: searched.interrupted,
+        notes,
+    })
+}
+
+/// What [`search_runs`] found.
+#[derive(Debug, Clone)]
+pub struct Searched {
+    /// The rows of the runs that finished, in run order.
+    pub records: Vec<Record>,
+    /// Whether a stop request cut the runs short.
+    pub interrupted: bool,
+    /// Things the user should know (libraries smaller than asked).
+    pub notes: Vec<String>,
+}
+
+/// A library's inputs: robot group, source, τ, selection, options.
+type LibraryKey = (usize, usize, usize, usize, usize);
+
+/// Searches `runs` of `grid` in parallel, without any file: builds the
+/// task instances and the libraries they need (each once), runs each
+/// search and hands each row to `sink` as it finishes (in any order).
+/// Set `stop` to end early: the runs in flight stop, and the result holds
+/// the rows of the runs that finished.
+///
+/// # Errors
+/// The errors of building a task instance, a guided trajectory or a
+/// library, and of a search, naming the run (an interruption is
+/// [`Searched::interrupted`]); the first error of `sink`.
+///
+/// # Panics
+/// Never: every run's task has its instance and library built first.
+pub fn search_runs(
+    grid: &Grid,
+    runs: &[Run],
+    stop: &AtomicBool,
+    sink: &(dyn Fn(&Record) -> Result<()> + Sync),
+) -> Result<Searched> {
+    let fingerprint = grid.fingerprint();
+    let total = grid.run_count();
+    let mut notes = Vec::new();
+    // The tasks' instances and robot groups (same chain and guided motion:
+    // one library serves them all).
+    let needed: Vec<bool> = (0..grid.tasks.len())
+        .map(|t| runs.iter().any(|r| r.task == t))
+        .collect();
+    let instances: Vec<Option<Instance>> = grid
+        .tasks
+        .par_iter()
+        .zip(&needed)
+        .map(|(t, &n)| n.then(|| t.task.instance()).transpose())
+        .collect::<Result<_>>()?;
+    let guides: Vec<Option<guide::SimulateOptions>> = instances
+        .iter()
+        .map(|i| i.as_ref().map(|i| i.task.guide_options(&i.scene)))
+        .collect();
+    let chain = |t: usize| instances[t].as_ref().map(|i| &i.scene.chain);
+    let group: Vec<usize> = (0..grid.tasks.len())
+        .map(|t| {
+            (0..t)
+                .find(|&u| guides[u].is_some() && guides[u] == guides[t] && chain(u) == chain(t))
+                .unwrap_or(t)
+        })
+        .collect();
+    let key = |r: &Run| (group[r.task], r.source, r.tau, r.selection, r.library);
+    let mut keys: Vec<LibraryKey> = runs.iter().map(key).collect();
+    keys.sort_unstable();
+    keys.dedup();
+    let libraries: BTreeMap<LibraryKey, Library> = keys
+        .par_iter()
+        .map(|&k| {
+            let (g, source, tau, selection, options) = k;
+            let instance = instances[g].as_ref().expect("a run's task has an instance");
+            build_library(grid, instance, source, tau, selection, options).map(|l| (k, l))
+        })
+        .collect::<Result<_>>()?;
+    let short = libraries
+        .iter()
+        .filter(|((.., s, _), l)| matches!(grid.selections[*s], Selection::Count(n) if l.len() < n))
+        .count();
+    if short > 0 {
+        notes.push(format!(
+            "{short} of {} libraries have fewer primitives than asked (no ξ keeps exactly that many; the nearest count below is used): see the library_primitives column",
+            libraries.len()
+        ));
+    }
+    let outcomes: Vec<Result<Option<Record>>> = runs
+        .par_iter()
+        .map(|run| {
+            let task = &grid.tasks[run.task].task;
+            let instance = instances[run.task].as_ref().expect("built above");
+            let library = &libraries[&key(run)];
+            let options = search::Options {
+                depth: run.depth,
+                max_nodes: grid.max_nodes,
+                ..task.search_options()
+            };
+            let started = Instant::now();
+            let searched = instance.search(
+                library,
+                library.source(),
+                &grid.engines[run.engine],
+                &options,
+                &Silent,
+                stop,
+            );
+            let seconds = started.elapsed().as_secs_f64();
+            let outcome = match searched {
+                Ok((_, outcome)) => outcome,
+                Err(Error::Interrupted { .. }) => return Ok(None),
+                Err(e) => {
+                    return Err(Error::InvalidValue {
+                        name: format!(
+                            "{}: run {} ({})",
+                            grid.name,
+                            run.id,
+                            grid.input_cells(run).join(",")
+                        ),
+                        message: e.to_string(),
+                    });
+                }
+            };
+            let record = Record::of(grid, &fingerprint, total, run, library, &outcome, seconds);
+            sink(&record)?;
+            Ok(Some(record))
+        })
+        .collect();
+    let mut records = Vec::new();
+    let mut interrupted = false;
+    for r in outcomes {
+        match r? {
+            Some(record) => records.push(record),
+            None => interrupted = true,
+        }
+    }
+    Ok(Searched {
+        records,
+        interrupted,
+        notes,
+    })
+}
+
+/// The guided trajectory of a source for `instance`'s robot.
+fn guided(grid: &Grid, instance: &Instance, source: usize) -> Result<Guided> {
+    match &grid.sources[source] {
+        Source::Seed(seed) => {
+            let options = guide::SimulateOptions {
+                seed: *seed,
+                ..instance.task.guide_options(&instance.scene)
+            };
+            let mut guided = guide::simulate(&instance.scene.chain, &options)?;
+            guided.source = format!("simulated guided trajectory, seed {seed}");
+            Ok(guided)
+        }
+        Source::File { path, .. } => {
+            let recorded = series::read(path, &series::ReadOptions::default())?;
+            let (guided, _) = Guided::from_series(
+                &recorded,
+                &instance.scene.chain,
+                guide::ReadOptions::default(),
+            )?;
+            Ok(guided)
+        }
+    }
+}
+
+/// A library of the grid, for `instance`'s robot; errors name the inputs.
+fn build_library(
+    grid: &Grid,
+    instance: &Instance,
+    source: usize,
+    tau: usize,
+    selection: usize,
+    options: usize,
+) -> Result<Library> {
+    let build = || {
+        let guided = guided(grid, instance, source)?;
+        let segments = primitives::segment(&guided, grid.taus[tau])?;
+        let xi = match grid.selections[selection] {
+            Selection::Count(n) => primitives::xi_for_count(&segments, n)?.xi,
+            Selection::Xi(x) => x,
+        };
+        grid.library[options].build(&segments, xi, &guided.source)
+    };
+    build().map_err(|e| {
+        let source = match &grid.sources[source] {
+            Source::Seed(s) => format!("seed {s}"),
+            Source::File { name, .. } => name.clone(),
+        };
+        let size = match grid.selections[selection] {
+            Selection::Count(n) => format!("{n} primitives"),
+            Selection::Xi(x) => format!("ξ = {x} rad"),
+        };
+        Error::InvalidValue {
+            name: format!(
+                "{}: the library of {source} at τ = {} s, {size}, for {}",
+                grid.name, grid.taus[tau], instance.task.name
+            ),
+            message: e.to_string(),
+        }
+    })
+}
+
+#[cfg(test)]
+mod tests;
