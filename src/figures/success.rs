@@ -15,7 +15,12 @@ pub fn success_rate(summaries: &[Summary], title: &str) -> Figure {
     let mut panels: Vec<(String, Panel)> = Vec::new();
     // One colour per line label, the same in every panel.
     let mut labels: Vec<String> = Vec::new();
-    let several_depths = summaries.iter().any(|s| s.depth != summaries[0].depth);
+    // A depth in the legend only where a task has several (tasks differ).
+    let several_depths = summaries.iter().any(|s| {
+        summaries
+            .iter()
+            .any(|o| o.task == s.task && o.depth != s.depth)
+    });
     let several_options = summaries.iter().any(|s| s.library != summaries[0].library);
     for s in summaries {
         let Some(count) = s.count else { continue };
