@@ -122,8 +122,9 @@ enum Command {
     /// point.
     ///
     /// Writes one CSV row per run as it finishes: the inputs, points met,
-    /// every-point-met, nodes, actions applied, and last `seconds` (the
-    /// only column that depends on the machine). Rows already in the output
+    /// every-point-met, nodes, and last `applied` (actions applied) and
+    /// `seconds`, the two columns that depend on the machine and the
+    /// thread count. Rows already in the output
     /// are skipped, so running the same command again resumes; a partial
     /// last row (a killed run) is dropped. When every run is in, the file
     /// is rewritten in run order. `--shard I/N` runs one of N disjoint

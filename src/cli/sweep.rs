@@ -40,7 +40,8 @@ pub(crate) struct SweepArgs {
     #[arg(long)]
     plot: Option<PathBuf>,
     /// Worker threads, 1 to 1024 [default: all cores]; results do not
-    /// depend on it, and with 1 the `seconds` column is one core's time.
+    /// depend on it (but `applied` and `seconds` do), and with 1 the
+    /// `seconds` column is one core's time.
     #[arg(long, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=MAX_THREADS))]
     threads: Option<usize>,
     /// No progress bar.
@@ -54,7 +55,8 @@ enum SweepCommand {
     /// whole grid writes: the same header, every run once, in run order.
     ///
     /// Refuses parts of different grids, a run whose rows in two parts
-    /// differ (apart from `seconds`), and runs in no part (naming them).
+    /// differ (apart from `applied` and `seconds`), and runs in no part
+    /// (naming them).
     Merge(MergeArgs),
 }
 

@@ -52,10 +52,11 @@
 //!
 //! ## Results
 //! One CSV row per run ([`results`]): its inputs, then what it found
-//! (points, points met, every point met, nodes, actions applied, the
-//! library's real size and ξ, the largest point cost), then `seconds`,
-//! the search's wall time, the last column and the only one that depends
-//! on the machine. The `grid` column holds the grid's fingerprint: a hash
+//! (points, points met, every point met, nodes, the library's real size
+//! and ξ, the largest point cost), then the two columns that depend on
+//! the machine and the thread count: `applied` (actions applied, work in
+//! parallel past the accepted node included) and `seconds` (the search's
+//! wall time). The `grid` column holds the grid's fingerprint: a hash
 //! of its runs, of the task files' text and of the guided files' bytes, so
 //! rows of different grids are never mixed. The `runs` column holds the
 //! grid's number of runs, so a merge can tell which are missing.
@@ -77,8 +78,8 @@
 //! other grids, overlapping rows that disagree, and gaps.
 //!
 //! ## Determinism
-//! Every column but `seconds` is a function of the grid and the files it
-//! names: the search is deterministic whatever the thread count
+//! Every column but `applied` and `seconds` is a function of the grid and
+//! the files it names: the search is deterministic whatever the thread count
 //! ([`crate::search`]), the guided motion is seeded, and the runs are
 //! independent. Runs go in parallel over the rayon pool the caller
 //! installs, and each search's own parallelism nests inside it; with one
@@ -550,12 +551,13 @@ pub fn search_runs(
     let needed: Vec<bool> = (0..grid.tasks.len())
         .map(|t| runs.iter().any(|r| r.task == t))
         .collect();
-    let instances: Vec<Option<Instance>> = grid
+    let instances: Vec<Result<Option<Instance>>> = grid
         .tasks
         .par_iter()
         .zip(&needed)
         .map(|(t, &n)| n.then(|| t.task.instance()).transpose())
-        .collect::<Result<_>>()?;
+        .collect();
+    let instances: Vec<Option<Instance>> = instances.into_iter().collect::<Result<_>>()?;
     let guides: Vec<Option<guide::SimulateOptions>> = instances
         .iter()
         .map(|i| i.as_ref().map(|i| i.task.guide_options(&i.scene)))
@@ -572,24 +574,18 @@ pub fn search_runs(
     let mut keys: Vec<LibraryKey> = runs.iter().map(key).collect();
     keys.sort_unstable();
     keys.dedup();
-    let libraries: BTreeMap<LibraryKey, Library> = keys
+    // Collected whole, then the first error in order: the same error
+    // whatever the thread count.
+    let built: Vec<Result<(LibraryKey, Library)>> = keys
         .par_iter()
         .map(|&k| {
             let (g, source, tau, selection, options) = k;
             let instance = instances[g].as_ref().expect("a run's task has an instance");
             build_library(grid, instance, source, tau, selection, options).map(|l| (k, l))
         })
-        .collect::<Result<_>>()?;
-    let short = libraries
-        .iter()
-        .filter(|((.., s, _), l)| matches!(grid.selections[*s], Selection::Count(n) if l.len() < n))
-        .count();
-    if short > 0 {
-        notes.push(format!(
-            "{short} of {} libraries have fewer primitives than asked (no ξ keeps exactly that many; the nearest count below is used): see the library_primitives column",
-            libraries.len()
-        ));
-    }
+        .collect();
+    let libraries: BTreeMap<LibraryKey, Library> = built.into_iter().collect::<Result<_>>()?;
+    notes.extend(short_note(grid, &libraries));
     let outcomes: Vec<Result<Option<Record>>> = runs
         .par_iter()
         .map(|run| {
@@ -643,6 +639,20 @@ pub fn search_runs(
         records,
         interrupted,
         notes,
+    })
+}
+
+/// A note on the libraries that have fewer primitives than asked, if any.
+fn short_note(grid: &Grid, libraries: &BTreeMap<LibraryKey, Library>) -> Option<String> {
+    let short = libraries
+        .iter()
+        .filter(|((.., s, _), l)| matches!(grid.selections[*s], Selection::Count(n) if l.len() < n))
+        .count();
+    (short > 0).then(|| {
+        format!(
+            "{short} of {} libraries have fewer primitives than asked (no ξ keeps exactly that many; the nearest count below is used): see the library_primitives column",
+            libraries.len()
+        )
     })
 }
 

@@ -6,13 +6,15 @@
 //! `tau_s`, `count` and `xi_rad` (the size asked, one of them empty), the
 //! library options ([`LibraryOptions::COLUMNS`]), `engine`, `depth`; what
 //! the run found: `points`, `met`, `all_met` (`true` when every point is
-//! met), `nodes` (evaluated, [`crate::search::Work::nodes`]), `applied`
-//! (actions applied), `library_primitives` and `library_xi_rad` (the
+//! met), `nodes` (evaluated, [`crate::search::Work::nodes`]: the same with
+//! any thread count), `library_primitives` and `library_xi_rad` (the
 //! library's real size and ξ), `max_cost` (the largest point cost; empty
-//! if no sequence was feasible); and last `seconds`, the search's wall
-//! time, the one column that depends on the machine. Numbers are written
-//! in Rust's shortest round-trip form, so reading and writing a row again
-//! gives the same bytes.
+//! if no sequence was feasible); and last the [`MACHINE_COLUMNS`], which
+//! depend on the machine and the thread count: `applied` (actions applied,
+//! [`crate::search::Work::applied`], which counts the work done in
+//! parallel past the accepted node) and `seconds`, the search's wall
+//! time. Numbers are written in Rust's shortest round-trip form, so
+//! reading and writing a row again gives the same bytes.
 
 use std::collections::BTreeMap;
 use std::fs::{File, OpenOptions};
@@ -37,12 +39,14 @@ const TRAILING: [&str; 11] = [
     "met",
     "all_met",
     "nodes",
-    "applied",
     "library_primitives",
     "library_xi_rad",
     "max_cost",
+    "applied",
     "seconds",
 ];
+/// The last columns, which depend on the machine and the thread count.
+pub const MACHINE_COLUMNS: [&str; 2] = ["applied", "seconds"];
 
 /// The header's columns.
 #[must_use]
@@ -191,10 +195,10 @@ impl Record {
             self.met.to_string(),
             self.all_met.to_string(),
             self.nodes.to_string(),
-            self.applied.to_string(),
             self.library_primitives.to_string(),
             self.library_xi_rad.to_string(),
             optional(self.max_cost),
+            self.applied.to_string(),
             format!("{:.6}", self.seconds),
         ]);
         cells
@@ -283,24 +287,25 @@ impl Record {
             met: whole(o + 3)? as usize,
             all_met,
             nodes: whole(o + 5)?,
-            applied: whole(o + 6)?,
-            library_primitives: whole(o + 7)? as usize,
-            library_xi_rad: number(o + 8)?,
-            max_cost: if maybe(o + 9) {
+            library_primitives: whole(o + 6)? as usize,
+            library_xi_rad: number(o + 7)?,
+            max_cost: if maybe(o + 8) {
                 None
             } else {
-                Some(number(o + 9)?)
+                Some(number(o + 8)?)
             },
+            applied: whole(o + 9)?,
             seconds: number(o + 10)?,
         })
     }
 
-    /// Whether `other` is the same row apart from `seconds`; if not, the
-    /// first column that differs and both values.
+    /// Whether `other` is the same row apart from the
+    /// [`MACHINE_COLUMNS`]; if not, the first column that differs and both
+    /// values.
     fn difference(&self, other: &Self) -> Option<(&'static str, String, String)> {
         let names = columns();
         let (a, b) = (self.cells(), other.cells());
-        let last = names.len() - 1; // seconds
+        let last = names.len() - MACHINE_COLUMNS.len();
         (0..last)
             .find(|&i| a[i] != b[i])
             .map(|i| (names[i], a[i].clone(), b[i].clone()))
@@ -482,8 +487,8 @@ fn ranges(ids: &[usize]) -> String {
 
 /// Joins the parts of a sharded sweep into the rows a single run writes:
 /// every run of the grid once, in run order. A run in several parts must
-/// have the same row in each (apart from `seconds`; the first part's is
-/// kept). A partial last row of a part is left out, like a missing one.
+/// have the same row in each apart from the [`MACHINE_COLUMNS`] (the
+/// first part's are kept). A partial last row of a part is left out, like a missing one.
 ///
 /// # Errors
 /// As [`read`]; [`Error::GridMismatch`] for a part of another grid than

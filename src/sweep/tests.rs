@@ -281,7 +281,7 @@ mod files {
             ),
             "{line}"
         );
-        assert!(line.ends_with(",,0.250000\n"), "{line}");
+        assert!(line.ends_with(",,2345,0.250000\n"), "{line}");
         let back = Record::parse(line.trim_end(), "r.csv", 2).unwrap();
         assert_eq!(back, r);
         assert_eq!(back.line(), line);

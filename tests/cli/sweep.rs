@@ -22,12 +22,16 @@ task = "teo-clean"
 depths = [2]
 "#;
 
-/// The file without its `seconds` column (the last).
+/// The file without its last two columns, `applied` and `seconds` (they
+/// depend on the machine and the thread count).
 fn untimed(path: &Path) -> String {
     std::fs::read_to_string(path)
         .unwrap()
         .lines()
-        .map(|l| &l[..l.rfind(',').unwrap()])
+        .map(|l| {
+            let cut = l.rfind(',').unwrap();
+            &l[..l[..cut].rfind(',').unwrap()]
+        })
         .collect::<Vec<_>>()
         .join("\n")
 }
