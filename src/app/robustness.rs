@@ -86,7 +86,7 @@ pub(crate) fn section(r: &Robustness) -> String {
     let (first, last) = (r.seeds.start(), r.seeds.end());
     let n = last - first + 1;
     let mut text = format!(
-        "The default guided seed, {}, is a documented example: it was chosen from seeds 1–40 because both tasks meet every point with it, and is not typical. The evidence is the rate over many recordings: each task at its own setting (τ, primitive count, depth) with the libraries of `guide simulate` seeds {first}–{last}, by `cgda sweep`.",
+        "The default guided seed, {}, is a documented example: it was chosen from seeds 1–40 because both tasks meet every point with it, and is not typical. The evidence is the rate over many recordings: each task at its own setting (τ, primitive count, depth) with the libraries of guide simulate seeds {first}–{last}, by cgda sweep.",
         cgda::guide::DEFAULT_SEED
     );
     for s in &r.summaries {
@@ -110,7 +110,7 @@ pub(crate) fn section(r: &Robustness) -> String {
     }
     let _ = write!(
         text,
-        " The naive engine is left out: it makes the same choices as incremental, only with more nodes. `cgda sweep sweeps/seeds-1-40.toml` gives the full table (seeds 1–40, 10 to 30 primitives). This section took {:.1} s.",
+        " The naive engine is left out: it makes the same choices as incremental, only with more nodes. cgda sweep sweeps/seeds-1-40.toml gives the full table (seeds 1–40, 10 to 30 primitives). This section took {:.1} s.",
         r.seconds
     );
     text
