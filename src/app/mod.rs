@@ -6,3 +6,4 @@ pub(crate) mod demo;
 mod figures;
 mod replays;
 pub(crate) mod report;
+pub(crate) mod robustness;
