@@ -433,6 +433,29 @@ pub enum Error {
         /// What was expected.
         message: String,
     },
+
+    /// A primitive sequence takes the arm into an obstacle.
+    #[error(
+        "infeasible: primitive {primitive} (position {position} in the sequence) puts the {part} {depth_mm:.1} mm into obstacle `{obstacle}` at its sample {sample}, deeper than the scene's margin of {margin_mm:.1} mm",
+        depth_mm = depth * 1000.0,
+        margin_mm = margin * 1000.0
+    )]
+    Collision {
+        /// 0-based position in the sequence.
+        position: usize,
+        /// The primitive id.
+        primitive: usize,
+        /// The sample within the primitive (1-based).
+        sample: usize,
+        /// The part of the arm (`tool point`, `link A → B`).
+        part: String,
+        /// The obstacle's name.
+        obstacle: String,
+        /// How deep, metres.
+        depth: f64,
+        /// The scene's margin, metres.
+        margin: f64,
+    },
 }
 
 /// A user parameter of the library, as named in [`Error::InvalidParameter`].

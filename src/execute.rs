@@ -11,6 +11,11 @@
 //!   sequence" are those of its last sample.
 //! - If any sample leaves the joint limits the sequence is infeasible: the
 //!   error says which primitive, which joint and which sample.
+//! - So is a sample at which the tool point or a link of the arm goes
+//!   into one of the scene's obstacles deeper than its margin (see
+//!   [`crate::scene::obstacles`]): the error names the part, the obstacle
+//!   and the depth. The check runs after the joint limits and before the
+//!   features see any sample of the primitive.
 //! - The [`State`] after a sequence alone determines everything that
 //!   follows: executing P and then C from the state after P gives, bit for
 //!   bit, what executing P+C from the start gives. The search relies on it.
@@ -109,6 +114,11 @@ pub struct Infeasible {
     pub sample: usize,
     /// The value it would have had.
     pub value: f64,
+    /// If the sample penetrates an obstacle rather than leaving a joint's
+    /// limits: the part and the obstacle, indices into
+    /// [`crate::scene::Body::parts`] and [`crate::scene::Body::obstacles`]
+    /// (`joint` and `value` are then 0).
+    pub collision: Option<(usize, usize)>,
 }
 
 /// Reusable buffers for [`step`]: one per thread.
@@ -120,6 +130,8 @@ pub struct Scratch {
     x: Vec<f64>,
     y: Vec<f64>,
     z: Vec<f64>,
+    /// The arm's joint origins, for the obstacle check.
+    body: Vec<f64>,
 }
 
 impl Scratch {
@@ -134,6 +146,7 @@ impl Scratch {
             x: vec![0.0; n],
             y: vec![0.0; n],
             z: vec![0.0; n],
+            body: vec![0.0; scene.body.buffer_len(n)],
         }
     }
 }
@@ -186,6 +199,7 @@ pub fn step(
                     joint: j,
                     sample: k + 1,
                     value: v,
+                    collision: None,
                 });
             }
             scratch.q[j * n + k] = v;
@@ -204,6 +218,22 @@ pub fn step(
         &mut scratch.y,
         &mut scratch.z,
     );
+    if let Some((k, part, obstacle)) = scene.body.first_hit(
+        n,
+        &scratch.q,
+        &scratch.sin,
+        &scratch.cos,
+        [&scratch.x, &scratch.y, &scratch.z],
+        &mut scratch.body,
+    ) {
+        return Err(Infeasible {
+            primitive: id,
+            joint: 0,
+            sample: k + 1,
+            value: 0.0,
+            collision: Some((part, obstacle)),
+        });
+    }
     let mut next = *state;
     let mut q = [0.0; MAX_JOINTS];
     for k in 0..n {
@@ -274,6 +304,9 @@ pub fn execute(scene: &Scene, motions: &Motions, sequence: &[usize]) -> Result<E
             path.push(point);
         })
         .map_err(|e| {
+            if let Some((part, obstacle)) = e.collision {
+                return collision_error(scene, motions, &state, position, &e, part, obstacle);
+            }
             let joint = &scene.chain.joints()[e.joint];
             Error::Infeasible {
                 position,
@@ -294,6 +327,39 @@ pub fn execute(scene: &Scene, motions: &Motions, sequence: &[usize]) -> Result<E
         path,
         state,
     })
+}
+
+/// The error for primitive `e.primitive` from `state` hitting an
+/// obstacle: the sample's configuration again, by scalar kinematics, for
+/// the depth.
+#[cold]
+fn collision_error(
+    scene: &Scene,
+    motions: &Motions,
+    state: &State,
+    position: usize,
+    e: &Infeasible,
+    part: usize,
+    obstacle: usize,
+) -> Error {
+    let dof = scene.chain.dof();
+    let mut q = state.q[..dof].to_vec();
+    let width = motions.joints.len();
+    let row = &motions.deltas(e.primitive)[(e.sample - 1) * width..e.sample * width];
+    for (d, &j) in row.iter().zip(&motions.joints) {
+        q[j] += d;
+    }
+    let body = &scene.body;
+    let depth = -body.clearances(&scene.chain, &q)[part][obstacle];
+    Error::Collision {
+        position,
+        primitive: e.primitive,
+        sample: e.sample,
+        part: body.parts[part].name.clone(),
+        obstacle: body.obstacles[obstacle].name.clone(),
+        depth,
+        margin: body.margin,
+    }
 }
 
 /// Parses a sequence such as `3,1,4`.

@@ -150,11 +150,9 @@ fn search_run(index: usize, data: &Instance, library: &Library, depth: usize) ->
         .collect();
     let specs = task::limit_specs(Some(&data.task), &data.scene);
     let timed = task::time_path(&data.scene, library, &points, &specs, None)?;
-    let costs: Vec<f64> = outcome
-        .steps
-        .iter()
-        .map(|s| s.cost.unwrap_or(f64::NAN))
-        .collect();
+    // Over the points where something was feasible, as `Solution` does: an
+    // obstacle can leave a point with none.
+    let costs: Vec<f64> = outcome.steps.iter().filter_map(|s| s.cost).collect();
     Ok(RunResult {
         task: index,
         tau: library.tau_s(),
@@ -326,17 +324,19 @@ impl Demo {
 mod tests {
     use super::*;
 
+    /// A regression test on the embedded tasks' seeds. With obstacles and
+    /// contact painting the best paint run meets 15 of 16 points (16 with
+    /// the paper's distance-only rule and no solid wall).
     #[test]
-    fn quick_demo_meets_every_task() {
+    fn quick_demo_meets_clean_and_15_of_16_paint_points() {
         let demo = run(true, &mut |_| {}).unwrap();
         assert_eq!(demo.tasks.len(), 2);
-        for (i, t) in demo.tasks.iter().enumerate() {
-            let best = demo.best(i).unwrap();
-            assert_eq!(best.met, best.points, "{}", t.task.name);
-        }
+        let clean = demo.tasks.iter().position(|t| t.task.name == "teo-clean");
+        let best = demo.best(clean.unwrap()).unwrap();
+        assert_eq!(best.met, best.points);
         let paint = demo.tasks.iter().position(|t| t.task.name == "teo-paint");
         let best = demo.best(paint.unwrap()).unwrap();
-        assert_eq!((best.met, best.points), (16, 16));
+        assert_eq!((best.met, best.points), (15, 16));
         assert_eq!(demo.figure_library().unwrap().len(), 15);
     }
 }

@@ -221,7 +221,43 @@ pub(crate) fn check(args: &CheckArgs) -> Result<()> {
         reach.len() - missed,
         reach.len()
     );
+    print_start(&scene);
     Ok(())
+}
+
+/// The start pose against the obstacles and the features.
+fn print_start(scene: &Scene) {
+    let start = scene.start();
+    let p = scene.initial_state().point;
+    println!(
+        "start: tool point at ({:.3}, {:.3}, {:.3}) m",
+        p[0], p[1], p[2]
+    );
+    match start.clearances.first() {
+        None => println!("start: the scene has no obstacles"),
+        Some((part, obstacle, c)) => println!(
+            "start: closest to an obstacle: the {part}, {:.1} mm from `{obstacle}`",
+            c * 1000.0
+        ),
+    }
+    let mut bad = false;
+    for (part, obstacle, c) in start.penetrating() {
+        bad = true;
+        println!(
+            "start: PENETRATES: the {part} is {:.1} mm into `{obstacle}` (margin {:.1} mm): every sequence from it is infeasible; move the start pose",
+            -c * 1000.0,
+            start.margin * 1000.0
+        );
+    }
+    for (column, before, after) in &start.changed {
+        bad = true;
+        println!(
+            "start: CHANGES A FEATURE: {column} is {after} before any motion (it would be {before}): the start already paints; move the start pose"
+        );
+    }
+    if !bad {
+        println!("start: no penetration, no feature changed");
+    }
 }
 
 pub(crate) fn run(args: &ExecuteArgs) -> Result<()> {

@@ -123,11 +123,7 @@ mod tests {
         ] {
             assert!(svg.contains(text), "{text} missing");
         }
-        // One painted cell at the start: one filled polygon per view.
-        assert_eq!(
-            svg.matches("<polygon").count(),
-            2,
-            "one painted cell, two views"
-        );
+        // The start paints nothing: no filled cell in either view.
+        assert_eq!(svg.matches("<polygon").count(), 0, "no painted cell");
     }
 }

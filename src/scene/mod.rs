@@ -44,6 +44,8 @@
 //! sharing. The feature kinds and how to add one: [`features`].
 
 pub mod features;
+pub mod obstacles;
+mod start;
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -53,6 +55,9 @@ use serde::Deserialize;
 pub use features::{
     AnyFeature, Cells, Feature, FeatureSpec, FeatureState, Marker, Paint, Position, Target,
 };
+
+pub use obstacles::{Body, CollisionSpec, Obstacle, ObstacleSpec, Shape};
+pub use start::Start;
 
 use crate::error::{Error, Result};
 use crate::robot::{self, Chain, Preset, RobotSource, ik, kinematics};
@@ -72,6 +77,9 @@ pub const MAX_REACH_POINTS: usize = 3600;
 pub const TEO_CLEAN: &str = include_str!("../../scenes/teo-clean.toml");
 /// The embedded paint scene.
 pub const TEO_PAINT: &str = include_str!("../../scenes/teo-paint.toml");
+/// The paint scene before obstacles and contact (tests only).
+#[cfg(test)]
+pub(crate) const TEO_PAINT_PAPER: &str = include_str!("../../tests/fixtures/teo-paint-paper.toml");
 /// The embedded scenes: (name, TOML).
 pub const EMBEDDED: [(&str, &str); 2] = [("teo-clean", TEO_CLEAN), ("teo-paint", TEO_PAINT)];
 
@@ -108,6 +116,9 @@ pub struct Scene {
     pub reach: Vec<Target>,
     /// Declared joint limits (`[limits]`), for timing.
     pub limits: LimitSpec,
+    /// The obstacles (`[[obstacles]]` and contact paint walls) and the
+    /// arm's parts checked against them (see [`obstacles`]).
+    pub body: Body,
 }
 
 #[derive(Deserialize)]
@@ -123,6 +134,10 @@ struct SceneFile {
     reach: Vec<ReachSpec>,
     #[serde(default)]
     limits: LimitSpec,
+    #[serde(default)]
+    collision: CollisionSpec,
+    #[serde(default)]
+    obstacles: Vec<ObstacleSpec>,
 }
 
 #[derive(Deserialize)]
@@ -213,6 +228,20 @@ impl Scene {
             })
             .collect::<Result<Vec<_>>>()?;
         let reach = reach_targets(&file.reach).map_err(bad)?;
+        let mut solids = file
+            .obstacles
+            .iter()
+            .enumerate()
+            .map(|(i, spec)| {
+                Obstacle::from_spec(spec, i).map_err(|m| bad(format!("obstacles[{i}]: {m}")))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        for (i, f) in features.iter().enumerate() {
+            if let AnyFeature::Paint(p) = f {
+                solids.extend(p.solid(format!("paint wall features[{i}]")));
+            }
+        }
+        let body = Body::new(&chain, &file.collision, solids).map_err(bad)?;
         let widths = features.iter().map(|f| f.columns().len()).collect();
         let column_names = features.iter().flat_map(AnyFeature::columns).collect();
         Ok(Self {
@@ -225,6 +254,7 @@ impl Scene {
             column_names,
             reach,
             limits: file.limits,
+            body,
         })
     }
 
@@ -706,12 +736,48 @@ mod tests {
     }
 
     #[test]
-    fn initial_state_marks_a_cell_the_hand_starts_in() {
-        let scene = Scene::load("teo-paint").unwrap();
+    fn the_paper_scene_starts_with_one_cell_painted() {
+        let scene = Scene::parse(TEO_PAINT_PAPER, "teo-paint-paper.toml", None).unwrap();
+        assert!(scene.body.obstacles.is_empty());
         let state = scene.initial_state();
         let mut out = [0.0];
         scene.measure(&state, &mut out);
-        // (-40, -20, 0, -40, 0, 0)° puts the hand 6 cm from one cell.
+        // (-40, -20, 0, -40)° puts the hand 6 cm from one cell.
         assert_eq!(out[0], 6.25);
+    }
+
+    #[test]
+    fn the_teo_paint_start_paints_nothing_and_touches_nothing() {
+        let scene = Scene::load("teo-paint").unwrap();
+        let mut out = [0.0];
+        scene.measure(&scene.initial_state(), &mut out);
+        assert_eq!(out[0], 0.0);
+        let clear = scene.body.clearances(&scene.chain, &scene.initial);
+        let least = clear
+            .iter()
+            .flatten()
+            .copied()
+            .fold(f64::INFINITY, f64::min);
+        assert!(least > 0.05, "{least}");
+        // The start is the IK solution for the point its comment gives,
+        // from the earlier start, rounded to 0.1°.
+        let old = Scene::parse(TEO_PAINT_PAPER, "teo-paint-paper.toml", None).unwrap();
+        let free = guided_joints(&scene);
+        let s = ik::solve(
+            &scene.chain,
+            [0.5, -0.5, 0.62],
+            &old.initial,
+            Some(&free),
+            &ik::Options::default(),
+        );
+        assert!(s.error < 1e-4, "{}", s.error);
+        for (a, b) in s.q.iter().zip(&scene.initial) {
+            assert!((a - b).abs() <= 0.05f64.to_radians() + 1e-12, "{a} {b}");
+        }
+        let p = scene.initial_state().point;
+        assert!(
+            (0..3).all(|k| (p[k] - [0.5, -0.5, 0.62][k]).abs() < 0.002),
+            "{p:?}"
+        );
     }
 }

@@ -108,6 +108,9 @@ macro_rules! features {
         }
 
         /// A feature of any registered kind.
+        // One per feature of a scene, never copied in the hot path: the
+        // largest kind's size costs nothing.
+        #[allow(clippy::large_enum_variant)]
         #[derive(Debug, Clone)]
         pub enum AnyFeature {
             $(

@@ -2,6 +2,18 @@
 //! comes closer than `radius` to a cell's centre (at any sample; cells stay
 //! painted). The value is the percentage of cells painted; the state is the
 //! painted set, one bit per cell ([`Cells`]).
+//!
+//! ## Contact
+//! `contact = 0.03` (metres; the default) paints by contact: a cell is
+//! painted when the tool point is within `radius` of its centre *and*
+//! within `contact` of the wall's front face (the plane through `center`
+//! with the normal towards the robot), on either side: pressing in counts,
+//! a hand further behind the face paints nothing. The wall is then a
+//! solid too ([`Paint::solid`]): a box over the cells' area, `thickness`
+//! (default 0.05 m) deep behind the face, that the arm may not enter (see
+//! [`crate::scene::obstacles`]). `contact = "none"` is the paper's and the
+//! lab's rule: the 3D distance to the centre alone, from any side, and no
+//! solid wall. The embedded `teo-paint` scene paints by contact, 0.03 m.
 
 use serde::Deserialize;
 
@@ -25,7 +37,36 @@ pub struct PaintSpec {
     pub cell: f64,
     /// Paint radius, metres.
     pub radius: f64,
+    /// Contact distance to the front face, metres, or `"none"` for the
+    /// distance-only rule [default 0.03].
+    pub contact: Option<Contact>,
+    /// How deep the solid wall is behind its face, metres [default 0.05];
+    /// only with contact.
+    pub thickness: Option<f64>,
 }
+
+/// `contact = 0.03` or `contact = "none"`.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum Contact {
+    /// Within this many metres of the front face.
+    Within(f64),
+    /// The word `none`: the distance-only rule.
+    Rule(ContactRule),
+}
+
+/// The one word `contact` accepts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ContactRule {
+    /// The distance-only rule.
+    None,
+}
+
+/// Default contact distance, metres.
+pub const DEFAULT_CONTACT: f64 = 0.03;
+/// Default wall thickness behind the face, metres.
+pub const DEFAULT_THICKNESS: f64 = 0.05;
 
 /// A set of painted cells, one bit each.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -85,6 +126,12 @@ pub struct Paint {
     /// The wall's grid, to test only the cells near a point; `None` tests
     /// every cell.
     pub grid: Option<Grid>,
+    /// Contact painting: the front face's unit normal (towards the robot),
+    /// its offset (normal · centre) and the contact distance, metres;
+    /// `None` for the distance-only rule.
+    pub contact: Option<([f64; 3], f64, f64)>,
+    /// The solid wall's depth behind the face, metres (with contact).
+    pub thickness: f64,
 }
 
 /// A wall's frame: where its cells are, to find the few near a point.
@@ -181,7 +228,46 @@ impl Paint {
                 axes: [n, right, up],
                 shape: (rows, columns),
             }),
+            contact: None,
+            thickness: DEFAULT_THICKNESS,
         })
+    }
+
+    /// This wall painted by contact within `contact` metres of its front
+    /// face, a solid `thickness` deep.
+    ///
+    /// # Errors
+    /// A message for a non-positive or non-finite distance.
+    pub fn with_contact(mut self, contact: f64, thickness: f64) -> Result<Self, String> {
+        if !(contact.is_finite() && contact > 0.0) {
+            return Err(format!(
+                "contact = {contact}: give a positive distance in metres, or \"none\""
+            ));
+        }
+        if !(thickness.is_finite() && thickness > 0.0) {
+            return Err(format!("thickness = {thickness}: must be positive metres"));
+        }
+        let g = self.grid.ok_or("a wall without a grid has no face")?;
+        let n = g.axes[0];
+        self.contact = Some((n, dot(n, g.center), contact));
+        self.thickness = thickness;
+        Ok(self)
+    }
+
+    /// With contact painting, the wall as a solid: a box over the cells'
+    /// area, [`Paint::thickness`] deep behind the front face.
+    #[must_use]
+    pub fn solid(&self, name: String) -> Option<crate::scene::Obstacle> {
+        let g = self.grid?;
+        self.contact?;
+        let (rows, columns) = g.shape;
+        Some(crate::scene::obstacles::slab(
+            name,
+            g.center,
+            g.axes,
+            (columns as f64 * self.cell, rows as f64 * self.cell),
+            self.thickness,
+        ))
     }
 
     /// Number of cells.
@@ -205,14 +291,29 @@ impl Feature for Paint {
     type State = Cells;
 
     fn from_spec(s: PaintSpec) -> Result<Self, String> {
-        Self::new(
+        let wall = Self::new(
             s.center,
             s.normal,
             s.up,
             (s.rows, s.columns),
             s.cell,
             s.radius,
-        )
+        )?;
+        match s.contact {
+            Some(Contact::Rule(ContactRule::None)) => {
+                if s.thickness.is_some() {
+                    return Err(
+                        "thickness is the solid wall's, and contact = \"none\" has none: drop it"
+                            .into(),
+                    );
+                }
+                Ok(wall)
+            }
+            Some(Contact::Within(d)) => {
+                wall.with_contact(d, s.thickness.unwrap_or(DEFAULT_THICKNESS))
+            }
+            None => wall.with_contact(DEFAULT_CONTACT, s.thickness.unwrap_or(DEFAULT_THICKNESS)),
+        }
     }
 
     fn columns(&self) -> Vec<String> {
@@ -224,6 +325,13 @@ impl Feature for Paint {
     }
 
     fn observe(&self, p: [f64; 3], cells: &mut Cells) {
+        if let Some((n, offset, contact)) = self.contact {
+            // Off the front face by more than the contact distance, on
+            // either side: no cell is touched.
+            if (dot(n, p) - offset).abs() > contact {
+                return;
+            }
+        }
         let r2 = self.radius * self.radius;
         let mut test = |i: usize| {
             let c = self.centres[i];
@@ -352,6 +460,8 @@ mod tests {
             cell: 0.2,
             half: [[0.0; 3]; 2],
             grid: None,
+            contact: None,
+            thickness: DEFAULT_THICKNESS,
         };
         let mut cells = Cells::default();
         wall.observe([0.375, 0.25, 0.75], &mut cells);
@@ -370,11 +480,41 @@ mod tests {
         assert_eq!(cells, Cells([0; 4]));
     }
 
+    #[test]
+    fn a_hand_through_the_wall_paints_nothing_behind_it() {
+        let wall = teo_wall().with_contact(0.03, 0.05).unwrap();
+        let c = wall.centres[5];
+        let mut cells = Cells::default();
+        // Behind the face (x > 0.6), by 4 cm and more: nothing.
+        for depth in [0.04, 0.06, 0.1] {
+            wall.observe([c[0] + depth, c[1], c[2]], &mut cells);
+        }
+        assert!(cells.is_empty());
+        // In front but further than the contact distance: nothing.
+        wall.observe([c[0] - 0.05, c[1], c[2]], &mut cells);
+        assert!(cells.is_empty());
+        // At the face: painted.
+        wall.observe([c[0] - 0.01, c[1], c[2]], &mut cells);
+        assert_eq!(cells, Cells([1 << 5, 0, 0, 0]));
+        // The paper's rule paints from behind.
+        let mut cells = Cells::default();
+        teo_wall().observe([c[0] + 0.06, c[1], c[2]], &mut cells);
+        assert_eq!(cells, Cells([1 << 5, 0, 0, 0]));
+        // The contact wall is a solid; the paper's is not.
+        assert!(wall.solid("w".into()).is_some() && teo_wall().solid("w".into()).is_none());
+        assert!(teo_wall().with_contact(-1.0, 0.05).is_err());
+    }
+
     proptest::proptest! {
         #[test]
         fn grid_test_equals_testing_every_cell(x in 0.3f64..0.9, y in -1.1f64..0.1, z in 0.0f64..1.3) {
             let wall = teo_wall();
             let brute = Paint { grid: None, ..wall.clone() };
+            let (contact, brute_contact) = (wall.clone().with_contact(0.03, 0.05).unwrap(), Paint { grid: None, ..wall.clone().with_contact(0.03, 0.05).unwrap() });
+            let (mut c1, mut c2) = (Cells::default(), Cells::default());
+            contact.observe([x, y, z], &mut c1);
+            brute_contact.observe([x, y, z], &mut c2);
+            proptest::prop_assert_eq!(c1, c2);
             let (mut a, mut b) = (Cells::default(), Cells::default());
             wall.observe([x, y, z], &mut a);
             brute.observe([x, y, z], &mut b);

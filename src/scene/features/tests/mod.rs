@@ -9,11 +9,13 @@ use super::FeatureState;
 use crate::execute::{Motions, Scratch, execute, step};
 use crate::guide::{SimulateOptions, simulate};
 use crate::primitives::extract;
-use crate::scene::{Scene, TEO_PAINT};
+use crate::scene::{Scene, TEO_PAINT, TEO_PAINT_PAPER};
 
-/// The paint scene with a tally after the wall.
+/// The paper's paint scene (its start paints a cell) with a tally after
+/// the wall.
 fn paint_and_tally(above_mm: f64) -> Scene {
-    let text = format!("{TEO_PAINT}\n[[features]]\nkind = \"tally\"\nabove_mm = {above_mm:?}\n");
+    let text =
+        format!("{TEO_PAINT_PAPER}\n[[features]]\nkind = \"tally\"\nabove_mm = {above_mm:?}\n");
     Scene::parse(&text, "tally.toml", None).unwrap()
 }
 
@@ -26,7 +28,7 @@ fn motions(scene: &Scene) -> Motions {
 #[test]
 fn a_test_only_kind_parses_executes_and_measures() {
     const SEQUENCE: [usize; 3] = [0, 1, 2];
-    let paint = Scene::load("teo-paint").unwrap();
+    let paint = Scene::parse(TEO_PAINT_PAPER, "paper.toml", None).unwrap();
     let alone = execute(&paint, &motions(&paint), &SEQUENCE).unwrap();
     // A height halfway up the path, so that both counts are non-trivial.
     let (low, high) = alone

@@ -1,0 +1,802 @@
+//! Solid obstacles, and the robot's body checked against them.
+//!
+//! ## What is checked
+//! The scene's `[[obstacles]]` are half-spaces (a floor), boxes (a table, a
+//! wall slab; any orientation) and capsules (the robot's own torso). Every
+//! sample the search executes is checked: the tool point, and every link
+//! of the arm, a segment between consecutive distinct joint origins (then
+//! the tip frame's origin and the tool point), as a capsule of the declared
+//! `link_radius` (the last segment, the one ending at the tool point, of
+//! `hand_radius`, 0 by default, so that a brush's tip can touch a wall). A
+//! part *penetrates* an obstacle when its signed distance to it (the
+//! distance between the capsule and the solid, negative inside) is below
+//! −`margin`: the sample, and so the primitive and every sequence that
+//! extends it, is infeasible, exactly like a sample outside the joint
+//! limits.
+//!
+//! ```toml
+//! [collision]                 # optional; these are the defaults
+//! margin = 0.005              # m: how deep a part may go into a solid (≤ 0.01 advised)
+//! link_radius = 0.0           # m: the arm's capsules
+//! hand_radius = 0.0           # m: the last segment, to the tool point
+//! [[obstacles]]
+//! kind = "half_space"         # the solid is where (x − point)·normal < 0
+//! name = "floor"
+//! point = [0.0, 0.0, 0.0]
+//! normal = [0.0, 0.0, 1.0]    # towards the free side
+//! [[obstacles]]
+//! kind = "box"
+//! name = "table"
+//! center = [0.5, -0.35, 0.15]
+//! size = [0.6, 0.8, 0.3]      # full edge lengths along x_axis, y, z_axis
+//! # x_axis = [1.0, 0.0, 0.0]  # optional orientation; y = z_axis × x_axis
+//! # z_axis = [0.0, 0.0, 1.0]
+//! [[obstacles]]
+//! kind = "capsule"
+//! name = "torso"
+//! a = [0.0, 0.0, 0.3]
+//! b = [0.0, 0.0, 0.8]
+//! radius = 0.15
+//! ```
+//!
+//! ## Our interpretation
+//! Samples are checked, not the motion between them: at the guided
+//! recordings' 50 Hz a hand at 0.3 m/s moves 6 mm between samples, about
+//! the default margin. A paint wall with a numeric `contact` is a solid
+//! too: a box over its cells' area, `thickness` deep behind its front face
+//! (see [`super::features::paint`]).
+//!
+//! ## The fast check
+//! Everything that does not depend on the configuration is done once per
+//! scene ([`Body::new`]): the parts, and which (part, obstacle) pairs can
+//! touch at all. Every point of the arm beyond the first joint's origin
+//! `o` (fixed: no joint moves it) lies within the sum of the joint offsets'
+//! lengths up to it from `o`, whatever the joint values, so a part lies in
+//! a ball about `o`; a pair whose ball cannot penetrate the obstacle is
+//! never checked (with a prismatic joint nothing is skipped). The joint
+//! origins the remaining pairs need come from the batched forward
+//! kinematics of the chain's prefixes, on the sines and cosines the step
+//! kernel already has. Each test is a closed form: a dot product for a
+//! half-space, a slab clip (and, near an edge, the exact segment–box
+//! distance as a piecewise quadratic) for a box, the closest points of two
+//! segments for a capsule. Skipping a far pair and the slab shortcuts are
+//! exact: the fast check says what checking every part against every
+//! obstacle with [`Shape::clearance`] says (a property test).
+//!
+//! ## References
+//! - C. Ericson, *Real-Time Collision Detection*, Morgan Kaufmann 2005:
+//!   §5.1.9 (closest points of two segments), §5.3.3 (segment against a
+//!   box by slabs).
+
+use serde::Deserialize;
+
+use crate::robot::{Chain, JointKind, kinematics};
+
+/// Default penetration allowed, metres.
+pub const DEFAULT_MARGIN: f64 = 0.005;
+
+/// The `[collision]` table.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CollisionSpec {
+    /// How deep a part may go into a solid, metres [default 0.005].
+    pub margin: Option<f64>,
+    /// The arm's capsule radius, metres [default 0].
+    pub link_radius: Option<f64>,
+    /// The last segment's radius (to the tool point), metres [default 0].
+    pub hand_radius: Option<f64>,
+}
+
+/// An `[[obstacles]]` table.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ObstacleSpec {
+    /// A half-space: the solid is where (x − point)·normal < 0.
+    HalfSpace {
+        /// Its name in messages [default: `obstacles[i]`].
+        name: Option<String>,
+        /// A point on its face, metres.
+        point: [f64; 3],
+        /// Its face's normal, towards the free side.
+        normal: [f64; 3],
+    },
+    /// A box, any orientation.
+    Box {
+        /// Its name in messages.
+        name: Option<String>,
+        /// Its centre, metres.
+        center: [f64; 3],
+        /// Full edge lengths along its x, y and z axes, metres.
+        size: [f64; 3],
+        /// Its x axis [default: the world's].
+        x_axis: Option<[f64; 3]>,
+        /// Its z axis, made orthogonal to x [default: the world's].
+        z_axis: Option<[f64; 3]>,
+    },
+    /// A capsule: the points within `radius` of the segment a–b.
+    Capsule {
+        /// Its name in messages.
+        name: Option<String>,
+        /// One end of its axis, metres.
+        a: [f64; 3],
+        /// The other end, metres.
+        b: [f64; 3],
+        /// Its radius, metres.
+        radius: f64,
+    },
+}
+
+/// A solid's shape, world frame, metres.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Shape {
+    /// The solid is where `normal·x < offset` (`normal` a unit vector).
+    HalfSpace {
+        /// Unit normal, towards the free side.
+        normal: [f64; 3],
+        /// `normal·p` for a point p on the face.
+        offset: f64,
+    },
+    /// A box: `|axes[k]·(x − center)| ≤ half[k]`.
+    Box {
+        /// Its centre.
+        center: [f64; 3],
+        /// Its orthonormal axes, as rows.
+        axes: [[f64; 3]; 3],
+        /// Half edge lengths.
+        half: [f64; 3],
+    },
+    /// The points within `radius` of the segment a–b.
+    Capsule {
+        /// One end.
+        a: [f64; 3],
+        /// The other.
+        b: [f64; 3],
+        /// Radius.
+        radius: f64,
+    },
+}
+
+/// A named solid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Obstacle {
+    /// Its name in messages.
+    pub name: String,
+    /// Its shape.
+    pub shape: Shape,
+}
+
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+pub(crate) fn unit(v: [f64; 3]) -> Option<[f64; 3]> {
+    let n = dot(v, v).sqrt();
+    (n > 0.0 && n.is_finite()).then(|| v.map(|x| x / n))
+}
+
+fn finite(field: &str, v: &[f64]) -> Result<(), String> {
+    if v.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(format!("{field} {v:?} must be finite numbers"))
+    }
+}
+
+impl Obstacle {
+    /// The obstacle an `[[obstacles]]` table describes; `index` names it
+    /// when the table does not.
+    ///
+    /// # Errors
+    /// A message naming the field: a non-finite number, a zero normal or
+    /// axis, a non-positive size or radius.
+    pub fn from_spec(spec: &ObstacleSpec, index: usize) -> Result<Self, String> {
+        let default = || format!("obstacles[{index}]");
+        match spec {
+            ObstacleSpec::HalfSpace {
+                name,
+                point,
+                normal,
+            } => {
+                finite("point", point)?;
+                finite("normal", normal)?;
+                let n = unit(*normal).ok_or("normal must be a non-zero vector")?;
+                Ok(Self {
+                    name: name.clone().unwrap_or_else(default),
+                    shape: Shape::HalfSpace {
+                        normal: n,
+                        offset: dot(n, *point),
+                    },
+                })
+            }
+            ObstacleSpec::Box {
+                name,
+                center,
+                size,
+                x_axis,
+                z_axis,
+            } => {
+                finite("center", center)?;
+                finite("size", size)?;
+                if size.iter().any(|s| *s <= 0.0) {
+                    return Err(format!("size {size:?} must be positive metres"));
+                }
+                let x = x_axis.unwrap_or([1.0, 0.0, 0.0]);
+                let z = z_axis.unwrap_or([0.0, 0.0, 1.0]);
+                finite("x_axis", &x)?;
+                finite("z_axis", &z)?;
+                let x = unit(x).ok_or("x_axis must be a non-zero vector")?;
+                let along = dot(z, x);
+                let z = unit([0, 1, 2].map(|k| z[k] - along * x[k]))
+                    .ok_or("z_axis must not be parallel to x_axis")?;
+                Ok(Self {
+                    name: name.clone().unwrap_or_else(default),
+                    shape: Shape::Box {
+                        center: *center,
+                        axes: [x, cross(z, x), z],
+                        half: size.map(|s| s / 2.0),
+                    },
+                })
+            }
+            ObstacleSpec::Capsule { name, a, b, radius } => {
+                finite("a", a)?;
+                finite("b", b)?;
+                if !(radius.is_finite() && *radius > 0.0) {
+                    return Err(format!("radius {radius} must be positive metres"));
+                }
+                Ok(Self {
+                    name: name.clone().unwrap_or_else(default),
+                    shape: Shape::Capsule {
+                        a: *a,
+                        b: *b,
+                        radius: *radius,
+                    },
+                })
+            }
+        }
+    }
+}
+
+/// Squared distance between the segments p1–q1 and p2–q2 (Ericson §5.1.9).
+fn segments_distance2(p1: [f64; 3], q1: [f64; 3], p2: [f64; 3], q2: [f64; 3]) -> f64 {
+    const EPS: f64 = 1e-18;
+    let d1 = sub(q1, p1);
+    let d2 = sub(q2, p2);
+    let r = sub(p1, p2);
+    let a = dot(d1, d1);
+    let e = dot(d2, d2);
+    let f = dot(d2, r);
+    let (s, t) = if a <= EPS && e <= EPS {
+        (0.0, 0.0)
+    } else if a <= EPS {
+        (0.0, (f / e).clamp(0.0, 1.0))
+    } else {
+        let c = dot(d1, r);
+        if e <= EPS {
+            ((-c / a).clamp(0.0, 1.0), 0.0)
+        } else {
+            let b = dot(d1, d2);
+            let denom = a * e - b * b;
+            let mut s = if denom > EPS * a * e {
+                ((b * f - c * e) / denom).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let mut t = (b * s + f) / e;
+            if t < 0.0 {
+                t = 0.0;
+                s = (-c / a).clamp(0.0, 1.0);
+            } else if t > 1.0 {
+                t = 1.0;
+                s = ((b - c) / a).clamp(0.0, 1.0);
+            }
+            (s, t)
+        }
+    };
+    let c1 = [0, 1, 2].map(|k| p1[k] + d1[k] * s);
+    let c2 = [0, 1, 2].map(|k| p2[k] + d2[k] * t);
+    let d = sub(c1, c2);
+    dot(d, d)
+}
+
+/// Whether the segment `a + t d`, t ∈ [0, 1], meets the open box
+/// `|x_k| < h_k` (Ericson §5.3.3, by slabs).
+#[inline]
+fn segment_meets_box(a: [f64; 3], d: [f64; 3], h: [f64; 3]) -> bool {
+    let (mut lo, mut hi) = (0.0f64, 1.0f64);
+    for k in 0..3 {
+        if h[k] <= 0.0 {
+            return false;
+        }
+        if d[k] == 0.0 {
+            if a[k].abs() >= h[k] {
+                return false;
+            }
+        } else {
+            let inv = 1.0 / d[k];
+            let (t0, t1) = ((-h[k] - a[k]) * inv, (h[k] - a[k]) * inv);
+            let (t0, t1) = if t0 < t1 { (t0, t1) } else { (t1, t0) };
+            lo = lo.max(t0);
+            hi = hi.min(t1);
+            if lo >= hi {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// Squared distance from the segment `a + t d` to the box `|x_k| ≤ h_k`:
+/// the squared distance is, in t, a convex piecewise quadratic whose
+/// pieces end where a coordinate crosses a face's plane; each piece's
+/// minimum is in closed form.
+fn segment_box_distance2(a: [f64; 3], d: [f64; 3], h: [f64; 3]) -> f64 {
+    let mut ts = [0.0; 8];
+    let mut count = 0;
+    ts[count] = 0.0;
+    count += 1;
+    ts[count] = 1.0;
+    count += 1;
+    for k in 0..3 {
+        if d[k] != 0.0 {
+            for face in [-h[k], h[k]] {
+                let t = (face - a[k]) / d[k];
+                if t > 0.0 && t < 1.0 {
+                    ts[count] = t;
+                    count += 1;
+                }
+            }
+        }
+    }
+    let ts = &mut ts[..count];
+    ts.sort_unstable_by(f64::total_cmp);
+    let mut best = f64::INFINITY;
+    for w in ts.windows(2) {
+        let (t0, t1) = (w[0], w[1]);
+        let mid = 0.5 * (t0 + t1);
+        // On this piece, coordinate k is beyond the face `bound[k]` or
+        // between the faces (then it adds nothing).
+        let mut bound = [None; 3];
+        let (mut num, mut den) = (0.0, 0.0);
+        for k in 0..3 {
+            let x = a[k] + mid * d[k];
+            let b = if x > h[k] {
+                h[k]
+            } else if x < -h[k] {
+                -h[k]
+            } else {
+                continue;
+            };
+            bound[k] = Some(b);
+            num += (a[k] - b) * d[k];
+            den += d[k] * d[k];
+        }
+        let t = if den > 0.0 {
+            (-num / den).clamp(t0, t1)
+        } else {
+            t0
+        };
+        let mut s = 0.0;
+        for k in 0..3 {
+            if let Some(b) = bound[k] {
+                let v = a[k] + t * d[k] - b;
+                s += v * v;
+            }
+        }
+        best = best.min(s);
+    }
+    if count == 2 && best.is_infinite() {
+        // A point (d = 0) gives the single piece [0, 1] above; never here.
+        best = 0.0;
+    }
+    best
+}
+
+/// The least of max_k(|x_k(t)| − h_k) over t ∈ [0, 1]: the box's signed
+/// distance where the segment is inside. Convex and piecewise linear, so
+/// its minimum is at an end or where a piece changes: a coordinate
+/// crosses 0, or two of the terms are equal.
+fn segment_box_depth(a: [f64; 3], d: [f64; 3], h: [f64; 3]) -> f64 {
+    let g = |t: f64| {
+        (0..3)
+            .map(|k| (a[k] + t * d[k]).abs() - h[k])
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    let mut best = g(0.0).min(g(1.0));
+    let mut try_t = |t: f64| {
+        if t > 0.0 && t < 1.0 {
+            best = best.min(g(t));
+        }
+    };
+    for k in 0..3 {
+        if d[k] != 0.0 {
+            try_t(-a[k] / d[k]);
+        }
+        for j in k + 1..3 {
+            for (sk, sj) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
+                // sk x_k − h_k = sj x_j − h_j
+                let den = sk * d[k] - sj * d[j];
+                if den != 0.0 {
+                    try_t((h[k] - h[j] - sk * a[k] + sj * a[j]) / den);
+                }
+            }
+        }
+    }
+    best
+}
+
+impl Shape {
+    /// The signed distance between the capsule of radius `r` about the
+    /// segment a–b and this solid, metres: positive apart, negative the
+    /// depth of penetration. A point is a = b, r = 0.
+    #[must_use]
+    pub fn clearance(&self, a: [f64; 3], b: [f64; 3], r: f64) -> f64 {
+        match *self {
+            Self::HalfSpace { normal, offset } => {
+                (dot(normal, a) - offset).min(dot(normal, b) - offset) - r
+            }
+            Self::Capsule { a: p, b: q, radius } => {
+                segments_distance2(a, b, p, q).sqrt() - radius - r
+            }
+            Self::Box { center, axes, half } => {
+                let la = axes.map(|x| dot(x, sub(a, center)));
+                let lb = axes.map(|x| dot(x, sub(b, center)));
+                let d = sub(lb, la);
+                let depth = segment_box_depth(la, d, half);
+                if depth <= 0.0 {
+                    depth - r
+                } else {
+                    segment_box_distance2(la, d, half).sqrt() - r
+                }
+            }
+        }
+    }
+
+    /// Whether `clearance(a, b, r) < −margin`, with `c = r − margin`:
+    /// the same answer by cheaper means (slab clips first, the exact
+    /// distance only near an edge).
+    #[inline]
+    #[must_use]
+    pub fn penetrates(&self, a: [f64; 3], b: [f64; 3], c: f64) -> bool {
+        match *self {
+            Self::HalfSpace { normal, offset } => {
+                (dot(normal, a) - offset).min(dot(normal, b) - offset) < c
+            }
+            Self::Capsule { a: p, b: q, radius } => {
+                let reach = radius + c;
+                reach > 0.0 && segments_distance2(a, b, p, q) < reach * reach
+            }
+            Self::Box { center, axes, half } => {
+                let la = axes.map(|x| dot(x, sub(a, center)));
+                let lb = axes.map(|x| dot(x, sub(b, center)));
+                let d = sub(lb, la);
+                if c <= 0.0 {
+                    // Deeper than −c inside: inside the box shrunk by −c.
+                    return segment_meets_box(la, d, half.map(|h| h + c));
+                }
+                if !segment_meets_box(la, d, half.map(|h| h + c)) {
+                    return false;
+                }
+                segment_meets_box(la, d, half) || segment_box_distance2(la, d, half) < c * c
+            }
+        }
+    }
+}
+
+/// A point of the arm whose position is computed per sample.
+#[derive(Debug, Clone)]
+enum Point {
+    /// Where no joint moves it (the first joint's origin).
+    Fixed([f64; 3]),
+    /// The end of the chain's first `joints` joints: a joint's origin or
+    /// the tip frame's.
+    Prefix { chain: Box<Chain>, joints: usize },
+    /// The tool point.
+    Tool,
+}
+
+/// A part of the arm checked against the obstacles.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Part {
+    /// What it is, for messages: `tool point`, `link A → B`.
+    pub name: String,
+    /// Indices of its ends in the body's points (equal for the tool point).
+    ends: (usize, usize),
+    /// Capsule radius, metres.
+    pub radius: f64,
+}
+
+/// The arm as parts to check, and which (part, obstacle) pairs can touch:
+/// everything about collisions that does not change with the joints.
+#[derive(Debug, Clone)]
+pub struct Body {
+    /// The obstacles.
+    pub obstacles: Vec<Obstacle>,
+    /// Penetration allowed, metres.
+    pub margin: f64,
+    /// The parts: the tool point first, then the links from the base.
+    pub parts: Vec<Part>,
+    points: Vec<Point>,
+    /// (part, obstacle) pairs that can touch, by part.
+    pairs: Vec<(usize, usize)>,
+    /// Points some pair needs, computed per sample ([`Point::Prefix`]).
+    computed: Vec<usize>,
+}
+
+impl Body {
+    /// The parts of `chain` and the pairs that can touch `obstacles`.
+    ///
+    /// # Errors
+    /// A message for a negative or non-finite margin or radius.
+    pub fn new(
+        chain: &Chain,
+        spec: &CollisionSpec,
+        obstacles: Vec<Obstacle>,
+    ) -> Result<Self, String> {
+        let margin = spec.margin.unwrap_or(DEFAULT_MARGIN);
+        let link = spec.link_radius.unwrap_or(0.0);
+        let hand = spec.hand_radius.unwrap_or(0.0);
+        for (field, v) in [
+            ("margin", margin),
+            ("link_radius", link),
+            ("hand_radius", hand),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(format!(
+                    "[collision] {field} = {v}: must be a finite, non-negative number of metres"
+                ));
+            }
+        }
+        let (points, names, reach, first) = arm_points(chain)?;
+        let tool = points.len() - 1;
+        let mut parts = vec![Part {
+            name: "tool point".into(),
+            ends: (tool, tool),
+            radius: 0.0,
+        }];
+        for i in 1..points.len() {
+            parts.push(Part {
+                name: format!("link {} → {}", names[i - 1], names[i]),
+                ends: (i - 1, i),
+                radius: if i == tool { hand } else { link },
+            });
+        }
+        let anchor = first;
+        let mut pairs = Vec::new();
+        for (p, part) in parts.iter().enumerate() {
+            let ball = reach[part.ends.1] + part.radius;
+            for (o, obstacle) in obstacles.iter().enumerate() {
+                if !ball.is_finite() || obstacle.shape.clearance(anchor, anchor, ball) < -margin {
+                    pairs.push((p, o));
+                }
+            }
+        }
+        let mut computed: Vec<usize> = pairs
+            .iter()
+            .flat_map(|&(p, _)| [parts[p].ends.0, parts[p].ends.1])
+            .filter(|&i| matches!(points[i], Point::Prefix { .. }))
+            .collect();
+        computed.sort_unstable();
+        computed.dedup();
+        Ok(Self {
+            obstacles,
+            margin,
+            parts,
+            points,
+            pairs,
+            computed,
+        })
+    }
+
+    /// Whether there is anything to check.
+    #[must_use]
+    #[inline]
+    pub fn is_empty(&self) -> bool {
+        self.pairs.is_empty()
+    }
+
+    /// Buffer length [`Body::first_hit`] needs for `n` samples.
+    #[must_use]
+    pub fn buffer_len(&self, n: usize) -> usize {
+        3 * n * self.points.len()
+    }
+
+    /// Number of (part, obstacle) pairs the fast check tests per sample.
+    #[must_use]
+    pub fn pairs(&self) -> usize {
+        self.pairs.len()
+    }
+
+    /// The first of `n` samples (joint-major `q`, `sin`, `cos` as in
+    /// [`kinematics::tool_points_with_trig`], tool points `tool`) at which
+    /// a part penetrates an obstacle: (sample, part, obstacle). `buffer`
+    /// holds [`Body::buffer_len`] values. No allocation.
+    #[allow(clippy::too_many_arguments)]
+    pub fn first_hit(
+        &self,
+        n: usize,
+        q: &[f64],
+        sin: &[f64],
+        cos: &[f64],
+        tool: [&[f64]; 3],
+        buffer: &mut [f64],
+    ) -> Option<(usize, usize, usize)> {
+        if self.pairs.is_empty() {
+            return None;
+        }
+        for &i in &self.computed {
+            if let Point::Prefix { chain, joints } = &self.points[i] {
+                let m = joints * n;
+                let (x, rest) = buffer[3 * n * i..3 * n * (i + 1)].split_at_mut(n);
+                let (y, z) = rest.split_at_mut(n);
+                kinematics::tool_points_with_trig(chain, &q[..m], &sin[..m], &cos[..m], x, y, z);
+            }
+        }
+        let at = |i: usize, k: usize| -> [f64; 3] {
+            match &self.points[i] {
+                Point::Fixed(p) => *p,
+                Point::Tool => [tool[0][k], tool[1][k], tool[2][k]],
+                Point::Prefix { .. } => {
+                    let b = 3 * n * i;
+                    [buffer[b + k], buffer[b + n + k], buffer[b + 2 * n + k]]
+                }
+            }
+        };
+        for k in 0..n {
+            for &(p, o) in &self.pairs {
+                let part = &self.parts[p];
+                let (a, b) = (at(part.ends.0, k), at(part.ends.1, k));
+                if self.obstacles[o]
+                    .shape
+                    .penetrates(a, b, part.radius - self.margin)
+                {
+                    return Some((k, p, o));
+                }
+            }
+        }
+        None
+    }
+
+    /// Every part's ends at configuration `q`, by scalar kinematics (for
+    /// reports and checks; not the hot path).
+    #[must_use]
+    pub fn part_ends(&self, chain: &Chain, q: &[f64]) -> Vec<([f64; 3], [f64; 3])> {
+        let tool = kinematics::tool_point(chain, q);
+        let at = |i: usize| match &self.points[i] {
+            Point::Fixed(p) => *p,
+            Point::Tool => tool,
+            Point::Prefix { chain, joints } => kinematics::tool_point(chain, &q[..*joints]),
+        };
+        self.parts
+            .iter()
+            .map(|p| (at(p.ends.0), at(p.ends.1)))
+            .collect()
+    }
+
+    /// Every part's clearance to every obstacle at `q`: `[part][obstacle]`,
+    /// metres (negative: penetration depth). Checks every pair, skipping
+    /// none: the brute force the fast check must agree with.
+    #[must_use]
+    pub fn clearances(&self, chain: &Chain, q: &[f64]) -> Vec<Vec<f64>> {
+        self.part_ends(chain, q)
+            .iter()
+            .zip(&self.parts)
+            .map(|((a, b), part)| {
+                self.obstacles
+                    .iter()
+                    .map(|o| o.shape.clearance(*a, *b, part.radius))
+                    .collect()
+            })
+            .collect()
+    }
+}
+
+/// The distinct points along the arm, base first, ending with the tool
+/// point: each with a name and its reach from the first joint's origin
+/// (the fourth value), whatever the joint values (see the module docs).
+#[allow(clippy::type_complexity)]
+fn arm_points(chain: &Chain) -> Result<(Vec<Point>, Vec<String>, Vec<f64>, [f64; 3]), String> {
+    let joints = chain.joints();
+    // Distinct points along the arm, with their reach from the first
+    // joint's origin and a name.
+    let first = joints
+        .first()
+        .map_or(chain.tip_offset().translation, |j| j.origin().translation);
+    let mut points = vec![Point::Fixed(first)];
+    let mut names = vec![joints.first().map_or("tip", |j| j.name()).to_owned()];
+    let mut reach = vec![0.0];
+    let mut total = 0.0;
+    let unbounded = joints.iter().any(|j| j.kind() == JointKind::Prismatic);
+    let mut add = |offset: [f64; 3], point: Point, name: String, points: &mut Vec<Point>| {
+        let length = dot(offset, offset).sqrt();
+        total += length;
+        if length > 0.0 {
+            points.push(point);
+            names.push(name);
+            reach.push(if unbounded { f64::INFINITY } else { total });
+        }
+    };
+    for k in 1..joints.len() {
+        let prefix = Chain::new(
+            chain.robot(),
+            chain.base(),
+            joints[k].name(),
+            joints[..k].to_vec(),
+            *joints[k].origin(),
+            [0.0; 3],
+        )
+        .map_err(|e| e.to_string())?;
+        add(
+            joints[k].origin().translation,
+            Point::Prefix {
+                chain: Box::new(prefix),
+                joints: k,
+            },
+            joints[k].name().to_owned(),
+            &mut points,
+        );
+    }
+    if !joints.is_empty() {
+        let tip = Chain::new(
+            chain.robot(),
+            chain.base(),
+            chain.tip(),
+            joints.to_vec(),
+            *chain.tip_offset(),
+            [0.0; 3],
+        )
+        .map_err(|e| e.to_string())?;
+        add(
+            chain.tip_offset().translation,
+            Point::Prefix {
+                chain: Box::new(tip),
+                joints: joints.len(),
+            },
+            chain.tip().to_owned(),
+            &mut points,
+        );
+    }
+    let tool_offset = chain.tool();
+    let rotated = chain.tip_offset().rotate(tool_offset);
+    add(rotated, Point::Tool, "tool point".into(), &mut points);
+    if let Some(last) = points.last_mut().filter(|p| !matches!(p, Point::Tool)) {
+        // A tool point at the tip frame's origin: the last point is it.
+        *last = Point::Tool;
+    }
+    Ok((points, names, reach, first))
+}
+
+/// The wall slab of a paint wall: `thickness` deep behind the front face
+/// through `center` (normal towards the robot), over `width × height`.
+#[must_use]
+pub fn slab(
+    name: String,
+    center: [f64; 3],
+    axes: [[f64; 3]; 3],
+    (width, height): (f64, f64),
+    thickness: f64,
+) -> Obstacle {
+    let [n, right, up] = axes;
+    Obstacle {
+        name,
+        shape: Shape::Box {
+            center: [0, 1, 2].map(|k| center[k] - n[k] * thickness / 2.0),
+            axes: [n, right, up],
+            half: [thickness / 2.0, width / 2.0, height / 2.0],
+        },
+    }
+}
+
+#[cfg(test)]
+mod tests;

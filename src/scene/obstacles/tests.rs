@@ -1,0 +1,355 @@
+use proptest::prelude::*;
+
+use super::*;
+
+fn boxed(center: [f64; 3], size: [f64; 3]) -> Shape {
+    Obstacle::from_spec(
+        &ObstacleSpec::Box {
+            name: None,
+            center,
+            size,
+            x_axis: Some([1.0, 1.0, 0.0]),
+            z_axis: Some([0.0, 0.3, 1.0]),
+        },
+        0,
+    )
+    .unwrap()
+    .shape
+}
+
+/// The clearance by brute force: the least of the exact signed distance
+/// (a point's) over 20,001 points of the segment, less the radius.
+fn sampled_clearance(shape: &Shape, a: [f64; 3], b: [f64; 3], r: f64) -> f64 {
+    (0..=20_000)
+        .map(|i| {
+            let t = f64::from(i) / 20_000.0;
+            let p = [0, 1, 2].map(|k| a[k] + t * (b[k] - a[k]));
+            shape.clearance(p, p, 0.0)
+        })
+        .fold(f64::INFINITY, f64::min)
+        - r
+}
+
+#[test]
+fn point_clearances_are_the_signed_distances() {
+    let floor = Shape::HalfSpace {
+        normal: [0.0, 0.0, 1.0],
+        offset: 0.0,
+    };
+    assert_eq!(
+        floor.clearance([1.0, 2.0, 0.25], [1.0, 2.0, 0.25], 0.0),
+        0.25
+    );
+    assert!((floor.clearance([0.0, 0.0, -0.1], [0.0, 0.0, 0.5], 0.05) + 0.15).abs() < 1e-15);
+    let cube = Shape::Box {
+        center: [0.0; 3],
+        axes: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        half: [0.5; 3],
+    };
+    // Outside a corner: the Euclidean distance; inside: to the nearest face.
+    let p = [1.5, 1.5, 0.0];
+    assert!((cube.clearance(p, p, 0.0) - 2f64.sqrt()).abs() < 1e-15);
+    assert_eq!(
+        cube.clearance([0.25, 0.0, 0.0], [0.25, 0.0, 0.0], 0.0),
+        -0.25
+    );
+    // A segment through the cube: as deep as its centre.
+    assert_eq!(cube.clearance([-2.0, 0.0, 0.0], [2.0, 0.0, 0.0], 0.0), -0.5);
+    let torso = Shape::Capsule {
+        a: [0.0, 0.0, 0.0],
+        b: [0.0, 0.0, 1.0],
+        radius: 0.1,
+    };
+    assert!((torso.clearance([0.3, 0.0, 0.5], [0.3, 0.0, 2.0], 0.05) - 0.15).abs() < 1e-15);
+}
+
+#[test]
+fn bad_obstacles_name_the_field() {
+    let e = Obstacle::from_spec(
+        &ObstacleSpec::HalfSpace {
+            name: None,
+            point: [0.0; 3],
+            normal: [0.0; 3],
+        },
+        0,
+    )
+    .unwrap_err();
+    assert!(e.contains("normal"), "{e}");
+    let e = Obstacle::from_spec(
+        &ObstacleSpec::Box {
+            name: None,
+            center: [0.0; 3],
+            size: [1.0, -1.0, 1.0],
+            x_axis: None,
+            z_axis: None,
+        },
+        0,
+    )
+    .unwrap_err();
+    assert!(e.contains("size"), "{e}");
+    let e = Obstacle::from_spec(
+        &ObstacleSpec::Capsule {
+            name: None,
+            a: [f64::NAN, 0.0, 0.0],
+            b: [0.0; 3],
+            radius: 0.1,
+        },
+        0,
+    )
+    .unwrap_err();
+    assert!(e.contains("a [NaN"), "{e}");
+}
+
+fn v3() -> impl Strategy<Value = [f64; 3]> {
+    [-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+    #[test]
+    fn box_clearance_is_the_least_distance_along_the_segment(
+        a in v3(), b in v3(), c in v3(), size in [0.05f64..0.8, 0.05f64..0.8, 0.05f64..0.8],
+    ) {
+        let shape = boxed(c, size);
+        let exact = shape.clearance(a, b, 0.0);
+        let sampled = sampled_clearance(&shape, a, b, 0.0);
+        // Sampling finds at most the least, within the step's reach.
+        prop_assert!(exact <= sampled + 1e-12 && sampled - exact < 4e-4, "{exact} {sampled}");
+    }
+
+    #[test]
+    fn capsule_clearance_is_the_least_distance_along_the_segment(
+        a in v3(), b in v3(), p in v3(), q in v3(), radius in 0.01f64..0.3,
+    ) {
+        let shape = Shape::Capsule { a: p, b: q, radius };
+        let exact = shape.clearance(a, b, 0.02);
+        let sampled = sampled_clearance(&shape, a, b, 0.02);
+        prop_assert!(exact <= sampled + 1e-12 && sampled - exact < 4e-4, "{exact} {sampled}");
+    }
+
+    #[test]
+    fn penetrates_says_what_clearance_says(
+        a in v3(), b in v3(), c in v3(), size in [0.05f64..0.8, 0.05f64..0.8, 0.05f64..0.8],
+        r in 0.0f64..0.1, margin in 0.0f64..0.02, point in proptest::bool::ANY,
+    ) {
+        let b = if point { a } else { b };
+        for shape in [
+            boxed(c, size),
+            Shape::Capsule { a: c, b: size, radius: 0.1 },
+            Shape::HalfSpace { normal: unit(c).unwrap_or([0.0, 0.0, 1.0]), offset: 0.1 },
+        ] {
+            let clearance = shape.clearance(a, b, r);
+            // Away from the boundary, where rounding may decide either way.
+            prop_assume!((clearance + margin).abs() > 1e-9);
+            prop_assert_eq!(shape.penetrates(a, b, r - margin), clearance < -margin, "{:?} {}", shape, clearance);
+        }
+    }
+}
+
+mod kernel {
+    use std::sync::OnceLock;
+
+    use proptest::prelude::*;
+
+    use crate::execute::{Motions, Scratch, step};
+    use crate::guide::{SimulateOptions, simulate};
+    use crate::primitives::extract;
+    use crate::robot::preset::TEO;
+    use crate::scene::{Scene, State, TEO_PAINT};
+
+    /// The paint scene with a table, a torso and a ceiling too: every kind,
+    /// and obstacles the arm meets often.
+    fn crowded() -> &'static (Scene, Motions) {
+        static CELL: OnceLock<(Scene, Motions)> = OnceLock::new();
+        CELL.get_or_init(|| {
+            let extra = "\n[[obstacles]]\nkind = \"box\"\nname = \"table\"\ncenter = [0.45, -0.45, 0.2]\nsize = [0.4, 0.5, 0.4]\nx_axis = [1.0, 0.2, 0.0]\n[[obstacles]]\nkind = \"capsule\"\nname = \"torso\"\na = [0.0, 0.0, 0.3]\nb = [0.0, 0.0, 0.9]\nradius = 0.22\n[[obstacles]]\nkind = \"half_space\"\nname = \"ceiling\"\npoint = [0.0, 0.0, 1.05]\nnormal = [0.0, 0.0, -1.0]\n";
+            // And a block just outside the elbow, which the arm's links
+            // meet where the tool point does not.
+            let plain = Scene::load("teo-paint").unwrap();
+            let upper = plain
+                .body
+                .parts
+                .iter()
+                .position(|p| p.name == "link SagittalRightShoulder → AxialRightShoulder")
+                .unwrap();
+            let e = plain.body.part_ends(&plain.chain, &plain.initial)[upper].1;
+            let block = format!(
+                "[[obstacles]]\nkind = \"box\"\nname = \"block\"\ncenter = {:?}\nsize = [0.2, 0.1, 0.2]\n",
+                [e[0], e[1] - 0.12, e[2]]
+            );
+            let scene = Scene::parse(&format!("{TEO_PAINT}{extra}{block}"), "crowded.toml", None).unwrap();
+            let guided = simulate(&scene.chain, &SimulateOptions::for_preset(&TEO)).unwrap();
+            let library = extract(&guided, 0.5, 1.2).unwrap();
+            let motions = Motions::bind(&scene, &library, "lib.json").unwrap();
+            (scene, motions)
+        })
+    }
+
+    /// What the brute force says of a primitive.
+    #[derive(Debug, PartialEq)]
+    enum Verdict {
+        Limit,
+        Hit(usize, usize, usize),
+        Clear,
+    }
+
+    /// What checking every part against every obstacle at every sample,
+    /// by scalar kinematics, says of primitive `id` from `state`: a joint
+    /// limit, else the first (sample, part, obstacle) hit, if any.
+    fn brute(scene: &Scene, motions: &Motions, state: &State, id: usize) -> Verdict {
+        let dof = scene.chain.dof();
+        let width = motions.joints.len();
+        let configs: Vec<Vec<f64>> = motions
+            .deltas(id)
+            .chunks_exact(width)
+            .map(|row| {
+                let mut q = state.q[..dof].to_vec();
+                for (d, &j) in row.iter().zip(&motions.joints) {
+                    q[j] += d;
+                }
+                q
+            })
+            .collect();
+        if configs.iter().any(|q| scene.chain.check_limits(q).is_err()) {
+            return Verdict::Limit;
+        }
+        let margin = scene.body.margin;
+        for (k, q) in configs.iter().enumerate() {
+            for (p, row) in scene.body.clearances(&scene.chain, q).iter().enumerate() {
+                if let Some(o) = row.iter().position(|c| *c < -margin) {
+                    return Verdict::Hit(k, p, o);
+                }
+            }
+        }
+        Verdict::Clear
+    }
+
+    /// Runs `seq` while the fast and the brute check agree; the
+    /// verdicts, or the first disagreement.
+    fn compare(seq: &[usize]) -> Result<Vec<Verdict>, String> {
+        let (scene, motions) = crowded();
+        let mut scratch = Scratch::new(scene, motions);
+        let mut state = scene.initial_state();
+        let mut verdicts = Vec::new();
+        for id in seq.iter().map(|i| i % motions.len()) {
+            let expected = brute(scene, motions, &state, id);
+            let got = match step(scene, motions, &state, id, &mut scratch, |_, _, _| {}) {
+                Ok(next) => {
+                    state = next;
+                    Verdict::Clear
+                }
+                Err(e) => e
+                    .collision
+                    .map_or(Verdict::Limit, |(p, o)| Verdict::Hit(e.sample - 1, p, o)),
+            };
+            if got != expected {
+                return Err(format!("primitive {id}: fast {got:?}, brute {expected:?}"));
+            }
+            verdicts.push(got);
+        }
+        Ok(verdicts)
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+        #[test]
+        fn the_fast_check_equals_every_link_against_every_obstacle(seq in prop::collection::vec(0usize..64, 1..12)) {
+            let (scene, _) = crowded();
+            prop_assert!(scene.body.pairs() < scene.body.parts.len() * scene.body.obstacles.len(), "some pairs are skipped");
+            compare(&seq).map_err(TestCaseError::fail)?;
+        }
+    }
+
+    #[test]
+    fn the_comparison_sees_hits_on_links_and_the_tool_point() {
+        let mut verdicts = Vec::new();
+        for start in 0..40 {
+            let seq: Vec<usize> = (0..10).map(|i| (start * 7 + i * 13) % 64).collect();
+            verdicts.extend(compare(&seq).unwrap());
+        }
+        let hits: Vec<usize> = verdicts
+            .iter()
+            .filter_map(|v| match v {
+                Verdict::Hit(_, p, _) => Some(*p),
+                _ => None,
+            })
+            .collect();
+        assert!(hits.contains(&0), "the tool point is hit");
+        assert!(hits.iter().any(|p| *p > 0), "a link is hit");
+        assert!(verdicts.contains(&Verdict::Clear));
+    }
+
+    #[test]
+    fn a_path_into_the_floor_the_table_or_the_wall_is_infeasible() {
+        let (scene, _) = crowded();
+        let body = &scene.body;
+        let find = |name: &str| body.obstacles.iter().position(|o| o.name == name).unwrap();
+        let names: Vec<&str> = body.parts.iter().map(|p| p.name.as_str()).collect();
+        assert_eq!(names[0], "tool point");
+        // The wall slab and the floor are obstacles of the scene.
+        let wall = find("paint wall features[0]");
+        let _ = find("floor");
+        // The tool point 1 cm past the wall's face penetrates; 4 mm does not.
+        let w = &body.obstacles[wall].shape;
+        assert!(w.clearance([0.61, -0.5, 0.6], [0.61, -0.5, 0.6], 0.0) < -body.margin);
+        assert!(w.clearance([0.604, -0.5, 0.6], [0.604, -0.5, 0.6], 0.0) > -body.margin);
+    }
+}
+
+mod parts {
+    use crate::error::Error;
+    use crate::execute::{Motions, execute};
+    use crate::guide::{SimulateOptions, simulate};
+    use crate::primitives::extract;
+    use crate::robot::preset::TEO;
+    use crate::scene::{Scene, TEO_PAINT};
+
+    /// teo-paint with a 10 cm cube about `at`, and the error executing
+    /// the first primitive gives.
+    fn hit(at: [f64; 3]) -> Error {
+        let extra = format!(
+            "\n[[obstacles]]\nkind = \"box\"\nname = \"cube\"\ncenter = {at:?}\nsize = [0.1, 0.1, 0.1]\n"
+        );
+        let scene = Scene::parse(&format!("{TEO_PAINT}{extra}"), "cube.toml", None).unwrap();
+        let guided = simulate(&scene.chain, &SimulateOptions::for_preset(&TEO)).unwrap();
+        let library = extract(&guided, 0.5, 1.2).unwrap();
+        let motions = Motions::bind(&scene, &library, "lib.json").unwrap();
+        execute(&scene, &motions, &[0]).unwrap_err()
+    }
+
+    #[test]
+    fn the_tool_point_in_a_solid_is_infeasible() {
+        let scene = Scene::load("teo-paint").unwrap();
+        let e = hit(scene.initial_state().point);
+        assert!(
+            matches!(&e, Error::Collision { part, obstacle, sample: 1, .. } if part == "tool point" && obstacle == "cube"),
+            "{e}"
+        );
+        assert!(e.to_string().contains("mm into obstacle `cube`"), "{e}");
+    }
+
+    #[test]
+    fn an_elbow_alone_in_a_solid_is_infeasible() {
+        let scene = Scene::load("teo-paint").unwrap();
+        let ends = scene.body.part_ends(&scene.chain, &scene.initial);
+        // The upper arm ends at the elbow: AxialRightShoulder's origin.
+        let upper = scene
+            .body
+            .parts
+            .iter()
+            .position(|p| p.name == "link SagittalRightShoulder → AxialRightShoulder")
+            .unwrap();
+        let elbow = ends[upper].1;
+        let tool = scene.initial_state().point;
+        let d: f64 = (0..3)
+            .map(|k| (elbow[k] - tool[k]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        assert!(d > 0.2, "the tool point is far from the cube: {d}");
+        let e = hit(elbow);
+        assert!(
+            matches!(&e, Error::Collision { part, .. } if part.starts_with("link ") ),
+            "{e}"
+        );
+    }
+}
