@@ -1,5 +1,8 @@
 //! Executing a sequence of 1,000 primitives of 25 samples on TEO with the
-//! paint features: the per-node cost budget of the search.
+//! paint features: the per-node cost budget of the search. Each embedded
+//! scene runs as it is (obstacles checked, contact painting) and without
+//! its obstacles (`_no_obstacles`: no `[[obstacles]]`, `contact = "none"`),
+//! for the obstacle check's cost.
 //!
 //! Run with `cargo bench --bench execute`.
 
@@ -50,21 +53,47 @@ fn library() -> Library {
 }
 
 fn bench(c: &mut Criterion) {
-    for name in ["teo-paint", "teo-clean"] {
-        run(c, name);
+    for (name, text) in cgda::scene::EMBEDDED {
+        let scene = Scene::load(name).unwrap();
+        assert!(scene.body.pairs() > 0, "{name} checks obstacles");
+        run(c, name, &scene);
+        let bare = Scene::parse(&without_obstacles(text), name, None).unwrap();
+        assert_eq!(bare.body.pairs(), 0);
+        run(c, &format!("{name}_no_obstacles"), &bare);
     }
 }
 
-fn run(c: &mut Criterion, name: &str) {
-    let scene = Scene::load(name).unwrap();
-    let motions = Motions::bind(&scene, &library(), "bench").unwrap();
-    let mut scratch = Scratch::new(&scene, &motions);
+/// A scene's TOML without its `[[obstacles]]` tables and with the paper's
+/// paint rule (`contact = "none"`, no solid wall).
+fn without_obstacles(text: &str) -> String {
+    let mut out = String::new();
+    let mut skipping = false;
+    for line in text.lines() {
+        if line.starts_with('[') {
+            skipping = line == "[[obstacles]]";
+        }
+        if skipping || line.starts_with("thickness") {
+            continue;
+        }
+        if line.starts_with("contact") {
+            out.push_str("contact = \"none\"\n");
+        } else {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    out
+}
+
+fn run(c: &mut Criterion, name: &str, scene: &Scene) {
+    let motions = Motions::bind(scene, &library(), "bench").unwrap();
+    let mut scratch = Scratch::new(scene, &motions);
     c.bench_function(&format!("execute_1000_primitives_25_samples_{name}"), |b| {
         b.iter(|| {
             let mut state = scene.initial_state();
             for i in 0..1000 {
                 state = step(
-                    &scene,
+                    scene,
                     &motions,
                     black_box(&state),
                     i % 2,

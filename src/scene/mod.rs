@@ -26,6 +26,15 @@
 //! columns = 4
 //! cell = 0.2
 //! radius = 0.12
+//! contact = 0.03           # paint by contact within 3 cm of the face (the
+//!                          # default; the wall is then a solid slab), or
+//!                          # "none": the paper's distance-only rule
+//! [collision]              # optional: margin and capsule radii, m
+//! link_radius = 0.04
+//! [[obstacles]]            # optional: half_space, box, capsule
+//! kind = "half_space"
+//! point = [0.0, 0.0, 0.0]
+//! normal = [0.0, 0.0, 1.0]
 //! [limits]                 # optional: see `timing::limits`
 //! acceleration_deg_s2 = 100.0
 //! [[reach]]                # optional targets for `cgda scene check`
@@ -38,6 +47,11 @@
 //! ```
 //!
 //! The embedded scenes `teo-clean` and `teo-paint` are `scenes/*.toml`.
+//! Both have a floor and 4 cm link capsules, `teo-clean` its table, and
+//! `teo-paint` paints by contact (0.03 m) on a solid wall; the paper's
+//! semantics (distance only, no solids) are `contact = "none"` and no
+//! `[[obstacles]]`. Obstacles: [`obstacles`]; the start pose's check:
+//! [`Scene::start`].
 //! A [`State`] is everything that determines what follows: the joint
 //! configuration, the last tool point and each feature's own state (the
 //! painted set). It is `Copy`, so search branches copy it instead of

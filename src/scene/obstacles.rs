@@ -494,6 +494,19 @@ impl Shape {
     }
 }
 
+/// A (part, obstacle) pair the fast check tests.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Pair {
+    part: usize,
+    obstacle: usize,
+    /// The part's radius less the margin.
+    c: f64,
+    /// The obstacle's centre, and the squared distance from it beyond
+    /// which the part's midpoint is too far to penetrate (∞: no test).
+    centre: [f64; 3],
+    reject2: f64,
+}
+
 /// A point of the arm whose position is computed per sample.
 #[derive(Debug, Clone)]
 enum Point {
@@ -529,7 +542,7 @@ pub struct Body {
     pub parts: Vec<Part>,
     points: Vec<Point>,
     /// (part, obstacle) pairs that can touch, by part.
-    pairs: Vec<(usize, usize)>,
+    pairs: Vec<Pair>,
     /// Points some pair needs, computed per sample ([`Point::Prefix`]).
     computed: Vec<usize>,
 }
@@ -576,15 +589,45 @@ impl Body {
         let mut pairs = Vec::new();
         for (p, part) in parts.iter().enumerate() {
             let ball = reach[part.ends.1] + part.radius;
+            // The segment's length is fixed (one joint offset), so a
+            // sphere about its midpoint holds it.
+            let half_length = 0.5 * (reach[part.ends.1] - reach[part.ends.0]);
             for (o, obstacle) in obstacles.iter().enumerate() {
                 if !ball.is_finite() || obstacle.shape.clearance(anchor, anchor, ball) < -margin {
-                    pairs.push((p, o));
+                    let c = part.radius - margin;
+                    // Beyond this from the obstacle's centre, the part's
+                    // sphere cannot penetrate it (c ≤ 0 only shrinks it).
+                    let (centre, reject) = match obstacle.shape {
+                        Shape::HalfSpace { .. } => ([0.0; 3], f64::INFINITY),
+                        Shape::Box { center, half, .. } => {
+                            (center, dot(half, half).sqrt() + half_length + c.max(0.0))
+                        }
+                        Shape::Capsule { a, b, radius } => {
+                            let d = sub(b, a);
+                            (
+                                [0, 1, 2].map(|k| 0.5 * (a[k] + b[k])),
+                                0.5 * dot(d, d).sqrt() + radius + half_length + c.max(0.0),
+                            )
+                        }
+                    };
+                    let reject2 = if reject.is_finite() {
+                        reject * reject * (1.0 + 1e-12)
+                    } else {
+                        f64::INFINITY
+                    };
+                    pairs.push(Pair {
+                        part: p,
+                        obstacle: o,
+                        c,
+                        centre,
+                        reject2,
+                    });
                 }
             }
         }
         let mut computed: Vec<usize> = pairs
             .iter()
-            .flat_map(|&(p, _)| [parts[p].ends.0, parts[p].ends.1])
+            .flat_map(|pair| [parts[pair.part].ends.0, parts[pair.part].ends.1])
             .filter(|&i| matches!(points[i], Point::Prefix { .. }))
             .collect();
         computed.sort_unstable();
@@ -643,29 +686,50 @@ impl Body {
                 kinematics::tool_points_with_trig(chain, &q[..m], &sin[..m], &cos[..m], x, y, z);
             }
         }
-        let at = |i: usize, k: usize| -> [f64; 3] {
-            match &self.points[i] {
-                Point::Fixed(p) => *p,
-                Point::Tool => [tool[0][k], tool[1][k], tool[2][k]],
-                Point::Prefix { .. } => {
-                    let b = 3 * n * i;
-                    [buffer[b + k], buffer[b + n + k], buffer[b + 2 * n + k]]
-                }
-            }
-        };
-        for k in 0..n {
-            for &(p, o) in &self.pairs {
-                let part = &self.parts[p];
-                let (a, b) = (at(part.ends.0, k), at(part.ends.1, k));
-                if self.obstacles[o]
-                    .shape
-                    .penetrates(a, b, part.radius - self.margin)
+        for (i, point) in self.points.iter().enumerate() {
+            if let Point::Fixed(p) = point {
+                for (c, v) in buffer[3 * n * i..3 * n * (i + 1)]
+                    .chunks_exact_mut(n)
+                    .zip(p)
                 {
-                    return Some((k, p, o));
+                    c.fill(*v);
                 }
             }
         }
-        None
+        let buffer: &[f64] = buffer;
+        let coords = |i: usize| -> [&[f64]; 3] {
+            if matches!(self.points[i], Point::Tool) {
+                tool
+            } else {
+                let b = &buffer[3 * n * i..3 * n * (i + 1)];
+                [&b[..n], &b[n..2 * n], &b[2 * n..]]
+            }
+        };
+        // Pair by pair over the samples, each up to the earliest hit so
+        // far: the first sample hit, and at it the first pair, as a
+        // sample-by-sample walk finds them.
+        let mut best: Option<(usize, usize, usize)> = None;
+        for pair in &self.pairs {
+            let part = &self.parts[pair.part];
+            let [ax, ay, az] = coords(part.ends.0);
+            let [bx, by, bz] = coords(part.ends.1);
+            let shape = &self.obstacles[pair.obstacle].shape;
+            let end = best.map_or(n, |b| b.0);
+            for k in 0..end {
+                let (a, b) = ([ax[k], ay[k], az[k]], [bx[k], by[k], bz[k]]);
+                if pair.reject2.is_finite() {
+                    let m = [0, 1, 2].map(|j| 0.5 * (a[j] + b[j]) - pair.centre[j]);
+                    if dot(m, m) > pair.reject2 {
+                        continue;
+                    }
+                }
+                if shape.penetrates(a, b, pair.c) {
+                    best = Some((k, pair.part, pair.obstacle));
+                    break;
+                }
+            }
+        }
+        best
     }
 
     /// Every part's ends at configuration `q`, by scalar kinematics (for

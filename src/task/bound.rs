@@ -53,7 +53,12 @@
 //! - other kinds: no bound.
 //!
 //! Joint limits are not used: an infeasible sequence has no cost, so
-//! bounding the feasible ones bounds the subtree.
+//! bounding the feasible ones bounds the subtree. The same holds for the
+//! scene's obstacles ([`crate::scene::obstacles`]): they only make nodes
+//! infeasible, never change a feasible node's cost, so the bounds stay
+//! valid with them. Contact painting only adds a condition for a cell to
+//! be painted (the tool point near the wall's face), so a cell it paints
+//! is still within the radius of a sample: the paint bound above holds.
 
 use crate::execute::Motions;
 use crate::robot::{Chain, Joint, JointKind, Transform, kinematics};

@@ -67,6 +67,7 @@ mod audit;
 mod demo;
 mod embedded_tasks;
 mod numeric_flags;
+mod obstacles;
 mod outputs;
 mod robot;
 mod search;

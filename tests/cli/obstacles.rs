@@ -1,0 +1,64 @@
+//! The paint search's motion against the wall, re-checked by forward
+//! kinematics independently of the obstacle check.
+
+use super::{cgda, pipeline_dir, stderr};
+
+use cgda::robot::kinematics::joint_points;
+use cgda::scene::Scene;
+use cgda::series::parse_table;
+
+#[test]
+fn no_sample_of_the_paint_joints_goes_past_the_wall_face_by_more_than_the_margin() {
+    let dir = pipeline_dir();
+    let o = cgda(
+        &[
+            "search",
+            "--task",
+            "teo-paint",
+            "--library",
+            "lib.json",
+            "--reference",
+            "paint.csv",
+            "-o",
+            "sol.json",
+            "--joints",
+            "joints.csv",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let scene = Scene::load("teo-paint").unwrap();
+    let text = std::fs::read_to_string(dir.path().join("joints.csv")).unwrap();
+    let table = parse_table(&text, "joints.csv").unwrap();
+    let columns: Vec<usize> = scene
+        .chain
+        .joint_names()
+        .map(|j| table.position(j).unwrap())
+        .collect();
+    // The wall: face x = 0.6 facing the robot, cells over y ∈ [−0.9, −0.1],
+    // z ∈ [0.22, 1.02]; links 4 cm capsules, the hand (to the tool point)
+    // a line; 5 mm margin.
+    let (face, margin, link) = (0.6, 0.005, 0.04);
+    let mut deepest = f64::NEG_INFINITY;
+    for i in 0..table.len() {
+        let q: Vec<f64> = columns.iter().map(|&c| table.row(i)[c]).collect();
+        let points = joint_points(&scene.chain, &q);
+        let last = points.len() - 1;
+        for (s, w) in points.windows(2).enumerate() {
+            let radius = if s + 1 == last { 0.0 } else { link };
+            for k in 0..=20 {
+                let t = f64::from(k) / 20.0;
+                let p: Vec<f64> = (0..3).map(|j| w[0][j] + t * (w[1][j] - w[0][j])).collect();
+                let over = (-0.9 - radius..=-0.1 + radius).contains(&p[1])
+                    && (0.22 - radius..=1.02 + radius).contains(&p[2]);
+                if over {
+                    deepest = deepest.max(p[0] + radius - face);
+                }
+            }
+        }
+    }
+    assert!(
+        deepest <= margin + 1e-9,
+        "a part is {deepest} m past the face"
+    );
+}
