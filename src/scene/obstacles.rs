@@ -480,6 +480,15 @@ impl Shape {
             Self::Box { center, axes, half } => {
                 let la = axes.map(|x| dot(x, sub(a, center)));
                 let lb = axes.map(|x| dot(x, sub(b, center)));
+                // Both ends beyond one face's plane, moved out by c: the
+                // segment cannot come within c of the box (or, for c < 0,
+                // enter the box shrunk by −c). Most far samples stop here.
+                for k in 0..3 {
+                    let h = half[k] + c;
+                    if (la[k] >= h && lb[k] >= h) || (la[k] <= -h && lb[k] <= -h) {
+                        return false;
+                    }
+                }
                 let d = sub(lb, la);
                 if c <= 0.0 {
                     // Deeper than −c inside: inside the box shrunk by −c.
