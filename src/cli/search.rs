@@ -269,6 +269,9 @@ fn check_files(args: &SearchArgs, settings: &Settings) -> Result<()> {
 
 /// Runs the search and writes its outputs; `Ok(true)` when `--require-all`
 /// was given and a point is unmet (exit status 1).
+// One command's steps in order (load, search, replay, record, time, write):
+// splitting it would only pass its dozen locals around.
+#[allow(clippy::too_many_lines)]
 pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
     let settings = Settings::of(args)?;
     check_files(args, &settings)?;
@@ -346,6 +349,15 @@ pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
         .as_ref()
         .map_or(0.0, |r| r.joints.times()[r.joints.len() - 1]);
     let mut solution = Solution::new(parameters, &points, &outcome, achieved, duration, stats);
+    record_corridor(
+        &mut solution,
+        &scene,
+        &reference,
+        &points,
+        &outcome,
+        &motions,
+        run.as_ref(),
+    );
     let timed = time(
         &scene,
         &library,
@@ -462,21 +474,46 @@ pub(crate) fn features_figure(scene: &Scene, features: &TimeSeries) -> Result<cg
     )?)
 }
 
+/// Each point's corridor error (see `task::corridor_errors`).
+fn record_corridor(
+    solution: &mut Solution,
+    scene: &Scene,
+    reference: &TimeSeries,
+    points: &ScenePoints,
+    outcome: &search::Outcome,
+    motions: &Motions,
+    run: Option<&execute::Execution>,
+) {
+    let errors = cgda::task::corridor_errors(scene, reference, points, run, outcome, motions.steps);
+    for (p, c) in solution.points.iter_mut().zip(errors) {
+        p.corridor_mm = c;
+    }
+}
+
 fn print_summary(s: &Solution) {
+    let corridor = s.points.iter().any(|p| p.corridor_mm.is_some());
     println!(
-        "{:>5} {:>9} {:>24} {:>12} {:>5} {:>10}",
-        "point", "t (s)", "primitives", "cost", "met", "nodes"
+        "{:>5} {:>9} {:>24} {:>12} {:>5} {:>10}{}",
+        "point",
+        "t (s)",
+        "primitives",
+        "cost",
+        "met",
+        "nodes",
+        if corridor { "  corridor (mm)" } else { "" }
     );
     for p in &s.points {
         let ids: Vec<String> = p.primitives.iter().map(ToString::to_string).collect();
         println!(
-            "{:>5} {:>9.3} {:>24} {:>12} {:>5} {:>10}",
+            "{:>5} {:>9.3} {:>24} {:>12} {:>5} {:>10}{}",
             p.index,
             p.time_s,
             ids.join(","),
             p.cost.map_or_else(|| "-".into(), |c| format!("{c:.4}")),
             if p.met { "yes" } else { "no" },
-            p.nodes
+            p.nodes,
+            p.corridor_mm
+                .map_or_else(String::new, |c| format!("  {c:>13.1}"))
         );
     }
     println!(

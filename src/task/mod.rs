@@ -67,10 +67,12 @@ use crate::synthetic;
 use crate::timing::limits::LimitSpec;
 
 mod bound;
+mod corridor;
 mod problem;
 mod solution;
 mod timed;
 
+pub use corridor::corridor_errors;
 pub use problem::{MAX_POINTS, ScenePoints, SceneProblem, points_from_reference, replay};
 pub use solution::{PointResult, Solution, Stats, TimingSummary};
 pub use timed::{

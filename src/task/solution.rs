@@ -43,6 +43,11 @@ pub struct PointResult {
     /// The features re-measured on the timed trajectory at the arrival.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub remeasured: Option<Vec<f64>>,
+    /// The corridor error, mm: the hand's largest distance from the
+    /// reference curve since the previous point (position features only;
+    /// see `task::corridor_errors`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub corridor_mm: Option<f64>,
 }
 
 /// Search statistics.
@@ -167,6 +172,7 @@ impl Solution {
                 arrival_s: None,
                 lateness_s: None,
                 remeasured: None,
+                corridor_mm: None,
             })
             .collect();
         let costs: Vec<f64> = results.iter().filter_map(|p| p.cost).collect();
@@ -241,6 +247,9 @@ impl VersionedFile for Solution {
                 if let Some(v) = value {
                     check_number(source_name, &field(name), v)?;
                 }
+            }
+            if let Some(c) = p.corridor_mm {
+                check_finite(source_name, &field("corridor_mm"), &[c])?;
             }
             if let Some(values) = &p.remeasured {
                 check_finite(source_name, &field("remeasured"), values)?;

@@ -62,3 +62,63 @@ fn no_sample_of_the_paint_joints_goes_past_the_wall_face_by_more_than_the_margin
         "a part is {deepest} m past the face"
     );
 }
+
+#[test]
+fn clean_search_reports_each_points_corridor_error_and_paint_none() {
+    let dir = pipeline_dir();
+    let run = |args: &[&str]| {
+        let o = cgda(args, dir.path());
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        String::from_utf8(o.stdout).unwrap()
+    };
+    run(&["demos", "clean", "-o", "clean"]);
+    run(&[
+        "generalize",
+        "clean/clean_0.csv",
+        "clean/clean_1.csv",
+        "clean/clean_2.csv",
+        "-o",
+        "clean.csv",
+    ]);
+    let out = run(&[
+        "search",
+        "--task",
+        "teo-clean",
+        "--library",
+        "lib.json",
+        "--reference",
+        "clean.csv",
+        "--depth",
+        "2",
+        "-o",
+        "clean.json",
+        "--quiet",
+    ]);
+    assert!(out.contains("corridor (mm)"), "{out}");
+    let solution: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("clean.json")).unwrap())
+            .unwrap();
+    let points = solution["points"].as_array().unwrap();
+    assert!(!points.is_empty());
+    for p in points {
+        let c = p["corridor_mm"].as_f64().unwrap();
+        assert!(c >= 0.0 && c.is_finite(), "{p}");
+    }
+    let out = run(&[
+        "search",
+        "--task",
+        "teo-paint",
+        "--library",
+        "lib.json",
+        "--reference",
+        "paint.csv",
+        "--depth",
+        "1",
+        "-o",
+        "paint.json",
+        "--quiet",
+    ]);
+    assert!(!out.contains("corridor"), "{out}");
+    let text = std::fs::read_to_string(dir.path().join("paint.json")).unwrap();
+    assert!(!text.contains("corridor_mm"));
+}
