@@ -67,11 +67,13 @@ use crate::synthetic;
 use crate::timing::limits::LimitSpec;
 
 mod bound;
+mod corridor;
 mod problem;
 mod run;
 mod solution;
 mod timed;
 
+pub use corridor::corridor_errors;
 pub use problem::{MAX_POINTS, ScenePoints, SceneProblem, points_from_reference, replay};
 pub use solution::{PointResult, Solution, Stats, TimingSummary};
 pub use timed::{

@@ -68,6 +68,7 @@ mod demo;
 mod embedded_tasks;
 mod export;
 mod numeric_flags;
+mod obstacles;
 mod outputs;
 mod robot;
 mod search;

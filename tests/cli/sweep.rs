@@ -62,7 +62,7 @@ fn shards_merged_equal_one_run_and_a_rerun_resumes() {
     );
     assert!(out.contains("12 runs in"), "{out}");
     assert!(
-        out.contains("| teo-paint | incremental | 0.5 | 6 primitives | 2 | "),
+        out.contains("| teo-paint | incremental | 0.5 | 6 primitives | false | false | 2 | "),
         "{out}"
     );
     assert!(
@@ -177,13 +177,15 @@ fn bad_sweep_input_says_what_and_where() {
     std::fs::write(d.join("grid.toml"), GRID).unwrap();
     std::fs::write(
         d.join("engine.toml"),
-        GRID.replace("\"incremental\"", "\"beam\""),
+        GRID.replace("\"incremental\"", "\"tabu\""),
     )
     .unwrap();
     let o = cgda(&["sweep", "engine.toml", "-o", "r.csv"], d);
     assert_bad_input(
         &o,
-        &["engine.toml: [search] engines: no engine `beam`; available: incremental, naive"],
+        &[
+            "engine.toml: [search] engines: no engine `tabu`; available: incremental, naive, pilot, beam",
+        ],
         &out,
     );
     std::fs::write(
