@@ -6,10 +6,11 @@
 //! Each task runs at its own setting (its τ, primitive count and depth)
 //! over `guide simulate` seeds [`SEEDS`] ([`QUICK_SEEDS`] with `--quick`),
 //! with every registered engine but `naive`, which makes the same choices
-//! as `incremental` by construction and only costs more. Ten seeds cost
-//! SICS about 3.5 s on two cores (clean's 20 primitives at d = 4 most of
-//! it), which leaves the demo's 60 s room for engines ten times costlier;
-//! `sweeps/seeds-1-40.toml` is the full table.
+//! as `incremental` by construction and only costs more. Five seeds: the
+//! look-ahead engines cost up to tens of times SICS where points are hard
+//! (clean's 20 primitives at d = 4 most of it), and the demo must stay
+//! under 60 s; `sweeps/seeds-1-40.toml` and `sweeps/robust-engines.toml`
+//! are the full tables.
 
 use std::fmt::Write as _;
 use std::ops::RangeInclusive;
@@ -22,9 +23,9 @@ use cgda::sweep::{self, Grid, GridTask, LibraryOptions, Selection, Source, Summa
 use cgda::task::Task;
 
 /// The seeds of the full demo.
-pub(crate) const SEEDS: RangeInclusive<u64> = 1..=10;
+pub(crate) const SEEDS: RangeInclusive<u64> = 1..=5;
 /// The seeds of `--quick`.
-pub(crate) const QUICK_SEEDS: RangeInclusive<u64> = 1..=3;
+pub(crate) const QUICK_SEEDS: RangeInclusive<u64> = 1..=2;
 
 /// What the robustness sweep found.
 #[derive(Debug, Clone)]
