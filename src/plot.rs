@@ -124,7 +124,14 @@ fn padded(values: impl Iterator<Item = f64>) -> (f64, f64) {
         lo.clamp(-AXIS_LIMIT, AXIS_LIMIT),
         hi.clamp(-AXIS_LIMIT, AXIS_LIMIT),
     );
-    let span = (hi - lo).max(1e-9 * lo.abs().max(1.0));
+    // A constant (one x value, say) gets a range of its own size around
+    // it, not a sliver whose ticks all read the same.
+    let tiny = 1e-9 * lo.abs().max(1.0);
+    if hi - lo <= tiny {
+        let half = 0.1 * lo.abs().max(1.0);
+        return (lo - half, hi + half);
+    }
+    let span = hi - lo;
     (lo - 0.05 * span, hi + 0.05 * span)
 }
 
