@@ -130,7 +130,7 @@ mod tests {
         assert!(r.summaries.iter().all(|s| s.runs == seeds));
         let text = section(&r);
         assert!(
-            text.contains("seeds 1–3") && text.contains("is a documented example"),
+            text.contains("seeds 1–2") && text.contains("is a documented example"),
             "{text}"
         );
     }
