@@ -79,3 +79,8 @@ fn library() {
 fn solution() {
     replay("solution", harness::solution);
 }
+
+#[test]
+fn sweep() {
+    replay("sweep", harness::sweep);
+}

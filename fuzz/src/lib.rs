@@ -267,3 +267,26 @@ pub fn solution(data: &[u8]) {
     assert_eq!(back.points, solution.points, "solution JSON round trip");
     assert_eq!(back.sequence, solution.sequence);
 }
+
+/// The sweep's grid TOML (files resolved against no folder), its runs,
+/// and the rows of a results file: each line read as a row.
+pub fn sweep(data: &[u8]) {
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    if let Ok(grid) = cgda::sweep::Grid::parse(text, "fuzz.toml", None) {
+        let runs = grid.runs();
+        assert_eq!(runs.len(), grid.run_count(), "one run per combination");
+        assert!(
+            runs.iter().enumerate().all(|(i, r)| r.id == i),
+            "ids in order"
+        );
+    }
+    for (i, line) in text.lines().enumerate() {
+        if let Ok(record) = cgda::sweep::Record::parse(line, "fuzz.csv", i + 1) {
+            let back = cgda::sweep::Record::parse(record.line().trim_end(), "again.csv", 1)
+                .expect("a row reads back what it writes");
+            assert_eq!(back, record, "results row round trip");
+        }
+    }
+}
