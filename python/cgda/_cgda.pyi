@@ -1,0 +1,195 @@
+"""Type stubs of the extension module ``cgda._cgda`` (see ``cgda``)."""
+
+from os import PathLike
+from typing import Any, Optional, Sequence, TypedDict, Union
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+Array = NDArray[np.float64]
+StrPath = Union[str, "PathLike[str]"]
+
+ENGINES: list[str]
+"""The search engines, the default first: incremental, naive, pilot, beam."""
+DEFAULT_ENGINE: str
+
+class CgdaError(Exception):
+    """An error of the cgda library; ``str(e)`` is the library's message."""
+
+class Series(TypedDict):
+    """A time series, as the CLI's CSV files: ``t`` then named columns."""
+
+    names: list[str]
+    t: Array  # (n,), seconds
+    values: Array  # (n, len(names))
+
+SeriesLike = Union[Series, ArrayLike]
+"""A ``Series`` dict, or an (n × (1 + w)) array whose first column is t."""
+
+class Robot:
+    """A serial chain (base → tip, tool point in the tip frame)."""
+
+    @staticmethod
+    def teo() -> Robot: ...
+    @staticmethod
+    def preset(
+        name: str,
+        base: Optional[str] = None,
+        tip: Optional[str] = None,
+        tool: Optional[tuple[float, float, float]] = None,
+    ) -> Robot: ...
+    @staticmethod
+    def from_urdf(
+        path: StrPath,
+        base: Optional[str] = None,
+        tip: Optional[str] = None,
+        tool: Optional[tuple[float, float, float]] = None,
+    ) -> Robot: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def base(self) -> str: ...
+    @property
+    def tip(self) -> str: ...
+    @property
+    def tool(self) -> tuple[float, float, float]: ...
+    @property
+    def dof(self) -> int: ...
+    @property
+    def joint_names(self) -> list[str]: ...
+    @property
+    def limits(self) -> Array:
+        """(joints × 2): lower, upper, rad (m)."""
+    @property
+    def velocity_limits(self) -> Array:
+        """(joints,): rad/s (m/s), inf for none."""
+    def fk(self, q: ArrayLike) -> tuple[Array, Array]:
+        """(n × joints) → (n × 3 positions m, n × 4 quaternions qx,qy,qz,qw)."""
+    def ik(
+        self,
+        target: Sequence[float],
+        seed: Optional[ArrayLike] = None,
+        free: Optional[Sequence[bool]] = None,
+        damping: float = 0.02,
+        iterations: int = 200,
+        starts: int = 8,
+        tolerance: float = 1e-5,
+    ) -> tuple[Array, float]:
+        """→ (q, distance to the target in metres)."""
+
+class Library:
+    """A library of relative motor primitives (``library.json``)."""
+
+    @staticmethod
+    def load(path: StrPath) -> Library: ...
+    @staticmethod
+    def from_json(value: Union[str, dict[str, Any]]) -> Library: ...
+    def to_json(self) -> str: ...
+    def to_dict(self) -> dict[str, Any]: ...
+    def save(self, path: StrPath) -> None: ...
+    @property
+    def tau_s(self) -> float: ...
+    @property
+    def rate_hz(self) -> float: ...
+    @property
+    def joints(self) -> list[str]: ...
+    @property
+    def xi_rad(self) -> float: ...
+    def primitive(self, id: int) -> Array:
+        """(samples × joints) offsets, rad; the first row is zero."""
+    def __len__(self) -> int: ...
+
+class Generalization(Series):
+    """``generalize``'s result: the sampled trajectory and its nodes."""
+
+    node_times: Array  # (N,), seconds
+    averages: Array  # (N, w)
+    node_samples: list[int]
+    weights: Array  # (N, w), the linear RBF's
+    duration_s: float
+    interval_s: float
+    intervals: int
+    file: dict[str, Any]  # the sidecar JSON of `cgda generalize`
+
+class Demonstrations(TypedDict):
+    names: list[str]
+    repetitions: list[Array]  # each (n × (1 + w)), t first
+
+class ExecutionResult(TypedDict):
+    joints: Series
+    features: Series
+    path: Array  # (n × 3) tool points, m
+
+class TimedTrajectory(TypedDict):
+    names: list[str]
+    t: Array
+    positions: Array  # (n × joints), rad
+    velocities: Array  # rad/s
+    accelerations: Array  # rad/s²
+    joints: Series  # what `cgda retime -o` writes
+    features: Series
+    summary: dict[str, Any]  # the solution's `timing`
+    arrivals: Array  # per point, seconds
+
+def generalize(
+    demos: Sequence[SeriesLike],
+    interval: float,
+    names: Optional[Sequence[str]] = None,
+    samples: int = 200,
+) -> Generalization: ...
+def demonstrations(
+    task: str, seed: Optional[int] = None, repetitions: Optional[int] = None
+) -> Demonstrations: ...
+def simulate_guided(
+    task: str = "teo-paint", seed: Optional[int] = None, duration: Optional[float] = None
+) -> Series: ...
+def primitives(
+    guided: SeriesLike,
+    tau: float,
+    count: Optional[int] = None,
+    xi: Optional[float] = None,
+    robot: Optional[Robot] = None,
+    names: Optional[Sequence[str]] = None,
+    degrees: bool = False,
+    rate: Optional[float] = None,
+    allow_out_of_limits: bool = False,
+    reversible: bool = False,
+    hold: bool = False,
+) -> Library: ...
+def execute(
+    library: Library,
+    sequence: Sequence[int],
+    scene: Optional[str] = None,
+    task: Optional[str] = None,
+) -> ExecutionResult: ...
+def search(
+    library: Library,
+    reference: SeriesLike,
+    task: Optional[str] = None,
+    scene: Optional[str] = None,
+    engine: str = "incremental",
+    epsilon: Optional[float] = None,
+    depth: Optional[int] = None,
+    points: Optional[int] = None,
+    snap: Optional[bool] = None,
+    names: Optional[Sequence[str]] = None,
+    threads: Optional[int] = None,
+    max_nodes: int = 50_000_000,
+    time_limit: Optional[float] = None,
+    prune: bool = True,
+    candidates: int = 10,
+    width: int = 8,
+    rate: Optional[float] = None,
+    acceleration: Optional[float] = None,
+    velocity: Optional[float] = None,
+) -> dict[str, Any]:
+    """The solution, as the dict `cgda search -o solution.json` writes."""
+def retime(
+    solution: Union[dict[str, Any], str],
+    library: Library,
+    task: Optional[str] = None,
+    scene: Optional[str] = None,
+    rate: Optional[float] = None,
+    acceleration: Optional[float] = None,
+    velocity: Optional[float] = None,
+) -> TimedTrajectory: ...

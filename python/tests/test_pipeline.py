@@ -1,0 +1,198 @@
+"""Every stage of the bindings against the CLI on the same inputs:
+demonstrations, generalization, the guided trajectory, primitives,
+execution, the search with each engine, and the retiming."""
+
+import json
+
+import numpy as np
+import pytest
+
+import cgda
+from conftest import assert_close_tree, read_csv, read_json, read_series
+
+TASK = "teo-paint"
+
+
+@pytest.fixture()
+def paint_files(cli, tmp_path):
+    """The CLI's paint pipeline up to the library: demos, their
+    generalization, a guided trajectory and 15 primitives."""
+    cli("demos", "paint", "-o", "demos")
+    demos = sorted((tmp_path / "demos").glob("paint_*.csv"))
+    cli("generalize", *[d.relative_to(tmp_path) for d in demos], "-o", "paint.csv")
+    cli("guide", "simulate", "-o", "guided.csv")
+    cli("primitives", "guided.csv", "--tau", "0.5", "--count", "15", "-o", "library.json")
+    return tmp_path, demos
+
+
+def test_demonstrations_are_the_cli_files(paint_files):
+    _, files = paint_files
+    demos = cgda.demonstrations(TASK)
+    assert demos["names"] == ["painted_pct"]
+    assert len(demos["repetitions"]) == len(files) == 4
+    for array, path in zip(demos["repetitions"], files):
+        _, values = read_csv(path)
+        np.testing.assert_allclose(array, values, rtol=0, atol=1e-12)
+
+
+def test_generalize_matches_the_cli(paint_files):
+    tmp_path, files = paint_files
+    reps = [read_csv(p)[1] for p in files]
+    g = cgda.generalize(reps, 1.0, names=["painted_pct"])
+    expected = read_series(tmp_path / "paint.csv")
+    assert g["names"] == expected["names"]
+    np.testing.assert_allclose(g["t"], expected["t"], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(g["values"], expected["values"], rtol=0, atol=1e-12)
+    sidecar = read_json(tmp_path / "paint.json")
+    # The sidecar names its inputs: files for the CLI, positions here.
+    assert g["file"]["inputs"] == [f"demonstration {i}" for i in range(1, 5)]
+    g["file"]["inputs"] = sidecar["inputs"]
+    assert_close_tree(g["file"], sidecar)
+    np.testing.assert_allclose(g["node_times"], sidecar["node_times_s"], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(g["averages"], sidecar["averages"], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(g["weights"], np.array(sidecar["weights"]).T, rtol=0, atol=1e-12)
+    assert g["intervals"] == sidecar["intervals"] == len(g["node_times"])
+    # Series dicts work as inputs too, and give the same.
+    again = cgda.generalize([{"names": ["painted_pct"], "t": r[:, 0], "values": r[:, 1:]} for r in reps], 1.0)
+    np.testing.assert_array_equal(again["values"], g["values"])
+
+
+def test_guided_and_primitives_match_the_cli(paint_files):
+    tmp_path, _ = paint_files
+    guided = cgda.simulate_guided(TASK)
+    expected = read_series(tmp_path / "guided.csv")
+    assert guided["names"] == expected["names"]
+    np.testing.assert_allclose(guided["t"], expected["t"], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(guided["values"], expected["values"], rtol=0, atol=1e-12)
+    library = cgda.primitives(guided, tau=0.5, count=15)
+    assert len(library) == 15
+    file = read_json(tmp_path / "library.json")
+    mine = library.to_dict()
+    # The library names its source: the file for the CLI.
+    assert mine["source"] == "guided"
+    mine["source"] = file["source"]
+    assert_close_tree(mine, file)
+    np.testing.assert_array_equal(library.primitive(3), np.array(file["primitives"][3]["samples"]))
+    # The CSV read back (an array with names) gives the same library.
+    _, values = read_csv(tmp_path / "guided.csv")
+    again = cgda.primitives(values, tau=0.5, xi=library.xi_rad, names=guided["names"])
+    assert again.to_json() == library.to_json()
+    # Derived primitives as `--reversible --hold`.
+    derived = cgda.primitives(guided, tau=0.5, count=15, reversible=True, hold=True)
+    assert len(derived) == 31
+
+
+def test_library_round_trips_through_its_file(paint_files, tmp_path):
+    library = cgda.Library.load(str(tmp_path / "library.json"))
+    library.save(str(tmp_path / "copy.json"))
+    assert (tmp_path / "copy.json").read_text() == (tmp_path / "library.json").read_text()
+    assert cgda.Library.from_json(library.to_dict()).to_json() == library.to_json()
+    assert library.tau_s == 0.5 and len(library.joints) == 4
+    assert library.rate_hz == pytest.approx(50.0, abs=1e-9)
+
+
+def test_execute_matches_the_cli(cli, paint_files):
+    tmp_path, _ = paint_files
+    cli("search", "--task", TASK, "--library", "library.json", "--reference", "paint.csv",
+        "-o", "solution.json", "-q")
+    sequence = read_json(tmp_path / "solution.json")["sequence"]
+    cli("execute", "--scene", TASK, "--library", "library.json", "--sequence",
+        ",".join(map(str, sequence)), "-o", "features.csv", "--joints", "joints.csv")
+    run = cgda.execute(cgda.Library.load(str(tmp_path / "library.json")), sequence, scene=TASK)
+    for key, file in [("features", "features.csv"), ("joints", "joints.csv")]:
+        expected = read_series(tmp_path / file)
+        assert run[key]["names"] == expected["names"]
+        np.testing.assert_allclose(run[key]["t"], expected["t"], rtol=0, atol=1e-12)
+        np.testing.assert_allclose(run[key]["values"], expected["values"], rtol=0, atol=1e-12)
+    assert run["path"].shape == (len(run["joints"]["t"]), 3)
+    # The tool path is FK of the joints.
+    positions, _ = cgda.Robot.teo().fk(run["joints"]["values"])
+    np.testing.assert_allclose(run["path"], positions, rtol=0, atol=1e-12)
+
+
+def test_an_infeasible_sequence_raises_the_cli_message(cgda_bin, paint_files):
+    import subprocess
+
+    tmp_path, _ = paint_files
+    # This library's primitive 1 after 3 leaves the elbow's range.
+    done = subprocess.run(
+        [str(cgda_bin), "execute", "--scene", TASK, "--library", "library.json",
+         "--sequence", "3,1,4", "-o", "f.csv"], cwd=tmp_path, capture_output=True, text=True)
+    assert done.returncode == 2
+    message = done.stderr.strip().removeprefix("error: ")
+    library = cgda.Library.load(str(tmp_path / "library.json"))
+    with pytest.raises(cgda.CgdaError) as e:
+        cgda.execute(library, [3, 1, 4], scene=TASK)
+    assert str(e.value) == message
+    assert "outside its limits" in message
+
+
+# What depends on the run and not on the inputs: the wall-clock, the work
+# done in parallel (it depends on the thread count) and the
+# file names the CLI was given.
+VOLATILE_STATS = ("seconds", "nodes_per_second", "threads", "primitives_executed", "fk_samples")
+VOLATILE_PARAMETERS = ("library", "reference", "threads")
+
+
+def comparable(solution):
+    s = json.loads(json.dumps(solution))
+    for k in VOLATILE_STATS:
+        s["stats"].pop(k)
+    for k in VOLATILE_PARAMETERS:
+        s["parameters"].pop(k)
+    return s
+
+
+@pytest.mark.parametrize("engine", cgda.ENGINES)
+def test_search_and_retime_match_the_cli(cli, paint_files, engine):
+    tmp_path, _ = paint_files
+    cli("search", "--task", TASK, "--library", "library.json", "--reference", "paint.csv",
+        "--engine", engine, "-o", "solution.json", "--joints", "joints.csv",
+        "--features", "features.csv", "-q")
+    library = cgda.Library.load(str(tmp_path / "library.json"))
+    reference = read_series(tmp_path / "paint.csv")
+    solution = cgda.search(library, reference, task=TASK, engine=engine, threads=1)
+    expected = read_json(tmp_path / "solution.json")
+    assert solution["stats"]["engine"] == engine
+    assert solution["parameters"]["threads"] == 1
+    assert_close_tree(comparable(solution), comparable(expected))
+    # The timed trajectory: `--joints` and `--features`.
+    timed = cgda.retime(solution, library)
+    joints = read_series(tmp_path / "joints.csv")
+    assert timed["joints"]["names"] == joints["names"]
+    np.testing.assert_allclose(timed["t"], joints["t"], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(timed["joints"]["values"], joints["values"], rtol=0, atol=1e-12)
+    dof = len(timed["names"])
+    np.testing.assert_array_equal(timed["positions"], timed["joints"]["values"][:, :dof])
+    np.testing.assert_array_equal(timed["velocities"], timed["joints"]["values"][:, dof:2 * dof])
+    np.testing.assert_array_equal(timed["accelerations"], timed["joints"]["values"][:, 2 * dof:])
+    features = read_series(tmp_path / "features.csv")
+    np.testing.assert_allclose(timed["features"]["values"], features["values"], rtol=0, atol=1e-12)
+    assert_close_tree(timed["summary"], expected["timing"])
+    np.testing.assert_allclose(timed["arrivals"], [p["arrival_s"] for p in expected["points"]], rtol=0, atol=1e-12)
+
+
+def test_retime_matches_the_cli_with_other_limits(cli, paint_files):
+    tmp_path, _ = paint_files
+    cli("search", "--task", TASK, "--library", "library.json", "--reference", "paint.csv",
+        "-o", "solution.json", "-q")
+    cli("retime", "--solution", "solution.json", "--library", "library.json",
+        "-o", "joints-100hz.csv", "--rate", "100", "--acceleration", "60", "--features", "f.csv")
+    library = cgda.Library.load(str(tmp_path / "library.json"))
+    timed = cgda.retime(read_json(tmp_path / "solution.json"), library, rate=100.0, acceleration=60.0)
+    expected = read_series(tmp_path / "joints-100hz.csv")
+    np.testing.assert_allclose(timed["t"], expected["t"], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(timed["joints"]["values"], expected["values"], rtol=0, atol=1e-12)
+    features = read_series(tmp_path / "f.csv")
+    np.testing.assert_allclose(timed["features"]["values"], features["values"], rtol=0, atol=1e-12)
+    assert timed["summary"]["rate_hz"] == 100.0
+    np.testing.assert_allclose(timed["summary"]["acceleration_limit_deg_s2"], 60.0, rtol=1e-12)
+
+
+def test_search_results_do_not_depend_on_threads(paint_files):
+    tmp_path, _ = paint_files
+    library = cgda.Library.load(str(tmp_path / "library.json"))
+    reference = read_series(tmp_path / "paint.csv")
+    one = cgda.search(library, reference, task=TASK, threads=1)
+    two = cgda.search(library, reference, task=TASK, threads=2)
+    assert comparable(one) == comparable(two)
