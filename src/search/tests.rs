@@ -195,6 +195,53 @@ fn bad_parameters_and_budget() {
 }
 
 #[test]
+fn the_extrapolation_is_exact_where_feasibility_is_uniform() {
+    // Every action feasible: the whole tree.
+    assert_eq!(extrapolate(&[10], 10, 4), tree_size(10, 4) as f64);
+    assert_eq!(extrapolate(&[10, 100], 10, 4), 11_110.0);
+    // Half the prefixes feasible at each depth: 10, 50, 250, 1250.
+    assert_eq!(extrapolate(&[10, 50], 10, 4), 1560.0);
+    // Nothing feasible past depth 1.
+    assert_eq!(extrapolate(&[10, 0], 10, 4), 10.0);
+    // Already walked to the depth: the counts themselves.
+    assert_eq!(extrapolate(&[10, 50, 7], 10, 3), 67.0);
+}
+
+#[test]
+fn the_warm_up_counts_what_the_full_tree_walks() {
+    // Sums beyond ±2 are infeasible with steps of ±1: the feasible share
+    // shrinks with depth, so the extrapolation from depth 2 is an estimate
+    // and not the count; with every sum feasible it is the count.
+    let stop = AtomicBool::new(false);
+    for (limit, exact) in [(100.0, true), (2.0, false)] {
+        let p = Sum {
+            values: vec![1.0, -1.0, 0.5, -0.5],
+            limit,
+            targets: vec![1000.0],
+        };
+        let options = Options {
+            epsilon: 1e-9,
+            depth: 6,
+            prune: false,
+            ..Options::default()
+        };
+        let e = estimate(&p, &options, &stop).unwrap();
+        assert_eq!(e.warm_up_depth, 5);
+        let full = search(&Incremental, &p, &options, &Silent, &stop).unwrap();
+        let actual = full.work.nodes as f64;
+        assert!(e.seconds.is_finite() && e.seconds >= 0.0, "{e:?}");
+        if exact {
+            assert_eq!(e.nodes, actual);
+        } else {
+            assert!(
+                e.nodes >= 0.5 * actual && e.nodes <= 2.0 * actual,
+                "{e:?} against {actual}"
+            );
+        }
+    }
+}
+
+#[test]
 fn a_stop_request_interrupts() {
     let p = Sum {
         values: vec![1.0, 2.0],
