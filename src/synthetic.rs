@@ -2,9 +2,10 @@
 //! marker: the recordings of the reference experiments are not public.
 //!
 //! - **circle** (the clean task): the hand-held object goes once round a
-//!   horizontal circle ([`Circle`]: centre and radius; the reference task's
-//!   is 30 cm across at table height, where TEO's right hand can reach).
-//!   Each repetition lasts 8–12 s at 30 Hz and follows a minimum-jerk phase
+//!   circle ([`Circle`]: centre, radius, plane normal and duration range;
+//!   the reference task's is horizontal, 30 cm across at table height,
+//!   where TEO's right hand can reach, and starts on its −x side). Each
+//!   repetition lasts 8–12 s (the task's range) at 30 Hz and follows a minimum-jerk phase
 //!   profile (a person speeds up and slows down). Between repetitions the
 //!   centre jitters by about 1 cm (σ = 5 mm per axis) and the start phase
 //!   by a few degrees (σ = 3°); every sample gets Gaussian noise of
@@ -44,6 +45,42 @@ pub struct Circle {
     pub center: [f64; 3],
     /// Radius, metres.
     pub radius: f64,
+    /// The normal of the circle's plane (any length but zero);
+    /// [`HORIZONTAL`] for the clean task's table.
+    pub normal: [f64; 3],
+    /// Shortest and longest duration of a repetition, seconds.
+    pub duration_s: [f64; 2],
+}
+
+/// The normal of a horizontal circle: world +z.
+pub const HORIZONTAL: [f64; 3] = [0.0, 0.0, 1.0];
+/// A repetition of the clean task lasts 8–12 s.
+pub const CIRCLE_DURATION_S: [f64; 2] = [8.0, 12.0];
+
+/// Two orthonormal vectors spanning the plane of `normal` (unit): for
+/// world +z exactly x and y, so that a horizontal circle starts on its −x
+/// side. `u` is world x (or y, for a normal close to x) made orthogonal
+/// to the normal; `v = n × u`.
+pub(crate) fn plane_axes(n: [f64; 3]) -> ([f64; 3], [f64; 3]) {
+    let a = if n[0].abs() < 0.9 {
+        [1.0, 0.0, 0.0]
+    } else {
+        [0.0, 1.0, 0.0]
+    };
+    let along = a[0] * n[0] + a[1] * n[1] + a[2] * n[2];
+    let u = [
+        a[0] - along * n[0],
+        a[1] - along * n[1],
+        a[2] - along * n[2],
+    ];
+    let len = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt();
+    let u = u.map(|c| c / len);
+    let v = [
+        n[1] * u[2] - n[2] * u[1],
+        n[2] * u[0] - n[0] * u[2],
+        n[0] * u[1] - n[1] * u[0],
+    ];
+    (u, v)
 }
 
 /// Most repetitions synthesized at once (one file each).
@@ -103,10 +140,26 @@ pub fn circle(circle: &Circle, options: &Options) -> Result<Vec<TimeSeries>> {
             ),
         });
     }
+    let norm = circle.normal.iter().map(|c| c * c).sum::<f64>().sqrt();
+    if !(norm.is_finite() && norm > 1e-9) {
+        return Err(Error::InvalidValue {
+            name: "circle normal".into(),
+            message: format!("needs a finite, non-zero vector, got {:?}", circle.normal),
+        });
+    }
+    let [shortest, longest] = circle.duration_s;
+    if !(shortest.is_finite() && longest.is_finite() && shortest > 0.0 && longest >= shortest) {
+        return Err(Error::InvalidValue {
+            name: "circle duration".into(),
+            message: format!("needs 0 < shortest <= longest seconds, got {shortest} and {longest}"),
+        });
+    }
+    let n = circle.normal.map(|c| c / norm);
+    let (u, v) = plane_axes(n);
     let mut rng = Rng::new(options.seed);
     (0..options.repetitions)
         .map(|r| {
-            let duration = rng.range(8.0, 12.0);
+            let duration = rng.range(shortest, longest);
             let centre = circle.center.map(|c| c * 1000.0 + 5.0 * rng.normal());
             let phase0 = CIRCLE_START_PHASE + 3f64.to_radians() * rng.normal();
             let times = sample_times(duration);
@@ -114,11 +167,14 @@ pub fn circle(circle: &Circle, options: &Options) -> Result<Vec<TimeSeries>> {
             for t in &times {
                 let phase = phase0 + std::f64::consts::TAU * minimum_jerk(t / duration);
                 let r = circle.radius * 1000.0;
-                values.extend([
-                    centre[0] + r * phase.cos() + options.noise_mm * rng.normal(),
-                    centre[1] + r * phase.sin() + options.noise_mm * rng.normal(),
-                    centre[2] + options.noise_mm * rng.normal(),
-                ]);
+                // For a horizontal circle u = x and v = y exactly: the
+                // terms in 0 add nothing, so the files are the same as
+                // before the plane was a parameter.
+                let (c, si) = (r * phase.cos(), r * phase.sin());
+                for k in 0..3 {
+                    values
+                        .push(centre[k] + (c * u[k] + si * v[k]) + options.noise_mm * rng.normal());
+                }
             }
             let names = ["x_mm", "y_mm", "z_mm"].map(String::from).to_vec();
             TimeSeries::new(format!("clean_{r}.csv"), names, times, values)
@@ -178,6 +234,8 @@ mod tests {
     const CIRCLE: Circle = Circle {
         center: [0.5, -0.35, 0.35],
         radius: 0.15,
+        normal: HORIZONTAL,
+        duration_s: CIRCLE_DURATION_S,
     };
 
     const OPTIONS: Options = Options {
@@ -294,6 +352,98 @@ mod tests {
                 ) && e.to_string().contains("at most 1000"),
                 "{e}"
             );
+        }
+    }
+
+    /// The horizontal circle exactly as it was computed before the plane
+    /// and the durations were parameters: the embedded task's files must
+    /// not change by a bit.
+    #[test]
+    fn a_horizontal_circle_is_bit_for_bit_the_fixed_one() {
+        let reps = circle(&CIRCLE, &OPTIONS).unwrap();
+        let mut rng = Rng::new(OPTIONS.seed);
+        for rep in &reps {
+            let duration = rng.range(8.0, 12.0);
+            let centre = CIRCLE.center.map(|c| c * 1000.0 + 5.0 * rng.normal());
+            let phase0 = CIRCLE_START_PHASE + 3f64.to_radians() * rng.normal();
+            let times = sample_times(duration);
+            assert_eq!(rep.times(), times.as_slice());
+            let mut values = Vec::new();
+            for t in &times {
+                let phase = phase0 + std::f64::consts::TAU * minimum_jerk(t / duration);
+                let r = CIRCLE.radius * 1000.0;
+                values.extend([
+                    centre[0] + r * phase.cos() + OPTIONS.noise_mm * rng.normal(),
+                    centre[1] + r * phase.sin() + OPTIONS.noise_mm * rng.normal(),
+                    centre[2] + OPTIONS.noise_mm * rng.normal(),
+                ]);
+            }
+            let same = rep
+                .values()
+                .iter()
+                .zip(&values)
+                .all(|(a, b)| a.to_bits() == b.to_bits());
+            assert!(
+                same && rep.values().len() == values.len(),
+                "{}",
+                rep.source()
+            );
+        }
+    }
+
+    #[test]
+    fn a_tilted_circle_lies_in_its_plane_within_its_durations() {
+        let tilted = Circle {
+            center: [0.4, 0.1, 0.6],
+            radius: 0.1,
+            normal: [-2.0, 0.0, 0.0], // a vertical wall facing the robot
+            duration_s: [5.0, 6.0],
+        };
+        let options = Options {
+            noise_mm: 0.0,
+            ..OPTIONS
+        };
+        for rep in circle(&tilted, &options).unwrap() {
+            let d = rep.times()[rep.len() - 1];
+            assert!((5.0 - 1.0 / 30.0..=6.0).contains(&d), "{d}");
+            for i in 0..rep.len() {
+                let p = rep.row(i);
+                // In the plane x = 400 mm up to the centre's 5 mm jitter,
+                // and about 100 mm from the centre's axis.
+                assert!((p[0] - 400.0).abs() < 25.0, "{p:?}");
+                let r = (p[1] - 100.0).hypot(p[2] - 600.0);
+                assert!((r - 100.0).abs() < 30.0, "radius {r}");
+            }
+        }
+        for (normal, duration_s, wanted) in [
+            ([0.0; 3], [8.0, 12.0], "non-zero"),
+            (HORIZONTAL, [12.0, 8.0], "shortest <= longest"),
+            (HORIZONTAL, [0.0, 8.0], "0 < shortest"),
+        ] {
+            let bad = Circle {
+                normal,
+                duration_s,
+                ..CIRCLE
+            };
+            let e = circle(&bad, &OPTIONS).unwrap_err();
+            assert!(e.to_string().contains(wanted), "{e}");
+        }
+    }
+
+    #[test]
+    fn plane_axes_are_orthonormal_and_exact_for_the_vertical() {
+        assert_eq!(plane_axes(HORIZONTAL), ([1.0, 0.0, 0.0], [0.0, 1.0, 0.0]));
+        let n = [0.6, 0.0, 0.8];
+        let (u, v) = plane_axes(n);
+        let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+        for (a, b, want) in [
+            (u, u, 1.0),
+            (v, v, 1.0),
+            (u, v, 0.0),
+            (u, n, 0.0),
+            (v, n, 0.0),
+        ] {
+            assert!((dot(a, b) - want).abs() < 1e-12);
         }
     }
 }

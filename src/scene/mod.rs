@@ -523,21 +523,7 @@ fn reach_targets(specs: &[ReachSpec]) -> std::result::Result<Vec<Target>, String
                         "reach[{i}]: a circle needs a non-zero normal, a positive radius and points"
                     ));
                 }
-                let n = n.map(|v| v / norm);
-                let helper = if n[0].abs() < 0.9 {
-                    [1.0, 0.0, 0.0]
-                } else {
-                    [0.0, 1.0, 0.0]
-                };
-                let d = helper[0] * n[0] + helper[1] * n[1] + helper[2] * n[2];
-                let u = [0, 1, 2].map(|k| helper[k] - d * n[k]);
-                let un = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt();
-                let u = u.map(|v| v / un);
-                let v = [
-                    n[1] * u[2] - n[2] * u[1],
-                    n[2] * u[0] - n[0] * u[2],
-                    n[0] * u[1] - n[1] * u[0],
-                ];
+                let (u, v) = crate::synthetic::plane_axes(n.map(|v| v / norm));
                 for k in 0..points {
                     let a = std::f64::consts::TAU * k as f64 / points as f64;
                     out.push(Target {

@@ -29,7 +29,8 @@
 //! samples = 200
 //!
 //! [demonstrations]           # synthetic stand-ins for the recordings
-//! kind = "paint"             # or "circle", with center (m), radius (m), noise_mm
+//! kind = "paint"             # or "circle", with center (m), radius (m), noise_mm,
+//!                            # normal (default [0, 0, 1]), duration_s (default [8, 12])
 //! repetitions = 4
 //! seed = 1
 //!
@@ -179,7 +180,8 @@ pub struct GeneralizeSettings {
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Demonstrations {
-    /// Once round a horizontal circle ([`synthetic::circle`]).
+    /// Once round a circle ([`synthetic::circle`]), horizontal unless
+    /// `normal` says otherwise.
     Circle {
         /// Repetitions.
         repetitions: usize,
@@ -191,6 +193,13 @@ pub enum Demonstrations {
         center: [f64; 3],
         /// Radius, metres.
         radius: f64,
+        /// The normal of the circle's plane [default: world +z, a
+        /// horizontal circle].
+        #[serde(default = "horizontal")]
+        normal: [f64; 3],
+        /// Shortest and longest repetition, seconds [default: 8, 12].
+        #[serde(default = "circle_duration_s")]
+        duration_s: [f64; 2],
     },
     /// The percentage of the scene's wall painted ([`synthetic::paint`]).
     Paint {
@@ -199,6 +208,14 @@ pub enum Demonstrations {
         /// Seed.
         seed: u64,
     },
+}
+
+fn horizontal() -> [f64; 3] {
+    synthetic::HORIZONTAL
+}
+
+fn circle_duration_s() -> [f64; 2] {
+    synthetic::CIRCLE_DURATION_S
 }
 
 impl Demonstrations {
@@ -424,8 +441,15 @@ impl Task {
                 noise_mm,
                 center,
                 radius,
+                normal,
+                duration_s,
             } => synthetic::circle(
-                &synthetic::Circle { center, radius },
+                &synthetic::Circle {
+                    center,
+                    radius,
+                    normal,
+                    duration_s,
+                },
                 &synthetic::Options {
                     repetitions,
                     seed,
