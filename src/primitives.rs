@@ -3,8 +3,12 @@
 //! ## Algorithm (the paper's, exactly)
 //! 1. **Segmentation.** The uniform guided trajectory is cut into
 //!    consecutive, non-overlapping segments of τ seconds: each holds
-//!    m = round(τ·rate) + 1 samples and shares its last sample with the next
-//!    segment's first. A tail shorter than τ is dropped.
+//!    m = τ·rate + 1 samples and shares its last sample with the next
+//!    segment's first. A tail shorter than τ is dropped. τ must be a whole
+//!    number of sample periods: we refuse one that is not (at 12.5 Hz,
+//!    0.5 s is 6.25 periods) and name the nearest that are (0.48 s and
+//!    0.56 s), rather than silently cut segments of another length than
+//!    the one reported.
 //! 2. **Relative.** Each segment minus its first sample, so every
 //!    primitive starts at the origin of joint space and keeps its shape.
 //! 3. **Discrepancy.** J(a, b) = Σ_k ‖a_k − b_k‖₂ over time-aligned samples,
@@ -38,6 +42,7 @@ use rayon::prelude::*;
 pub use library::{Derivation, Library, LibraryParts, Primitive};
 
 use crate::error::{Error, Field, Result};
+use crate::format::number;
 
 /// Most segments a trajectory is cut into: choosing ξ for a count compares
 /// every pair, and evaluates the selection at every pairwise value, which
@@ -91,11 +96,44 @@ impl Segments {
     }
 }
 
-/// Cuts a guided trajectory into relative segments of `tau` seconds.
+/// How far τ·rate may be from a whole number of samples: rounding only.
+const WHOLE_SAMPLES_TOLERANCE: f64 = 1e-6;
+
+/// Refuses a τ that is not a whole number of sample periods at `rate`:
+/// rounding it to the sample grid would make segments of another length
+/// than the one asked for and reported (at 12.5 Hz, 0.5 s would be
+/// 0.48 s). The message gives the nearest lengths that are whole.
+fn check_whole_samples(tau: f64, rate: f64, step: usize) -> Result<()> {
+    let samples = tau * rate;
+    if (samples - step as f64).abs() <= WHOLE_SAMPLES_TOLERANCE * samples.max(1.0) {
+        return Ok(());
+    }
+    let below = (samples.floor() as usize).max(1);
+    // A rate measured from a file's timestamps carries rounding
+    // (12.49999999999999 Hz): messages show nine decimals at most.
+    let shown = |x: f64| number((x * 1e9).round() / 1e9);
+    let length = |k: usize| format!("{} s ({k} samples)", shown(k as f64 / rate));
+    Err(Error::InvalidParameter {
+        field: Field::Tau,
+        message: format!(
+            "{} s is {} sample periods at {} Hz, not a whole number, so the segments could not last {} s; pass {} or {}, or resample the trajectory to a rate that makes it whole",
+            number(tau),
+            shown(samples),
+            shown(rate),
+            number(tau),
+            length(below),
+            length(below + 1)
+        ),
+    })
+}
+
+/// Cuts a guided trajectory into relative segments of `tau` seconds, a
+/// whole number of sample periods.
 ///
 /// # Errors
 /// [`Error::InvalidParameter`] if τ is not positive, is shorter than one
-/// sample, or is longer than the whole trajectory.
+/// sample, is not a whole number of sample periods (the message gives
+/// the nearest that are), or is longer than the whole trajectory.
 pub fn segment(guided: &Guided, tau: f64) -> Result<Segments> {
     if !(tau.is_finite() && tau > 0.0) {
         return Err(Error::InvalidParameter {
@@ -110,6 +148,7 @@ pub fn segment(guided: &Guided, tau: f64) -> Result<Segments> {
             message: format!("{tau} s is shorter than one sample at {} Hz", guided.rate),
         });
     }
+    check_whole_samples(tau, guided.rate, step)?;
     let n = guided.len();
     let count = n.saturating_sub(1) / step;
     if count > MAX_SEGMENTS {
@@ -385,6 +424,30 @@ mod tests {
         assert_eq!((one.len(), one.samples), (47, 51));
         // Segments share their end sample with the next one's start.
         assert_eq!(half.starts[1], 25);
+    }
+
+    #[test]
+    fn a_tau_off_the_sample_grid_is_refused_naming_the_nearest() {
+        let g = guided(1, 10.0);
+        // 0.51 s at 50 Hz is 25.5 periods: rounding would cut 0.52 s.
+        let e = segment(&g, 0.51).unwrap_err();
+        let text = e.to_string();
+        assert!(
+            matches!(
+                e,
+                Error::InvalidParameter {
+                    field: Field::Tau,
+                    ..
+                }
+            ) && text.contains("25.5 sample periods at 50 Hz")
+                && text.contains("0.5 s (25 samples) or 0.52 s (26 samples)"),
+            "{text}"
+        );
+        // Whole numbers of periods, rounding errors included, are kept.
+        for tau in [0.02, 0.06, 0.5, 0.1 + 0.2, 1.0] {
+            let s = segment(&g, tau).unwrap();
+            assert!(((s.samples - 1) as f64 / 50.0 - tau).abs() < 1e-12, "{tau}");
+        }
     }
 
     #[test]

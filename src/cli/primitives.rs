@@ -7,7 +7,7 @@ use clap::{Args, Subcommand};
 
 use cgda::format::VersionedFile;
 use cgda::guide::{self, Guided};
-use cgda::output::{Batch, write_atomic};
+use cgda::output::Batch;
 use cgda::primitives::{self, Library};
 use cgda::series::{self, Table};
 
@@ -138,7 +138,8 @@ pub(crate) struct PrimitivesArgs {
     /// The library (JSON), or with --sweep the sweep (CSV).
     #[arg(short, long, required_unless_present = "sweep")]
     output: Option<PathBuf>,
-    /// Also draw the primitives (SVG; the paper's Fig. 4).
+    /// Also draw the primitives (SVG; the paper's Fig. 4), or with --sweep
+    /// the number of primitives against ξ.
     #[arg(long)]
     plot: Option<PathBuf>,
     #[command(flatten)]
@@ -165,7 +166,7 @@ pub(crate) fn run(args: &PrimitivesArgs) -> Result<()> {
     check_outputs(
         &[
             ("-o", args.output.as_deref()),
-            ("--plot", args.plot.as_deref().filter(|_| !args.sweep)),
+            ("--plot", args.plot.as_deref()),
         ],
         &[
             ("the guided trajectory", Some(&args.guided)),
@@ -269,10 +270,20 @@ fn sweep(args: &PrimitivesArgs, segments: &primitives::Segments) -> Result<()> {
     for (xi, n) in &rows {
         println!("{xi:>14.6} {n:>11}");
     }
+    // Everything is computed: now write, all or nothing.
+    let mut outputs = Batch::new();
     if let Some(path) = &args.output {
         let values = rows.iter().flat_map(|(xi, n)| [*xi, *n as f64]).collect();
         let table = Table::new("sweep", vec!["xi_rad".into(), "primitives".into()], values)?;
-        write_atomic(path, table.to_csv().as_bytes())?;
+        outputs.file(path, table.to_csv());
+    }
+    if let Some(path) = &args.plot {
+        let figure = cgda::figures::sweep(std::slice::from_ref(segments), args.steps)?;
+        outputs.file(path, figure.to_svg()?);
+    }
+    outputs.commit()?;
+    if let Some(path) = &args.plot {
+        println!("the sweep drawn -> {}", path.display());
     }
     Ok(())
 }
