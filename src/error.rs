@@ -506,6 +506,25 @@ pub enum Error {
         /// The scene's margin, metres.
         margin: f64,
     },
+
+    /// A column states another unit of the same quantity than the one
+    /// expected (`x_m` where `x_mm` is wanted): converting on read fixes it.
+    #[error(
+        "{source_name}: column `{found}` is in {} where {reference} has `{expected}` ({unit}); convert it on read to {unit} (the column becomes `{expected}`, its values scaled)",
+        crate::series::unit(.found).map_or("another unit", |(_, u)| u)
+    )]
+    UnitMismatch {
+        /// The file that differs.
+        source_name: String,
+        /// Its column (its name's suffix states its unit).
+        found: String,
+        /// The column expected.
+        expected: String,
+        /// The unit expected, to convert to.
+        unit: &'static str,
+        /// Where the expectation came from.
+        reference: String,
+    },
 }
 
 /// A user parameter of the library, as named in [`Error::InvalidParameter`].
@@ -564,6 +583,10 @@ pub enum Field {
     Acceleration,
     /// A joint speed limit.
     Velocity,
+    /// The units columns are converted to on read.
+    Units,
+    /// The stillness threshold of idle trimming.
+    IdleThreshold,
 }
 
 impl Field {
@@ -593,6 +616,8 @@ impl Field {
         Self::Joints,
         Self::Acceleration,
         Self::Velocity,
+        Self::Units,
+        Self::IdleThreshold,
     ];
 }
 
@@ -623,6 +648,8 @@ impl std::fmt::Display for Field {
             Self::Joints => "joints",
             Self::Acceleration => "acceleration limit",
             Self::Velocity => "speed limit",
+            Self::Units => "units",
+            Self::IdleThreshold => "idle threshold",
         })
     }
 }

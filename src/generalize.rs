@@ -65,7 +65,8 @@ pub struct Generalization {
 ///
 /// # Errors
 /// [`Error::NoInput`], [`Error::TooFewSamples`],
-/// [`Error::ColumnMismatch`], [`Error::EmptyInterval`],
+/// [`Error::ColumnMismatch`] ([`Error::UnitMismatch`] when the columns
+/// differ only in their units), [`Error::EmptyInterval`],
 /// [`Error::SingularSystem`], [`Error::InvalidValue`] for repetitions
 /// without a feature column, or [`Error::InvalidParameter`] for a
 /// non-positive interval or one that makes more than [`MAX_INTERVALS`]
@@ -91,12 +92,12 @@ pub fn generalize(repetitions: &[TimeSeries], interval: f64) -> Result<Generaliz
             });
         }
         if rep.names() != first.names() {
-            return Err(Error::ColumnMismatch {
-                source_name: rep.source().to_owned(),
-                found: rep.names().join(","),
-                expected: first.names().join(","),
-                reference: first.source().to_owned(),
-            });
+            return Err(crate::series::column_mismatch(
+                rep.source(),
+                rep.names(),
+                first.names(),
+                first.source(),
+            ));
         }
     }
     let width = first.width();

@@ -62,6 +62,12 @@ enum Command {
     /// Writes OUTPUT (`t` plus the features, sampled over [0, D]) and a
     /// sidecar `<OUTPUT stem>.json` with the interval averages, node times,
     /// weights, N and D, from which the trajectory can be re-evaluated.
+    ///
+    /// Real recordings: --units converts columns by their name's suffix
+    /// (`--units mm` reads `x_m` as `x_mm`, × 1000); --trim-idle drops each
+    /// repetition's idle lead-in and tail. Warnings (stderr, not errors):
+    /// repetitions with the same samples, durations more than 1.5× from the
+    /// median, time steps over 10× the median step.
     Generalize(GeneralizeArgs),
     /// Synthesize demonstrations of a task (the reference experiments'
     /// recordings are not public).

@@ -7,7 +7,7 @@ use clap::{Args, Subcommand};
 
 use cgda::format::VersionedFile;
 use cgda::output::Batch;
-use cgda::series::{self, ReadOptions, TimeSeries};
+use cgda::series::{self, ReadOptions, Stillness, TimeSeries, Units};
 use cgda::task::{Demonstrations, Task};
 
 use super::{check_outputs, task_file};
@@ -24,6 +24,19 @@ pub(crate) struct GeneralizeArgs {
     /// Names for the value columns of YARP logs, comma-separated.
     #[arg(long, value_delimiter = ',')]
     pub(crate) names: Option<Vec<String>>,
+    /// Convert columns on read to these units, by their name's suffix:
+    /// `--units mm` reads `x_m` (metres) as `x_mm`, values × 1000, and
+    /// `x_cm` × 10; lengths m, cm, mm and angles rad, deg (`--units
+    /// mm,deg`). Other columns are left as they are.
+    #[arg(long)]
+    pub(crate) units: Option<String>,
+    /// Drop each repetition's leading and trailing stillness before time
+    /// rescaling: the samples before the first (after the last) whose
+    /// features differ from the first (last) sample's by more than this
+    /// threshold, the Euclidean norm over the feature columns, given with
+    /// their unit (`2mm`, `0.5pct`). Prints the seconds dropped per file.
+    #[arg(long, value_name = "THRESHOLD")]
+    pub(crate) trim_idle: Option<String>,
     /// Temporal interval length, seconds of the mean duration.
     #[arg(long, default_value_t = 1.0)]
     pub(crate) interval: f64,
@@ -42,11 +55,14 @@ pub(crate) struct GeneralizeArgs {
 pub(crate) enum DemosCommand {
     /// The 'clean' action of the `teo-clean` task: once round a 30 cm
     /// horizontal circle centred at (0.5, -0.35, 0.35) m, 8-12 s per
-    /// repetition at 30 Hz. Files `clean_<i>.csv` with `t,x_mm,y_mm,z_mm`.
+    /// repetition at 30 Hz, or the circle --center, --radius, --normal and
+    /// --duration-s give. Files `clean_<i>.csv` with `t,x_mm,y_mm,z_mm`.
     Clean(DemosArgs),
     /// The 'paint' action of the `teo-paint` task: the percentage of a
     /// 16-cell wall painted, in steps of 6.25 %, 14-18 s at 30 Hz. Files
-    /// `paint_<i>.csv` with `t,painted_pct`.
+    /// `paint_<i>.csv` with `t,painted_pct`. For another wall, `demos task`
+    /// with a task whose scene has it (the cell count is the scene's rows
+    /// × columns).
     Paint(DemosArgs),
     /// The demonstrations a task file describes (`[demonstrations]`).
     Task {
@@ -69,9 +85,36 @@ pub(crate) struct DemosArgs {
     /// task's, 5].
     #[arg(long)]
     pub(crate) noise_mm: Option<f64>,
+    /// The circle's centre, metres, world frame, `x,y,z` (circle only)
+    /// [default: the task's; (0.5, -0.35, 0.35) for clean].
+    #[arg(long, value_delimiter = ',', num_args = 1, allow_hyphen_values = true)]
+    pub(crate) center: Option<Vec<f64>>,
+    /// The circle's radius, metres (circle only) [default: the task's;
+    /// 0.15 for clean].
+    #[arg(long)]
+    pub(crate) radius: Option<f64>,
+    /// The normal of the circle's plane, `x,y,z` (circle only) [default:
+    /// the task's; 0,0,1, a horizontal circle].
+    #[arg(long, value_delimiter = ',', num_args = 1, allow_hyphen_values = true)]
+    pub(crate) normal: Option<Vec<f64>>,
+    /// Shortest and longest repetition, seconds, `lo,hi` (circle only)
+    /// [default: the task's; 8,12].
+    #[arg(long, value_delimiter = ',', num_args = 1)]
+    pub(crate) duration_s: Option<Vec<f64>>,
     /// Output directory (created if missing).
     #[arg(short, long)]
     pub(crate) output: PathBuf,
+}
+
+/// `values` as `N` numbers, or an error naming `flag`.
+fn exactly<const N: usize>(values: Option<&Vec<f64>>, flag: &str) -> Result<Option<[f64; N]>> {
+    values
+        .map(|v| {
+            <[f64; N]>::try_from(v.as_slice()).map_err(|_| {
+                anyhow::anyhow!("{flag}: needs {N} comma-separated numbers, got {}", v.len())
+            })
+        })
+        .transpose()
 }
 
 /// Synthesizes `task`'s demonstrations, with the options given, into the
@@ -83,11 +126,28 @@ pub(crate) fn demos(task: &str, args: &DemosArgs) -> Result<()> {
             repetitions,
             seed,
             noise_mm,
-            ..
+            center,
+            radius,
+            normal,
+            duration_s,
         } => {
             *repetitions = args.repetitions.unwrap_or(*repetitions);
             *seed = args.seed.unwrap_or(*seed);
             *noise_mm = args.noise_mm.unwrap_or(*noise_mm);
+            *center = exactly(args.center.as_ref(), "--center")?.unwrap_or(*center);
+            *radius = args.radius.unwrap_or(*radius);
+            *normal = exactly(args.normal.as_ref(), "--normal")?.unwrap_or(*normal);
+            *duration_s = exactly(args.duration_s.as_ref(), "--duration-s")?.unwrap_or(*duration_s);
+        }
+        Demonstrations::Paint { .. }
+            if args.center.is_some()
+                || args.radius.is_some()
+                || args.normal.is_some()
+                || args.duration_s.is_some() =>
+        {
+            anyhow::bail!(
+                "--center, --radius, --normal and --duration-s set a circle; this task's demonstrations paint a wall (its size comes from the scene)"
+            );
         }
         Demonstrations::Paint { repetitions, seed } => {
             *repetitions = args.repetitions.unwrap_or(*repetitions);
@@ -145,17 +205,50 @@ pub(crate) fn generalize(args: &GeneralizeArgs) -> Result<()> {
         names: args.names.clone(),
     };
     let columns = args.columns.as_deref().map(series::Column::parse_list);
-    let reps = args
+    let units = args.units.as_deref().map(Units::parse).transpose()?;
+    let still = args
+        .trim_idle
+        .as_deref()
+        .map(Stillness::parse)
+        .transpose()?;
+    let mut reps = args
         .demos
         .iter()
         .map(|path| {
-            let s = series::read(path, &options)?;
+            let mut s = series::read(path, &options)?;
+            if let Some(units) = &units {
+                s = units.convert(&s)?;
+            }
             Ok(match &columns {
                 Some(c) => s.select(c)?,
                 None => s,
             })
         })
         .collect::<Result<Vec<_>>>()?;
+    // Copies and gaps are looked for in the files as read; durations in
+    // what is generalized (after trimming).
+    let mut warnings = series::identical(&reps);
+    warnings.extend(reps.iter().flat_map(series::time_jumps));
+    if let Some(still) = &still {
+        let trimmed = reps
+            .iter()
+            .map(|rep| series::trim_idle(rep, still))
+            .collect::<cgda::Result<Vec<_>>>()?;
+        for t in &trimmed {
+            println!(
+                "{}: idle trimmed (changes under {still}): {:.2} s at the start, {:.2} s at the end, {:.2} s kept",
+                t.series.source(),
+                t.lead_s,
+                t.tail_s,
+                t.series.times()[t.series.len() - 1] - t.series.times()[0]
+            );
+        }
+        reps = trimmed.into_iter().map(|t| t.series).collect();
+    }
+    warnings.extend(series::durations(&reps));
+    for warning in warnings {
+        eprintln!("warning: {warning}");
+    }
     let g = cgda::generalize::generalize(&reps, args.interval)?;
     let sampled = g.sample(args.samples)?;
     // Everything is computed: now write, all or nothing.

@@ -72,6 +72,8 @@ pub(crate) fn flag(field: Field) -> &'static str {
         Field::Joints => "--joints",
         Field::Acceleration => "--acceleration",
         Field::Velocity => "--velocity",
+        Field::Units => "--units",
+        Field::IdleThreshold => "--trim-idle",
         // `Field` is non-exhaustive; a new field needs its flag above (the
         // test below fails until then).
         _ => "an option",
@@ -86,6 +88,7 @@ pub(crate) fn describe(error: &Error) -> String {
             format!("{error} (--depth sets the depth, --max-nodes the budget)")
         }
         Error::EmptyInterval { .. } => format!("{error} (--interval sets it)"),
+        Error::UnitMismatch { unit, .. } => format!("{error}: pass --units {unit}"),
         Error::BeyondLimits { .. } => format!(
             "{error} (--degrees reads a log in degrees; --allow-out-of-limits accepts the values with a warning)"
         ),

@@ -57,6 +57,11 @@ pub(crate) struct SearchArgs {
     /// The reference feature trajectory (CSV).
     #[arg(long)]
     reference: PathBuf,
+    /// Convert the reference's columns on read to these units, by their
+    /// name's suffix: `--units mm` reads `x_m` (metres) as `x_mm`, values
+    /// × 1000 (lengths m, cm, mm; angles rad, deg; `--units mm,deg`).
+    #[arg(long)]
+    units: Option<String>,
     /// Number of points K [default: the task's, or one per second of the
     /// reference].
     #[arg(long)]
@@ -293,7 +298,10 @@ pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
     let library = load_library(&args.library)?;
     let library_name = args.library.display().to_string();
     let motions = Motions::bind(&scene, &library, &library_name)?;
-    let reference = series::read(&args.reference, &series::ReadOptions::default())?;
+    let mut reference = series::read(&args.reference, &series::ReadOptions::default())?;
+    if let Some(units) = &args.units {
+        reference = series::Units::parse(units)?.convert(&reference)?;
+    }
     let quanta = scene.quanta();
     let points = cgda::task::points_from_reference(
         &reference,

@@ -28,8 +28,15 @@ use crate::error::{Error, Field, Result};
 use crate::output::write_atomic;
 
 mod read;
+pub mod recording;
+mod units;
 
 pub use read::{has_header, parse, parse_table, read, read_table};
+pub use recording::{
+    Stillness, Trimmed, Warning, durations, identical, inspect, time_jumps, trim_idle,
+};
+pub(crate) use units::column_mismatch;
+pub use units::{Units, mismatch};
 
 /// Most samples in a series `cgda` computes (a simulated, resampled or
 /// generalized trajectory): over 5 hours at 50 Hz. Series read from files

@@ -36,7 +36,8 @@ pub struct ScenePoints {
 /// two achievable values can never come within ε < q/2.
 ///
 /// # Errors
-/// [`Error::ColumnMismatch`] when the reference lacks a scene feature,
+/// [`Error::ColumnMismatch`] when the reference lacks a scene feature
+/// ([`Error::UnitMismatch`] when it has it in another unit),
 /// [`Error::InvalidParameter`] for K = 0 or K above [`MAX_POINTS`].
 pub fn points_from_reference(
     reference: &TimeSeries,
@@ -47,11 +48,13 @@ pub fn points_from_reference(
     let index: Vec<usize> = columns
         .iter()
         .map(|c| {
-            reference.position(c).ok_or_else(|| Error::ColumnMismatch {
-                source_name: reference.source().to_owned(),
-                found: reference.names().join(","),
-                expected: columns.join(","),
-                reference: "the scene's features".into(),
+            reference.position(c).ok_or_else(|| {
+                crate::series::column_mismatch(
+                    reference.source(),
+                    reference.names(),
+                    columns,
+                    "the scene's features",
+                )
             })
         })
         .collect::<Result<_>>()?;
