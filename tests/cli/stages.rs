@@ -196,3 +196,391 @@ fn primitives_bad_inputs_exit_2_without_output() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stderr(&o).contains("warning"), "{}", stderr(&o));
 }
+
+/// Real-like recordings made from `demos clean`: each repetition gets an
+/// idle lead-in (`leads` seconds, the first sample ± 0.8 mm of jitter at
+/// 30 Hz), absolute timestamps, and metres (`t,x_m,y_m,z_m`); the last
+/// file is a byte copy of the second.
+fn real_like_recordings(dir: &Path, leads: &[f64]) -> Vec<String> {
+    let reps = leads.len().to_string();
+    let o = cgda(
+        &[
+            "demos",
+            "clean",
+            "--repetitions",
+            &reps,
+            "--noise-mm",
+            "1",
+            "-o",
+            "demos",
+        ],
+        dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let mut names = Vec::new();
+    for (i, lead) in leads.iter().enumerate() {
+        let text = std::fs::read_to_string(dir.join(format!("demos/clean_{i}.csv"))).unwrap();
+        let rows: Vec<Vec<f64>> = text
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+            .collect();
+        let t0 = 1.7e9 + 1000.0 * i as f64;
+        let mut out = String::from("t,x_m,y_m,z_m\n");
+        let idle = (lead * 30.0).round() as usize;
+        for k in 0..idle {
+            let jitter = if k % 2 == 0 { -0.8 } else { 0.8 };
+            let p: Vec<String> = rows[0][1..]
+                .iter()
+                .map(|v| format!("{:?}", (v + jitter) / 1000.0))
+                .collect();
+            writeln!(out, "{:?},{}", t0 + k as f64 / 30.0, p.join(",")).unwrap();
+        }
+        for r in &rows {
+            let p: Vec<String> = r[1..].iter().map(|v| format!("{:?}", v / 1000.0)).collect();
+            writeln!(out, "{:?},{}", t0 + lead + r[0], p.join(",")).unwrap();
+        }
+        let name = format!("rec_{i}.csv");
+        std::fs::write(dir.join(&name), out).unwrap();
+        names.push(name);
+    }
+    let copy = format!("rec_{}.csv", leads.len());
+    std::fs::copy(dir.join(&names[1]), dir.join(&copy)).unwrap();
+    names.push(copy);
+    names
+}
+
+/// Met points among a solution's points up to `until` seconds, and in all.
+fn met_until(solution: &Path, until: f64) -> (usize, usize, usize) {
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(solution).unwrap()).unwrap();
+    let points = s["points"].as_array().unwrap();
+    let met = |p: &serde_json::Value| p["met"].as_bool().unwrap();
+    let idle: Vec<&serde_json::Value> = points
+        .iter()
+        .filter(|p| p["time_s"].as_f64().unwrap() <= until)
+        .collect();
+    (
+        idle.iter().filter(|p| met(p)).count(),
+        idle.len(),
+        points.iter().filter(|p| met(p)).count(),
+    )
+}
+
+/// One seed's regression (guided seed 8, depth 2; the population is in the
+/// notes): real-like recordings with an idle lead-in, in metres, one of
+/// them a copy, go through `generalize --units mm --trim-idle` with the
+/// warning printed, and the reference they make without trimming has an
+/// idle start that a search meets with the hold primitive and misses
+/// without it.
+#[test]
+fn real_like_recordings_regression_trim_warn_convert_and_hold() {
+    let dir = tempfile::tempdir().unwrap();
+    let leads = [4.0, 5.0, 6.0, 5.0];
+    let files = real_like_recordings(dir.path(), &leads);
+    let run = |args: &[&str]| {
+        let o = cgda(args, dir.path());
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        o
+    };
+    let generalize = |files: &[String], extra: &[&str], output: &str| {
+        let mut args = vec!["generalize"];
+        args.extend(files.iter().map(String::as_str));
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&["-o", output]);
+        run(&args)
+    };
+    // Trimmed: per file, the seconds dropped at each end; the copy warned of.
+    let o = generalize(
+        &files,
+        &["--units", "mm", "--trim-idle", "5mm"],
+        "trimmed.csv",
+    );
+    let out = stdout(&o);
+    for (i, lead) in leads.iter().enumerate() {
+        let line = out
+            .lines()
+            .find(|l| l.starts_with(&format!("rec_{i}.csv: idle trimmed")))
+            .unwrap_or_else(|| panic!("no trim line for rec_{i}: {out}"));
+        let dropped: f64 = line
+            .split("5 mm): ")
+            .nth(1)
+            .and_then(|r| r.split(" s at the start").next())
+            .unwrap()
+            .parse()
+            .unwrap();
+        // The idle lead-in and the first few mm of a minimum-jerk start.
+        assert!(
+            (*lead..lead + 2.0).contains(&dropped),
+            "rec_{i}: {dropped} s dropped for a {lead} s lead-in"
+        );
+    }
+    let err = stderr(&o);
+    assert!(
+        err.contains("warning: rec_4.csv: the same samples as rec_1.csv"),
+        "{err}"
+    );
+    let trimmed = std::fs::read_to_string(dir.path().join("trimmed.csv")).unwrap();
+    assert!(trimmed.starts_with("t,x_mm,y_mm,z_mm\n"), "{trimmed}");
+    let sidecar: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("trimmed.json")).unwrap())
+            .unwrap();
+    let d = sidecar["duration_s"].as_f64().unwrap();
+    assert!((8.0..12.0).contains(&d), "D = {d} s after trimming");
+
+    // Untrimmed, the reference keeps the lead-in: at least 4.0 s of each
+    // repetition's ~15 s, so its first 4 s of generalized time are idle.
+    let originals = &files[..leads.len()]; // without the copy
+    generalize(originals, &["--units", "mm"], "ref.csv");
+    generalize(originals, &[], "ref_m.csv");
+    run(&["guide", "simulate", "--seed", "8", "-o", "guided.csv"]);
+    run(&[
+        "primitives",
+        "guided.csv",
+        "--tau",
+        "0.5",
+        "--count",
+        "20",
+        "-o",
+        "lib.json",
+    ]);
+    run(&[
+        "primitives",
+        "guided.csv",
+        "--tau",
+        "0.5",
+        "--count",
+        "20",
+        "--hold",
+        "-o",
+        "hold.json",
+    ]);
+    let search = |library: &str, reference: &str, output: &str| {
+        cgda(
+            &[
+                "search",
+                "--task",
+                "teo-clean",
+                "--depth",
+                "2",
+                "--library",
+                library,
+                "--reference",
+                reference,
+                "-o",
+                output,
+                "-q",
+            ],
+            dir.path(),
+        )
+    };
+    // A reference in metres: the message says what to pass.
+    let o = search("lib.json", "ref_m.csv", "m.json");
+    assert_bad_input(
+        &o,
+        &["ref_m.csv", "`x_m` is in m", "x_mm", "pass --units mm"],
+        &dir.path().join("m.json"),
+    );
+    let o = search("lib.json", "ref.csv", "plain.json");
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = search("hold.json", "ref.csv", "hold-sol.json");
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (plain_idle, idle, plain_all) = met_until(&dir.path().join("plain.json"), 4.0);
+    let (hold_idle, _, hold_all) = met_until(&dir.path().join("hold-sol.json"), 4.0);
+    assert_eq!(idle, 4, "points in the idle interval");
+    assert_eq!(hold_idle, idle, "the hold meets every idle point");
+    assert!(
+        plain_idle < idle,
+        "without the hold {plain_idle} of {idle} idle points met"
+    );
+    assert!(hold_all > plain_all, "{hold_all} vs {plain_all} in all");
+}
+
+#[test]
+fn tau_off_the_sample_grid_is_refused_and_a_sweep_plot_is_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |args: &[&str]| {
+        let o = cgda(args, dir.path());
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        o
+    };
+    run(&["guide", "simulate", "--rate", "12.5", "-o", "slow.csv"]);
+    // At 12.5 Hz, 0.5 s is 6.25 periods: rounding would cut 0.48 s.
+    let o = cgda(
+        &[
+            "primitives",
+            "slow.csv",
+            "--tau",
+            "0.5",
+            "--xi",
+            "0.1",
+            "-o",
+            "lib.json",
+        ],
+        dir.path(),
+    );
+    assert_bad_input(
+        &o,
+        &[
+            "--tau",
+            "6.25 sample periods at 12.5 Hz",
+            "0.48 s (6 samples) or 0.56 s (7 samples)",
+        ],
+        &dir.path().join("lib.json"),
+    );
+    let o = run(&[
+        "primitives",
+        "slow.csv",
+        "--tau",
+        "0.48",
+        "--xi",
+        "0.1",
+        "-o",
+        "lib.json",
+    ]);
+    assert!(stdout(&o).contains("segments of 0.48 s"), "{}", stdout(&o));
+
+    run(&["guide", "simulate", "-o", "guided.csv"]);
+    let o = run(&[
+        "primitives",
+        "guided.csv",
+        "--sweep",
+        "--tau",
+        "0.5",
+        "--plot",
+        "sweep.svg",
+        "-o",
+        "sweep.csv",
+    ]);
+    assert!(stdout(&o).contains("sweep.svg"), "{}", stdout(&o));
+    let svg = std::fs::read_to_string(dir.path().join("sweep.svg")).unwrap();
+    assert!(svg.starts_with("<svg") || svg.contains("<svg"), "{svg}");
+    assert!(svg.contains("ξ"), "the sweep's axis: {svg}");
+    let csv = std::fs::read_to_string(dir.path().join("sweep.csv")).unwrap();
+    assert!(csv.starts_with("xi_rad,primitives\n"), "{csv}");
+    // Without -o the sweep is still drawn.
+    std::fs::remove_file(dir.path().join("sweep.svg")).unwrap();
+    run(&[
+        "primitives",
+        "guided.csv",
+        "--sweep",
+        "--tau",
+        "0.5",
+        "--plot",
+        "sweep.svg",
+    ]);
+    assert!(dir.path().join("sweep.svg").exists());
+}
+
+#[test]
+fn demos_take_the_circle_from_flags_and_generalize_names_the_units_to_pass() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |args: &[&str]| {
+        let o = cgda(args, dir.path());
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+    };
+    // A vertical circle on a wall facing the robot, 20 cm across, 5-6 s.
+    run(&[
+        "demos",
+        "clean",
+        "--repetitions",
+        "2",
+        "--noise-mm",
+        "0",
+        "--center",
+        "0.4,-0.2,0.6",
+        "--radius",
+        "0.1",
+        "--normal",
+        "-1,0,0",
+        "--duration-s",
+        "5,6",
+        "-o",
+        "wall",
+    ]);
+    for i in 0..2 {
+        let text = std::fs::read_to_string(dir.path().join(format!("wall/clean_{i}.csv"))).unwrap();
+        let rows: Vec<Vec<f64>> = text
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+            .collect();
+        let last = rows.last().unwrap()[0];
+        assert!((4.9..=6.0).contains(&last), "{last} s");
+        for r in &rows {
+            assert!((r[1] - 400.0).abs() < 25.0, "{r:?}");
+            let radius = (r[2] + 200.0).hypot(r[3] - 600.0);
+            assert!((radius - 100.0).abs() < 30.0, "{r:?}");
+        }
+    }
+    // The embedded task's defaults, given as flags, change nothing.
+    run(&["demos", "clean", "--repetitions", "2", "-o", "plain"]);
+    run(&[
+        "demos",
+        "clean",
+        "--repetitions",
+        "2",
+        "--center",
+        "0.5,-0.35,0.35",
+        "--radius",
+        "0.15",
+        "--normal",
+        "0,0,1",
+        "--duration-s",
+        "8,12",
+        "-o",
+        "flags",
+    ]);
+    for i in 0..2 {
+        let name = format!("clean_{i}.csv");
+        assert_eq!(
+            std::fs::read(dir.path().join("plain").join(&name)).unwrap(),
+            std::fs::read(dir.path().join("flags").join(&name)).unwrap()
+        );
+    }
+    let o = cgda(
+        &["demos", "paint", "--radius", "0.1", "-o", "p"],
+        dir.path(),
+    );
+    assert_bad_input(&o, &["--radius", "paint a wall"], &dir.path().join("p"));
+    let o = cgda(
+        &["demos", "clean", "--normal", "0,0", "-o", "n"],
+        dir.path(),
+    );
+    assert_bad_input(
+        &o,
+        &["--normal", "3 comma-separated numbers"],
+        &dir.path().join("n"),
+    );
+
+    // Repetitions in metres and in millimetres: the message says what to pass.
+    std::fs::write(dir.path().join("m.csv"), "t,x_m\n0,0.1\n1,0.2\n2,0.3\n").unwrap();
+    let o = cgda(
+        &[
+            "generalize",
+            "plain/clean_0.csv",
+            "m.csv",
+            "--columns",
+            "0",
+            "-o",
+            "g.csv",
+        ],
+        dir.path(),
+    );
+    assert_bad_input(
+        &o,
+        &["m.csv", "`x_m` is in m", "pass --units mm"],
+        &dir.path().join("g.csv"),
+    );
+    run(&[
+        "generalize",
+        "plain/clean_0.csv",
+        "m.csv",
+        "--units",
+        "mm",
+        "--columns",
+        "x_mm",
+        "-o",
+        "g.csv",
+    ]);
+}
