@@ -294,7 +294,12 @@ const REFUSED: &[Case] = &[
     ),
     (
         &["--task", "teo-clean", "--reference", "metres.csv"],
-        &["metres.csv", "x_m,y_m,z_m", "x_mm,y_mm,z_mm"],
+        &[
+            "metres.csv",
+            "`x_m` is in m",
+            "`x_mm` (mm)",
+            "pass --units mm",
+        ],
     ),
 ];
 
