@@ -564,6 +564,8 @@ pub enum Field {
     Acceleration,
     /// A joint speed limit.
     Velocity,
+    /// The search's corridor around the reference between points.
+    Corridor,
 }
 
 impl Field {
@@ -593,6 +595,7 @@ impl Field {
         Self::Joints,
         Self::Acceleration,
         Self::Velocity,
+        Self::Corridor,
     ];
 }
 
@@ -623,6 +626,7 @@ impl std::fmt::Display for Field {
             Self::Joints => "joints",
             Self::Acceleration => "acceleration limit",
             Self::Velocity => "speed limit",
+            Self::Corridor => "corridor",
         })
     }
 }

@@ -72,6 +72,7 @@ pub(crate) fn flag(field: Field) -> &'static str {
         Field::Joints => "--joints",
         Field::Acceleration => "--acceleration",
         Field::Velocity => "--velocity",
+        Field::Corridor => "--corridor",
         // `Field` is non-exhaustive; a new field needs its flag above (the
         // test below fails until then).
         _ => "an option",

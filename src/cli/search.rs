@@ -112,6 +112,13 @@ pub(crate) struct SearchArgs {
     #[arg(long, default_value_t = search::Options::default().width,
           value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1000))]
     width: usize,
+    /// Refuse to accept a sequence whose hand goes farther than MM
+    /// millimetres from the reference curve between the previous point and
+    /// its own (the corridor error, position features only); such a
+    /// sequence stays a fallback when nothing else meets the point
+    /// [default: the task's, or none].
+    #[arg(long, value_name = "MM")]
+    corridor: Option<f64>,
     /// Exit with status 1 unless every point is met.
     #[arg(long)]
     require_all: bool,
@@ -224,6 +231,7 @@ struct Settings {
     depth: usize,
     points: Option<usize>,
     snap: bool,
+    corridor: Option<f64>,
 }
 
 impl Settings {
@@ -249,6 +257,7 @@ impl Settings {
                 .ok_or_else(|| from_task("depth"))?,
             points: args.points.or(search.and_then(|s| s.points)),
             snap: !args.no_snap && (args.snap || search.is_some_and(|s| s.snap)),
+            corridor: args.corridor.or(search.and_then(|s| s.corridor_mm)),
         })
     }
 }
@@ -307,7 +316,10 @@ pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
         .num_threads(threads)
         .build()
         .context("starting the worker threads")?;
-    let problem = SceneProblem::new(&scene, &motions, &points);
+    let mut problem = SceneProblem::new(&scene, &motions, &points);
+    if let Some(limit) = settings.corridor {
+        problem = problem.with_corridor(&reference, limit)?;
+    }
     let progress = Progress::new(points.times.len(), args.quiet);
     let stop = interrupt_flag();
     let started = Instant::now();
@@ -345,6 +357,7 @@ pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
         "prune": options.prune,
         "candidates": options.candidates,
         "width": options.width,
+        "corridor_mm": settings.corridor,
         // Only a time limit that cut a point short makes the result depend
         // on timing (the machine, its load, the thread count).
         "deterministic": cut_short == 0,

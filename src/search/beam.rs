@@ -117,7 +117,7 @@ fn beam<P: Problem>(point: &Point<'_, P>) -> Result<(Vec<Step>, u64)> {
                     problem,
                     options,
                     target,
-                    start: partial.state,
+                    start: problem.begin(&partial.state, target),
                     prefix: &prefix,
                     observer: &observer,
                     stop: point.stop,

@@ -8,7 +8,9 @@
 //!   - if it is infeasible, skip C and every extension of it;
 //!   - otherwise cost = ‖features after P+C − X_i‖₂;
 //!   - the first C in this order with cost < ε is accepted: P ← P+C, and the
-//!     search moves to X_{i+1};
+//!     search moves to X_{i+1} (beyond the paper, a problem may refuse a C
+//!     under ε for what its path did, [`Problem::is_acceptable`]: such a C
+//!     is not accepted but stays a fallback candidate);
 //! - if no C has cost < ε, the lowest-cost C seen at any depth is taken
 //!   (ties: the shallower, then the lexicographically smaller) and the
 //!   point is marked unmet; if no C is feasible at all, P is unchanged.
@@ -142,6 +144,24 @@ pub trait Problem: Sync {
     fn cost(&self, state: &Self::State, target: usize, scratch: &mut Self::Scratch) -> f64;
     /// How many targets there are.
     fn targets(&self) -> usize;
+    /// The state a point's search for `target` starts from, given the
+    /// state after P: lets a problem reset what it tracks over one point's
+    /// actions (the scene's corridor). Every engine starts each point, its
+    /// look-ahead's included, from it. By default the state itself.
+    fn begin(&self, state: &Self::State, target: usize) -> Self::State {
+        let _ = target;
+        *state
+    }
+    /// Whether a node whose cost is below ε may be accepted for `target`:
+    /// a problem may refuse one for what its path did (the scene's
+    /// corridor). A refused node is not accepted but stays a fallback
+    /// candidate, ranked by its cost. Refusing only makes acceptance
+    /// stricter, so the lower bounds stay valid for the exact pruning. By
+    /// default every node is acceptable.
+    fn is_acceptable(&self, state: &Self::State, target: usize) -> bool {
+        let _ = (state, target);
+        true
+    }
     /// Samples (e.g. forward-kinematics evaluations) one [`apply`] costs,
     /// for [`Work::samples`]; 1 unless the problem says otherwise.
     ///
@@ -538,7 +558,7 @@ pub fn search<S: Strategy, P: Problem>(
             problem,
             options,
             target,
-            start: state,
+            start: problem.begin(&state, target),
             prefix: &sequence,
             observer,
             stop,
@@ -552,6 +572,7 @@ pub fn search<S: Strategy, P: Problem>(
         let Found { step, applied } = strategy.point(&point, &mut memory)?;
         work.nodes += step.nodes;
         work.applied += applied;
+        state = point.start;
         for &a in &step.actions {
             state = problem
                 .apply(&state, a, &mut scratch)

@@ -44,6 +44,7 @@ fn walk<P: Problem>(ctx: &Context<'_, '_, P>, depth: usize) -> Walk {
                 .expect("the chosen prefix is feasible");
             walk.applied += 1;
         }
+        state = problem.begin(&state, point.target);
         let mut failed_at = None;
         for (i, &a) in c.iter().enumerate() {
             walk.applied += 1;

@@ -9,7 +9,8 @@
 //! far:
 //! 1. **Candidates.** Walk the point's tree in SICS's order (depth 1..d,
 //!    each depth in lexicographic order) and keep the first M sequences C
-//!    with cost < ε ([`Options::candidates`]). If none has, the point cannot
+//!    with cost < ε that the problem accepts ([`Options::candidates`],
+//!    [`Problem::is_acceptable`]). If none has, the point cannot
 //!    be met: keep instead the M lowest-cost ones (ties: the earlier in that
 //!    order), which SICS's fallback is the first of.
 //! 2. **Rollouts.** For each candidate in turn, roll SICS out from the
@@ -263,7 +264,7 @@ impl<P: Problem> Collect<'_, '_, P> {
             cost,
             state,
         };
-        if cost < point.options.epsilon {
+        if cost < point.options.epsilon && point.problem.is_acceptable(&state, point.target) {
             self.accepted.push(candidate);
             return self.accepted.len() >= self.m;
         }
@@ -413,7 +414,7 @@ pub(super) fn rollout<P: Problem>(
             problem,
             options: point.options,
             target,
-            start: state,
+            start: problem.begin(&state, target),
             prefix: after,
             observer: &observer,
             stop: point.stop,
@@ -422,6 +423,7 @@ pub(super) fn rollout<P: Problem>(
             fallback: false,
         };
         let found = sics::point(&ahead, incremental::level)?;
+        state = ahead.start;
         out.nodes += found.step.nodes;
         out.applied += found.applied;
         out.timed_out |= found.step.time_limited;

@@ -115,7 +115,8 @@ impl<P: Problem> Context<'_, '_, P> {
         Some(seen.max(self.point.options.epsilon))
     }
 
-    /// Evaluates the node's state: accepted, or a candidate for the best.
+    /// Evaluates the node's state: accepted (under ε, and acceptable to
+    /// the problem), or a candidate for the best.
     pub(super) fn visit(
         &self,
         state: &P::State,
@@ -131,7 +132,9 @@ impl<P: Problem> Context<'_, '_, P> {
                 seq: Seq::of(c),
             });
         }
-        if cost < self.point.options.epsilon {
+        if cost < self.point.options.epsilon
+            && self.point.problem.is_acceptable(state, self.point.target)
+        {
             walk.accepted = Some(Best {
                 cost,
                 seq: Seq::of(c),

@@ -842,3 +842,5 @@ proptest! {
         prop_assert_eq!(state, beam.sequence.iter().map(|&a| p.0.values[a]).sum::<f64>());
     }
 }
+
+mod corridor;

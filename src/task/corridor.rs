@@ -38,6 +38,122 @@ fn to_segment(p: &[f64], a: &[f64], b: &[f64]) -> f64 {
         .sqrt()
 }
 
+/// Every point's reference curve for the corridor error (see the module
+/// docs), in mm over the scene's reported position axes: what
+/// [`corridor_errors`] measures after a search, and what the search's
+/// corridor limit checks each sample against while it executes a node.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Corridor {
+    /// The world axis (0 = x) of every reported position axis, in order.
+    axes: Vec<usize>,
+    /// Per point, the curve's vertices, `axes.len()` values each.
+    curves: Vec<Vec<f64>>,
+}
+
+impl Corridor {
+    /// The curves of `points` on `reference`, or `None` where the scene
+    /// reports no position or the reference lacks its columns.
+    #[must_use]
+    pub fn new(scene: &Scene, reference: &TimeSeries, points: &ScenePoints) -> Option<Self> {
+        // (world axis, reference column) of every reported position axis.
+        let mut axes = Vec::new();
+        for f in &scene.features {
+            if let AnyFeature::Position(p) = f {
+                for (axis, name) in p.axes.iter().zip(&f.columns()) {
+                    if let Some(c) = reference.position(name) {
+                        axes.push((*axis, c));
+                    }
+                }
+            }
+        }
+        if axes.is_empty() {
+            return None;
+        }
+        let times = reference.times();
+        let value = |t: f64, out: &mut Vec<f64>| {
+            let j = times
+                .partition_point(|x| *x <= t)
+                .clamp(1, times.len().max(2) - 1);
+            let (a, b) = (j - 1, j.min(times.len() - 1));
+            let f = if a == b {
+                0.0
+            } else {
+                ((t - times[a]) / (times[b] - times[a])).clamp(0.0, 1.0)
+            };
+            out.extend(axes.iter().map(|&(_, c)| {
+                let (va, vb) = (reference.row(a)[c], reference.row(b)[c]);
+                va + (vb - va) * f
+            }));
+        };
+        let mut from = times[0];
+        let curves = points
+            .times
+            .iter()
+            .map(|&to| {
+                let mut curve = Vec::new();
+                value(from, &mut curve);
+                for (i, _) in times
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, t)| **t > from && **t < to)
+                {
+                    curve.extend(axes.iter().map(|&(_, c)| reference.row(i)[c]));
+                }
+                value(to, &mut curve);
+                from = to;
+                curve
+            })
+            .collect();
+        Some(Self {
+            axes: axes.iter().map(|&(a, _)| a).collect(),
+            curves,
+        })
+    }
+
+    /// The tool point `point` (metres) on the reported axes, in mm.
+    fn project(&self, point: [f64; 3]) -> [f64; 3] {
+        let mut p = [0.0; 3];
+        for (v, &a) in p.iter_mut().zip(&self.axes) {
+            *v = point[a] * 1000.0;
+        }
+        p
+    }
+
+    /// The distance, mm, from the tool point `point` (metres) to point
+    /// `k`'s curve (0-based).
+    #[must_use]
+    pub fn distance(&self, k: usize, point: [f64; 3]) -> f64 {
+        let d = self.axes.len();
+        let p = self.project(point);
+        let curve = &self.curves[k];
+        if curve.len() == d {
+            return to_segment(&p[..d], curve, curve);
+        }
+        curve
+            .chunks_exact(d)
+            .zip(curve.chunks_exact(d).skip(1))
+            .map(|(a, b)| to_segment(&p[..d], a, b))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Whether the tool point `point` (metres) is within `limit` mm of
+    /// point `k`'s curve: [`distance`](Self::distance) ≤ `limit`, stopping
+    /// at the first segment close enough.
+    #[must_use]
+    pub fn admits(&self, k: usize, point: [f64; 3], limit: f64) -> bool {
+        let d = self.axes.len();
+        let p = self.project(point);
+        let curve = &self.curves[k];
+        if curve.len() == d {
+            return to_segment(&p[..d], curve, curve) <= limit;
+        }
+        curve
+            .chunks_exact(d)
+            .zip(curve.chunks_exact(d).skip(1))
+            .any(|(a, b)| to_segment(&p[..d], a, b) <= limit)
+    }
+}
+
 /// Per point, the corridor error in mm (see the module docs), or `None`
 /// for every point where the scene reports no position or the reference
 /// lacks its columns. `run` is the search's execution (`None` for an empty
@@ -51,79 +167,30 @@ pub fn corridor_errors(
     outcome: &Outcome,
     steps: usize,
 ) -> Vec<Option<f64>> {
-    // (world axis, reference column) of every reported position axis.
-    let mut axes = Vec::new();
-    for f in &scene.features {
-        if let AnyFeature::Position(p) = f {
-            for (axis, name) in p.axes.iter().zip(&f.columns()) {
-                if let Some(c) = reference.position(name) {
-                    axes.push((*axis, c));
-                }
-            }
-        }
-    }
-    let none = vec![None; outcome.steps.len()];
-    if axes.is_empty() {
-        return none;
-    }
-    let times = reference.times();
-    let value = |t: f64| -> Vec<f64> {
-        let j = times
-            .partition_point(|x| *x <= t)
-            .clamp(1, times.len().max(2) - 1);
-        let (a, b) = (j - 1, j.min(times.len() - 1));
-        let f = if a == b {
-            0.0
-        } else {
-            ((t - times[a]) / (times[b] - times[a])).clamp(0.0, 1.0)
-        };
-        axes.iter()
-            .map(|&(_, c)| {
-                let (va, vb) = (reference.row(a)[c], reference.row(b)[c]);
-                va + (vb - va) * f
-            })
-            .collect()
+    let Some(corridor) = Corridor::new(scene, reference, points) else {
+        return vec![None; outcome.steps.len()];
     };
     let initial = scene.initial_state().point;
     let mut done = 0;
-    let mut from = times[0];
     outcome
         .steps
         .iter()
-        .zip(&points.times)
-        .map(|(step, &to)| {
+        .enumerate()
+        .map(|(k, step)| {
             let first = done * steps;
             done += step.actions.len();
             let last = done * steps;
-            let mut curve = vec![value(from)];
-            curve.extend(
-                times
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, t)| **t > from && **t < to)
-                    .map(|(i, _)| axes.iter().map(|&(_, c)| reference.row(i)[c]).collect()),
-            );
-            curve.push(value(to));
-            from = to;
-            let samples: Vec<[f64; 3]> = match run {
-                Some(r) if last > first => r.path[first + 1..=last].to_vec(),
-                Some(r) => vec![r.path[first]],
-                None => vec![initial],
+            let samples: &[[f64; 3]] = match run {
+                Some(r) if last > first => &r.path[first + 1..=last],
+                Some(r) => std::slice::from_ref(&r.path[first]),
+                None => std::slice::from_ref(&initial),
             };
-            let worst = samples
-                .iter()
-                .map(|p| {
-                    let p: Vec<f64> = axes.iter().map(|&(a, _)| p[a] * 1000.0).collect();
-                    if curve.len() == 1 {
-                        return to_segment(&p, &curve[0], &curve[0]);
-                    }
-                    curve
-                        .windows(2)
-                        .map(|w| to_segment(&p, &w[0], &w[1]))
-                        .fold(f64::INFINITY, f64::min)
-                })
-                .fold(0.0, f64::max);
-            Some(worst)
+            Some(
+                samples
+                    .iter()
+                    .map(|p| corridor.distance(k, *p))
+                    .fold(0.0, f64::max),
+            )
         })
         .collect()
 }

@@ -19,6 +19,7 @@
 //! points = 16                # optional: one per second of the reference
 //! snap = true                # round quantized targets to reachable values
 //! depth = 3
+//! # corridor_mm = 40.0     # optional: refuse paths farther than this from the reference
 //!
 //! [primitives]
 //! tau_s = 0.5
@@ -73,8 +74,8 @@ mod run;
 mod solution;
 mod timed;
 
-pub use corridor::corridor_errors;
-pub use problem::{MAX_POINTS, ScenePoints, SceneProblem, points_from_reference, replay};
+pub use corridor::{Corridor, corridor_errors};
+pub use problem::{MAX_POINTS, Node, ScenePoints, SceneProblem, points_from_reference, replay};
 pub use solution::{PointResult, Solution, Stats, TimingSummary};
 pub use timed::{
     PointPath, PointTiming, REMEASURE_TOLERANCE, TimedSolution, limit_specs, time_path,
@@ -129,6 +130,23 @@ pub struct SearchSettings {
     pub snap: bool,
     /// Maximum primitives per point, d.
     pub depth: usize,
+    /// Beyond the paper: the corridor, mm. A sequence whose hand goes
+    /// farther than this from the reference between the previous point and
+    /// its own is not accepted, only kept as a fallback
+    /// ([`SceneProblem::with_corridor`]); `None` (the default) for none.
+    #[serde(default)]
+    pub corridor_mm: Option<f64>,
+}
+
+impl SearchSettings {
+    /// What is wrong with the corridor, if anything.
+    fn corridor_problem(&self) -> Option<String> {
+        self.corridor_mm
+            .filter(|c| !(c.is_finite() && *c > 0.0))
+            .map(|c| {
+                format!("must be a positive number of mm, got {c}; leave it out for no corridor")
+            })
+    }
 }
 
 /// The default primitive library.
@@ -334,6 +352,9 @@ impl Task {
         }
         if s.points == Some(0) {
             return Err(bad("[search] points", "must be at least 1".into()));
+        }
+        if let Some(message) = s.corridor_problem() {
+            return Err(bad("[search] corridor_mm", message));
         }
         if let Some(k) = s.points.filter(|k| *k > MAX_POINTS) {
             return Err(bad(

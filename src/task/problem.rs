@@ -4,8 +4,21 @@
 //! primitives can move the tool point and what paint can still change:
 //! the derivation is in the `bound` module's docs (in the source,
 //! `src/task/bound.rs`).
+//!
+//! ## Corridor
+//! With a corridor limit ([`SceneProblem::with_corridor`]), a node whose
+//! hand left the corridor of its point (a sample of the point's
+//! primitives farther than the limit from the reference curve between
+//! t_{k−1} and t_k, the `corridor` module's error) is not acceptable: it
+//! is not accepted under ε but stays a fallback candidate. The check runs
+//! while the node's primitive executes, on the tool point of each sample,
+//! against the current point's curve only, and stops once a sample is
+//! out: the node's state carries the point and whether its path left.
+//! Refusing acceptance leaves the costs, and so the lower bounds, as they
+//! are: the exact pruning stays exact. Without a limit nothing is checked.
 
 use super::bound::Bounds;
+use super::corridor::Corridor;
 use crate::error::{Error, Field, Result};
 use crate::execute::{Execution, Motions, Scratch, execute, step};
 use crate::robot::kinematics;
@@ -120,6 +133,29 @@ pub struct SceneProblem<'a> {
     motions: &'a Motions,
     points: &'a ScenePoints,
     bounds: Bounds,
+    /// The corridor's curves and its limit, mm, when one is asked for.
+    corridor: Option<(Corridor, f64)>,
+}
+
+/// A node of the scene's search: the scene's state, and what the corridor
+/// check tracks over the current point's primitives.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Node {
+    /// The scene's state.
+    pub scene: State,
+    /// The point (0-based) whose primitives are executing.
+    target: usize,
+    /// Whether a sample of them left the corridor.
+    outside: bool,
+}
+
+impl Node {
+    /// Whether a sample of the current point's primitives left the
+    /// corridor (always false without a corridor limit).
+    #[must_use]
+    pub fn left_corridor(&self) -> bool {
+        self.outside
+    }
 }
 
 impl<'a> SceneProblem<'a> {
@@ -132,7 +168,38 @@ impl<'a> SceneProblem<'a> {
             motions,
             points,
             bounds: Bounds::new(scene, motions),
+            corridor: None,
         }
+    }
+
+    /// The same problem where a node whose hand leaves its point's
+    /// corridor, farther than `limit_mm` from `reference` between the
+    /// previous point and this one, is not acceptable (see the module
+    /// docs). `reference` is the one `points` were cut from.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a limit that is not a positive
+    /// number, or a scene without a position feature in `reference` (there
+    /// is no corridor to measure).
+    pub fn with_corridor(mut self, reference: &TimeSeries, limit_mm: f64) -> Result<Self> {
+        if !(limit_mm.is_finite() && limit_mm > 0.0) {
+            return Err(Error::InvalidParameter {
+                field: Field::Corridor,
+                message: format!("must be a positive number of mm, got {limit_mm}"),
+            });
+        }
+        let corridor = Corridor::new(self.scene, reference, self.points).ok_or_else(|| {
+            Error::InvalidParameter {
+                field: Field::Corridor,
+                message: format!(
+                    "the scene `{}` has no position feature in the reference `{}`, so there is no corridor to keep to; leave the corridor out",
+                    self.scene.name,
+                    reference.source()
+                ),
+            }
+        })?;
+        self.corridor = Some((corridor, limit_mm));
+        Ok(self)
     }
 }
 
@@ -198,11 +265,15 @@ impl SceneProblem<'_> {
 }
 
 impl Problem for SceneProblem<'_> {
-    type State = State;
+    type State = Node;
     type Scratch = (Scratch, Vec<f64>, Ends);
 
-    fn initial(&self) -> State {
-        self.scene.initial_state()
+    fn initial(&self) -> Node {
+        Node {
+            scene: self.scene.initial_state(),
+            target: 0,
+            outside: false,
+        }
     }
 
     fn actions(&self) -> usize {
@@ -218,21 +289,41 @@ impl Problem for SceneProblem<'_> {
     }
 
     #[inline]
-    fn apply(&self, state: &State, action: usize, scratch: &mut Self::Scratch) -> Option<State> {
-        step(
+    fn apply(&self, state: &Node, action: usize, scratch: &mut Self::Scratch) -> Option<Node> {
+        let Some((corridor, limit)) = &self.corridor else {
+            let scene = step(
+                self.scene,
+                self.motions,
+                &state.scene,
+                action,
+                &mut scratch.0,
+                |_, _, _| {},
+            )
+            .ok()?;
+            return Some(Node { scene, ..*state });
+        };
+        let mut outside = state.outside;
+        let scene = step(
             self.scene,
             self.motions,
-            state,
+            &state.scene,
             action,
             &mut scratch.0,
-            |_, _, _| {},
+            |_, point, _| {
+                outside = outside || !corridor.admits(state.target, point, *limit);
+            },
         )
-        .ok()
+        .ok()?;
+        Some(Node {
+            scene,
+            outside,
+            ..*state
+        })
     }
 
     #[inline]
-    fn cost(&self, state: &State, target: usize, scratch: &mut Self::Scratch) -> f64 {
-        self.scene.measure(state, &mut scratch.1);
+    fn cost(&self, state: &Node, target: usize, scratch: &mut Self::Scratch) -> f64 {
+        self.scene.measure(&state.scene, &mut scratch.1);
         scratch
             .1
             .iter()
@@ -240,6 +331,24 @@ impl Problem for SceneProblem<'_> {
             .map(|(a, b)| (a - b) * (a - b))
             .sum::<f64>()
             .sqrt()
+    }
+
+    /// The point's own corridor: nothing of the path before it counts.
+    fn begin(&self, state: &Node, target: usize) -> Node {
+        Node {
+            scene: state.scene,
+            target,
+            outside: false,
+        }
+    }
+
+    /// Refuses a node whose hand left the corridor (see the module docs).
+    fn is_acceptable(&self, state: &Node, target: usize) -> bool {
+        debug_assert!(
+            self.corridor.is_none() || state.target == target,
+            "the node was begun for another point"
+        );
+        !state.outside
     }
 
     fn targets(&self) -> usize {
@@ -255,14 +364,14 @@ impl Problem for SceneProblem<'_> {
     /// can still change (see the module docs).
     fn lower_bound(
         &self,
-        state: &State,
+        state: &Node,
         target: usize,
         remaining: usize,
         scratch: &mut Self::Scratch,
     ) -> f64 {
-        self.scene.measure(state, &mut scratch.1);
+        self.scene.measure(&state.scene, &mut scratch.1);
         self.bounds.lower_bound(
-            state,
+            &state.scene,
             &scratch.1,
             &self.points.values[target],
             None,
@@ -276,7 +385,7 @@ impl Problem for SceneProblem<'_> {
     /// cost, less a margin for rounding.
     fn action_lower_bound(
         &self,
-        state: &State,
+        state: &Node,
         action: usize,
         target: usize,
         remaining: usize,
@@ -285,14 +394,14 @@ impl Problem for SceneProblem<'_> {
         let width = self.motions.joints.len();
         let deltas = self.motions.deltas(action);
         let last = &deltas[deltas.len() - width..];
-        let mut q = state.q;
+        let mut q = state.scene.q;
         for (d, &j) in last.iter().zip(&self.motions.joints) {
             q[j] += d;
         }
         let end = self.bounds.tool_point(&q);
-        self.scene.measure(state, &mut scratch.1);
+        self.scene.measure(&state.scene, &mut scratch.1);
         self.bounds.lower_bound(
-            state,
+            &state.scene,
             &scratch.1,
             &self.points.values[target],
             Some((action, end)),
@@ -305,19 +414,19 @@ impl Problem for SceneProblem<'_> {
     /// kinematics call instead of one scalar evaluation each.
     fn action_lower_bounds(
         &self,
-        state: &State,
+        state: &Node,
         target: usize,
         remaining: usize,
         out: &mut [f64],
         scratch: &mut Self::Scratch,
     ) {
         let (_, measured, ends) = scratch;
-        self.end_points(state, ends);
-        self.scene.measure(state, measured);
+        self.end_points(&state.scene, ends);
+        self.scene.measure(&state.scene, measured);
         for (a, bound) in out.iter_mut().enumerate() {
             let end = [ends.x[a], ends.y[a], ends.z[a]];
             *bound = self.bounds.lower_bound(
-                state,
+                &state.scene,
                 measured,
                 &self.points.values[target],
                 Some((a, end)),

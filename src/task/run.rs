@@ -13,11 +13,12 @@ use crate::search::{self, Observer, Outcome};
 impl Instance {
     /// Binds `library` (called `library_name` in messages) to the
     /// instance's scene and runs the registered engine `engine` over its
-    /// points with `options`; returns the bound motions (for replaying the
+    /// points with `options` (and the task's corridor, if it has one); returns the bound motions (for replaying the
     /// outcome) and the outcome.
     ///
     /// # Errors
-    /// As [`Motions::bind`] and [`search::search_named`].
+    /// As [`Motions::bind`], [`SceneProblem::with_corridor`] and
+    /// [`search::search_named`].
     pub fn search(
         &self,
         library: &Library,
@@ -28,7 +29,10 @@ impl Instance {
         stop: &AtomicBool,
     ) -> Result<(Motions, Outcome)> {
         let motions = Motions::bind(&self.scene, library, library_name)?;
-        let problem = SceneProblem::new(&self.scene, &motions, &self.points);
+        let mut problem = SceneProblem::new(&self.scene, &motions, &self.points);
+        if let Some(limit) = self.task.search.corridor_mm {
+            problem = problem.with_corridor(&self.reference, limit)?;
+        }
         let outcome = search::search_named(engine, &problem, options, observer, stop)?;
         Ok((motions, outcome))
     }
