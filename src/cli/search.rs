@@ -341,7 +341,7 @@ pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
         threads,
         nodes_per_second: work.nodes as f64 / seconds.max(1e-9),
     };
-    let parameters = serde_json::json!({
+    let mut parameters = serde_json::json!({
         "task": args.task,
         "scene": settings.scene,
         "library": args.library.display().to_string(),
@@ -357,11 +357,14 @@ pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
         "prune": options.prune,
         "candidates": options.candidates,
         "width": options.width,
-        "corridor_mm": settings.corridor,
         // Only a time limit that cut a point short makes the result depend
         // on timing (the machine, its load, the thread count).
         "deterministic": cut_short == 0,
     });
+    // Only where one was asked for: the paper's runs have no corridor.
+    if let Some(limit) = settings.corridor {
+        parameters["corridor_mm"] = limit.into();
+    }
     let duration = run
         .as_ref()
         .map_or(0.0, |r| r.joints.times()[r.joints.len() - 1]);

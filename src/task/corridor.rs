@@ -197,12 +197,149 @@ pub fn corridor_errors(
 
 #[cfg(test)]
 mod tests {
+    use std::sync::OnceLock;
+    use std::sync::atomic::AtomicBool;
+
     use super::to_segment;
+    use crate::execute::Motions;
+    use crate::guide::simulate;
+    use crate::primitives::{library, segment, xi_for_count};
+    use crate::search::{self, ENGINES, Options, Outcome, Silent};
+    use crate::task::{Instance, SceneProblem, Task, corridor_errors, replay};
 
     #[test]
     fn distance_to_a_segment() {
         assert!((to_segment(&[0.0, 1.0], &[-1.0, 0.0], &[1.0, 0.0]) - 1.0).abs() < 1e-15);
         assert!((to_segment(&[3.0, 4.0], &[0.0, 0.0], &[0.0, 0.0]) - 5.0).abs() < 1e-15);
         assert!((to_segment(&[2.0, 0.0], &[-1.0, 0.0], &[1.0, 0.0]) - 1.0).abs() < 1e-15);
+    }
+
+    /// teo-clean with a library of 15 guided primitives.
+    fn clean() -> &'static (Instance, Motions) {
+        static CELL: OnceLock<(Instance, Motions)> = OnceLock::new();
+        CELL.get_or_init(|| {
+            let t = Task::load("teo-clean").unwrap().instance().unwrap();
+            let guided = simulate(&t.scene.chain, &t.task.guide_options(&t.scene)).unwrap();
+            let segments = segment(&guided, t.task.primitives.tau_s).unwrap();
+            let xi = xi_for_count(&segments, 15).unwrap().xi;
+            let lib = library(&segments, xi, "guided").unwrap();
+            let motions = Motions::bind(&t.scene, &lib, "library").unwrap();
+            (t, motions)
+        })
+    }
+
+    /// `engine` on teo-clean (depth 3, the task's ε) with `corridor` mm.
+    fn run(engine: &str, corridor: Option<f64>, prune: bool) -> Outcome {
+        let (t, m) = clean();
+        let mut problem = SceneProblem::new(&t.scene, m, &t.points);
+        if let Some(limit) = corridor {
+            problem = problem.with_corridor(&t.reference, limit).unwrap();
+        }
+        let options = Options {
+            epsilon: t.task.search.epsilon,
+            depth: 3,
+            prune,
+            ..Options::default()
+        };
+        search::search_named(engine, &problem, &options, &Silent, &AtomicBool::new(false)).unwrap()
+    }
+
+    /// Each point's corridor error, measured on the replayed sequence.
+    fn errors(outcome: &Outcome) -> Vec<f64> {
+        let (t, m) = clean();
+        let (run, _) = replay(&t.scene, m, outcome).unwrap();
+        corridor_errors(
+            &t.scene,
+            &t.reference,
+            &t.points,
+            run.as_ref(),
+            outcome,
+            m.steps,
+        )
+        .into_iter()
+        .map(Option::unwrap)
+        .collect()
+    }
+
+    #[test]
+    fn a_corridor_refuses_the_points_met_off_the_reference_regression() {
+        // One instance (teo-clean, 15 primitives, d = 3): a regression test.
+        let free = run("incremental", None, true);
+        let free_errors = errors(&free);
+        // A limit below the worst error of a met point.
+        let mut met: Vec<f64> = free
+            .steps
+            .iter()
+            .zip(&free_errors)
+            .filter(|(s, _)| s.met)
+            .map(|(_, e)| *e)
+            .collect();
+        met.sort_by(f64::total_cmp);
+        assert!(met.len() >= 2, "{:?}", free.steps);
+        let limit = met[met.len() / 2];
+        assert!(limit < met[met.len() - 1], "{met:?}");
+        for engine in ENGINES {
+            let kept = run(engine.name, Some(limit), true);
+            let kept_errors = errors(&kept);
+            // Every point met keeps to the corridor; the free search's
+            // first point met outside it is not met by the same sequence.
+            for (s, e) in kept.steps.iter().zip(&kept_errors) {
+                assert!(!s.met || *e <= limit, "{}: {e} > {limit}", engine.name);
+            }
+            assert!(!kept.same_choices(&free), "{}", engine.name);
+            // Exact pruning stays exact with a corridor.
+            let plain = run(engine.name, Some(limit), false);
+            assert!(kept.same_choices(&plain), "{}", engine.name);
+        }
+        let first_outside = free
+            .steps
+            .iter()
+            .zip(&free_errors)
+            .position(|(s, e)| s.met && *e > limit)
+            .unwrap();
+        let kept = run("incremental", Some(limit), true);
+        assert!(
+            kept.steps[..first_outside] == free.steps[..first_outside],
+            "{first_outside} {limit} {free_errors:?}\n{:?}\n{:?}",
+            kept.steps,
+            free.steps
+        );
+        // There the free search's sequence is refused: another one is met,
+        // or it is kept as the fallback, unmet.
+        let (k, f) = (&kept.steps[first_outside], &free.steps[first_outside]);
+        assert!(f.met && (k.actions != f.actions || !k.met), "{k:?}");
+        // The naive engine, the reference, agrees node for node with the
+        // unpruned incremental one.
+        assert_eq!(
+            run("naive", Some(limit), false),
+            run("incremental", Some(limit), false)
+        );
+    }
+
+    #[test]
+    fn a_corridor_wider_than_any_path_changes_nothing() {
+        // The worst sample over every node is far under a kilometre.
+        for engine in ENGINES {
+            let free = run(engine.name, None, true);
+            let wide = run(engine.name, Some(1e6), true);
+            assert_eq!(free, wide, "{}", engine.name);
+            assert_eq!(free.work.nodes, wide.work.nodes, "{}", engine.name);
+        }
+    }
+
+    #[test]
+    fn a_corridor_needs_a_position_feature_and_a_positive_limit() {
+        let (t, m) = clean();
+        let problem = || SceneProblem::new(&t.scene, m, &t.points);
+        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            let e = problem().with_corridor(&t.reference, bad).unwrap_err();
+            assert!(e.to_string().contains("positive"), "{e}");
+        }
+        // The same robot: the clean library binds to the paint scene.
+        let paint = Task::load("teo-paint").unwrap().instance().unwrap();
+        let e = SceneProblem::new(&paint.scene, m, &paint.points)
+            .with_corridor(&paint.reference, 40.0)
+            .unwrap_err();
+        assert!(e.to_string().contains("no position feature"), "{e}");
     }
 }

@@ -120,6 +120,30 @@ fn bad_tasks_name_the_file_and_the_field() {
     assert!(e.contains("[primitives]"), "{e}");
     let e = Task::load("no/such/task.toml").unwrap_err().to_string();
     assert!(e.contains("no/such/task.toml"), "{e}");
+    for bad_corridor in ["0.0", "-5.0", "nan", "inf"] {
+        let e = bad(&PAINT.replace(
+            "snap = true",
+            &format!("snap = true\ncorridor_mm = {bad_corridor}"),
+        ));
+        assert!(
+            e.contains("[search] corridor_mm") && e.contains("positive"),
+            "{e}"
+        );
+    }
+}
+
+#[test]
+fn a_task_may_ask_for_a_corridor() {
+    assert!(
+        EMBEDDED
+            .iter()
+            .all(|(name, _)| Task::load(name).unwrap().search.corridor_mm.is_none())
+    );
+    let text = EMBEDDED[0]
+        .1
+        .replace("depth = 4", "depth = 4\ncorridor_mm = 40.0");
+    let task = Task::parse(&text, "t.toml", None).unwrap();
+    assert_eq!(task.search.corridor_mm, Some(40.0));
 }
 
 #[test]

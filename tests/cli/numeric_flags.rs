@@ -135,6 +135,7 @@ fn cases() -> Vec<Case> {
         case(RETIME, "--velocity"),
         case(SEARCH, "--candidates"),
         case(SEARCH, "--width"),
+        case(SEARCH, "--corridor"),
         case(EXPORT, "--rate"),
         case(EXPORT, "--acceleration"),
         case(EXPORT, "--velocity"),

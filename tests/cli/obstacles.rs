@@ -122,3 +122,93 @@ fn clean_search_reports_each_points_corridor_error_and_paint_none() {
     let text = std::fs::read_to_string(dir.path().join("paint.json")).unwrap();
     assert!(!text.contains("corridor_mm"));
 }
+
+#[test]
+fn corridor_flag_refuses_points_met_off_the_reference_and_is_recorded() {
+    let dir = pipeline_dir();
+    let run = |args: &[&str]| cgda(args, dir.path());
+    for args in [
+        &["demos", "clean", "-o", "clean"][..],
+        &[
+            "generalize",
+            "clean/clean_0.csv",
+            "clean/clean_1.csv",
+            "clean/clean_2.csv",
+            "-o",
+            "clean.csv",
+        ],
+    ] {
+        let o = run(args);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+    }
+    let search = |corridor: Option<&str>, out: &str| {
+        let mut args = vec![
+            "search",
+            "--task",
+            "teo-clean",
+            "--library",
+            "lib.json",
+            "--reference",
+            "clean.csv",
+            "--depth",
+            "2",
+            "-o",
+            out,
+            "--quiet",
+        ];
+        if let Some(c) = corridor {
+            args.extend(["--corridor", c]);
+        }
+        let o = run(&args);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        let text = std::fs::read_to_string(dir.path().join(out)).unwrap();
+        serde_json::from_str::<serde_json::Value>(&text).unwrap()
+    };
+    let free = search(None, "free.json");
+    assert!(free["parameters"]["corridor_mm"].is_null());
+    let worst_met = free["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|p| p["met"].as_bool().unwrap())
+        .map(|p| p["corridor_mm"].as_f64().unwrap())
+        .fold(0.0, f64::max);
+    assert!(worst_met > 1.0, "{free}");
+    // A corridor a little under the free search's worst met point.
+    let limit = (worst_met * 0.9).to_string();
+    let kept = search(Some(&limit), "kept.json");
+    assert_eq!(
+        kept["parameters"]["corridor_mm"].as_f64(),
+        Some(worst_met * 0.9)
+    );
+    for p in kept["points"].as_array().unwrap() {
+        if p["met"].as_bool().unwrap() {
+            assert!(p["corridor_mm"].as_f64().unwrap() <= worst_met * 0.9, "{p}");
+        }
+    }
+    assert_ne!(free["points"], kept["points"]);
+    // No position feature (paint), or a limit that is not positive: bad
+    // input, naming the flag.
+    for (task, reference, value, needle) in [
+        ("teo-paint", "paint.csv", "40", "no position feature"),
+        ("teo-clean", "clean.csv", "0", "positive"),
+    ] {
+        let o = run(&[
+            "search",
+            "--task",
+            task,
+            "--library",
+            "lib.json",
+            "--reference",
+            reference,
+            "--depth",
+            "1",
+            "--corridor",
+            value,
+            "-o",
+            "bad.json",
+            "--quiet",
+        ]);
+        super::assert_bad_input(&o, &["--corridor", needle], &dir.path().join("bad.json"));
+    }
+}

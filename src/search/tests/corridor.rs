@@ -45,7 +45,13 @@ impl Problem for Banded {
     fn is_acceptable(&self, state: &(f64, bool), _target: usize) -> bool {
         !state.1
     }
-    fn lower_bound(&self, state: &(f64, bool), target: usize, remaining: usize, (): &mut ()) -> f64 {
+    fn lower_bound(
+        &self,
+        state: &(f64, bool),
+        target: usize,
+        remaining: usize,
+        (): &mut (),
+    ) -> f64 {
         self.inner.lower_bound(&state.0, target, remaining, &mut ())
     }
     fn action_lower_bound(
