@@ -95,6 +95,9 @@ pub(crate) struct RunResult {
     pub execution: Option<Execution>,
     /// Its path timed on the reference's clock within the joint limits.
     pub timed: TimedSolution,
+    /// Per point: met, its cost, and its corridor error in mm (position
+    /// features only; see `task::corridor_errors`).
+    pub per_point: Vec<(bool, Option<f64>, Option<f64>)>,
 }
 
 /// Everything the demo computed, for the report.
@@ -151,6 +154,20 @@ fn search_run(index: usize, data: &Instance, library: &Library, depth: usize) ->
         .collect();
     let specs = task::limit_specs(Some(&data.task), &data.scene);
     let timed = task::time_path(&data.scene, library, &points, &specs, None)?;
+    let corridor = task::corridor_errors(
+        &data.scene,
+        &data.reference,
+        &data.points,
+        execution.as_ref(),
+        &outcome,
+        motions.steps,
+    );
+    let per_point = outcome
+        .steps
+        .iter()
+        .zip(corridor)
+        .map(|(s, c)| (s.met, s.cost, c))
+        .collect();
     // Over the points where something was feasible, as `Solution` does: an
     // obstacle can leave a point with none.
     let costs: Vec<f64> = outcome.steps.iter().filter_map(|s| s.cost).collect();
@@ -168,6 +185,7 @@ fn search_run(index: usize, data: &Instance, library: &Library, depth: usize) ->
         seconds,
         execution,
         timed,
+        per_point,
     })
 }
 

@@ -2,6 +2,7 @@
 //! its report. It uses the library's public API only, and is not part of
 //! it.
 
+mod corridor;
 pub(crate) mod demo;
 mod figures;
 mod replays;

@@ -15,7 +15,7 @@ use super::demo::{Demo, RunResult};
 use super::figures as choose;
 
 /// Columns of `results.csv`.
-pub(crate) const COLUMNS: [&str; 17] = [
+pub(crate) const COLUMNS: [&str; 18] = [
     "task",
     "tau_s",
     "xi_rad",
@@ -33,6 +33,7 @@ pub(crate) const COLUMNS: [&str; 17] = [
     "peak_velocity_ratio",
     "peak_acceleration_ratio",
     "remeasure_differences",
+    "worst_corridor_mm",
 ];
 
 /// The unit of a scene's costs: the one its feature columns share (`mm`,
@@ -57,7 +58,7 @@ pub(crate) fn results_csv(demo: &Demo) -> String {
         let t = r.timed.summary(&demo.tasks[r.task].scene);
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             demo.tasks[r.task].task.label,
             r.tau,
             r.xi,
@@ -74,7 +75,8 @@ pub(crate) fn results_csv(demo: &Demo) -> String {
             t.late_points,
             t.peak_velocity_ratio,
             t.peak_acceleration_ratio,
-            t.remeasure_differences
+            t.remeasure_differences,
+            super::corridor::worst(r).map_or_else(String::new, |c| c.to_string())
         );
     }
     out
@@ -498,6 +500,9 @@ pub(crate) fn write(demo: &Demo, dir: &Path) -> Result<Vec<PathBuf>> {
             );
         }
     }
+    let (corridor_md, corridor_html) = super::corridor::section(demo);
+    md.push_str(&corridor_md);
+    html.push_str(&corridor_html);
     let replays = super::replays::pages(demo);
     let (replay_md, replay_html) = super::replays::section(&replays);
     md.push_str(&replay_md);

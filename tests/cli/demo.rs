@@ -44,7 +44,8 @@ fn quick_demo_writes_the_report_and_meets_both_tasks() {
     assert_eq!(
         lines.next().unwrap(),
         "task,tau_s,xi_rad,primitives,depth,points_met,points,max_cost,mean_cost,cost_unit,nodes,seconds,\
-         timed_s,late_points,peak_velocity_ratio,peak_acceleration_ratio,remeasure_differences"
+         timed_s,late_points,peak_velocity_ratio,peak_acceleration_ratio,remeasure_differences,\
+         worst_corridor_mm"
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     let all_met = |task: &str| rows.iter().any(|r| r[0] == task && r[5] == r[6]);
@@ -55,6 +56,17 @@ fn quick_demo_writes_the_report_and_meets_both_tasks() {
         rows.iter().any(|r| r[0] == "paint" && r[5] == "15"),
         "a paint run meets 15 points:\n{csv}"
     );
+    // The worst corridor error: a distance for clean (position features),
+    // none for paint; the best clean run's per point in the report.
+    for r in &rows {
+        match r[0] {
+            "clean" => assert!(r[17].parse::<f64>().unwrap() >= 0.0, "{r:?}"),
+            _ => assert!(r[17].is_empty(), "{r:?}"),
+        }
+    }
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(md.contains("## Between points") && md.contains("corridor (mm)"));
+    assert!(html.contains("<h2>Between points</h2>"));
     // Every run's timed trajectory keeps to the limits, measured by finite
     // differences of its rows.
     for r in &rows {
