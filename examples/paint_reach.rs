@@ -140,8 +140,9 @@ fn library(seed: u64, levels: usize, bin: f64) -> cgda::Result<()> {
             .map(|x| (x.to_degrees() / bin).round() as i64)
             .collect()
     };
-    let start = unpainted(problem.initial());
-    let mut seen: HashSet<Vec<i64>> = HashSet::from([bin_of(&start.q)]);
+    let mut start = problem.initial();
+    start.scene = unpainted(start.scene);
+    let mut seen: HashSet<Vec<i64>> = HashSet::from([bin_of(&start.scene.q)]);
     let mut frontier = vec![start];
     let mut first: Vec<Option<usize>> = vec![None; cells];
     println!(
@@ -152,14 +153,15 @@ fn library(seed: u64, levels: usize, bin: f64) -> cgda::Result<()> {
         let mut next = Vec::new();
         for state in &frontier {
             for a in 0..problem.actions() {
-                let Some(after) = problem.apply(state, a, &mut scratch) else {
+                let Some(mut after) = problem.apply(state, a, &mut scratch) else {
                     continue;
                 };
-                for cell in painted(&after, cells) {
+                for cell in painted(&after.scene, cells) {
                     first[cell].get_or_insert(level);
                 }
-                if seen.insert(bin_of(&after.q)) {
-                    next.push(unpainted(after));
+                if seen.insert(bin_of(&after.scene.q)) {
+                    after.scene = unpainted(after.scene);
+                    next.push(after);
                 }
             }
         }

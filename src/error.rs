@@ -587,6 +587,8 @@ pub enum Field {
     Units,
     /// The stillness threshold of idle trimming.
     IdleThreshold,
+    /// The search's corridor around the reference between points.
+    Corridor,
 }
 
 impl Field {
@@ -618,6 +620,7 @@ impl Field {
         Self::Velocity,
         Self::Units,
         Self::IdleThreshold,
+        Self::Corridor,
     ];
 }
 
@@ -650,6 +653,7 @@ impl std::fmt::Display for Field {
             Self::Velocity => "speed limit",
             Self::Units => "units",
             Self::IdleThreshold => "idle threshold",
+            Self::Corridor => "corridor",
         })
     }
 }

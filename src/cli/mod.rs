@@ -74,6 +74,7 @@ pub(crate) fn flag(field: Field) -> &'static str {
         Field::Velocity => "--velocity",
         Field::Units => "--units",
         Field::IdleThreshold => "--trim-idle",
+        Field::Corridor => "--corridor",
         // `Field` is non-exhaustive; a new field needs its flag above (the
         // test below fails until then).
         _ => "an option",

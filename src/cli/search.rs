@@ -117,6 +117,13 @@ pub(crate) struct SearchArgs {
     #[arg(long, default_value_t = search::Options::default().width,
           value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1000))]
     width: usize,
+    /// Refuse to accept a sequence whose hand goes farther than MM
+    /// millimetres from the reference curve between the previous point and
+    /// its own (the corridor error, position features only); such a
+    /// sequence stays a fallback when nothing else meets the point
+    /// [default: the task's, or none].
+    #[arg(long, value_name = "MM")]
+    corridor: Option<f64>,
     /// Exit with status 1 unless every point is met.
     #[arg(long)]
     require_all: bool,
@@ -229,6 +236,7 @@ struct Settings {
     depth: usize,
     points: Option<usize>,
     snap: bool,
+    corridor: Option<f64>,
 }
 
 impl Settings {
@@ -254,6 +262,7 @@ impl Settings {
                 .ok_or_else(|| from_task("depth"))?,
             points: args.points.or(search.and_then(|s| s.points)),
             snap: !args.no_snap && (args.snap || search.is_some_and(|s| s.snap)),
+            corridor: args.corridor.or(search.and_then(|s| s.corridor_mm)),
         })
     }
 }
@@ -315,7 +324,10 @@ pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
         .num_threads(threads)
         .build()
         .context("starting the worker threads")?;
-    let problem = SceneProblem::new(&scene, &motions, &points);
+    let mut problem = SceneProblem::new(&scene, &motions, &points);
+    if let Some(limit) = settings.corridor {
+        problem = problem.with_corridor(&reference, limit)?;
+    }
     let progress = Progress::new(points.times.len(), args.quiet);
     let stop = interrupt_flag();
     let started = Instant::now();
@@ -337,7 +349,7 @@ pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
         threads,
         nodes_per_second: work.nodes as f64 / seconds.max(1e-9),
     };
-    let parameters = serde_json::json!({
+    let mut parameters = serde_json::json!({
         "task": args.task,
         "scene": settings.scene,
         "library": args.library.display().to_string(),
@@ -357,6 +369,10 @@ pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
         // on timing (the machine, its load, the thread count).
         "deterministic": cut_short == 0,
     });
+    // Only where one was asked for: the paper's runs have no corridor.
+    if let Some(limit) = settings.corridor {
+        parameters["corridor_mm"] = limit.into();
+    }
     let duration = run
         .as_ref()
         .map_or(0.0, |r| r.joints.times()[r.joints.len() - 1]);
