@@ -433,6 +433,50 @@ mod tests {
         assert_ne!(other, g);
     }
 
+    /// The guided CSV of TEO's defaults (the preset, and each embedded
+    /// task's `[guide]`) at a few seeds, as FNV-1a hashes taken before
+    /// the simulator had options for other robots: TEO's files must stay
+    /// byte for byte what they were.
+    #[test]
+    fn teo_guided_files_are_unchanged() {
+        const GOLDEN: [(u64, u64); 4] = [
+            (11, 12_699_630_396_056_605_039),
+            (1, 17_082_326_181_638_240_053),
+            (2, 13_852_727_475_234_336_517),
+            (40, 809_540_769_187_438_687),
+        ];
+        let chain = robot::teo();
+        let hash = |options: &SimulateOptions| {
+            let csv = simulate(&chain, options)
+                .unwrap()
+                .to_series()
+                .unwrap()
+                .to_csv();
+            crate::sweep::fnv1a(csv.as_bytes())
+        };
+        let got: Vec<(u64, u64)> = GOLDEN
+            .iter()
+            .map(|&(seed, _)| {
+                let options = SimulateOptions {
+                    seed,
+                    ..SimulateOptions::for_preset(&TEO)
+                };
+                (seed, hash(&options))
+            })
+            .collect();
+        assert_eq!(got, GOLDEN, "TEO's guided CSV changed");
+        for task in crate::task::Task::embedded() {
+            let scene = task.load_scene().unwrap();
+            let options = task.guide_options(&scene);
+            assert_eq!(
+                hash(&options),
+                GOLDEN[0].1,
+                "{}: its [guide] gives TEO's default file",
+                task.name
+            );
+        }
+    }
+
     #[test]
     fn recorded_file_is_checked_converted_and_resampled() {
         let chain = robot::teo();
