@@ -248,6 +248,20 @@ pub enum Error {
         available: String,
     },
 
+    /// A file names a joint that the chain it is read against lacks: the
+    /// message says which chain (robot, base, tip) was used.
+    #[error("{context}: no joint `{name}` in the chain of {chain}; its joints are: {available}")]
+    NotInChain {
+        /// Where the name was found (the file).
+        context: String,
+        /// The requested joint.
+        name: String,
+        /// The chain's joints.
+        available: String,
+        /// The chain it was looked up in.
+        chain: Box<ChainName>,
+    },
+
     /// A robot preset name is not one of the embedded robots.
     #[error(
         "no embedded robot `{name}`; the presets are: {available} (for a URDF file, give its path as the model)"
@@ -633,6 +647,27 @@ impl Error {
             path: path.into(),
             source,
         }
+    }
+}
+
+/// Which chain of which robot: how [`Error::NotInChain`] names it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ChainName {
+    /// The robot's name (a preset's URDF or a URDF file's `<robot name>`).
+    pub robot: String,
+    /// The base link.
+    pub base: String,
+    /// The tip link.
+    pub tip: String,
+}
+
+impl std::fmt::Display for ChainName {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "robot `{}` from `{}` to `{}`",
+            self.robot, self.base, self.tip
+        )
     }
 }
 

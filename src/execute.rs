@@ -55,7 +55,7 @@ impl Motions {
     /// built: it has primitives, all of one length.
     ///
     /// # Errors
-    /// [`Error::UnknownJoint`] when the library moves a joint the chain
+    /// [`Error::NotInChain`] when the library moves a joint the chain
     /// lacks.
     pub fn bind(scene: &Scene, library: &Library, source_name: &str) -> Result<Self> {
         let context =
@@ -63,7 +63,7 @@ impl Motions {
         let joints = library
             .joints()
             .iter()
-            .map(|n| scene.chain.joint_index(n, &context))
+            .map(|n| scene.chain.file_joint_index(n, &context))
             .collect::<Result<Vec<_>>>()?;
         let m = library.samples();
         let deltas: Vec<f64> = library

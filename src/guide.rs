@@ -13,21 +13,34 @@
 //! The paper records ~47 s of random guided motion and does not describe it
 //! further. Our simulation pauses briefly at each via-point (rest-to-rest
 //! minimum-jerk segments, so velocity is continuous), moves every selected
-//! joint at once, and keeps each segment's peak speed below 90 % of the
-//! joint's limit (30 deg/s on TEO). Via-points are drawn from per-joint
-//! ranges: a robot preset's (for TEO, a box in front of the robot: arm
-//! forward and a little out, elbow bent 10–80°), a task's, or else the
-//! central 80 % of each joint's range.
+//! joint at once, and keeps each segment's peak speed below a fraction
+//! (90 %) of the joint's URDF speed limit and below an absolute cap
+//! ([`DEFAULT_MAX_SPEED_DEG_S`], 90 deg/s: a person guiding an arm by
+//! hand), which on TEO gives 27 deg/s (its limit is 30 deg/s).
+//!
+//! Via-points are drawn per joint from, in order: a task's or the
+//! command line's range for that joint; a robot preset's (for TEO, a box in
+//! front of the robot: arm forward and a little out, elbow bent 10–80°,
+//! started from the box's middle); else ±[`DEFAULT_RANGE_DEG`] (30°) about
+//! a centre, the scene's start pose ([`Center::Start`]) when there is a
+//! scene, the middle of the joint's limits otherwise. Every range is
+//! clipped to the joint's limits. A person shows the arm motions near where
+//! the task is done, not its joints' whole travel: a UR5 joint turns
+//! ±360°, and via-points spread over it sweep the tool through the floor.
+//! Without a spread (the library's [`SimulateOptions::default`]), the
+//! central 80 % of each joint's range is used.
 //!
 //! ## References
 //! - T. Flash, N. Hogan, "The coordination of arm movements: an
 //!   experimentally confirmed mathematical model", *J. Neuroscience* 5(7),
 //!   1985 (minimum-jerk profiles).
 
+use serde::Deserialize;
+
 use crate::error::{Error, Field, Result};
 use crate::profile::{MINIMUM_JERK_PEAK_SPEED, minimum_jerk};
 use crate::rng::Rng;
-use crate::robot::{Chain, Preset};
+use crate::robot::{Chain, JointKind, Preset};
 use crate::series::TimeSeries;
 
 /// A joint trajectory on a uniform time grid.
@@ -85,7 +98,7 @@ impl Guided {
     /// named after joints of `chain`. Returns it with any warnings.
     ///
     /// # Errors
-    /// [`Error::UnknownJoint`] for a column that is no joint of the chain,
+    /// [`Error::NotInChain`] for a column that is no joint of the chain,
     /// [`Error::BeyondLimits`] for a value outside its joint's limits
     /// (unless allowed), [`Error::InvalidParameter`] for a bad rate or one
     /// that makes fewer than 2 or more than
@@ -99,7 +112,7 @@ impl Guided {
         let index: Vec<usize> = series
             .names()
             .iter()
-            .map(|n| chain.joint_index(n, &source))
+            .map(|n| chain.file_joint_index(n, &source))
             .collect::<Result<_>>()?;
         if series.len() < 2 {
             return Err(Error::TooFewSamples {
@@ -201,17 +214,52 @@ fn resample(series: &TimeSeries, rate: f64, scale: f64) -> Result<Vec<f64>> {
     Ok(out)
 }
 
+/// Where a simulated guide starts and centres its via-points.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Center {
+    /// The scene's start pose (its `[initial_deg]`): the arm is guided
+    /// from where the task begins.
+    Start,
+    /// The middle of each joint's via-point range (a preset's box, or the
+    /// joint's limits): TEO's behaviour, and the one without a scene.
+    Middle,
+}
+
+/// The default half-width of the via-point range around the centre, for
+/// robots without a preset's ranges: ±30° per joint, a person's modest
+/// random motion about the start pose rather than the joints' whole
+/// travel (a UR5's joints turn ±360°).
+pub const DEFAULT_RANGE_DEG: f64 = 30.0;
+
+/// The default absolute speed cap, deg/s: a person guiding an arm by hand
+/// moves no joint faster than this, whatever the URDF allows (an iiwa's
+/// joints allow up to 10 rad/s).
+pub const DEFAULT_MAX_SPEED_DEG_S: f64 = 90.0;
+
 /// Options of [`simulate`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimulateOptions {
     /// Joints to move; `None` for every joint of the chain.
     pub joints: Option<Vec<String>>,
     /// Via-point range per joint, radians, clamped to the joint's limits;
-    /// joints not listed use the central 80 % of their range.
+    /// joints not listed use `spread` around the centre, or without it the
+    /// central 80 % of their range.
     pub ranges: Vec<(String, f64, f64)>,
+    /// Half-width of the via-point range around the centre, radians (or
+    /// metres for prismatic joints), for joints without an entry in
+    /// `ranges`; clipped to the joint's limits.
+    pub spread: Option<f64>,
+    /// The centre and start: one value per joint of the chain (a full
+    /// configuration, radians); `None` for the middle of each joint's
+    /// via-point range (see [`Center`]).
+    pub center: Option<Vec<f64>>,
     /// Peak speed of each segment as a fraction of the joint's speed limit
-    /// (the URDF's, capped at π rad/s).
+    /// (the URDF's).
     pub speed_fraction: f64,
+    /// Absolute cap on each revolute joint's peak speed, rad/s (see
+    /// [`DEFAULT_MAX_SPEED_DEG_S`]).
+    pub max_speed: f64,
     /// Duration, seconds.
     pub duration: f64,
     /// Sampling rate, Hz.
@@ -232,12 +280,41 @@ impl Default for SimulateOptions {
         Self {
             joints: None,
             ranges: Vec::new(),
+            spread: None,
+            center: None,
             speed_fraction: 0.9,
+            max_speed: DEFAULT_MAX_SPEED_DEG_S.to_radians(),
             duration: 47.0,
             rate: 50.0,
             seed: DEFAULT_SEED,
         }
     }
+}
+
+/// Settings that override a robot's simulator defaults, each optional: a
+/// task's `[guide]` table and the command line's options both fill one.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Overrides {
+    /// Joints to move.
+    pub joints: Option<Vec<String>>,
+    /// Via-point ranges per joint, degrees (added to, or replacing, the
+    /// preset's entry for the joint).
+    pub ranges_deg: Vec<(String, [f64; 2])>,
+    /// Half-width of the via-point range around the centre, degrees; it
+    /// replaces a preset's per-joint ranges (not `ranges_deg`).
+    pub range_deg: Option<f64>,
+    /// Where to centre and start.
+    pub center: Option<Center>,
+    /// Peak speed as a fraction of each joint's URDF speed limit.
+    pub speed_fraction: Option<f64>,
+    /// Absolute speed cap, deg/s.
+    pub max_speed_deg_s: Option<f64>,
+    /// Duration, seconds.
+    pub duration_s: Option<f64>,
+    /// Sampling rate, Hz.
+    pub rate_hz: Option<f64>,
+    /// Seed.
+    pub seed: Option<u64>,
 }
 
 impl SimulateOptions {
@@ -255,6 +332,152 @@ impl SimulateOptions {
             ..Self::default()
         }
     }
+
+    /// The defaults for a robot: a preset's with its via-point ranges (TEO:
+    /// its box in front of the robot, started from the box's middle, as
+    /// always); otherwise every joint (or the preset's guided ones) within
+    /// ±[`DEFAULT_RANGE_DEG`] of `start` (a full configuration: the
+    /// scene's start pose) or, without one, of the middle of each joint's
+    /// limits.
+    #[must_use]
+    pub fn for_robot(preset: Option<&Preset>, start: Option<&[f64]>) -> Self {
+        match preset {
+            Some(p) if !p.guide_ranges_deg.is_empty() => Self::for_preset(p),
+            _ => Self {
+                joints: preset.map(|p| p.guided.iter().map(|j| (*j).to_owned()).collect()),
+                spread: Some(DEFAULT_RANGE_DEG.to_radians()),
+                center: start.map(<[f64]>::to_vec),
+                ..Self::default()
+            },
+        }
+    }
+
+    /// Applies `overrides` (those given); `start` is the scene's start
+    /// pose, which [`Center::Start`] needs.
+    ///
+    /// # Errors
+    /// [`Error::InvalidValue`] for [`Center::Start`] without a start pose.
+    pub fn apply(&mut self, overrides: &Overrides, start: Option<&[f64]>) -> Result<()> {
+        if let Some(joints) = &overrides.joints {
+            self.joints = Some(joints.clone());
+        }
+        if let Some(r) = overrides.range_deg {
+            self.ranges.clear();
+            self.spread = Some(r.to_radians());
+        }
+        for (joint, [lo, hi]) in &overrides.ranges_deg {
+            let range = (joint.clone(), lo.to_radians(), hi.to_radians());
+            match self.ranges.iter_mut().find(|r| r.0 == *joint) {
+                Some(r) => *r = range,
+                None => self.ranges.push(range),
+            }
+        }
+        match overrides.center {
+            Some(Center::Start) => {
+                let start = start.ok_or_else(|| Error::InvalidValue {
+                    name: "guide center".into(),
+                    message: "`start` needs a scene or task, whose start pose it is".into(),
+                })?;
+                self.center = Some(start.to_vec());
+            }
+            Some(Center::Middle) => self.center = None,
+            None => {}
+        }
+        if let Some(f) = overrides.speed_fraction {
+            self.speed_fraction = f;
+        }
+        if let Some(v) = overrides.max_speed_deg_s {
+            self.max_speed = v.to_radians();
+        }
+        if let Some(d) = overrides.duration_s {
+            self.duration = d;
+        }
+        if let Some(r) = overrides.rate_hz {
+            self.rate = r;
+        }
+        if let Some(s) = overrides.seed {
+            self.seed = s;
+        }
+        Ok(())
+    }
+
+    /// Each guided joint's peak-speed cap, rad/s (m/s): the fraction of
+    /// its URDF limit, and for a revolute joint at most `max_speed`.
+    fn speed_caps(&self, chain: &Chain, index: &[usize]) -> Vec<f64> {
+        index
+            .iter()
+            .map(|&j| {
+                let joint = &chain.joints()[j];
+                let cap = self.speed_fraction * joint.velocity();
+                if joint.kind() == JointKind::Prismatic {
+                    cap
+                } else {
+                    cap.min(self.max_speed)
+                }
+            })
+            .collect()
+    }
+
+    /// Refuses values the simulator cannot use.
+    fn check(&self, chain: &Chain) -> Result<()> {
+        for (field, v) in [(Field::Duration, self.duration), (Field::Rate, self.rate)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(Error::InvalidParameter {
+                    field,
+                    message: format!("must be positive, got {v}"),
+                });
+            }
+        }
+        if !(self.speed_fraction > 0.0 && self.speed_fraction <= 1.0) {
+            return Err(Error::InvalidValue {
+                name: "speed fraction".into(),
+                message: format!(
+                    "must be in (0, 1] of the joints' speed limits, got {}",
+                    self.speed_fraction
+                ),
+            });
+        }
+        if !(self.max_speed.is_finite() && self.max_speed > 0.0) {
+            return Err(Error::InvalidValue {
+                name: "maximum speed".into(),
+                message: format!(
+                    "must be a positive number of deg/s, got {}",
+                    self.max_speed.to_degrees()
+                ),
+            });
+        }
+        if let Some(s) = self.spread.filter(|s| !(s.is_finite() && *s > 0.0)) {
+            return Err(Error::InvalidValue {
+                name: "guide range".into(),
+                message: format!(
+                    "must be a positive half-width in degrees, got {}",
+                    s.to_degrees()
+                ),
+            });
+        }
+        if let Some(c) = &self.center
+            && (c.len() != chain.dof() || !c.iter().all(|v| v.is_finite()))
+        {
+            return Err(Error::InvalidValue {
+                name: "guide center".into(),
+                message: format!(
+                    "needs one finite value per joint of the chain ({}), got {}",
+                    chain.dof(),
+                    c.len()
+                ),
+            });
+        }
+        for (name, lo, hi) in &self.ranges {
+            chain.joint_index(name, "guide ranges")?;
+            if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+                return Err(Error::InvalidValue {
+                    name: format!("guide range of {name}"),
+                    message: format!("needs finite lower < upper, got [{lo}, {hi}] rad"),
+                });
+            }
+        }
+        Ok(())
+    }
 }
 
 /// A stand-in for a person moving the arm at random (see the module docs).
@@ -264,28 +487,10 @@ impl SimulateOptions {
 /// [`Error::InvalidParameter`] for a non-positive duration or rate, or
 /// fewer than 2 or more than [`MAX_SAMPLES`](crate::series::MAX_SAMPLES)
 /// samples,
-/// [`Error::InvalidValue`] for a bad speed fraction or range.
+/// [`Error::InvalidValue`] for a bad speed fraction, speed cap, range or
+/// centre.
 pub fn simulate(chain: &Chain, options: &SimulateOptions) -> Result<Guided> {
-    for (field, v) in [
-        (Field::Duration, options.duration),
-        (Field::Rate, options.rate),
-    ] {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(Error::InvalidParameter {
-                field,
-                message: format!("must be positive, got {v}"),
-            });
-        }
-    }
-    if !(options.speed_fraction > 0.0 && options.speed_fraction <= 1.0) {
-        return Err(Error::InvalidValue {
-            name: "speed fraction".into(),
-            message: format!(
-                "must be in (0, 1] of the joints' speed limits, got {}",
-                options.speed_fraction
-            ),
-        });
-    }
+    options.check(chain)?;
     let names: Vec<String> = match &options.joints {
         Some(j) => j.clone(),
         None => chain.joint_names().map(String::from).collect(),
@@ -294,32 +499,26 @@ pub fn simulate(chain: &Chain, options: &SimulateOptions) -> Result<Guided> {
         .iter()
         .map(|n| chain.joint_index(n, "the guided joints"))
         .collect::<Result<_>>()?;
-    for (name, lo, hi) in &options.ranges {
-        chain.joint_index(name, "guide ranges")?;
-        if !(lo.is_finite() && hi.is_finite() && lo < hi) {
-            return Err(Error::InvalidValue {
-                name: format!("guide range of {name}"),
-                message: format!("needs finite lower < upper, got [{lo}, {hi}] rad"),
-            });
-        }
-    }
     let ranges: Vec<(f64, f64)> = index
         .iter()
-        .map(|&j| via_range(chain, j, &options.ranges))
+        .map(|&j| via_range(chain, j, options))
         .collect();
-    let speed: Vec<f64> = index
-        .iter()
-        .map(|&j| options.speed_fraction * chain.joints()[j].velocity().min(std::f64::consts::PI))
-        .collect();
+    let speed = options.speed_caps(chain, &index);
 
     let n = crate::series::sample_count(options.duration, options.rate, Field::Duration)?;
     let mut rng = Rng::new(options.seed);
     let d = names.len();
     let mut samples = Vec::with_capacity(n * d);
-    let mut from: Vec<f64> = ranges
-        .iter()
-        .map(|(lo, hi)| f64::midpoint(*lo, *hi))
-        .collect();
+    let mut from: Vec<f64> = match &options.center {
+        Some(c) => index
+            .iter()
+            .map(|&j| clamp_to_limits(chain, j, c[j]))
+            .collect(),
+        None => ranges
+            .iter()
+            .map(|(lo, hi)| f64::midpoint(*lo, *hi))
+            .collect(),
+    };
     let mut to = from.clone();
     let (mut start, mut length) = (0.0, 0.0);
     for i in 0..n {
@@ -351,18 +550,38 @@ pub fn simulate(chain: &Chain, options: &SimulateOptions) -> Result<Guided> {
     })
 }
 
-fn via_range(chain: &Chain, j: usize, ranges: &[(String, f64, f64)]) -> (f64, f64) {
+fn clamp_to_limits(chain: &Chain, j: usize, v: f64) -> f64 {
+    let joint = &chain.joints()[j];
+    if joint.lower().is_finite() {
+        v.clamp(joint.lower(), joint.upper())
+    } else {
+        v
+    }
+}
+
+/// Joint `j`'s via-point range: its entry in `ranges`, else `spread`
+/// around the centre, else the central 80 % of its limits (±π for an
+/// unlimited joint); always within the limits.
+fn via_range(chain: &Chain, j: usize, options: &SimulateOptions) -> (f64, f64) {
     let joint = &chain.joints()[j];
     let (lower, upper) = (joint.lower(), joint.upper());
-    let (lo, hi) = if lower.is_finite() && upper.is_finite() {
+    let limited = lower.is_finite() && upper.is_finite();
+    if let Some(&(_, a, b)) = options.ranges.iter().find(|r| r.0 == joint.name()) {
+        return (a.max(lower), b.min(upper));
+    }
+    if let Some(s) = options.spread {
+        let c = match &options.center {
+            Some(c) => clamp_to_limits(chain, j, c[j]),
+            None if limited => f64::midpoint(lower, upper),
+            None => 0.0,
+        };
+        return ((c - s).max(lower), (c + s).min(upper));
+    }
+    if limited {
         let span = upper - lower;
         (lower + 0.1 * span, upper - 0.1 * span)
     } else {
         (-std::f64::consts::PI, std::f64::consts::PI)
-    };
-    match ranges.iter().find(|r| r.0 == joint.name()) {
-        Some(&(_, a, b)) => (a.max(lower), b.min(upper)),
-        None => (lo, hi),
     }
 }
 
@@ -408,7 +627,7 @@ mod tests {
             let (box_lo, box_hi) = via_range(
                 &chain,
                 chain.joint_index(joint.name(), "test").unwrap(),
-                &options.ranges,
+                &options,
             );
             assert!(
                 hi - lo > 0.6 * (box_hi - box_lo) && hi - lo > 30f64.to_radians(),
@@ -510,7 +729,7 @@ mod tests {
         let s = parse("t,Elbow\n0,0\n1,1\n", "rec.csv", &SeriesOptions::default()).unwrap();
         assert!(matches!(
             Guided::from_series(&s, &chain, ReadOptions::default()),
-            Err(Error::UnknownJoint { .. })
+            Err(Error::NotInChain { .. })
         ));
         let s = parse(
             "t,FrontalRightElbow\n0,0\n1,-3\n",

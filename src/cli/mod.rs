@@ -89,6 +89,9 @@ pub(crate) fn describe(error: &Error) -> String {
         Error::BeyondLimits { .. } => format!(
             "{error} (--degrees reads a log in degrees; --allow-out-of-limits accepts the values with a warning)"
         ),
+        Error::NotInChain { .. } => format!(
+            "{error} (the chain is the --scene's or --task's robot, or --robot/--preset with --base and --tip: give the one the file was made for)"
+        ),
         _ => error.to_string(),
     }
 }

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use anyhow::{Result, bail};
+use anyhow::{Context, Result, bail};
 use clap::{Args, Subcommand};
 
 use cgda::format::VersionedFile;
@@ -12,7 +12,7 @@ use cgda::primitives::{self, Library};
 use cgda::series::{self, Table};
 
 use super::check_outputs;
-use super::robot::{RobotArgs, load_chain};
+use super::robot::{ChainArgs, Resolved};
 
 #[derive(Subcommand)]
 pub(crate) enum GuideCommand {
@@ -20,32 +20,67 @@ pub(crate) enum GuideCommand {
     /// moving the arm at random while the encoders are recorded.
     ///
     /// Random via-points joined by minimum-jerk segments of irregular
-    /// length, within the joint limits and under 90 % of each joint's speed
-    /// limit (TEO: 30 deg/s). For a preset, the via-points come from its
-    /// ranges (TEO: in front of the robot); for a URDF, from the central
-    /// 80 % of each joint's range. Writes a CSV with `t` (s) and one column
-    /// per moved joint (rad).
+    /// length, within the joint limits, each joint's peak speed under
+    /// --speed-fraction (0.9) of its URDF speed limit and under
+    /// --max-speed-deg (90 deg/s: a person guiding an arm by hand); TEO:
+    /// 27 deg/s.
+    ///
+    /// With --scene or --task the robot, chain, tool and start pose are the
+    /// scene's, and the task's `[guide]` table gives the defaults of every
+    /// option below (same names: joints, ranges_deg, range_deg, center,
+    /// speed_fraction, max_speed_deg_s, duration_s, rate_hz, seed).
+    /// Via-points: for TEO (preset), from its box in front of the robot,
+    /// started from the box's middle; for any other robot, within
+    /// ±--range-deg (30°) of the scene's start pose (--center start), or
+    /// without a scene of the middle of each joint's limits; always clipped
+    /// to the joint limits.
+    ///
+    /// Writes a CSV with `t` (s) and one column per moved joint (rad).
     Simulate(SimulateArgs),
 }
 
 #[derive(Args)]
 pub(crate) struct SimulateArgs {
     #[command(flatten)]
-    robot: RobotArgs,
-    /// Joints to move, comma-separated [default: the preset's guided joints
-    /// (TEO: the three shoulder joints and the elbow); for a URDF, every
-    /// joint].
+    chain: ChainArgs,
+    /// Joints to move, comma-separated [default: the task's, the preset's
+    /// guided joints (TEO: the three shoulder joints and the elbow), or
+    /// every joint].
     #[arg(long, value_delimiter = ',')]
     joints: Option<Vec<String>>,
-    /// Duration, seconds.
-    #[arg(long, default_value_t = 47.0)]
-    duration: f64,
-    /// Sampling rate, Hz.
-    #[arg(long, default_value_t = 50.0)]
-    rate: f64,
-    /// Seed: the same seed gives the same file.
-    #[arg(long, default_value_t = guide::DEFAULT_SEED)]
-    seed: u64,
+    /// Via-points within ± this many degrees of the centre, every joint
+    /// without a --joint-range; replaces the preset's ranges [default: the
+    /// task's, TEO's box, or 30].
+    #[arg(long, value_name = "DEG")]
+    range_deg: Option<f64>,
+    /// A joint's via-point range in degrees, `JOINT=LO:HI` (repeatable),
+    /// over the task's and the preset's.
+    #[arg(long, value_name = "JOINT=LO:HI", value_parser = parse_joint_range)]
+    joint_range: Vec<(String, [f64; 2])>,
+    /// Where the trajectory starts and the ranges are centred: `start`, the
+    /// scene's start pose (needs --scene or --task), or `middle`, the
+    /// middle of each joint's range [default: the task's; TEO: middle;
+    /// other robots: start with a scene, middle without].
+    #[arg(long, value_parser = ["start", "middle"])]
+    center: Option<String>,
+    /// Peak speed of each segment as a fraction of each joint's URDF speed
+    /// limit, in (0, 1] [default: the task's, or 0.9].
+    #[arg(long)]
+    speed_fraction: Option<f64>,
+    /// Absolute cap on each joint's peak speed, deg/s: a person guiding an
+    /// arm by hand moves no joint faster [default: the task's, or 90].
+    #[arg(long, value_name = "DEG_PER_S")]
+    max_speed_deg: Option<f64>,
+    /// Duration, seconds [default: the task's, or 47].
+    #[arg(long)]
+    duration: Option<f64>,
+    /// Sampling rate, Hz [default: the task's, or 50].
+    #[arg(long)]
+    rate: Option<f64>,
+    /// Seed: the same seed gives the same file [default: the task's, or
+    /// 11].
+    #[arg(long)]
+    seed: Option<u64>,
     /// The guided trajectory (CSV).
     #[arg(short, long)]
     output: PathBuf,
@@ -54,24 +89,81 @@ pub(crate) struct SimulateArgs {
     plot: Option<PathBuf>,
 }
 
+/// `JOINT=LO:HI` in degrees.
+fn parse_joint_range(text: &str) -> Result<(String, [f64; 2]), String> {
+    let bad = || {
+        format!("expected `JOINT=LO:HI` in degrees, e.g. `shoulder_pan_joint=-45:45`, got `{text}`")
+    };
+    let (joint, range) = text.split_once('=').ok_or_else(bad)?;
+    let (lo, hi) = range.split_once(':').ok_or_else(bad)?;
+    let parse = |v: &str| v.trim().parse::<f64>().ok().filter(|v| v.is_finite());
+    match (parse(lo), parse(hi)) {
+        (Some(lo), Some(hi)) if lo < hi && !joint.trim().is_empty() => {
+            Ok((joint.trim().to_owned(), [lo, hi]))
+        }
+        (Some(_), Some(_)) if !joint.trim().is_empty() => {
+            Err(format!("`{text}`: the lower end must be below the upper"))
+        }
+        _ => Err(bad()),
+    }
+}
+
+impl SimulateArgs {
+    /// The flags given, as overrides.
+    fn overrides(&self) -> guide::Overrides {
+        guide::Overrides {
+            joints: self.joints.clone(),
+            ranges_deg: self.joint_range.clone(),
+            range_deg: self.range_deg,
+            center: self.center.as_deref().map(|c| match c {
+                "start" => guide::Center::Start,
+                _ => guide::Center::Middle,
+            }),
+            speed_fraction: self.speed_fraction,
+            max_speed_deg_s: self.max_speed_deg,
+            duration_s: self.duration,
+            rate_hz: self.rate,
+            seed: self.seed,
+        }
+    }
+}
+
+/// The simulator's options: the robot's defaults, the task's `[guide]`,
+/// then the flags.
+fn simulate_options(args: &SimulateArgs, resolved: &Resolved) -> Result<guide::SimulateOptions> {
+    if args.center.as_deref() == Some("start") && resolved.scene.is_none() {
+        bail!("--center start: the start pose is a scene's; give --scene or --task");
+    }
+    for (flag, v) in [
+        ("--range-deg", args.range_deg),
+        ("--max-speed-deg", args.max_speed_deg),
+    ] {
+        if let Some(v) = v.filter(|v| !(v.is_finite() && *v > 0.0)) {
+            bail!("{flag}: must be a positive number of degrees, got {v}");
+        }
+    }
+    if let Some(f) = args.speed_fraction.filter(|f| !(*f > 0.0 && *f <= 1.0)) {
+        bail!("--speed-fraction: must be in (0, 1] of each joint's speed limit, got {f}");
+    }
+    let mut options = match (&resolved.task, &resolved.scene) {
+        (Some(task), Some(scene)) => task.guide_options(scene),
+        _ => guide::SimulateOptions::for_robot(resolved.preset, resolved.start()),
+    };
+    options.apply(&args.overrides(), resolved.start())?;
+    Ok(options)
+}
+
 pub(crate) fn simulate(args: &SimulateArgs) -> Result<()> {
+    let mut inputs = args.chain.inputs();
+    inputs.retain(|(_, p)| p.is_some());
     check_outputs(
         &[("-o", Some(&args.output)), ("--plot", args.plot.as_deref())],
-        &[("--robot", args.robot.robot.as_deref())],
+        &inputs,
     )?;
-    let chain = load_chain(&args.robot)?;
-    let defaults = args.robot.preset()?.map_or_else(
-        guide::SimulateOptions::default,
-        guide::SimulateOptions::for_preset,
-    );
-    let options = guide::SimulateOptions {
-        joints: args.joints.clone().or(defaults.joints),
-        duration: args.duration,
-        rate: args.rate,
-        seed: args.seed,
-        ..defaults
-    };
-    let guided = guide::simulate(&chain, &options)?;
+    let resolved = args.chain.resolve()?;
+    let options = simulate_options(args, &resolved)?;
+    let guided = guide::simulate(&resolved.chain, &options)
+        .with_context(|| format!("simulating on {}", resolved.origin))?;
     // Everything is computed: now write, all or nothing.
     let mut outputs = Batch::new();
     outputs.file(&args.output, guided.to_series()?.to_csv());
@@ -105,7 +197,7 @@ pub(crate) struct PrimitivesArgs {
     /// The guided joint trajectory.
     guided: PathBuf,
     #[command(flatten)]
-    robot: RobotArgs,
+    chain: ChainArgs,
     /// Segment length τ, seconds.
     #[arg(long, default_value_t = 0.5)]
     tau: f64,
@@ -168,11 +260,13 @@ pub(crate) fn run(args: &PrimitivesArgs) -> Result<()> {
             ("--plot", args.plot.as_deref().filter(|_| !args.sweep)),
         ],
         &[
-            ("the guided trajectory", Some(&args.guided)),
-            ("--robot", args.robot.robot.as_deref()),
-        ],
+            &[("the guided trajectory", Some(args.guided.as_path()))][..],
+            &args.chain.inputs(),
+        ]
+        .concat(),
     )?;
-    let chain = load_chain(&args.robot)?;
+    let resolved = args.chain.resolve()?;
+    let chain = &resolved.chain;
     let recorded = series::read(
         &args.guided,
         &series::ReadOptions {
@@ -184,14 +278,20 @@ pub(crate) fn run(args: &PrimitivesArgs) -> Result<()> {
         rate: args.rate,
         allow_out_of_limits: args.allow_out_of_limits,
     };
-    let (guided, warnings) = Guided::from_series(&recorded, &chain, options)?;
+    let (guided, warnings) = Guided::from_series(&recorded, chain, options).with_context(|| {
+        format!(
+            "reading {} against {}",
+            args.guided.display(),
+            resolved.origin
+        )
+    })?;
     for w in &warnings {
         eprintln!("warning: {w}");
     }
     let dof = guided.joints.len();
     let (mut speed, mut accel) = (vec![0.0; dof], vec![0.0; dof]);
     cgda::timing::peaks(&guided.samples, dof, guided.rate, &mut speed, &mut accel);
-    for e in cgda::timing::limits::speeding(&chain, &guided.joints, &speed) {
+    for e in cgda::timing::limits::speeding(chain, &guided.joints, &speed) {
         eprintln!(
             "warning: {}: joint {} moves at {:.1} deg/s, above its limit of {:.1} deg/s; \
              `search` keeps its timed trajectory to the limit",

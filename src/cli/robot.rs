@@ -49,6 +49,107 @@ pub(crate) struct RobotArgs {
     pub(crate) tool: Option<[f64; 3]>,
 }
 
+/// The robot: a scene's or task's (its robot, chain, tool and start pose),
+/// or one named by `--robot`/`--preset` with `--base`, `--tip`, `--tool`.
+#[derive(Args)]
+pub(crate) struct ChainArgs {
+    /// A task (`teo-clean`, `teo-paint`, or a task TOML file): its scene's
+    /// robot, chain, tool point and start pose, and its settings.
+    #[arg(long, conflicts_with_all = ["robot", "preset", "base", "tip", "tool"])]
+    pub(crate) task: Option<String>,
+    /// A scene (`teo-clean`, `teo-paint`, or a scene TOML file): its
+    /// robot, chain, tool point and start pose [default: the task's].
+    #[arg(long, conflicts_with_all = ["robot", "preset", "base", "tip", "tool"])]
+    pub(crate) scene: Option<String>,
+    #[command(flatten)]
+    pub(crate) robot: RobotArgs,
+}
+
+/// What [`ChainArgs`] name, loaded.
+pub(crate) struct Resolved {
+    /// The task, when `--task` was given.
+    pub(crate) task: Option<cgda::task::Task>,
+    /// The scene, when `--scene` or `--task` was given.
+    pub(crate) scene: Option<cgda::scene::Scene>,
+    /// The chain: the scene's, or the robot flags'.
+    pub(crate) chain: Chain,
+    /// The robot preset, when the chain is one's.
+    pub(crate) preset: Option<&'static Preset>,
+    /// Where the chain came from, for messages.
+    pub(crate) origin: String,
+}
+
+impl Resolved {
+    /// The scene's start pose, when there is a scene.
+    pub(crate) fn start(&self) -> Option<&[f64]> {
+        self.scene.as_ref().map(|s| s.initial.as_slice())
+    }
+}
+
+impl ChainArgs {
+    /// The scene the flags name: `--scene`, else the task's.
+    pub(crate) fn scene_spec(&self, task: Option<&cgda::task::Task>) -> Option<String> {
+        self.scene.clone().or_else(|| task.map(|t| t.scene.clone()))
+    }
+
+    /// The files the flags read, for [`check_outputs`](super::check_outputs).
+    pub(crate) fn inputs(&self) -> Vec<(&'static str, Option<&Path>)> {
+        vec![
+            ("--task", self.task.as_deref().and_then(super::task_file)),
+            ("--scene", self.scene.as_deref().and_then(super::scene_file)),
+            ("--robot", self.robot.robot.as_deref()),
+        ]
+    }
+
+    /// Loads the task, the scene and the chain.
+    pub(crate) fn resolve(&self) -> Result<Resolved> {
+        let task = self
+            .task
+            .as_deref()
+            .map(cgda::task::Task::load)
+            .transpose()?;
+        let scene = match (&self.scene, &task) {
+            (Some(spec), _) => Some(cgda::scene::Scene::load(spec)?),
+            (None, Some(t)) => Some(t.load_scene()?),
+            (None, None) => None,
+        };
+        Ok(if let Some(scene) = scene {
+            let spec = self.scene_spec(task.as_ref()).unwrap_or_default();
+            let origin = format!(
+                "the chain of {} `{spec}`",
+                if self.scene.is_some() {
+                    "scene"
+                } else {
+                    "the task's scene"
+                },
+            );
+            Resolved {
+                chain: scene.chain.clone(),
+                preset: scene.preset,
+                origin,
+                task,
+                scene: Some(scene),
+            }
+        } else {
+            let chain = load_chain(&self.robot)?;
+            let origin = format!(
+                "the chain of {}",
+                self.robot.robot.as_ref().map_or_else(
+                    || format!("preset `{}`", self.robot.preset),
+                    |p| format!("--robot {}", p.display())
+                ),
+            );
+            Resolved {
+                preset: self.robot.preset()?,
+                chain,
+                origin,
+                task: None,
+                scene: None,
+            }
+        })
+    }
+}
+
 #[derive(Args)]
 pub(crate) struct FkArgs {
     #[command(flatten)]
@@ -215,7 +316,7 @@ pub(crate) fn read_configurations(
         if name == "t" && first_is_header {
             continue;
         }
-        map.push((c, chain.joint_index(name, &source)?));
+        map.push((c, chain.file_joint_index(name, &source)?));
     }
     if map.is_empty() {
         bail!(

@@ -70,9 +70,14 @@ pub(crate) struct CheckArgs {
 /// sequence is refused if any sample leaves the joint limits.
 #[derive(Args)]
 pub(crate) struct ExecuteArgs {
-    /// `teo-clean`, `teo-paint`, or a scene TOML file.
+    /// `teo-clean`, `teo-paint`, or a scene TOML file [default: the
+    /// task's].
+    #[arg(long, required_unless_present = "task")]
+    scene: Option<String>,
+    /// A task (`teo-clean`, `teo-paint`, or a task TOML file) whose scene
+    /// to run in.
     #[arg(long)]
-    scene: String,
+    task: Option<String>,
     /// The primitive library (from `cgda primitives`).
     #[arg(long)]
     library: PathBuf,
@@ -268,12 +273,17 @@ pub(crate) fn run(args: &ExecuteArgs) -> Result<()> {
             ("--plot", args.plot.as_deref()),
         ],
         &[
-            ("--scene", scene_file(&args.scene)),
+            ("--scene", args.scene.as_deref().and_then(scene_file)),
+            ("--task", args.task.as_deref().and_then(super::task_file)),
             ("--library", Some(&args.library)),
             ("--solution", args.solution.as_deref()),
         ],
     )?;
-    let scene = Scene::load(&args.scene)?;
+    let scene = match (&args.scene, &args.task) {
+        (Some(spec), _) => Scene::load(spec)?,
+        (None, Some(task)) => cgda::task::Task::load(task)?.load_scene()?,
+        (None, None) => anyhow::bail!("give --scene or --task"),
+    };
     let motions = bind(&scene, &args.library)?;
     let (sequence, _) = sequence_of(args.sequence.as_deref(), args.solution.as_deref())?
         .context("give --sequence or --solution")?;

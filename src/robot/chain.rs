@@ -150,6 +150,26 @@ impl Chain {
             })
     }
 
+    /// The index of the joint a file's column names, like
+    /// [`Chain::joint_index`], but a missing joint is reported with the
+    /// chain it was looked up in (robot, base, tip), since the fault may be
+    /// the chain rather than the file.
+    ///
+    /// # Errors
+    /// [`Error::NotInChain`], listing the chain's joints.
+    pub fn file_joint_index(&self, name: &str, file: &str) -> Result<usize> {
+        self.joint_index(name, file).map_err(|_| Error::NotInChain {
+            context: file.to_owned(),
+            name: name.to_owned(),
+            available: self.joint_names().collect::<Vec<_>>().join(", "),
+            chain: Box::new(crate::error::ChainName {
+                robot: self.robot.clone(),
+                base: self.base().to_owned(),
+                tip: self.tip().to_owned(),
+            }),
+        })
+    }
+
     /// Checks a configuration against the joint limits.
     ///
     /// # Errors

@@ -39,6 +39,9 @@
 //! seed = 11
 //! # joints = ["shoulder_pan_joint", …]      default: the preset's guided joints
 //! # speed_fraction = 0.9                    of each joint's speed limit
+//! # max_speed_deg_s = 90.0                  absolute cap (a person's hand)
+//! # range_deg = 30.0                        ± about the centre (not TEO's default)
+//! # center = "start"                        or "middle" (TEO's default)
 //! # [guide.ranges_deg]                      default: the preset's
 //! # shoulder_pan_joint = [-90.0, 90.0]
 //!
@@ -231,6 +234,17 @@ pub struct GuideSettings {
     pub ranges_deg: BTreeMap<String, [f64; 2]>,
     /// Peak speed as a fraction of each joint's limit [default: 0.9].
     pub speed_fraction: Option<f64>,
+    /// Half-width of the via-point range about the centre, degrees, for
+    /// every joint without a `ranges_deg` entry; it replaces a preset's
+    /// ranges [default: the preset's ranges, or ±30°].
+    pub range_deg: Option<f64>,
+    /// Where the guide starts and centres its via-points: `"start"` (the
+    /// scene's start pose) or `"middle"` [default: the preset's box
+    /// middle for TEO, the start pose for other robots].
+    pub center: Option<crate::guide::Center>,
+    /// Absolute cap on each revolute joint's peak speed, deg/s [default:
+    /// 90, a person guiding an arm by hand].
+    pub max_speed_deg_s: Option<f64>,
     /// Duration, seconds.
     pub duration_s: f64,
     /// Sampling rate, Hz.
@@ -368,7 +382,12 @@ impl Task {
             ));
         }
         let guide = &file.guide;
-        for (field, v) in [("duration_s", guide.duration_s), ("rate_hz", guide.rate_hz)] {
+        for (field, v) in [
+            ("duration_s", guide.duration_s),
+            ("rate_hz", guide.rate_hz),
+            ("range_deg", guide.range_deg.unwrap_or(1.0)),
+            ("max_speed_deg_s", guide.max_speed_deg_s.unwrap_or(1.0)),
+        ] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(bad(
                     &format!("[guide] {field}"),
@@ -456,31 +475,37 @@ impl Task {
         }
     }
 
-    /// The guided-motion options for `scene`'s robot: the preset's joints
-    /// and ranges, overridden by the task's.
+    /// The guided-motion options for `scene`'s robot: the robot's defaults
+    /// ([`SimulateOptions::for_robot`], from the scene's start pose),
+    /// overridden by the task's `[guide]`.
+    ///
+    /// # Panics
+    /// Never: the start pose [`Center::Start`](crate::guide::Center) needs
+    /// is the scene's.
     #[must_use]
     pub fn guide_options(&self, scene: &Scene) -> SimulateOptions {
-        let mut options = scene
-            .preset
-            .map_or_else(SimulateOptions::default, SimulateOptions::for_preset);
-        let g = &self.guide;
-        if let Some(joints) = &g.joints {
-            options.joints = Some(joints.clone());
-        }
-        for (joint, [lo, hi]) in &g.ranges_deg {
-            let range = (joint.clone(), lo.to_radians(), hi.to_radians());
-            match options.ranges.iter_mut().find(|r| r.0 == *joint) {
-                Some(r) => *r = range,
-                None => options.ranges.push(range),
-            }
-        }
-        if let Some(f) = g.speed_fraction {
-            options.speed_fraction = f;
-        }
-        options.duration = g.duration_s;
-        options.rate = g.rate_hz;
-        options.seed = g.seed;
+        let mut options = SimulateOptions::for_robot(scene.preset, Some(&scene.initial));
         options
+            .apply(&self.guide_overrides(), Some(&scene.initial))
+            .expect("the scene's start pose is given");
+        options
+    }
+
+    /// The task's `[guide]` as overrides of a robot's defaults.
+    #[must_use]
+    pub fn guide_overrides(&self) -> crate::guide::Overrides {
+        let g = &self.guide;
+        crate::guide::Overrides {
+            joints: g.joints.clone(),
+            ranges_deg: g.ranges_deg.iter().map(|(j, r)| (j.clone(), *r)).collect(),
+            range_deg: g.range_deg,
+            center: g.center,
+            speed_fraction: g.speed_fraction,
+            max_speed_deg_s: g.max_speed_deg_s,
+            duration_s: Some(g.duration_s),
+            rate_hz: Some(g.rate_hz),
+            seed: Some(g.seed),
+        }
     }
 
     /// The search's target points on `reference` in `scene`.
