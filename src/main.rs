@@ -34,7 +34,7 @@ use cli::sweep::SweepArgs;
 /// Exit status: 0 success; 1 when `search --require-all` leaves a point
 /// unmet; 2 bad input (the message names the file, line, field or flag at
 /// fault), including usage errors; 130 interrupted by Ctrl-C (nothing is
-/// written).
+/// written). `robot ik` exits 1 too when its target is out of reach.
 #[derive(Parser)]
 #[command(name = "cgda", version, about, long_about)]
 struct Cli {
@@ -190,6 +190,12 @@ fn run(cli: Cli) -> Result<ExitCode> {
         Command::Demo(args) => cli::demo::demo(&args),
         Command::Robot(RobotCommand::Info(args)) => cli::robot::info(&args),
         Command::Robot(RobotCommand::Fk(args)) => cli::robot::fk(&args),
+        Command::Robot(RobotCommand::Ik(args)) => {
+            if !cli::robot::ik(&args)? {
+                return Ok(ExitCode::from(UNMET));
+            }
+            Ok(())
+        }
         Command::Scene(SceneCommand::Show(args)) => cli::scene::show(&args),
         Command::Scene(SceneCommand::Check(args)) => cli::scene::check(&args),
         Command::Execute(args) => cli::scene::run(&args),

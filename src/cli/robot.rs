@@ -24,6 +24,64 @@ pub(crate) enum RobotCommand {
     /// metres in the base (world) frame, and the tip orientation as a unit
     /// quaternion `qx,qy,qz,qw` (qw ≥ 0).
     Fk(FkArgs),
+    /// Inverse kinematics: joint values that put the tool point at a
+    /// target (and optionally the tip frame at an orientation).
+    ///
+    /// Damped least squares from --from (a configuration file), else the
+    /// scene's start pose, else the zero configuration clamped to the
+    /// limits; then --restarts more starts drawn within the limits from
+    /// --seed (deterministic). Prints the joint values (deg and rad), the
+    /// residual (mm, and deg for an orientation) and the joints left at a
+    /// limit. `-o q.csv` writes the configuration as `robot fk` reads it (a
+    /// header of joint names, one row, radians); --toml prints it as a
+    /// scene's `[initial_deg]`.
+    ///
+    /// Exit status 0 when the target is reached within --tolerance-mm (and
+    /// --tolerance-deg); 1 when it is out of reach (the closest
+    /// configuration is printed, nothing is written); 2 for bad input.
+    Ik(IkArgs),
+}
+
+#[derive(Args)]
+pub(crate) struct IkArgs {
+    #[command(flatten)]
+    pub(crate) chain: ChainArgs,
+    /// The tool point's target, metres, world frame, `x,y,z`.
+    #[arg(long, value_parser = parse_xyz, allow_hyphen_values = true)]
+    target: [f64; 3],
+    /// The tip frame's target orientation, a quaternion `w,x,y,z`
+    /// (normalized).
+    #[arg(long, value_parser = parse_quat, allow_hyphen_values = true, conflicts_with = "rpy_deg")]
+    quat: Option<[f64; 4]>,
+    /// The tip frame's target orientation as roll, pitch, yaw about the
+    /// world's x, y, z axes, degrees (R = Rz(yaw) Ry(pitch) Rx(roll)).
+    #[arg(long, value_parser = parse_xyz, allow_hyphen_values = true)]
+    rpy_deg: Option<[f64; 3]>,
+    /// The first start: a configuration file (`robot fk`'s input; its
+    /// first row) [default: the scene's start pose, or zero].
+    #[arg(long)]
+    from: Option<PathBuf>,
+    /// Joints IK may move, comma-separated [default: every joint].
+    #[arg(long, value_delimiter = ',')]
+    joints: Option<Vec<String>>,
+    /// Random starts after the first.
+    #[arg(long, default_value_t = 16)]
+    restarts: usize,
+    /// Seed of the random starts: the same seed gives the same answer.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Largest position residual that counts as reached, mm.
+    #[arg(long, default_value_t = 0.1)]
+    tolerance_mm: f64,
+    /// Largest orientation residual that counts as reached, degrees.
+    #[arg(long, default_value_t = 0.1)]
+    tolerance_deg: f64,
+    /// Write the configuration (CSV: joint names, radians).
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Also print the configuration as an `[initial_deg]` TOML table.
+    #[arg(long)]
+    toml: bool,
 }
 
 #[derive(Args)]
@@ -162,6 +220,196 @@ pub(crate) struct FkArgs {
     /// Joint names for a YARP log's value columns, comma-separated.
     #[arg(long, value_delimiter = ',')]
     names: Option<Vec<String>>,
+}
+
+fn parse_quat(text: &str) -> Result<[f64; 4], String> {
+    let values: Vec<f64> = text
+        .split(',')
+        .map(|v| {
+            v.trim()
+                .parse::<f64>()
+                .map_err(|_| format!("`{v}` is not a number"))
+        })
+        .collect::<Result<_, _>>()?;
+    let norm = values.iter().map(|v| v * v).sum::<f64>().sqrt();
+    match values.as_slice() {
+        [w, x, y, z] if norm.is_finite() && norm > 1e-9 => Ok([*w, *x, *y, *z].map(|v| v / norm)),
+        _ => Err(format!(
+            "expected a non-zero quaternion `w,x,y,z` of four finite numbers, got `{text}`"
+        )),
+    }
+}
+
+/// A row-major rotation matrix from a unit quaternion `w,x,y,z`.
+fn quat_matrix([w, x, y, z]: [f64; 4]) -> [[f64; 3]; 3] {
+    [
+        [
+            1.0 - 2.0 * (y * y + z * z),
+            2.0 * (x * y - w * z),
+            2.0 * (x * z + w * y),
+        ],
+        [
+            2.0 * (x * y + w * z),
+            1.0 - 2.0 * (x * x + z * z),
+            2.0 * (y * z - w * x),
+        ],
+        [
+            2.0 * (x * z - w * y),
+            2.0 * (y * z + w * x),
+            1.0 - 2.0 * (x * x + y * y),
+        ],
+    ]
+}
+
+/// A row-major rotation matrix Rz(yaw) Ry(pitch) Rx(roll), degrees.
+fn rpy_matrix([roll, pitch, yaw]: [f64; 3]) -> [[f64; 3]; 3] {
+    let (sr, cr) = roll.to_radians().sin_cos();
+    let (sp, cp) = pitch.to_radians().sin_cos();
+    let (sy, cy) = yaw.to_radians().sin_cos();
+    [
+        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+        [-sp, cp * sr, cp * cr],
+    ]
+}
+
+/// The joints (deg, rad, at a limit), the residual, and with `toml` the
+/// `[initial_deg]` table.
+fn print_solution(chain: &Chain, r: &robot::ik::Reached, oriented: bool, toml: bool) {
+    println!("{:<24} {:>12} {:>12}  limit", "joint", "deg", "rad");
+    for (i, (j, v)) in chain.joints().iter().zip(&r.q).enumerate() {
+        println!(
+            "{:<24} {:>12.4} {:>12.6}  {}",
+            j.name(),
+            v.to_degrees(),
+            v,
+            if r.at_limits.contains(&i) {
+                "AT LIMIT"
+            } else {
+                ""
+            }
+        );
+    }
+    let angle = if oriented {
+        format!(", orientation {:.4} deg", r.angle.to_degrees())
+    } else {
+        String::new()
+    };
+    println!(
+        "residual: position {:.4} mm{angle}; {} joints at a limit{}",
+        r.error * 1e3,
+        r.at_limits.len(),
+        if r.at_limits.is_empty() {
+            String::new()
+        } else {
+            format!(
+                " ({})",
+                r.at_limits
+                    .iter()
+                    .map(|&i| chain.joints()[i].name())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        }
+    );
+    if toml {
+        println!("[initial_deg]");
+        for (j, v) in chain.joints().iter().zip(&r.q) {
+            println!("{} = {:.3}", j.name(), v.to_degrees());
+        }
+    }
+}
+
+/// Runs `robot ik`; `Ok(false)` when the target is out of reach.
+pub(crate) fn ik(args: &IkArgs) -> Result<bool> {
+    let mut inputs = args.chain.inputs();
+    inputs.push(("--from", args.from.as_deref()));
+    super::check_outputs(&[("-o", args.output.as_deref())], &inputs)?;
+    for (flag, v) in [
+        ("--tolerance-mm", args.tolerance_mm),
+        ("--tolerance-deg", args.tolerance_deg),
+    ] {
+        if !(v.is_finite() && v > 0.0) {
+            bail!("{flag}: must be a positive number, got {v}");
+        }
+    }
+    let resolved = args.chain.resolve()?;
+    let chain = &resolved.chain;
+    let mut seed = match (&args.from, resolved.start()) {
+        (Some(path), _) => read_configurations(chain, path, None)?
+            .1
+            .into_iter()
+            .next()
+            .with_context(|| format!("{}: no configuration in the file", path.display()))?,
+        (None, Some(start)) => start.to_vec(),
+        (None, None) => vec![0.0; chain.dof()],
+    };
+    for (v, j) in seed.iter_mut().zip(chain.joints()) {
+        if j.lower().is_finite() {
+            *v = v.clamp(j.lower(), j.upper());
+        }
+    }
+    let free = match &args.joints {
+        Some(names) => {
+            let mut free = vec![false; chain.dof()];
+            for n in names {
+                free[chain.joint_index(n, "--joints")?] = true;
+            }
+            Some(free)
+        }
+        None => None,
+    };
+    let rotation = args
+        .quat
+        .map(quat_matrix)
+        .or_else(|| args.rpy_deg.map(rpy_matrix));
+    let goal = robot::ik::Goal {
+        position: args.target,
+        rotation,
+        weight: 0.1,
+    };
+    let options = robot::ik::Options {
+        starts: args.restarts,
+        tolerance: 1e-6,
+        ..robot::ik::Options::default()
+    };
+    let r = robot::ik::reach(chain, &goal, &seed, free.as_deref(), &options, args.seed);
+    let reached = r.error * 1e3 <= args.tolerance_mm
+        && (rotation.is_none() || r.angle.to_degrees() <= args.tolerance_deg);
+    println!(
+        "{} target ({}, {}, {}) m{} on {}",
+        if reached { "reached" } else { "OUT OF REACH:" },
+        args.target[0],
+        args.target[1],
+        args.target[2],
+        if rotation.is_some() {
+            " with orientation"
+        } else {
+            ""
+        },
+        resolved.origin
+    );
+    print_solution(chain, &r, rotation.is_some(), args.toml);
+    if !reached {
+        eprintln!(
+            "error: the closest configuration found leaves the tool {:.2} mm{} from the target (tolerance {} mm); nothing written. More --restarts, other --joints or another --from may help, or the target is beyond the arm's reach",
+            r.error * 1e3,
+            if rotation.is_some() {
+                format!(" and {:.2} deg", r.angle.to_degrees())
+            } else {
+                String::new()
+            },
+            args.tolerance_mm
+        );
+        return Ok(false);
+    }
+    if let Some(path) = &args.output {
+        let names = chain.joint_names().map(String::from).collect();
+        let table = Table::new(path.display().to_string(), names, r.q.clone())?;
+        cgda::output::write_atomic(path, table.to_csv().as_bytes())?;
+        println!("configuration written to {}", path.display());
+    }
+    Ok(true)
 }
 
 pub(crate) fn parse_xyz(text: &str) -> Result<[f64; 3], String> {
