@@ -696,6 +696,68 @@ mod tests {
         }
     }
 
+    /// A URDF fixture's chain.
+    fn fixture(name: &str, tip: &str) -> Chain {
+        let path = format!("{}/tests/fixtures/{name}", env!("CARGO_MANIFEST_DIR"));
+        let text = std::fs::read_to_string(&path).unwrap();
+        robot::parse_chain(&text, &path, None, Some(tip)).unwrap()
+    }
+
+    /// UR5 and Panda (no iiwa URDF is in the fixtures), from a start pose:
+    /// every sample within the limits and within ±range of the start,
+    /// every joint under min(fraction × URDF limit, 90 deg/s), and the FK
+    /// of every sample finite. Several seeds each.
+    #[test]
+    fn other_robots_stay_within_limits_range_and_speed_cap() {
+        for (chain, start) in [
+            (
+                fixture("ur5.urdf", "tool0"),
+                vec![-0.3, -1.66, 1.58, 0.08, 1.27, -1.57],
+            ),
+            (
+                fixture("panda.urdf", "panda_link8"),
+                vec![0.0, -0.5, 0.0, -2.0, 0.0, 1.6, 0.8],
+            ),
+        ] {
+            for seed in 1..=5 {
+                let options = SimulateOptions {
+                    seed,
+                    ..SimulateOptions::for_robot(None, Some(&start))
+                };
+                let g = simulate(&chain, &options).unwrap();
+                assert_eq!(g.joints.len(), chain.dof());
+                let range = DEFAULT_RANGE_DEG.to_radians();
+                for (j, joint) in chain.joints().iter().enumerate() {
+                    let cap = (0.9 * joint.velocity()).min(DEFAULT_MAX_SPEED_DEG_S.to_radians());
+                    let col: Vec<f64> = (0..g.len()).map(|i| g.sample(i)[j]).collect();
+                    assert!(
+                        (col[0] - start[j]).abs() < 1e-12,
+                        "starts at the start pose"
+                    );
+                    for v in &col {
+                        assert!(joint.admits(*v), "{}: {v} within limits", joint.name());
+                        assert!((v - start[j]).abs() <= range + 1e-12, "{}", joint.name());
+                    }
+                    let fastest = col
+                        .windows(2)
+                        .map(|w| (w[1] - w[0]).abs() * g.rate)
+                        .fold(0.0, f64::max);
+                    assert!(
+                        fastest <= cap,
+                        "{} seed {seed}: {:.1} deg/s over the cap {:.1}",
+                        joint.name(),
+                        fastest.to_degrees(),
+                        cap.to_degrees()
+                    );
+                }
+                for i in 0..g.len() {
+                    let p = crate::robot::kinematics::tool_point(&chain, g.sample(i));
+                    assert!(p.iter().all(|v| v.is_finite()), "FK of sample {i}");
+                }
+            }
+        }
+    }
+
     #[test]
     fn recorded_file_is_checked_converted_and_resampled() {
         let chain = robot::teo();
