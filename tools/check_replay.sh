@@ -20,7 +20,7 @@ cd "$work"
 
 # A paint solution, through the pipeline.
 "$cgda" guide simulate -o guided.csv >/dev/null
-"$cgda" primitives guided.csv --count 12 -o lib.json >/dev/null
+"$cgda" primitives guided.csv --count 15 -o lib.json >/dev/null
 "$cgda" demos paint -o paint >/dev/null
 "$cgda" generalize paint/paint_*.csv -o paint.csv >/dev/null
 "$cgda" search --task teo-paint --library lib.json --reference paint.csv -o sol.json >/dev/null
@@ -59,12 +59,19 @@ check() {
 }
 
 status=0
+painting=0
 for time in 0 5.3 12.5 100; do
     line="$("$cgda" replay --solution sol.json --library lib.json -o replay.html --state-at "$time" | tail -1)"
     frame="$(sed -n 's/.*"frame":\([0-9]*\).*/\1/p' <<<"$line")"
     cells="$(sed -n 's/.*"painted":\[\([0-9,]*\)\].*/\1/p' <<<"$line")"
+    [[ -n "$cells" ]] && painting=1
     check replay.html "$time" "$frame:$cells" || status=1
 done
+# A solution that paints nothing would make the cell check vacuous.
+if [[ "$painting" != 1 ]]; then
+    echo "error: the solution paints no cell at the checked times; the check would compare nothing" >&2
+    exit 1
+fi
 
 # The check must catch a page whose script throws.
 sed 's/const frames = data.rows.length;/const frames = data.rows.length; undefinedFunction();/' replay.html >broken.html
