@@ -68,6 +68,32 @@ fn clamp(chain: &Chain, q: &mut [f64]) {
     }
 }
 
+/// Start `start` of a multi-start descent: the seed first, then the seed
+/// with each free joint drawn within its limits (±3.1 rad when it has
+/// none); clamped to the limits.
+fn start_configuration(
+    chain: &Chain,
+    seed: &[f64],
+    free: &[bool],
+    start: usize,
+    rng: &mut Rng,
+) -> Vec<f64> {
+    let mut q = seed.to_vec();
+    if start > 0 {
+        for ((v, j), f) in q.iter_mut().zip(chain.joints()).zip(free) {
+            if *f {
+                *v = if j.lower().is_finite() {
+                    rng.range(j.lower(), j.upper())
+                } else {
+                    rng.range(-3.1, 3.1)
+                };
+            }
+        }
+    }
+    clamp(chain, &mut q);
+    q
+}
+
 fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
 }
@@ -96,19 +122,7 @@ pub fn solve(
         error: distance(tool_point(chain, seed), target),
     };
     for start in 0..options.starts.max(1) {
-        let mut q = seed.to_vec();
-        if start > 0 {
-            for ((v, j), f) in q.iter_mut().zip(chain.joints()).zip(free) {
-                if *f {
-                    *v = if j.lower().is_finite() {
-                        rng.range(j.lower(), j.upper())
-                    } else {
-                        rng.range(-3.1, 3.1)
-                    };
-                }
-            }
-        }
-        clamp(chain, &mut q);
+        let q = start_configuration(chain, seed, free, start, &mut rng);
         let solution = descend(chain, target, q, free, options);
         if solution.error < best.error {
             best = solution;
@@ -248,19 +262,7 @@ pub fn reach(
     let mut best: Option<Reached> = None;
     let cost = |r: &Reached| r.error + goal.weight * r.angle;
     for start in 0..=options.starts {
-        let mut q = seed.to_vec();
-        if start > 0 {
-            for ((v, j), f) in q.iter_mut().zip(chain.joints()).zip(free) {
-                if *f {
-                    *v = if j.lower().is_finite() {
-                        rng.range(j.lower(), j.upper())
-                    } else {
-                        rng.range(-3.1, 3.1)
-                    };
-                }
-            }
-        }
-        clamp(chain, &mut q);
+        let q = start_configuration(chain, seed, free, start, &mut rng);
         let r = descend_pose(chain, goal, q, free, options);
         let done = r.error < options.tolerance && r.angle * goal.weight < options.tolerance;
         if best.as_ref().is_none_or(|b| cost(&r) < cost(b)) {
