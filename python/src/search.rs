@@ -214,16 +214,7 @@ pub(crate) fn search<'py>(
     let (result, threads) = py.detach(|| on_pool(threads, run))?;
     let (points, outcome, seconds, run, achieved, corridor) = result.map_err(error)?;
     let cut_short = outcome.steps.iter().filter(|s| s.time_limited).count();
-    let work = outcome.work;
-    let stats = Stats {
-        nodes: work.nodes,
-        primitives_executed: work.applied,
-        fk_samples: work.samples,
-        seconds,
-        engine: work.engine.into(),
-        threads,
-        nodes_per_second: work.nodes as f64 / seconds.max(1e-9),
-    };
+    let stats = Stats::of(&outcome.work, seconds, threads);
     let parameters = serde_json::json!({
         "task": task_spec,
         "scene": scene_spec,

@@ -222,15 +222,19 @@ pub(crate) struct FkArgs {
     names: Option<Vec<String>>,
 }
 
-fn parse_quat(text: &str) -> Result<[f64; 4], String> {
-    let values: Vec<f64> = text
-        .split(',')
+/// Comma-separated numbers.
+fn parse_numbers(text: &str) -> Result<Vec<f64>, String> {
+    text.split(',')
         .map(|v| {
             v.trim()
                 .parse::<f64>()
                 .map_err(|_| format!("`{v}` is not a number"))
         })
-        .collect::<Result<_, _>>()?;
+        .collect()
+}
+
+fn parse_quat(text: &str) -> Result<[f64; 4], String> {
+    let values = parse_numbers(text)?;
     let norm = values.iter().map(|v| v * v).sum::<f64>().sqrt();
     match values.as_slice() {
         [w, x, y, z] if norm.is_finite() && norm > 1e-9 => Ok([*w, *x, *y, *z].map(|v| v / norm)),
@@ -413,14 +417,7 @@ pub(crate) fn ik(args: &IkArgs) -> Result<bool> {
 }
 
 pub(crate) fn parse_xyz(text: &str) -> Result<[f64; 3], String> {
-    let values: Vec<f64> = text
-        .split(',')
-        .map(|v| {
-            v.trim()
-                .parse::<f64>()
-                .map_err(|_| format!("`{v}` is not a number"))
-        })
-        .collect::<Result<_, _>>()?;
+    let values = parse_numbers(text)?;
     match values.as_slice() {
         [x, y, z] if values.iter().all(|v| v.is_finite()) => Ok([*x, *y, *z]),
         _ => Err(format!(

@@ -339,16 +339,7 @@ pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
 
     let (run, achieved) = cgda::task::replay(&scene, &motions, &outcome)?;
     let cut_short = outcome.steps.iter().filter(|s| s.time_limited).count();
-    let work = outcome.work;
-    let stats = Stats {
-        nodes: work.nodes,
-        primitives_executed: work.applied,
-        fk_samples: work.samples,
-        seconds,
-        engine: work.engine.into(),
-        threads,
-        nodes_per_second: work.nodes as f64 / seconds.max(1e-9),
-    };
+    let stats = Stats::of(&outcome.work, seconds, threads);
     let mut parameters = serde_json::json!({
         "task": args.task,
         "scene": settings.scene,

@@ -675,22 +675,27 @@ impl Observer for Levels {
 /// whole tree.
 #[must_use]
 pub fn extrapolate(levels: &[u64], actions: usize, depth: usize) -> f64 {
-    let n = actions as f64;
-    let Some(&last) = levels.last() else {
+    if levels.is_empty() {
         return tree_size(actions, depth) as f64;
-    };
+    }
+    let total: f64 = per_depth(levels, actions, depth).iter().sum();
+    total.min(tree_size(actions, depth) as f64)
+}
+
+/// Each depth's nodes, 1..=`depth`: the measured `levels`, then the last
+/// one grown by the last measured ratio (see [`extrapolate`]).
+fn per_depth(levels: &[u64], actions: usize, depth: usize) -> Vec<f64> {
     let ratio = match levels {
         [.., a, b] if *a > 0 => *b as f64 / *a as f64,
-        [_] => n,
+        [_] => actions as f64,
         _ => 0.0,
     };
-    let mut total: f64 = levels.iter().map(|&l| l as f64).sum();
-    let mut level = last as f64;
-    for _ in levels.len()..depth {
-        level *= ratio;
-        total += level;
+    let mut out: Vec<f64> = levels.iter().map(|&l| l as f64).collect();
+    while out.len() < depth {
+        let last = out.last().copied().unwrap_or(0.0);
+        out.push(last * ratio);
     }
-    total.min(tree_size(actions, depth) as f64)
+    out
 }
 
 /// Estimates what point 1's full tree to `options.depth` costs, without
@@ -779,13 +784,8 @@ pub fn estimate<P: Problem>(problem: &P, options: &Options, stop: &AtomicBool) -
     // Time goes with the actions applied: the walk to depth k applies
     // every child tried at depths 1..k (the nodes of each depth, L_j), so a
     // shallow warm-up applies more per node than the deep tree does.
-    let mut levels = counts.clone();
-    for k in counts.len()..depth {
-        levels.push((extrapolate(&counts, n, k + 1) - extrapolate(&counts, n, k)).max(0.0) as u64);
-    }
-    let applies: f64 = (1..=depth)
-        .map(|k| levels[..k].iter().map(|&l| l as f64).sum::<f64>())
-        .sum();
+    let levels = per_depth(&counts, n, depth);
+    let applies: f64 = (1..=depth).map(|k| levels[..k].iter().sum::<f64>()).sum();
     Ok(Estimate {
         nodes,
         seconds: began.elapsed().as_secs_f64() / applied as f64 * applies,

@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 use super::ScenePoints;
 use crate::error::Result;
 use crate::format::{self, VersionedFile, check_finite, check_number};
-use crate::search::Outcome;
+use crate::search::{Outcome, Work};
 
 /// One point of the search, as written to `solution.json`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -68,6 +68,23 @@ pub struct Stats {
     pub threads: usize,
     /// Nodes per second.
     pub nodes_per_second: f64,
+}
+
+impl Stats {
+    /// The statistics of a search that did `work` in `seconds` of wall
+    /// time on `threads` worker threads.
+    #[must_use]
+    pub fn of(work: &Work, seconds: f64, threads: usize) -> Self {
+        Self {
+            nodes: work.nodes,
+            primitives_executed: work.applied,
+            fk_samples: work.samples,
+            seconds,
+            engine: work.engine.into(),
+            threads,
+            nodes_per_second: work.nodes as f64 / seconds.max(1e-9),
+        }
+    }
 }
 
 /// Everything a search produced, as written to `solution.json` (after its
