@@ -209,6 +209,10 @@ fn export_writes_the_timed_trajectory_for_ros2_csv_and_mcap() {
     .collect();
     assert_eq!(counts, expected);
     let last_pct = points.last().unwrap()["achieved"][0].as_f64().unwrap();
+    assert!(
+        painted_at_end > 0,
+        "the solution paints, so the check compares cells"
+    );
     assert!((painted_at_end as f64 * 6.25 - last_pct).abs() < 1e-9);
 }
 
@@ -247,6 +251,10 @@ fn replay_writes_a_page_and_says_what_it_shows_at_a_time() {
     assert_eq!(state["time"], 12.52);
     let (_, features) = read_csv(&d.join("features.csv"));
     let painted = state["painted"].as_array().unwrap().len() as f64;
+    assert!(
+        painted > 0.0,
+        "cells are painted by 12.5 s, so the check compares them"
+    );
     assert!((painted * 6.25 - features[626][1]).abs() < 1e-9);
     let html = std::fs::read_to_string(d.join("replay.html")).unwrap();
     assert!(html.contains(r#"<div id="state""#));

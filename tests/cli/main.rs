@@ -33,8 +33,10 @@ fn assert_bad_input(o: &Output, needles: &[&str], output: &Path) {
     assert!(!output.exists(), "{} was written", output.display());
 }
 
-/// A directory with a guided trajectory, a 12-primitive library, and the
-/// paint demonstrations generalized.
+/// A directory with a guided trajectory, the paint task's 15-primitive
+/// library (whose search paints cells from the task's start pose; 12
+/// primitives paint none, which would leave the paint checks comparing
+/// zeros), and the paint demonstrations generalized.
 fn pipeline_dir() -> tempfile::TempDir {
     let dir = tempfile::tempdir().unwrap();
     let run = |args: &[&str]| {
@@ -46,7 +48,7 @@ fn pipeline_dir() -> tempfile::TempDir {
         "primitives",
         "guided.csv",
         "--count",
-        "12",
+        "15",
         "-o",
         "lib.json",
     ]);

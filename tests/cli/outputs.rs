@@ -101,7 +101,7 @@ fn multi_output_commands_write_nothing_when_the_last_output_fails() {
             "--library",
             "lib.json",
             "--sequence",
-            "1,3",
+            "1,2",
             "-o",
             "feat.csv",
             "--joints",

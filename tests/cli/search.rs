@@ -45,7 +45,7 @@ fn scene_show_check_execute_and_search_write_what_they_promise() {
             "--library",
             "lib.json",
             "--sequence",
-            "0,1,3",
+            "0,1,2",
             "-o",
             "f.csv",
             "--joints",
