@@ -23,7 +23,7 @@
 
 use rayon::prelude::*;
 
-use super::sics::{self, Context, Walk, combine};
+use super::sics::{self, Context, Seq, Walk, combine};
 use super::{Found, MAX_DEPTH, Point, Problem, Strategy};
 use crate::error::Result;
 
@@ -91,6 +91,7 @@ fn walk<P: Problem>(
     // `stack[level]`: computed for all actions at once, when first needed.
     let mut bounded = [false; MAX_DEPTH];
     let mut iterations = 0u32;
+    let record = ctx.records(depth);
     loop {
         iterations = iterations.wrapping_add(1);
         if iterations.is_multiple_of(1024) && point.expired() {
@@ -100,7 +101,9 @@ fn walk<P: Problem>(
         let pos = base + level;
         let prefix = &c[..=pos];
         let leaf = pos + 1 == depth;
-        if !ctx.is_pruned(prefix)
+        // Only an inner prefix can have been found infeasible before: a
+        // leaf is a node of this depth, never of a shallower one.
+        if (leaf || !ctx.is_pruned(prefix))
             && !ctx.skip(walk.best.as_ref(), |p, target| {
                 let row = &mut bounds[level * n..(level + 1) * n];
                 if !bounded[level] {
@@ -137,7 +140,9 @@ fn walk<P: Problem>(
                     if leaf {
                         walk.nodes += 1;
                     }
-                    walk.infeasible.push(prefix.to_vec());
+                    if record {
+                        walk.infeasible.push(Seq::of(prefix));
+                    }
                 }
             }
         }
@@ -200,7 +205,9 @@ fn subtree<P: Problem>(
     }
     out.applied = 1;
     let Some(state) = problem.apply(parent, last, scratch) else {
-        out.infeasible.push(head.to_vec());
+        if ctx.records(depth) {
+            out.infeasible.push(Seq::of(head));
+        }
         return out;
     };
     if ctx.skip(None, |p, target| {

@@ -3,7 +3,7 @@
 //! depth k at point i costs |P| + k actions. It is the reference the
 //! incremental engine is checked against.
 
-use super::sics::{self, Context, Walk};
+use super::sics::{self, Context, Seq, Walk};
 use super::{Found, Point, Problem, Strategy};
 use crate::error::Result;
 
@@ -61,7 +61,7 @@ fn walk<P: Problem>(ctx: &Context<'_, '_, P>, depth: usize) -> Walk {
             if i + 1 == depth {
                 walk.nodes += 1;
             }
-            walk.infeasible.push(c[..=i].to_vec());
+            walk.infeasible.push(Seq::of(&c[..=i]));
             i
         } else {
             if ctx.visit(&state, &c, &mut scratch, &mut walk) {

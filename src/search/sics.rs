@@ -9,8 +9,10 @@
 use super::{Found, MAX_DEPTH, Point, Problem, Step};
 use crate::error::Result;
 
-/// A node's actions without allocation.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// A node's actions without allocation. Ordered as the sequences are
+/// (lexicographically, a prefix first): unused entries are 0, and a
+/// shorter sequence padded with 0s sorts at or before each extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub(super) struct Seq {
     ids: [u32; MAX_DEPTH],
     len: usize,
@@ -23,6 +25,14 @@ impl Seq {
             *d = *s as u32;
         }
         Self { ids, len: c.len() }
+    }
+
+    /// How this sequence compares with `c`, lexicographically.
+    fn compare(&self, c: &[usize]) -> std::cmp::Ordering {
+        self.ids[..self.len]
+            .iter()
+            .map(|&i| i as usize)
+            .cmp(c.iter().copied())
     }
 
     pub(super) fn to_vec(self) -> Vec<usize> {
@@ -58,8 +68,9 @@ pub(super) struct Walk {
     pub(super) nodes: u64,
     /// Calls of [`Problem::apply`], all of them (also past the accepted).
     pub(super) applied: u64,
-    /// Prefixes found infeasible (each pruning its extensions).
-    pub(super) infeasible: Vec<Vec<usize>>,
+    /// Prefixes found infeasible (each pruning its extensions), where a
+    /// deeper depth follows ([`Context::records`]).
+    pub(super) infeasible: Vec<Seq>,
     /// The time limit ran out inside.
     pub(super) timed_out: bool,
 }
@@ -68,7 +79,7 @@ pub(super) struct Walk {
 pub(super) struct Context<'a, 'p, P: Problem> {
     pub(super) point: &'a Point<'p, P>,
     /// Infeasible prefixes (relative to P) found at shallower depths.
-    pruned: &'a [Vec<usize>],
+    pruned: &'a [Seq],
     /// The lowest cost seen at shallower depths, if any.
     earlier: Option<f64>,
 }
@@ -78,9 +89,15 @@ impl<P: Problem> Context<'_, '_, P> {
     /// exact matches matter: the walk never reaches an extension of a
     /// pruned prefix without passing the prefix itself.
     pub(super) fn is_pruned(&self, prefix: &[usize]) -> bool {
-        self.pruned
-            .binary_search_by(|p| p.as_slice().cmp(prefix))
-            .is_ok()
+        self.pruned.binary_search_by(|p| p.compare(prefix)).is_ok()
+    }
+
+    /// Whether the infeasible prefixes found at `depth` are needed: only a
+    /// deeper depth prunes with them, so the last depth's are not kept
+    /// (nor sorted). Shorter ones than `depth` are never pruned at it: the
+    /// walk checks only inner prefixes.
+    pub(super) fn records(&self, depth: usize) -> bool {
+        depth < self.point.options.depth
     }
 
     /// Whether a subtree can be skipped without changing the outcome: when
@@ -177,7 +194,7 @@ pub(super) fn point<P: Problem>(
     point: &Point<'_, P>,
     level: impl Fn(&Context<'_, '_, P>, usize) -> Walk,
 ) -> Result<Found> {
-    let mut pruned: Vec<Vec<usize>> = Vec::new();
+    let mut pruned: Vec<Seq> = Vec::new();
     let mut best: Option<Best> = None;
     let mut nodes = 0;
     let mut applied = 0;
