@@ -1,36 +1,44 @@
 //! SICS, incremental: the same nodes in the same order as the naive
 //! engine, without re-executing P.
 //!
-//! Each point starts from the stored state after P. Each depth's tree is
-//! split recursively, one child per action, into subtrees of at most
-//! [`GRAIN`] nodes, evaluated in parallel with rayon (work stealing
-//! balances subtrees of unequal cost, e.g. where pruning cut one short).
-//! Each subtree is walked depth-first with a stack of states, so a node
-//! costs one action; every parallel task has its own scratch and stack.
-//! The first actions go in lexicographic batches of a few per thread; once
-//! a batch holds an accepted node, later batches are not started. The
-//! walks are combined in lexicographic order and only those up to the
-//! first accepted node count, so the outcome does not depend on the batch
-//! size, the thread count or timing.
+//! Each point starts from the stored state after P. A depth's tree with
+//! more than [`GRAIN`] nodes is cut into units: the subtrees below every
+//! prefix of one length k, the shortest whose subtrees have at most
+//! [`GRAIN`] nodes (at most d − 1). Each unit is walked depth-first with a
+//! stack of states, so a node costs one action. The pool's threads take
+//! the units one at a time, in lexicographic order, from one shared
+//! counter (touched once per unit, never inside a walk): a thread that
+//! finishes early takes the next unit, so the threads end a level at most
+//! one small unit apart, with no barrier inside it, whatever the tree's
+//! shape (infeasible or pruned subtrees are simply short units). Each
+//! thread has its own scratch and stacks, and keeps the states along its
+//! last unit's prefix: the next unit it takes mostly differs in the last
+//! action only, which is all it applies again. Once a unit holds an
+//! accepted node, no later unit is started. The walks are combined in
+//! lexicographic order and only those up to the first accepted node count,
+//! so the outcome does not depend on the thread count or timing; only the
+//! work done past the accepted node (the actions applied) does.
 //!
 //! With [`Options::prune`](super::Options::prune), each inner node's state
 //! is offered to [`Problem::lower_bound`] before its subtree is walked (see
 //! the parent module). The best cost it is compared with is the best of
 //! the shallower depths and of the nodes walked before it in the same
-//! sequential subtree: the split depends only on the number of actions
-//! and the depth, so the pruning, and so the node counts, do not depend on
-//! the thread count either.
+//! unit: the units depend only on the number of actions and the depth, so
+//! the pruning, and so the node counts, do not depend on the thread count
+//! either.
 
-use rayon::prelude::*;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::sics::{self, Context, Seq, Walk, combine};
 use super::{Found, MAX_DEPTH, Point, Problem, Strategy};
 use crate::error::Result;
 
-/// Subtrees with at most this many nodes at the walked depth are walked
-/// by one thread; larger ones are split among the threads, one child per
-/// action. Small enough to balance two threads' work on the benchmark
-/// trees, large enough to outweigh the scheduling.
+/// A level's units have at most this many nodes at the walked depth
+/// (unless a single action's children are more): small enough that the
+/// threads end a level close together, large enough that taking a unit
+/// (one atomic increment, and re-applying what changed of its prefix) is
+/// a small share of walking it.
 pub const GRAIN: u64 = 64;
 
 /// One parallel task's own buffers: the problem's scratch, the walk's
@@ -171,75 +179,124 @@ fn leaves(n: usize, k: usize) -> u64 {
     total
 }
 
-/// The subtree of the sequences that start with `head`, from `parent` (the
-/// state after P + all of `head` but its last action): split among the
-/// threads while it has more than [`GRAIN`] nodes at `depth`.
-fn subtree<P: Problem>(
+/// The length k of the prefixes that a level of depth `depth` over `n`
+/// actions is cut into: the shortest whose subtrees have at most [`GRAIN`]
+/// nodes at `depth`, and at most `depth − 1`, so that every unit walks at
+/// least its last action's n children. It depends on `n` and `depth` only,
+/// so the sequential walks, and with them the pruning, do not depend on
+/// the thread count.
+fn unit_length(n: usize, depth: usize) -> usize {
+    (1..depth)
+        .find(|&k| leaves(n, depth - k) <= GRAIN)
+        .unwrap_or(depth - 1)
+}
+
+/// One worker's states along its last unit's prefix, kept for the next
+/// unit it takes, which in lexicographic order mostly shares all of the
+/// prefix but its last action: only what changed is applied again.
+struct Prefix<S> {
+    /// The last unit's prefix.
+    actions: [usize; MAX_DEPTH],
+    /// `states[j]`: the state after P + `actions[..j]`, for j ≤ `valid`.
+    states: Vec<S>,
+    /// `actions[..=j]` cannot lead to a node of this level (infeasible,
+    /// pruned or bounded away): every unit it starts is empty.
+    dead: Option<usize>,
+}
+
+impl<S: Copy> Prefix<S> {
+    fn new(start: S) -> Self {
+        let mut states = Vec::with_capacity(MAX_DEPTH + 1);
+        states.push(start);
+        Self {
+            actions: [0; MAX_DEPTH],
+            states,
+            dead: None,
+        }
+    }
+}
+
+/// The unit of the sequences that start with `head` (of length k): its
+/// prefix from the worker's `prefix` states (what the recursive split
+/// into subtrees checks, position by position: the infeasible prefixes
+/// of shallower depths, the bounds before and after each action), then
+/// the sequential walk of its subtree.
+fn unit<P: Problem>(
     ctx: &Context<'_, '_, P>,
     head: &[usize],
-    parent: &P::State,
     depth: usize,
+    prefix: &mut Prefix<P::State>,
     local: &mut Local<P>,
 ) -> Walk {
     let problem = ctx.point.problem;
-    let scratch = &mut local.0;
-    let n = problem.actions();
-    // One action's bound: the batched ones would bound all the siblings,
-    // each walked by its own subtree.
     let mut out = Walk::default();
-    // Sequential walks are small: check the clock once per subtree too.
+    // A time limit or a stop is noticed within one unit.
     if ctx.point.expired() {
         out.timed_out = true;
         return out;
     }
-    // Heads are shorter than the depth: an infeasible one is not a node of
-    // this depth (without pruning, it was found at a shallower one).
-    let last = head[head.len() - 1];
-    let remaining = depth - head.len();
-    if ctx.is_pruned(head)
-        || ctx.skip(None, |p, target| {
-            p.action_lower_bound(parent, last, target, remaining, scratch)
-        })
+    let k = head.len();
+    let valid = prefix.states.len() - 1;
+    let common = head
+        .iter()
+        .zip(&prefix.actions[..k])
+        .take_while(|(a, b)| a == b)
+        .count();
+    if let Some(j) = prefix.dead
+        && common > j
     {
         return out;
     }
-    out.applied = 1;
-    let Some(state) = problem.apply(parent, last, scratch) else {
-        if ctx.records(depth) {
-            out.infeasible.push(Seq::of(head));
+    prefix.dead = None;
+    prefix.states.truncate(common.min(valid) + 1);
+    prefix.actions[..k].copy_from_slice(head);
+    for j in prefix.states.len() - 1..k {
+        let before = &prefix.states[j];
+        let remaining = depth - j - 1;
+        let scratch = &mut local.0;
+        // Heads are shorter than the depth: an infeasible one is not a
+        // node of this depth (without pruning, it was found at a shallower
+        // one).
+        if ctx.is_pruned(&head[..=j])
+            || ctx.skip(None, |p, target| {
+                p.action_lower_bound(before, head[j], target, remaining, scratch)
+            })
+        {
+            prefix.dead = Some(j);
+            return out;
         }
-        return out;
-    };
-    if ctx.skip(None, |p, target| {
-        p.lower_bound(&state, target, remaining, scratch)
-    }) {
-        return out;
+        out.applied += 1;
+        let Some(state) = problem.apply(before, head[j], scratch) else {
+            if ctx.records(depth) {
+                out.infeasible.push(Seq::of(&head[..=j]));
+            }
+            prefix.dead = Some(j);
+            return out;
+        };
+        if ctx.skip(None, |p, target| {
+            p.lower_bound(&state, target, remaining, scratch)
+        }) {
+            prefix.dead = Some(j);
+            return out;
+        }
+        prefix.states.push(state);
     }
-    let mut walk = if leaves(n, remaining) <= GRAIN {
-        walk(ctx, head, state, depth, local)
-    } else {
-        let mut child = [0usize; MAX_DEPTH];
-        child[..head.len()].copy_from_slice(head);
-        let k = head.len() + 1;
-        combine(
-            (0..n)
-                .into_par_iter()
-                .map_init(
-                    || buffers(problem),
-                    |local, a| {
-                        let mut child = child;
-                        child[k - 1] = a;
-                        subtree(ctx, &child[..k], &state, depth, local)
-                    },
-                )
-                .collect(),
-        )
-    };
+    let mut walk = walk(ctx, head, prefix.states[k], depth, local);
     walk.applied += out.applied;
+    walk.infeasible.extend(out.infeasible);
     walk
 }
 
-/// One depth level, split into subtrees run in parallel when worth it.
+/// One depth level. A small one (at most [`GRAIN`] nodes) is one
+/// sequential walk; a larger one is cut into units, the subtrees below
+/// the prefixes of length [`unit_length`], which the pool's threads take
+/// one at a time in lexicographic order from a shared counter (touched
+/// once per unit, never inside a walk), each with its own buffers. Once a
+/// unit holds an accepted node (or ran out of time), no later unit is
+/// started; the units are combined in lexicographic order and only those
+/// up to the first accepted node count, so the outcome is the same
+/// whatever the thread count or timing (only the work done past the
+/// accepted node, [`Walk::applied`], depends on them).
 pub(super) fn level<P: Problem>(ctx: &Context<'_, '_, P>, depth: usize) -> Walk {
     let point = ctx.point;
     let problem = point.problem;
@@ -247,32 +304,48 @@ pub(super) fn level<P: Problem>(ctx: &Context<'_, '_, P>, depth: usize) -> Walk 
     if depth == 1 || leaves(n, depth) <= GRAIN {
         return walk(ctx, &[], point.start, depth, &mut buffers(problem));
     }
-    // The first actions go in lexicographic batches of a few per thread:
-    // once a batch holds an accepted node, later batches are not started.
-    // Only walks up to the first accepted one count, so the outcome is the
-    // same whatever the batch size or thread count.
-    // The batches stay small: the subtrees inside one are split finely
-    // enough that a thread waits little at its end, and larger batches
-    // waste more work past an accepted node (doubling them applied 15 %
-    // more actions on clean at its settings, two threads).
-    let batch = 2 * rayon::current_num_threads().max(1);
-    let mut walks: Vec<Walk> = Vec::with_capacity(n);
-    let mut first = 0;
-    while first < n {
-        let last = (first + batch).min(n);
-        let done: Vec<Walk> = (first..last)
-            .into_par_iter()
-            .map_init(
-                || buffers(problem),
-                |local, a| subtree(ctx, &[a], &point.start, depth, local),
-            )
-            .collect();
-        let accepted = done.iter().any(|w| w.accepted.is_some() || w.timed_out);
-        walks.extend(done);
-        if accepted {
-            break;
+    let k = unit_length(n, depth);
+    let units = leaves(n, k);
+    let next = AtomicU64::new(0);
+    // The lowest unit found to hold an accepted node (or to time out).
+    let first_stop = AtomicU64::new(u64::MAX);
+    let done: Mutex<Vec<(u64, Walk)>> = Mutex::new(Vec::new());
+    let worker = || {
+        let mut local = buffers(problem);
+        let mut prefix = Prefix::new(point.start);
+        let mut mine = Vec::new();
+        let mut head = [0usize; MAX_DEPTH];
+        loop {
+            let i = next.fetch_add(1, Ordering::Relaxed);
+            if i >= units || i > first_stop.load(Ordering::Relaxed) {
+                break;
+            }
+            // The i-th prefix of length k in lexicographic order.
+            let mut rest = i;
+            for slot in head[..k].iter_mut().rev() {
+                *slot = (rest % n as u64) as usize;
+                rest /= n as u64;
+            }
+            let walk = unit(ctx, &head[..k], depth, &mut prefix, &mut local);
+            if walk.accepted.is_some() || walk.timed_out {
+                first_stop.fetch_min(i, Ordering::Relaxed);
+            }
+            mine.push((i, walk));
         }
-        first = last;
-    }
-    combine(walks)
+        done.lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+            .append(&mut mine);
+    };
+    let threads = rayon::current_num_threads().max(1);
+    rayon::scope(|s| {
+        for _ in 1..threads {
+            s.spawn(|_| worker());
+        }
+        worker();
+    });
+    let mut done = done
+        .into_inner()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    done.sort_unstable_by_key(|(i, _)| *i);
+    combine(done.into_iter().map(|(_, w)| w).collect())
 }

@@ -50,9 +50,9 @@
 //! - [`Incremental`] (the default) starts each point from the stored state
 //!   after P and walks each depth's tree depth-first with a stack of
 //!   states, so a node costs one action (plus, once per subtree, its
-//!   shallower prefixes). It splits a level recursively into subtrees
-//!   evaluated in parallel with rayon; the subtrees' results are combined
-//!   in lexicographic order, so the outcome does not depend on the thread
+//!   shallower prefixes). It cuts a level into small subtrees that the
+//!   pool's threads take in lexicographic order; their results are
+//!   combined in that order, so the outcome does not depend on the thread
 //!   count or timing (unless a time limit cuts a point short, below). It
 //!   prunes exactly (above) unless told not to.
 //!
@@ -86,7 +86,9 @@
 //!   [`Problem::apply`]: all threads, work past the accepted node, the
 //!   naive engine's replays of P, and the appending of each point's chosen
 //!   actions. Each walk counts its own calls and the counts are summed, so
-//!   nothing is shared between threads.
+//!   nothing is shared between threads. With more than one thread, how
+//!   much work was done past the accepted node depends on timing, so this
+//!   count does too (with one thread it is a function of the inputs).
 //! - An infeasible prefix found at one depth prunes its extensions at every
 //!   greater depth. (With pruning, an infeasible prefix inside a skipped
 //!   subtree is only found at a greater depth, as an inner node: it is not

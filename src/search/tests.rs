@@ -891,3 +891,25 @@ proptest! {
 }
 
 mod corridor;
+
+#[test]
+fn more_actions_than_the_grain_are_walked_as_the_naive_engine_walks_them() {
+    // 70 actions: a level's units are prefixes of length d − 1 whose last
+    // action's children alone exceed the grain.
+    let values: Vec<f64> = (0..70).map(|i| f64::from(i - 35) / 8.0).collect();
+    let p = Sum {
+        values,
+        limit: 6.0,
+        targets: vec![9.1, -3.3, 0.05],
+    };
+    for depth in 1..=3 {
+        for epsilon in [1e-9, 0.01] {
+            let naive = run(&p, epsilon, depth, &Naive);
+            let one = in_pool(1, || run(&p, epsilon, depth, &Incremental));
+            let three = in_pool(3, || run(&p, epsilon, depth, &Incremental));
+            assert_eq!(naive, one, "depth {depth}, ε {epsilon}");
+            assert_eq!(one, three, "depth {depth}, ε {epsilon}");
+            assert!(one.work.nodes > 70, "more than one level walked");
+        }
+    }
+}
