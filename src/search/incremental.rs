@@ -44,14 +44,14 @@ pub const GRAIN: u64 = 64;
 /// One parallel task's own buffers: the problem's scratch, the walk's
 /// stack of states, and each level's action bounds (allocated once per
 /// task, not per subtree).
-type Local<P> = (
+pub(super) type Local<P> = (
     <P as Problem>::Scratch,
     Vec<<P as Problem>::State>,
     Vec<f64>,
 );
 
 /// Fresh buffers for one task.
-fn buffers<P: Problem>(problem: &P) -> Local<P> {
+pub(super) fn buffers<P: Problem>(problem: &P) -> Local<P> {
     (
         problem.scratch(),
         Vec::with_capacity(MAX_DEPTH + 1),
@@ -77,7 +77,7 @@ impl Strategy for Incremental {
 
 /// Depth-first over all sequences of length `depth` that start with
 /// `head`, from `state` (the state after P + head), in lex order.
-fn walk<P: Problem>(
+pub(super) fn walk<P: Problem>(
     ctx: &Context<'_, '_, P>,
     head: &[usize],
     state: P::State,
@@ -147,6 +147,7 @@ fn walk<P: Problem>(
                     // is a node of this depth.
                     if leaf {
                         walk.nodes += 1;
+                        walk.infeasible_nodes += 1;
                     }
                     if record {
                         walk.infeasible.push(Seq::of(prefix));

@@ -117,7 +117,10 @@
 //!   motor primitives to execute Continuous Goal-Directed Actions", IEEE
 //!   RO-MAN 2014.
 
+mod estimate;
 mod sics;
+
+pub use estimate::{Census, Estimate, WARM_UP_NODES, estimate, extrapolate};
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
@@ -631,168 +634,6 @@ fn check<S: Strategy, P: Problem>(
         });
     }
     Ok(())
-}
-
-/// The most nodes a warm-up walks (see [`estimate`]): a few tenths of a
-/// second at the scene problem's rates.
-pub const WARM_UP_NODES: u64 = 1 << 17;
-
-/// What a point's full tree is estimated to cost (see [`estimate`]).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Estimate {
-    /// Nodes evaluated per point.
-    pub nodes: f64,
-    /// Seconds per point, on the threads the warm-up ran on.
-    pub seconds: f64,
-    /// The depth of the warm-up walk (0: single actions were timed).
-    pub warm_up_depth: usize,
-}
-
-/// Counts each depth's nodes, as the walk reports them.
-#[derive(Default)]
-struct Levels(std::sync::Mutex<Vec<u64>>);
-
-impl Observer for Levels {
-    fn depth_started(&self, _depth: usize) {
-        self.0
-            .lock()
-            .unwrap_or_else(std::sync::PoisonError::into_inner)
-            .push(0);
-    }
-    fn nodes_evaluated(&self, nodes: u64) {
-        let mut levels = self
-            .0
-            .lock()
-            .unwrap_or_else(std::sync::PoisonError::into_inner);
-        if let Some(last) = levels.last_mut() {
-            *last += nodes;
-        }
-    }
-}
-
-/// The nodes of a tree of depth `depth` over `actions` actions whose first
-/// depths evaluated `levels[k − 1]` nodes: deeper depths grow by the last
-/// measured ratio (the share of feasible prefixes stays as measured; every
-/// action feasible when only depth 1 was walked). Never more than the
-/// whole tree.
-#[must_use]
-pub fn extrapolate(levels: &[u64], actions: usize, depth: usize) -> f64 {
-    if levels.is_empty() {
-        return tree_size(actions, depth) as f64;
-    }
-    let total: f64 = per_depth(levels, actions, depth).iter().sum();
-    total.min(tree_size(actions, depth) as f64)
-}
-
-/// Each depth's nodes, 1..=`depth`: the measured `levels`, then the last
-/// one grown by the last measured ratio (see [`extrapolate`]).
-fn per_depth(levels: &[u64], actions: usize, depth: usize) -> Vec<f64> {
-    let ratio = match levels {
-        [.., a, b] if *a > 0 => *b as f64 / *a as f64,
-        [_] => actions as f64,
-        _ => 0.0,
-    };
-    let mut out: Vec<f64> = levels.iter().map(|&l| l as f64).collect();
-    while out.len() < depth {
-        let last = out.last().copied().unwrap_or(0.0);
-        out.push(last * ratio);
-    }
-    out
-}
-
-/// Estimates what point 1's full tree to `options.depth` costs, without
-/// acceptance or pruning: the worst case the node budget guards.
-///
-/// ## How
-/// A warm-up walks point 1's tree with the incremental engine, on the
-/// calling thread pool (so the rate includes the parallel speed-up), to the
-/// deepest depth w below d whose tree has at most [`WARM_UP_NODES`] nodes,
-/// accepting nothing. Its nodes per depth give the deeper depths' counts
-/// ([`extrapolate`]: a sequence's infeasible prefixes are never extended,
-/// so the counts grow by the share of feasible ones), and its rate in
-/// nodes per second their time. Where no depth fits (d = 1, or too many
-/// actions), single actions from the start are timed instead.
-///
-/// # Errors
-/// [`Error::Interrupted`] when `stop` is set during the warm-up.
-pub fn estimate<P: Problem>(problem: &P, options: &Options, stop: &AtomicBool) -> Result<Estimate> {
-    let n = problem.actions();
-    let depth = options.depth.min(MAX_DEPTH);
-    let warm_up_depth = (1..depth)
-        .take_while(|&k| tree_size(n, k) <= WARM_UP_NODES)
-        .last()
-        .unwrap_or(0);
-    if warm_up_depth == 0 || problem.targets() == 0 {
-        let mut scratch = problem.scratch();
-        let start = problem.initial();
-        let began = Instant::now();
-        let mut done = 0u64;
-        while done < 2000 && began.elapsed() < Duration::from_millis(100) {
-            let a = (done as usize) % n.max(1);
-            if let Some(s) = problem.apply(&start, a, &mut scratch) {
-                let _ = problem.cost(&s, 0, &mut scratch);
-            }
-            done += 1;
-        }
-        let nodes = tree_size(n, depth) as f64;
-        return Ok(Estimate {
-            nodes,
-            seconds: began.elapsed().as_secs_f64() / done.max(1) as f64 * nodes,
-            warm_up_depth: 0,
-        });
-    }
-    let warm = Options {
-        // Nothing is accepted (a cost is never below 0) and nothing pruned:
-        // every node of the first depths is walked.
-        epsilon: 0.0,
-        depth: warm_up_depth,
-        time_limit: None,
-        prune: false,
-        ..*options
-    };
-    let observed = Levels::default();
-    let point = Point {
-        problem,
-        options: &warm,
-        target: 0,
-        start: problem.initial(),
-        prefix: &[],
-        observer: &observed,
-        stop,
-        deadline: None,
-        met: 0,
-        fallback: true,
-    };
-    // Walked once for the counts, then again until a tenth of a second has
-    // passed: the first walk's rate includes cold caches, and a short one
-    // is mostly timer noise.
-    sics::point(&point, incremental::level)?;
-    let counts = observed
-        .0
-        .lock()
-        .unwrap_or_else(std::sync::PoisonError::into_inner)
-        .clone();
-    let nodes = extrapolate(&counts, n, depth);
-    let quiet = Silent;
-    let point = Point {
-        observer: &quiet,
-        ..point
-    };
-    let began = Instant::now();
-    let mut applied = 0u64;
-    while applied == 0 || began.elapsed() < Duration::from_millis(100) {
-        applied += sics::point(&point, incremental::level)?.applied.max(1);
-    }
-    // Time goes with the actions applied: the walk to depth k applies
-    // every child tried at depths 1..k (the nodes of each depth, L_j), so a
-    // shallow warm-up applies more per node than the deep tree does.
-    let levels = per_depth(&counts, n, depth);
-    let applies: f64 = (1..=depth).map(|k| levels[..k].iter().sum::<f64>()).sum();
-    Ok(Estimate {
-        nodes,
-        seconds: began.elapsed().as_secs_f64() / applied as f64 * applies,
-        warm_up_depth,
-    })
 }
 
 #[cfg(test)]

@@ -60,6 +60,7 @@ fn walk<P: Problem>(ctx: &Context<'_, '_, P>, depth: usize) -> Walk {
             // node at a shallower depth: not a node here.
             if i + 1 == depth {
                 walk.nodes += 1;
+                walk.infeasible_nodes += 1;
             }
             walk.infeasible.push(Seq::of(&c[..=i]));
             i

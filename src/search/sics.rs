@@ -66,6 +66,8 @@ pub(super) struct Walk {
     pub(super) best: Option<Best>,
     /// Nodes up to and including the accepted one.
     pub(super) nodes: u64,
+    /// How many of those were infeasible (for [`super::estimate`]).
+    pub(super) infeasible_nodes: u64,
     /// Calls of [`Problem::apply`], all of them (also past the accepted).
     pub(super) applied: u64,
     /// Prefixes found infeasible (each pruning its extensions), where a
@@ -84,7 +86,17 @@ pub(super) struct Context<'a, 'p, P: Problem> {
     earlier: Option<f64>,
 }
 
-impl<P: Problem> Context<'_, '_, P> {
+impl<'a, 'p, P: Problem> Context<'a, 'p, P> {
+    /// One depth of `point`, with the infeasible prefixes found at
+    /// shallower depths (sorted) and the lowest cost seen there.
+    pub(super) fn new(point: &'a Point<'p, P>, pruned: &'a [Seq], earlier: Option<f64>) -> Self {
+        Self {
+            point,
+            pruned,
+            earlier,
+        }
+    }
+
     /// Whether `prefix` was found infeasible at a shallower depth. Only
     /// exact matches matter: the walk never reaches an extension of a
     /// pruned prefix without passing the prefix itself.
@@ -174,6 +186,7 @@ pub(super) fn combine(walks: Vec<Walk>) -> Walk {
             continue;
         }
         out.nodes += w.nodes;
+        out.infeasible_nodes += w.infeasible_nodes;
         if better(w.best.as_ref(), out.best.as_ref()) {
             out.best = w.best;
         }
@@ -202,14 +215,7 @@ pub(super) fn point<P: Problem>(
     let mut time_limited = false;
     for depth in 1..=point.options.depth {
         point.observer().depth_started(depth);
-        let walk = level(
-            &Context {
-                point,
-                pruned: &pruned,
-                earlier: best.map(|b| b.cost),
-            },
-            depth,
-        );
+        let walk = level(&Context::new(point, &pruned, best.map(|b| b.cost)), depth);
         if point.stopped() {
             return Err(point.interrupted(depth));
         }

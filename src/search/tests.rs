@@ -196,15 +196,35 @@ fn bad_parameters_and_budget() {
 
 #[test]
 fn the_extrapolation_is_exact_where_feasibility_is_uniform() {
+    let census = |counts: &[(u64, u64)]| -> Vec<Census> {
+        counts
+            .iter()
+            .map(|&(nodes, feasible)| Census { nodes, feasible })
+            .collect()
+    };
     // Every action feasible: the whole tree.
-    assert_eq!(extrapolate(&[10], 10, 4), tree_size(10, 4) as f64);
-    assert_eq!(extrapolate(&[10, 100], 10, 4), 11_110.0);
-    // Half the prefixes feasible at each depth: 10, 50, 250, 1250.
-    assert_eq!(extrapolate(&[10, 50], 10, 4), 1560.0);
+    assert_eq!(
+        extrapolate(&census(&[(10, 10)]), 10, 4),
+        tree_size(10, 4) as f64
+    );
+    assert_eq!(
+        extrapolate(&census(&[(10, 10), (100, 100)]), 10, 4),
+        11_110.0
+    );
+    assert_eq!(extrapolate(&[], 10, 4), 11_110.0);
+    // Half the children feasible at each depth: 10, 50, 250, 1250, from
+    // depth 1 alone or from depths 1 and 2.
+    assert_eq!(extrapolate(&census(&[(10, 5)]), 10, 4), 1560.0);
+    assert_eq!(extrapolate(&census(&[(10, 5), (50, 25)]), 10, 4), 1560.0);
+    // The next depth is n·F exactly, whatever the ratio: 10, 50, 10·20.
+    assert_eq!(extrapolate(&census(&[(10, 5), (50, 20)]), 10, 3), 260.0);
     // Nothing feasible past depth 1.
-    assert_eq!(extrapolate(&[10, 0], 10, 4), 10.0);
+    assert_eq!(extrapolate(&census(&[(10, 0)]), 10, 4), 10.0);
     // Already walked to the depth: the counts themselves.
-    assert_eq!(extrapolate(&[10, 50, 7], 10, 3), 67.0);
+    assert_eq!(
+        extrapolate(&census(&[(10, 5), (50, 25), (7, 3)]), 10, 3),
+        67.0
+    );
 }
 
 #[test]
