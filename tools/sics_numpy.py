@@ -23,7 +23,7 @@ from where it ends. It is vectorized as far as NumPy goes: breadth first, one
 depth at a time, over all the feasible prefixes and all primitives at once
 (in chunks), each step a few array operations over every sample of every
 child. The engine walks each depth afresh (iterative deepening, so it also
-re-applies the shallower prefixes: about 5 % more actions on these trees);
+re-applies the shallower prefixes: 5-7 % more actions on these trees);
 the node counts are the same, and this script applies each node once.
 
 What it checks, as the engine does (same semantics, independent code):
