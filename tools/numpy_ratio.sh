@@ -3,7 +3,8 @@
 # same full trees: clean (20 primitives, d = 4) and paint (15 primitives,
 # d = 3), every point, ε = 1e-9 and no pruning, so nothing is accepted and
 # every node of every point's tree is evaluated. Prints, per task, both
-# times, their ratio, and whether the node counts and choices agree.
+# times, their ratio, and whether the node counts and choices agree; then
+# the same for a per-node NumPy walk on paint's first PER_NODE_POINTS (4).
 #
 #   tools/numpy_ratio.sh            # PYTHON=... for a Python with NumPy
 set -e
@@ -18,3 +19,7 @@ for run in "teo-clean 4" "teo-paint 3"; do
         "export=$dir/workload.json" >/dev/null
     "$python" tools/sics_numpy.py "$dir/workload.json"
 done
+# The same search walked one primitive from one state at a time (the
+# engine's order, NumPy over a primitive's samples only), on paint's first
+# points: what a first NumPy version does, and where the time goes then.
+"$python" tools/sics_numpy.py "$dir/workload.json" "${PER_NODE_POINTS:-4}" --per-node

@@ -26,6 +26,11 @@ child. The engine walks each depth afresh (iterative deepening, so it also
 re-applies the shallower prefixes: 5-7 % more actions on these trees);
 the node counts are the same, and this script applies each node once.
 
+With `--per-node` it walks the same tree as the engine walks it instead,
+depth by depth, depth-first, one primitive from one state at a time
+(NumPy over the primitive's samples only): a first NumPy version's shape,
+where Python's cost per node dominates.
+
 What it checks, as the engine does (same semantics, independent code):
 - the joint limits at every sample (inclusive bounds);
 - forward kinematics of every sample (chain from the URDF; plain sin/cos,
@@ -302,12 +307,16 @@ class Search:
         self.parts = [(points - 1, points - 1, 0.0)] + [
             (i - 1, i, s["hand"] if i == points - 1 else s["link"]) for i in range(1, points)]
 
-    def expand(self, q, bits):
-        """Every primitive from every state (q: joints × B, bits: B): for
-        each of the B × n children in lexicographic order, whether it is
-        feasible, and for the feasible ones their q, bits and tool point."""
+    def expand(self, q, bits, action=None):
+        """Every primitive (or only `action`) from every state (q: joints ×
+        B, bits: B): for each of the B × n children in lexicographic order,
+        whether it is feasible, and for the feasible ones their q, bits and
+        tool point."""
         b, n, m = q.shape[1], self.n, self.m
-        qs = (q[:, :, None] + self.deltas[:, None, :]).reshape(self.dof, b * n * m)
+        deltas = self.deltas
+        if action is not None:
+            n, deltas = 1, deltas[:, action * m:(action + 1) * m]
+        qs = (q[:, :, None] + deltas[:, None, :]).reshape(self.dof, b * n * m)
         ok = ((qs >= self.lower) & (qs <= self.upper)).all(axis=0)
         ok = ok.reshape(b * n, m).all(axis=1)
         alive = np.flatnonzero(ok)
@@ -383,6 +392,47 @@ class Search:
             i = parent[i]
         return nodes, actions[::-1], cost
 
+    def point_per_node(self, q, bits, target, depth):
+        """The same tree as `point`, walked as the engine walks it (and as
+        a first NumPy version would): depth by depth, depth-first with a
+        stack of states, one primitive from one state per step, vectorized
+        over the primitive's samples only."""
+        n = self.n
+        best, nodes, pruned = None, 0, set()
+        for d in range(1, depth + 1):
+            c = [0] * d
+            stack = [(q, bits)]
+            while True:
+                level = len(stack) - 1
+                prefix = tuple(c[:level + 1])
+                leaf = level + 1 == d
+                if leaf or prefix not in pruned:
+                    sq, sb = stack[level]
+                    ok, keep, qn, bn, last = self.expand(sq, sb, c[level])
+                    if not len(keep):
+                        nodes += leaf
+                        pruned.add(prefix)
+                    elif leaf:
+                        nodes += 1
+                        cost = float(self.cost(bn, last, target)[0])
+                        if best is None or cost < best[0]:
+                            best = (cost, list(c))
+                    else:
+                        stack.append((qn, bn))
+                        continue
+                while level >= 0:
+                    c[level] += 1
+                    if c[level] < n:
+                        break
+                    c[level] = 0
+                    level -= 1
+                if level < 0:
+                    break
+                del stack[level + 1:]
+        if best is None:
+            return nodes, [], None
+        return nodes, best[1], best[0]
+
     def follow(self, q, bits, actions):
         for a in actions:
             ok, keep, qn, bn, _ = self.expand(q, bits)
@@ -418,12 +468,14 @@ def tie(actions, cost, engine):
 
 def main():
     if len(sys.argv) < 2:
-        raise SystemExit("usage: sics_numpy.py WORKLOAD.json [POINTS]")
+        raise SystemExit("usage: sics_numpy.py WORKLOAD.json [POINTS] [--per-node]")
     with open(sys.argv[1]) as f:
         w = json.load(f)
     engine = w["engine"]
     assert not w["prune"], "the engine's run must be unpruned (noprune)"
-    points = int(sys.argv[2]) if len(sys.argv) > 2 else len(w["targets"])
+    args = [a for a in sys.argv[2:] if a != "--per-node"]
+    per_node = "--per-node" in sys.argv[2:]
+    points = int(args[0]) if args else len(w["targets"])
     search = Search(w)
     q, bits = search.initial()
     tool = arm(search.chain, q)[-1][:, 0]
@@ -432,7 +484,8 @@ def main():
     began = time.perf_counter()
     total_nodes = 0
     for i, target in enumerate(w["targets"][:points]):
-        nodes, actions, cost = search.point(q, bits, np.array(target), w["depth"])
+        walk = search.point_per_node if per_node else search.point
+        nodes, actions, cost = walk(q, bits, np.array(target), w["depth"])
         total_nodes += nodes
         e = engine["points"][i]
         if nodes == e["nodes"] and actions != e["actions"] and tie(actions, cost, e):
@@ -447,7 +500,7 @@ def main():
     engine_seconds = sum(p["seconds"] for p in engine["points"][:points])
     m = search.m
     print(f"{w['task']} primitives={search.n} depth={w['depth']} points={points}: "
-          f"numpy {total_nodes} nodes in {seconds:.3f} s ({total_nodes * m / seconds:.3e} samples/s); "
+          f"numpy{' per node' if per_node else ''} {total_nodes} nodes in {seconds:.3f} s ({total_nodes * m / seconds:.3e} samples/s); "
           f"engine ({engine['threads']} thread{'s' if engine['threads'] > 1 else ''}) "
           f"{sum(p['nodes'] for p in engine['points'][:points])} nodes in {engine_seconds:.4f} s; "
           f"numpy/engine {seconds / engine_seconds:.1f}x; "
