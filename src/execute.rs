@@ -20,18 +20,50 @@
 //!   follows: executing P and then C from the state after P gives, bit for
 //!   bit, what executing P+C from the start gives. The search relies on it.
 //!
-//! [`step`] is the kernel both search engines share: one primitive from one
-//! state, with the batched forward kinematics of [`crate::robot::kinematics`]
-//! over the primitive's samples, no allocation. The samples' sines and
-//! cosines come by angle addition from the start configuration's and the
-//! offsets' (precomputed when the library is bound): the tool points agree
-//! with [`kinematics::tool_point`] to about 1e-15 m, not bit for bit.
+//! [`step`] runs one primitive from one state, with the batched forward
+//! kinematics of [`crate::robot::kinematics`] over the primitive's samples,
+//! no allocation. The samples' sines and cosines come by angle addition
+//! from the start configuration's and the offsets' (precomputed when the
+//! library is bound): the tool points agree with
+//! [`kinematics::tool_point`] to about 1e-15 m, not bit for bit.
+//!
+//! ## Screening: the samples that cannot matter
+//! Before a primitive's samples, the kernel bounds what they can do. When
+//! the library is bound, each primitive gets, per joint, its least and
+//! greatest offset, and, per point of the arm (the tool point and the
+//! joint origins the obstacle check uses), how far the point can move over
+//! the primitive: max over samples of Σⱼ Lⱼ|Δⱼ|, with the lever arms Lⱼ
+//! of [`crate::robot::lever`], inflated by 10⁻⁹ relative and 10⁻⁹ m. From
+//! a state:
+//! - no sample leaves the limits when start + least and start + greatest
+//!   are within them (rounding is monotonic), and the per-sample check is
+//!   skipped;
+//! - an obstacle pair whose clearance at the start exceeds the motion
+//!   bound less the margin cannot be penetrated and is not checked
+//!   ([`crate::scene::obstacles`]);
+//! - a feature that says no tool point that near can change it
+//!   ([`crate::scene::Feature::unaffected`]: a position always, a paint
+//!   wall when the contact zone or every unpainted cell is farther) is not
+//!   shown the samples.
+//!
+//! When all three hold, [`advance`], the search's kernel, computes the
+//! primitive's last sample alone: the state after it is the same, bit for
+//! bit, as [`step`]'s (a property test on both embedded tasks, the
+//! paper's paint scene and the UR5 examples). The lever arms assume the
+//! joints the library does not move at the scene's initial values, as in
+//! every state a search reaches; a state with them elsewhere is not
+//! screened.
 
 use crate::error::{Error, Field, Result};
 use crate::primitives::Library;
 use crate::robot::kinematics;
 use crate::scene::{MAX_JOINTS, Scene, State};
 use crate::series::TimeSeries;
+
+/// Relative inflation of the reaches (see [`Motions::bind`]).
+const REACH_RELATIVE: f64 = 1e-9;
+/// Absolute inflation of the reaches, metres.
+const REACH_ABSOLUTE: f64 = 1e-9;
 
 /// A library bound to a scene's chain: offsets laid out for the kernel.
 #[derive(Debug, Clone, PartialEq)]
@@ -48,6 +80,16 @@ pub struct Motions {
     sin_deltas: Vec<f64>,
     cos_deltas: Vec<f64>,
     count: usize,
+    /// Per primitive and library joint, the least and the greatest offset
+    /// over its samples.
+    extremes: Vec<[f64; 2]>,
+    /// Per primitive and body point ([`crate::scene::Body::locate`]), how
+    /// far the point can move over the primitive's samples, metres
+    /// (inflated for rounding; ∞ if unbounded).
+    reach: Vec<f64>,
+    /// Chain joints the library does not move: the reaches hold while
+    /// they keep the scene's initial values.
+    fixed: Vec<usize>,
 }
 
 impl Motions {
@@ -72,6 +114,50 @@ impl Motions {
             .flat_map(|p| p.samples[1..].iter().flatten().copied())
             .collect();
         let (sin_deltas, cos_deltas) = deltas.iter().map(|d| kinematics::sin_cos(*d)).unzip();
+        let width = joints.len();
+        let extremes = library
+            .primitives()
+            .iter()
+            .flat_map(|p| {
+                (0..width).map(move |c| {
+                    p.samples[1..]
+                        .iter()
+                        .fold([f64::INFINITY, f64::NEG_INFINITY], |e, s| {
+                            [e[0].min(s[c]), e[1].max(s[c])]
+                        })
+                })
+            })
+            .collect();
+        let dof = scene.chain.dof();
+        let mut moving = vec![false; dof];
+        for &j in &joints {
+            moving[j] = true;
+        }
+        let fixed = (0..dof).filter(|j| !moving[*j]).collect();
+        let arms = scene.body.lever_arms(&scene.chain, &scene.initial, &moving);
+        let reach = library
+            .primitives()
+            .iter()
+            .flat_map(|p| {
+                arms.iter().map(|arms| {
+                    let far = p.samples[1..]
+                        .iter()
+                        .map(|s| {
+                            s.iter()
+                                .zip(&joints)
+                                .filter(|(d, _)| **d != 0.0)
+                                .map(|(d, &j)| arms[j] * d.abs())
+                                .sum::<f64>()
+                        })
+                        .fold(0.0, f64::max);
+                    if far.is_finite() {
+                        far * (1.0 + REACH_RELATIVE) + REACH_ABSOLUTE
+                    } else {
+                        f64::INFINITY
+                    }
+                })
+            })
+            .collect();
         Ok(Self {
             joints,
             steps: m - 1,
@@ -80,6 +166,9 @@ impl Motions {
             sin_deltas,
             cos_deltas,
             count: library.len(),
+            extremes,
+            reach,
+            fixed,
         })
     }
 
@@ -145,6 +234,11 @@ pub struct Scratch {
     z: Vec<f64>,
     /// The arm's joint origins, for the obstacle check.
     body: Vec<f64>,
+    /// The body's points where a primitive starts, for screening.
+    start: Vec<[f64; 3]>,
+    /// The (part, obstacle) pairs a primitive's samples must be checked
+    /// against.
+    active: Vec<bool>,
 }
 
 impl Scratch {
@@ -160,13 +254,102 @@ impl Scratch {
             y: vec![0.0; n],
             z: vec![0.0; n],
             body: vec![0.0; scene.body.buffer_len(n)],
+            start: vec![[0.0; 3]; scene.body.points()],
+            active: vec![true; scene.body.pairs()],
         }
+    }
+}
+
+/// What screening a primitive found ([`screen`]).
+#[derive(Debug, Clone, Copy)]
+struct Screened {
+    /// The start configuration's sines and cosines.
+    sin: [f64; MAX_JOINTS],
+    cos: [f64; MAX_JOINTS],
+    /// Whether no sample can leave the joint limits.
+    within: bool,
+    /// Whether no sample can change a feature.
+    unaffected: bool,
+    /// Whether no sample can leave the joint limits, penetrate an
+    /// obstacle or change a feature: the last sample alone says what the
+    /// primitive does.
+    quiet: bool,
+}
+
+/// Screens primitive `id` from `state` before its samples: marks in
+/// `scratch.active` the obstacle pairs its samples must be checked against
+/// and says whether it is quiet. Everything here is conservative: a
+/// primitive that might do anything is not quiet, and a pair that might be
+/// penetrated stays active.
+#[inline]
+fn screen(
+    scene: &Scene,
+    motions: &Motions,
+    state: &State,
+    id: usize,
+    scratch: &mut Scratch,
+) -> Screened {
+    let dof = scene.chain.dof();
+    let mut sin = [0.0; MAX_JOINTS];
+    let mut cos = [0.0; MAX_JOINTS];
+    for j in 0..dof {
+        (sin[j], cos[j]) = kinematics::sin_cos(state.q[j]);
+    }
+    // The reaches assume the joints the library does not move where the
+    // scene starts them, as in every state a search reaches.
+    let known = motions
+        .fixed
+        .iter()
+        .all(|&j| state.q[j].to_bits() == scene.initial[j].to_bits());
+    if !known {
+        scratch.active.fill(true);
+        return Screened {
+            sin,
+            cos,
+            within: false,
+            unaffected: false,
+            quiet: false,
+        };
+    }
+    let body = &scene.body;
+    let points = body.points();
+    let reach = &motions.reach[id * points..(id + 1) * points];
+    let hits = if body.is_empty() {
+        0
+    } else {
+        body.locate(&state.q, &sin, &cos, state.point, &mut scratch.start);
+        body.screen(&scratch.start, reach, &mut scratch.active)
+    };
+    let width = motions.joints.len();
+    let extremes = &motions.extremes[id * width..(id + 1) * width];
+    let joints = scene.chain.joints();
+    // Rounding is monotonic: start + each offset lies between start +
+    // the least and start + the greatest.
+    let within = motions.joints.iter().zip(extremes).all(|(&j, [lo, hi])| {
+        joints[j].admits(state.q[j] + lo) && joints[j].admits(state.q[j] + hi)
+    });
+    let tool = reach[body.tool()];
+    let unaffected = scene
+        .features
+        .iter()
+        .zip(&state.features)
+        .all(|(f, s)| f.unaffected(state.point, tool, s));
+    Screened {
+        sin,
+        cos,
+        within,
+        unaffected,
+        quiet: hits == 0 && within && unaffected,
     }
 }
 
 /// Runs primitive `id` from `state`: the next state, or why it cannot run.
 /// Calls `on_sample(q, point, state)` after each sample (pass `|_, _, _| {}`
-/// on hot paths: it compiles away).
+/// on hot paths: it compiles away; or call [`advance`], which may skip the
+/// samples).
+///
+/// `state` is one [`Scene::initial_state`] or this function made: its tool
+/// point is its configuration's.
 ///
 /// # Errors
 /// [`Infeasible`] when a sample leaves a joint's limits.
@@ -180,6 +363,70 @@ pub fn step(
     state: &State,
     id: usize,
     scratch: &mut Scratch,
+    on_sample: impl FnMut(&[f64], [f64; 3], &State),
+) -> Result<State, Infeasible> {
+    let screened = screen(scene, motions, state, id, scratch);
+    every_sample::<true>(scene, motions, state, id, scratch, &screened, on_sample)
+}
+
+/// [`step`] without the callback: the same result, bit for bit, but a
+/// primitive that screening finds quiet (no sample near a joint limit, an
+/// obstacle or anything a feature would change; see the module docs) is
+/// run as its last sample alone. The search's kernel.
+///
+/// # Errors
+/// As [`step`].
+///
+/// # Panics
+/// As [`step`].
+#[inline]
+pub fn advance(
+    scene: &Scene,
+    motions: &Motions,
+    state: &State,
+    id: usize,
+    scratch: &mut Scratch,
+) -> Result<State, Infeasible> {
+    let screened = screen(scene, motions, state, id, scratch);
+    if !screened.quiet {
+        return every_sample::<false>(scene, motions, state, id, scratch, &screened, |_, _, _| {});
+    }
+    let dof = scene.chain.dof();
+    let (deltas, sin_d, cos_d) = motions.last(id);
+    let mut next = *state;
+    let (mut sin, mut cos) = (screened.sin, screened.cos);
+    for (c, &j) in motions.joints.iter().enumerate() {
+        // As `every_sample` computes the last sample: the same bits.
+        next.q[j] = state.q[j] + deltas[c];
+        let (s0, c0) = (screened.sin[j], screened.cos[j]);
+        sin[j] = s0 * cos_d[c] + c0 * sin_d[c];
+        cos[j] = c0 * cos_d[c] - s0 * sin_d[c];
+    }
+    let (mut x, mut y, mut z) = ([0.0], [0.0], [0.0]);
+    kinematics::tool_points_with_trig(
+        &scene.chain,
+        &next.q[..dof],
+        &sin[..dof],
+        &cos[..dof],
+        &mut x,
+        &mut y,
+        &mut z,
+    );
+    next.point = [x[0], y[0], z[0]];
+    Ok(next)
+}
+
+/// [`step`]'s work on every sample, against the pairs screening left;
+/// without `RECORD` (no callback) features that screening found unaffected
+/// are not shown the samples.
+#[inline]
+fn every_sample<const RECORD: bool>(
+    scene: &Scene,
+    motions: &Motions,
+    state: &State,
+    id: usize,
+    scratch: &mut Scratch,
+    screened: &Screened,
     mut on_sample: impl FnMut(&[f64], [f64; 3], &State),
 ) -> Result<State, Infeasible> {
     let dof = scene.chain.dof();
@@ -194,32 +441,42 @@ pub fn step(
     let moving = motions.joints.len();
     // Fixed joints hold their value (and its trig) over the primitive.
     for j in 0..dof {
-        let (s0, c0) = kinematics::sin_cos(state.q[j]);
         scratch.q[j * n..(j + 1) * n].fill(state.q[j]);
-        scratch.sin[j * n..(j + 1) * n].fill(s0);
-        scratch.cos[j * n..(j + 1) * n].fill(c0);
+        scratch.sin[j * n..(j + 1) * n].fill(screened.sin[j]);
+        scratch.cos[j * n..(j + 1) * n].fill(screened.cos[j]);
     }
     for (c, &j) in motions.joints.iter().enumerate() {
         let joint = &scene.chain.joints()[j];
         let start = state.q[j];
-        let (s0, c0) = (scratch.sin[j * n], scratch.cos[j * n]);
+        let (s0, c0) = (screened.sin[j], screened.cos[j]);
+        // Screening usually shows every sample within the limits: then
+        // the loop has no exit and vectorizes.
+        if !screened.within {
+            for k in 0..n {
+                let v = start + deltas[k * moving + c];
+                if !joint.admits(v) {
+                    return Err(Infeasible {
+                        primitive: id,
+                        joint: j,
+                        sample: k + 1,
+                        value: v,
+                        collision: None,
+                    });
+                }
+            }
+        }
+        let (q, sin, cos) = (
+            &mut scratch.q[j * n..(j + 1) * n],
+            &mut scratch.sin[j * n..(j + 1) * n],
+            &mut scratch.cos[j * n..(j + 1) * n],
+        );
         for k in 0..n {
             let i = k * moving + c;
-            let v = start + deltas[i];
-            if !joint.admits(v) {
-                return Err(Infeasible {
-                    primitive: id,
-                    joint: j,
-                    sample: k + 1,
-                    value: v,
-                    collision: None,
-                });
-            }
-            scratch.q[j * n + k] = v;
+            q[k] = start + deltas[i];
             // sin(q0 + Δ) and cos(q0 + Δ) by angle addition: a few
             // products instead of a polynomial per sample.
-            scratch.sin[j * n + k] = s0 * cos_d[i] + c0 * sin_d[i];
-            scratch.cos[j * n + k] = c0 * cos_d[i] - s0 * sin_d[i];
+            sin[k] = s0 * cos_d[i] + c0 * sin_d[i];
+            cos[k] = c0 * cos_d[i] - s0 * sin_d[i];
         }
     }
     kinematics::tool_points_with_trig(
@@ -237,6 +494,7 @@ pub fn step(
         &scratch.sin,
         &scratch.cos,
         [&scratch.x, &scratch.y, &scratch.z],
+        &scratch.active,
         &mut scratch.body,
     ) {
         return Err(Infeasible {
@@ -248,6 +506,13 @@ pub fn step(
         });
     }
     let mut next = *state;
+    if !RECORD && screened.unaffected {
+        next.point = [scratch.x[n - 1], scratch.y[n - 1], scratch.z[n - 1]];
+        for j in 0..dof {
+            next.q[j] = scratch.q[j * n + n - 1];
+        }
+        return Ok(next);
+    }
     let mut q = [0.0; MAX_JOINTS];
     for k in 0..n {
         let point = [scratch.x[k], scratch.y[k], scratch.z[k]];
@@ -476,6 +741,159 @@ mod tests {
         let mut parts = library.into_parts();
         parts.primitives.clear();
         assert!(Library::new(parts, "lib.json").is_err());
+    }
+
+    /// A task's scene and a library of `count` primitives from its guided
+    /// motion.
+    fn task_setup(spec: &str, count: usize) -> (Scene, Motions, Library) {
+        let t = crate::task::Task::load(spec).unwrap().instance().unwrap();
+        let guided = simulate(&t.scene.chain, &t.task.guide_options(&t.scene)).unwrap();
+        let segments = crate::primitives::segment(&guided, t.task.primitives.tau_s).unwrap();
+        let xi = crate::primitives::xi_for_count(&segments, count)
+            .unwrap()
+            .xi;
+        let library = crate::primitives::library(&segments, xi, "guided").unwrap();
+        let motions = Motions::bind(&t.scene, &library, "library").unwrap();
+        (t.scene, motions, library)
+    }
+
+    /// The embedded tasks, the paper's paint scene and the UR5 examples
+    /// (rotated joint origins), each with its library.
+    fn kernel_setups() -> &'static [(Scene, Motions)] {
+        static CELL: std::sync::OnceLock<Vec<(Scene, Motions)>> = std::sync::OnceLock::new();
+        CELL.get_or_init(|| {
+            let ur5 = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/ur5/");
+            let (paint, paint_motions, library) = task_setup("teo-paint", 15);
+            let paper = Scene::parse(crate::scene::TEO_PAINT_PAPER, "paper", None).unwrap();
+            let paper_motions = Motions::bind(&paper, &library, "library").unwrap();
+            let [clean, ur5_paint, ur5_clean] = [
+                task_setup("teo-clean", 20),
+                task_setup(&format!("{ur5}ur5-paint.toml"), 15),
+                task_setup(&format!("{ur5}ur5-clean.toml"), 15),
+            ]
+            .map(|(s, m, _)| (s, m));
+            vec![
+                clean,
+                (paint, paint_motions),
+                ur5_paint,
+                ur5_clean,
+                (paper, paper_motions),
+            ]
+        })
+    }
+
+    /// A state of `scene` with the library's joints at fractions `at` of
+    /// their ranges (the others where the scene starts them), its tool
+    /// point, and the paint cells in `painted` set.
+    fn state_at(scene: &Scene, motions: &Motions, at: &[f64], painted: u64) -> State {
+        let mut state = scene.initial_state();
+        for (&j, f) in motions.joints.iter().zip(at) {
+            let joint = &scene.chain.joints()[j];
+            let (lo, hi) = (joint.lower().max(-4.0), joint.upper().min(4.0));
+            state.q[j] = lo + f * (hi - lo);
+        }
+        state.point =
+            crate::robot::kinematics::tool_point(&scene.chain, &state.q[..scene.chain.dof()]);
+        for s in &mut state.features {
+            if let FeatureState::Paint(cells) = s {
+                for i in 0..64 {
+                    if painted & (1 << i) != 0 {
+                        cells.insert(i % 16);
+                    }
+                }
+            }
+        }
+        state
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(400))]
+        /// `advance` is `step`, bit for bit, whether it skips the samples
+        /// or not: from random configurations (any painted cells) and
+        /// from states that random sequences reach.
+        #[test]
+        fn advance_equals_step_bit_for_bit(
+            which in 0usize..5,
+            at in prop::collection::vec(0.0f64..1.0, 7),
+            painted in any::<u64>(),
+            ids in prop::collection::vec(0usize..40, 1..6),
+        ) {
+            let (scene, motions) = &kernel_setups()[which];
+            let mut scratch = Scratch::new(scene, motions);
+            let painted = if painted % 3 == 0 { 0 } else { painted };
+            let mut state = state_at(scene, motions, &at, painted);
+            for (k, id) in ids.iter().map(|i| i % motions.len()).enumerate() {
+                let full = step(scene, motions, &state, id, &mut scratch, |_, _, _| {});
+                let fast = advance(scene, motions, &state, id, &mut scratch);
+                prop_assert_eq!(&fast, &full, "primitive {} (position {}) from {:?}", id, k, state.q);
+                // Also from the start, where every search begins.
+                let initial = scene.initial_state();
+                prop_assert_eq!(
+                    advance(scene, motions, &initial, id, &mut scratch),
+                    step(scene, motions, &initial, id, &mut scratch, |_, _, _| {})
+                );
+                match full {
+                    Ok(next) => state = next,
+                    Err(_) => break,
+                }
+            }
+        }
+    }
+
+    /// The equality above covers both paths: on each setup some random
+    /// primitives are quiet (run as their last sample) and some are not,
+    /// and on the scenes with obstacles screening drops some pairs and
+    /// keeps others.
+    #[test]
+    fn screening_takes_both_paths_on_every_setup() {
+        let mut rng = crate::rng::Rng::new(7);
+        for (scene, motions) in kernel_setups() {
+            let mut scratch = Scratch::new(scene, motions);
+            let (mut quiet, mut loud, mut dropped, mut kept) = (0, 0, 0, 0);
+            for _ in 0..2000 {
+                let at: Vec<f64> = (0..7).map(|_| rng.uniform()).collect();
+                let state = state_at(scene, motions, &at, 0);
+                let id = usize::try_from(rng.next_u64() % motions.len() as u64).unwrap();
+                let s = screen(scene, motions, &state, id, &mut scratch);
+                if s.quiet {
+                    quiet += 1;
+                } else {
+                    loud += 1;
+                }
+                let on = scratch.active.iter().filter(|a| **a).count();
+                kept += on;
+                dropped += scratch.active.len() - on;
+            }
+            assert!(
+                quiet > 0 && loud > 0,
+                "{}: {quiet} quiet, {loud} not",
+                scene.name
+            );
+            if !scene.body.is_empty() {
+                assert!(
+                    dropped > 0 && kept > 0,
+                    "{}: {dropped} pairs dropped, {kept} kept",
+                    scene.name
+                );
+            }
+        }
+    }
+
+    /// A state whose unmoved joints are not where the scene starts them
+    /// is never screened quiet: the reaches assume them there.
+    #[test]
+    fn moved_fixed_joints_turn_screening_off() {
+        let (scene, motions) = &kernel_setups()[0];
+        let mut scratch = Scratch::new(scene, motions);
+        let mut state = scene.initial_state();
+        let j = motions.fixed[0];
+        state.q[j] += 0.1;
+        state.point =
+            crate::robot::kinematics::tool_point(&scene.chain, &state.q[..scene.chain.dof()]);
+        for id in 0..motions.len() {
+            let s = screen(scene, motions, &state, id, &mut scratch);
+            assert!(!s.quiet && scratch.active.iter().all(|a| *a));
+        }
     }
 
     proptest! {

@@ -30,6 +30,7 @@ mod chain;
 pub mod ik;
 mod joint;
 pub mod kinematics;
+pub mod lever;
 pub mod preset;
 mod urdf;
 

@@ -63,6 +63,23 @@
 //! exact: the fast check says what checking every part against every
 //! obstacle with [`Shape::clearance`] says (a property test).
 //!
+//! ## Screening a primitive
+//! Most primitives run nowhere near an obstacle, so before its samples the
+//! kernel screens each pair once ([`Body::screen`]): with the parts' ends
+//! where the primitive starts ([`Body::locate`], scalar kinematics) and a
+//! bound D on how far each end can move over the primitive's samples (from
+//! the chain's lever arms, [`crate::robot::lever`], computed when the
+//! library is bound), every point of a part's segment moves by at most the
+//! larger of its ends' D, and a signed distance moves no faster than the
+//! point, so a pair whose clearance at the start (a cheap lower bound of
+//! it, [`Shape::clearance_bound`]) exceeds D − margin (plus 10⁻⁹ m for
+//! rounding) cannot penetrate at any sample. Only the pairs left are
+//! checked per sample, and only the joint origins they need are computed:
+//! the same answer, sample and pair as checking every pair. Per sample, a
+//! branch-free pass over all samples first runs each test's cheap stage
+//! (the half-space test whole, a box's slab clip), so that the exact test
+//! runs only where that stage cannot decide.
+//!
 //! ## References
 //! - C. Ericson, *Real-Time Collision Detection*, Morgan Kaufmann 2005:
 //!   §5.1.9 (closest points of two segments), §5.3.3 (segment against a
@@ -70,10 +87,38 @@
 
 use serde::Deserialize;
 
-use crate::robot::{Chain, JointKind, kinematics};
+use crate::robot::{Chain, JointKind, kinematics, lever};
 
 /// Default penetration allowed, metres.
 pub const DEFAULT_MARGIN: f64 = 0.005;
+
+/// Samples per chunk of [`Body::first_hit`]'s branch-free pre-pass.
+const CLEAR_CHUNK: usize = 32;
+
+/// [`Shape::clear_samples`], in a copy compiled for AVX2 where the CPU
+/// has it (IEEE arithmetic without contraction: the same bits).
+fn clear_dispatch(shape: &Shape, c: f64, a: [&[f64]; 3], b: [&[f64]; 3], clear: &mut [bool]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2, as checked on the line above.
+        #[allow(unsafe_code)]
+        unsafe {
+            clear_avx2(shape, c, a, b, clear);
+        }
+        return;
+    }
+    shape.clear_samples(c, a, b, clear);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn clear_avx2(shape: &Shape, c: f64, a: [&[f64]; 3], b: [&[f64]; 3], clear: &mut [bool]) {
+    shape.clear_samples(c, a, b, clear);
+}
+
+/// What [`Body::screen`] adds for rounding, metres: the kernel's points
+/// agree with scalar kinematics to about 10⁻¹⁵ m.
+const SCREEN_SLACK: f64 = 1e-9;
 
 /// The `[collision]` table.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Deserialize)]
@@ -463,6 +508,70 @@ impl Shape {
         }
     }
 
+    /// A lower bound on [`Shape::clearance`], cheaper: exact for a
+    /// half-space and a capsule; for a box the largest signed distance
+    /// to one of its faces' planes over the nearer end (the signed
+    /// distance to a box is at least each face plane's, and a plane's is
+    /// linear along the segment).
+    #[must_use]
+    pub fn clearance_bound(&self, a: [f64; 3], b: [f64; 3], r: f64) -> f64 {
+        match *self {
+            Self::Box { center, axes, half } => {
+                let la = axes.map(|x| dot(x, sub(a, center)));
+                let lb = axes.map(|x| dot(x, sub(b, center)));
+                let mut bound = f64::NEG_INFINITY;
+                for k in 0..3 {
+                    let above = la[k].min(lb[k]) - half[k];
+                    let below = (-la[k]).min(-lb[k]) - half[k];
+                    bound = bound.max(above).max(below);
+                }
+                bound - r
+            }
+            _ => self.clearance(a, b, r),
+        }
+    }
+
+    /// Per sample k of `a` and `b` (x, y, z slices, one value per sample),
+    /// whether the first stage of [`Shape::penetrates`] alone clears the
+    /// segment: for a half-space its whole test, for a box its slab clip,
+    /// computed alike so the same bits decide; a capsule is never cleared
+    /// here. Branch-free over the samples, so the loop vectorizes.
+    // Inlined whole into its AVX2 copy, on purpose.
+    #[allow(clippy::inline_always)]
+    #[inline(always)]
+    fn clear_samples(&self, c: f64, a: [&[f64]; 3], b: [&[f64]; 3], clear: &mut [bool]) {
+        let n = clear.len();
+        let (ax, ay, az) = (&a[0][..n], &a[1][..n], &a[2][..n]);
+        let (bx, by, bz) = (&b[0][..n], &b[1][..n], &b[2][..n]);
+        match *self {
+            Self::HalfSpace { normal, offset } => {
+                for k in 0..n {
+                    let pa = [ax[k], ay[k], az[k]];
+                    let pb = [bx[k], by[k], bz[k]];
+                    clear[k] = (dot(normal, pa) - offset).min(dot(normal, pb) - offset) >= c;
+                }
+            }
+            Self::Box { center, axes, half } => {
+                let h = half.map(|h| h + c);
+                for k in 0..n {
+                    let pa = [ax[k], ay[k], az[k]];
+                    let pb = [bx[k], by[k], bz[k]];
+                    let la = axes.map(|x| dot(x, sub(pa, center)));
+                    let lb = axes.map(|x| dot(x, sub(pb, center)));
+                    let mut out = false;
+                    // Bitwise, not lazy: no branch in the loop.
+                    #[allow(clippy::needless_bitwise_bool)]
+                    for j in 0..3 {
+                        out |= (la[j] >= h[j]) & (lb[j] >= h[j]);
+                        out |= (la[j] <= -h[j]) & (lb[j] <= -h[j]);
+                    }
+                    clear[k] = out;
+                }
+            }
+            Self::Capsule { .. } => clear.fill(false),
+        }
+    }
+
     /// Whether `clearance(a, b, r) < −margin`, with `c = r − margin`:
     /// the same answer by cheaper means (slab clips first, the exact
     /// distance only near an edge).
@@ -514,6 +623,8 @@ struct Pair {
     /// which the part's midpoint is too far to penetrate (∞: no test).
     centre: [f64; 3],
     reject2: f64,
+    /// The same distance, not squared (∞: no test).
+    reject: f64,
 }
 
 /// A point of the arm whose position is computed per sample.
@@ -630,6 +741,7 @@ impl Body {
                         c,
                         centre,
                         reject2,
+                        reject,
                     });
                 }
             }
@@ -670,10 +782,112 @@ impl Body {
         self.pairs.len()
     }
 
+    /// Number of points [`Body::locate`] writes (the parts' ends).
+    #[must_use]
+    pub fn points(&self) -> usize {
+        self.points.len()
+    }
+
+    /// The index of the tool point among them.
+    #[must_use]
+    pub fn tool(&self) -> usize {
+        self.points.len() - 1
+    }
+
+    /// Per point (as [`Body::locate`] orders them), the lever arm of each
+    /// of `chain`'s joints ([`crate::robot::lever::lever_arms`]), the
+    /// joints not `moving` held at `initial`: 0 for joints that do not move
+    /// the point.
+    #[must_use]
+    pub fn lever_arms(&self, chain: &Chain, initial: &[f64], moving: &[bool]) -> Vec<Vec<f64>> {
+        let dof = chain.dof();
+        self.points
+            .iter()
+            .map(|point| {
+                let mut arms = match point {
+                    Point::Fixed(_) => Vec::new(),
+                    Point::Prefix { chain, joints } => {
+                        lever::lever_arms(chain, &initial[..*joints], &moving[..*joints])
+                    }
+                    Point::Tool => lever::lever_arms(chain, initial, moving),
+                };
+                arms.resize(dof, 0.0);
+                arms
+            })
+            .collect()
+    }
+
+    /// The points the pairs need at one configuration, scalar: joint values
+    /// `q` with their sines and cosines (one per chain joint), the tool
+    /// point given. `out` holds [`Body::points`] entries; the ones no pair
+    /// needs are left as they are.
+    pub fn locate(
+        &self,
+        q: &[f64],
+        sin: &[f64],
+        cos: &[f64],
+        tool: [f64; 3],
+        out: &mut [[f64; 3]],
+    ) {
+        for &i in &self.computed {
+            if let Point::Prefix { chain, joints } = &self.points[i] {
+                let k = *joints;
+                let (mut x, mut y, mut z) = ([0.0], [0.0], [0.0]);
+                kinematics::tool_points_with_trig(
+                    chain,
+                    &q[..k],
+                    &sin[..k],
+                    &cos[..k],
+                    &mut x,
+                    &mut y,
+                    &mut z,
+                );
+                out[i] = [x[0], y[0], z[0]];
+            }
+        }
+        for (i, point) in self.points.iter().enumerate() {
+            match point {
+                Point::Fixed(p) => out[i] = *p,
+                Point::Tool => out[i] = tool,
+                Point::Prefix { .. } => {}
+            }
+        }
+    }
+
+    /// Screens the pairs for a motion in which point i ends at most
+    /// `reach[i]` metres from `at[i]` ([`Body::locate`]'s points where it
+    /// starts): `active[p]` is set for the pairs that might penetrate, and
+    /// their number returned (see the module docs). An infinite reach keeps
+    /// a pair.
+    pub fn screen(&self, at: &[[f64; 3]], reach: &[f64], active: &mut [bool]) -> usize {
+        let mut count = 0;
+        for (pair, flag) in self.pairs.iter().zip(active.iter_mut()) {
+            let (a, b) = self.parts[pair.part].ends;
+            let d = reach[a].max(reach[b]);
+            let keep = if !d.is_finite() {
+                true
+            } else if pair.reject.is_finite() && {
+                let m = [0, 1, 2].map(|j| 0.5 * (at[a][j] + at[b][j]) - pair.centre[j]);
+                let far = pair.reject + d + SCREEN_SLACK;
+                dot(m, m) > far * far
+            } {
+                false
+            } else {
+                let shape = &self.obstacles[pair.obstacle].shape;
+                let clearance = shape.clearance_bound(at[a], at[b], self.parts[pair.part].radius);
+                clearance - d < SCREEN_SLACK - self.margin
+            };
+            *flag = keep;
+            count += usize::from(keep);
+        }
+        count
+    }
+
     /// The first of `n` samples (joint-major `q`, `sin`, `cos` as in
     /// [`kinematics::tool_points_with_trig`], tool points `tool`) at which
-    /// a part penetrates an obstacle: (sample, part, obstacle). `buffer`
-    /// holds [`Body::buffer_len`] values. No allocation.
+    /// a part penetrates an obstacle: (sample, part, obstacle), among the
+    /// pairs `active` marks ([`Body::screen`]; all of them for a full
+    /// check). `buffer` holds [`Body::buffer_len`] values. No allocation.
     #[allow(clippy::too_many_arguments)]
     pub fn first_hit(
         &self,
@@ -682,12 +896,20 @@ impl Body {
         sin: &[f64],
         cos: &[f64],
         tool: [&[f64]; 3],
+        active: &[bool],
         buffer: &mut [f64],
     ) -> Option<(usize, usize, usize)> {
-        if self.pairs.is_empty() {
+        if !active.iter().any(|a| *a) {
             return None;
         }
         for &i in &self.computed {
+            let needed = self.pairs.iter().zip(active).any(|(pair, &on)| {
+                let ends = self.parts[pair.part].ends;
+                on && (ends.0 == i || ends.1 == i)
+            });
+            if !needed {
+                continue;
+            }
             if let Point::Prefix { chain, joints } = &self.points[i] {
                 let m = joints * n;
                 let (x, rest) = buffer[3 * n * i..3 * n * (i + 1)].split_at_mut(n);
@@ -718,24 +940,39 @@ impl Body {
         // far: the first sample hit, and at it the first pair, as a
         // sample-by-sample walk finds them.
         let mut best: Option<(usize, usize, usize)> = None;
-        for pair in &self.pairs {
+        let mut clear = [false; CLEAR_CHUNK];
+        for (pair, _) in self.pairs.iter().zip(active).filter(|(_, on)| **on) {
             let part = &self.parts[pair.part];
             let [ax, ay, az] = coords(part.ends.0);
             let [bx, by, bz] = coords(part.ends.1);
             let shape = &self.obstacles[pair.obstacle].shape;
             let end = best.map_or(n, |b| b.0);
-            for k in 0..end {
-                let (a, b) = ([ax[k], ay[k], az[k]], [bx[k], by[k], bz[k]]);
-                if pair.reject2.is_finite() {
-                    let m = [0, 1, 2].map(|j| 0.5 * (a[j] + b[j]) - pair.centre[j]);
-                    if dot(m, m) > pair.reject2 {
-                        continue;
+            let mut begin = 0;
+            'chunks: while begin < end {
+                let stop = end.min(begin + CLEAR_CHUNK);
+                let range = begin..stop;
+                let flags = &mut clear[..stop - begin];
+                clear_dispatch(
+                    shape,
+                    pair.c,
+                    [&ax[range.clone()], &ay[range.clone()], &az[range.clone()]],
+                    [&bx[range.clone()], &by[range.clone()], &bz[range.clone()]],
+                    flags,
+                );
+                for (k, _) in range.zip(flags.iter()).filter(|(_, c)| !**c) {
+                    let (a, b) = ([ax[k], ay[k], az[k]], [bx[k], by[k], bz[k]]);
+                    if pair.reject2.is_finite() {
+                        let m = [0, 1, 2].map(|j| 0.5 * (a[j] + b[j]) - pair.centre[j]);
+                        if dot(m, m) > pair.reject2 {
+                            continue;
+                        }
+                    }
+                    if shape.penetrates(a, b, pair.c) {
+                        best = Some((k, pair.part, pair.obstacle));
+                        break 'chunks;
                     }
                 }
-                if shape.penetrates(a, b, pair.c) {
-                    best = Some((k, pair.part, pair.obstacle));
-                    break;
-                }
+                begin = stop;
             }
         }
         best

@@ -20,7 +20,7 @@
 use super::bound::Bounds;
 use super::corridor::Corridor;
 use crate::error::{Error, Field, Result};
-use crate::execute::{Execution, Motions, Scratch, execute, step};
+use crate::execute::{Execution, Motions, Scratch, advance, execute, step};
 use crate::robot::kinematics;
 use crate::scene::{Scene, State};
 use crate::search::{Outcome, Problem};
@@ -294,13 +294,12 @@ impl Problem for SceneProblem<'_> {
     #[inline]
     fn apply(&self, state: &Node, action: usize, scratch: &mut Self::Scratch) -> Option<Node> {
         let Some((corridor, limit)) = &self.corridor else {
-            let scene = step(
+            let scene = advance(
                 self.scene,
                 self.motions,
                 &state.scene,
                 action,
                 &mut scratch.0,
-                |_, _, _| {},
             )
             .ok()?;
             return Some(Node { scene, ..*state });

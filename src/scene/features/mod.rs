@@ -73,6 +73,15 @@ pub trait Feature: Sized + Send + Sync + std::fmt::Debug {
     /// Sees the tool point at one sample. Called for every sample the
     /// search executes: keep it cheap and allocation-free.
     fn observe(&self, _point: [f64; 3], _state: &mut Self::State) {}
+    /// Whether no tool point within `reach` metres of `point` would change
+    /// `state` when observed: then the execution kernel may skip observing
+    /// a primitive's samples (and computing them). It must never say yes
+    /// wrongly, so `false`, the default, is always safe; allow for
+    /// rounding (the kernel's tool points agree with scalar kinematics to
+    /// about 10⁻¹⁵ m).
+    fn unaffected(&self, _point: [f64; 3], _reach: f64, _state: &Self::State) -> bool {
+        false
+    }
     /// Writes one value per column for a state (its last tool point and
     /// this feature's state) into `out`.
     fn measure(&self, point: [f64; 3], state: &Self::State, out: &mut [f64]);
@@ -169,6 +178,19 @@ macro_rules! features {
             pub fn observe(&self, point: [f64; 3], state: &mut FeatureState) {
                 match (self, state) {
                     $($(#[$attr])* (Self::$kind(f), FeatureState::$kind(s)) => f.observe(point, s),)+
+                    (f, s) => mismatch(f, s),
+                }
+            }
+
+            /// See [`Feature::unaffected`].
+            ///
+            /// # Panics
+            /// As [`AnyFeature::observe`].
+            #[inline]
+            #[must_use]
+            pub fn unaffected(&self, point: [f64; 3], reach: f64, state: &FeatureState) -> bool {
+                match (self, state) {
+                    $($(#[$attr])* (Self::$kind(f), FeatureState::$kind(s)) => f.unaffected(point, reach, s),)+
                     (f, s) => mismatch(f, s),
                 }
             }

@@ -324,6 +324,24 @@ impl Feature for Paint {
         Some(100.0 / self.cells() as f64)
     }
 
+    // No sample within `reach` of `p` paints a cell when the contact zone
+    // or every unpainted cell is farther than `reach` (less the radius):
+    // a sample at most `reach` away is then out of contact or beyond the
+    // radius of each, since both are distances to `p` less `reach`.
+    fn unaffected(&self, p: [f64; 3], reach: f64, cells: &Cells) -> bool {
+        const SLACK: f64 = 1e-9;
+        if let Some((n, offset, contact)) = self.contact
+            && (dot(n, p) - offset).abs() > contact + reach + SLACK
+        {
+            return true;
+        }
+        let far = self.radius + reach + SLACK;
+        self.centres.iter().enumerate().all(|(i, c)| {
+            let d = [p[0] - c[0], p[1] - c[1], p[2] - c[2]];
+            cells.contains(i) || dot(d, d) >= far * far
+        })
+    }
+
     fn observe(&self, p: [f64; 3], cells: &mut Cells) {
         if let Some((n, offset, contact)) = self.contact {
             // Off the front face by more than the contact distance, on

@@ -51,6 +51,11 @@ impl Feature for Position {
             .collect()
     }
 
+    // Nothing to observe: the values are the last sample's.
+    fn unaffected(&self, _point: [f64; 3], _reach: f64, (): &()) -> bool {
+        true
+    }
+
     fn measure(&self, point: [f64; 3], (): &(), out: &mut [f64]) {
         for (o, a) in out.iter_mut().zip(&self.axes) {
             *o = point[*a] * 1000.0;

@@ -151,7 +151,7 @@ mod kernel {
 
     use proptest::prelude::*;
 
-    use crate::execute::{Motions, Scratch, step};
+    use crate::execute::{Motions, Scratch, advance, step};
     use crate::guide::{SimulateOptions, simulate};
     use crate::primitives::extract;
     use crate::robot::preset::TEO;
@@ -233,7 +233,11 @@ mod kernel {
         let mut verdicts = Vec::new();
         for id in seq.iter().map(|i| i % motions.len()) {
             let expected = brute(scene, motions, &state, id);
-            let got = match step(scene, motions, &state, id, &mut scratch, |_, _, _| {}) {
+            let full = step(scene, motions, &state, id, &mut scratch, |_, _, _| {});
+            if advance(scene, motions, &state, id, &mut scratch) != full {
+                return Err(format!("primitive {id}: advance differs from step"));
+            }
+            let got = match full {
                 Ok(next) => {
                     state = next;
                     Verdict::Clear
