@@ -45,6 +45,12 @@ What it checks, as the engine does (same semantics, independent code):
 - the features: the tool point in mm (clean), or the painted cells with
   contact painting (paint), and the cost as the Euclidean distance to the
   point's target.
+Unlike the engine, it evaluates every sample of every primitive: the
+engine's step kernel first screens a primitive (joint limits by its
+extremes, obstacle pairs and features by bounds on its motion) and, where
+nothing can happen before its end, evaluates its last sample alone, with
+the same result. Both count 25 samples per primitive applied in their
+samples per second.
 What it does not: the corridor (neither run uses one), time limits, pruning
 (it runs with no pruning, as the compared engine run), and the engine's
 exact trig (so a cost tie or a boundary sample could in principle differ;
