@@ -317,7 +317,14 @@ fn screen(
     let hits = if body.is_empty() {
         0
     } else {
-        body.locate(&state.q, &sin, &cos, state.point, &mut scratch.start);
+        body.locate(
+            &scene.chain,
+            &state.q,
+            &sin,
+            &cos,
+            state.point,
+            &mut scratch.start,
+        );
         body.screen(&scratch.start, reach, &mut scratch.active)
     };
     let width = motions.joints.len();

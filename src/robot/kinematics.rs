@@ -460,6 +460,67 @@ pub fn pose(chain: &Chain, q: &[f64]) -> Pose {
     }
 }
 
+/// The world origins of every joint's frame (`out[k]` for joint k, before
+/// its own motion) and of the tip frame (`out[dof]`) at one
+/// configuration, composing transforms from the base outwards, with the
+/// joints' sines and cosines given (one per joint, as `q`; ignored for
+/// prismatic joints). Scalar, no allocation; agrees with the tip-to-base
+/// kernel to rounding, not bit for bit.
+///
+/// # Panics
+/// If a slice is shorter than the chain needs.
+pub fn frame_origins_with_trig(
+    chain: &Chain,
+    q: &[f64],
+    sin: &[f64],
+    cos: &[f64],
+    out: &mut [[f64; 3]],
+) {
+    // The frame so far: rotation as columns (the frame's axes in the
+    // world) and origin.
+    let mut axes = IDENTITY;
+    let mut origin = [0.0; 3];
+    let carry = |axes: &[[f64; 3]; 3], v: [f64; 3]| {
+        [0, 1, 2].map(|i| axes[0][i] * v[0] + axes[1][i] * v[1] + axes[2][i] * v[2])
+    };
+    for (k, joint) in chain.joints().iter().enumerate() {
+        let o = joint.origin();
+        let t = carry(&axes, o.translation);
+        origin = [origin[0] + t[0], origin[1] + t[1], origin[2] + t[2]];
+        if let Some(r) = o.rotation {
+            // Column j of R·r is R (column j of r).
+            axes = [0, 1, 2].map(|j| carry(&axes, [r[0][j], r[1][j], r[2][j]]));
+        }
+        out[k] = origin;
+        if joint.kind() == JointKind::Prismatic {
+            let t = carry(&axes, joint.axis().vector().map(|a| a * q[k]));
+            origin = [origin[0] + t[0], origin[1] + t[1], origin[2] + t[2]];
+            continue;
+        }
+        let (c, s) = (cos[k], sin[k]);
+        // A rotation about a frame axis turns the other two columns.
+        let turn = |u: [f64; 3], w: [f64; 3], s: f64| {
+            (
+                [0, 1, 2].map(|i| c * u[i] + s * w[i]),
+                [0, 1, 2].map(|i| c * w[i] - s * u[i]),
+            )
+        };
+        match joint.axis().direction() {
+            Direction::X { sign } => (axes[1], axes[2]) = turn(axes[1], axes[2], sign * s),
+            Direction::Y { sign } => (axes[2], axes[0]) = turn(axes[2], axes[0], sign * s),
+            Direction::Z { sign } => (axes[0], axes[1]) = turn(axes[0], axes[1], sign * s),
+            Direction::General(a) => {
+                let m = IDENTITY.map(|e| rotate_about(a, c, s, e));
+                axes = m.map(|col| carry(&axes, col));
+            }
+        }
+    }
+    out[chain.dof()] = {
+        let t = carry(&axes, chain.tip_offset().translation);
+        [origin[0] + t[0], origin[1] + t[1], origin[2] + t[2]]
+    };
+}
+
 /// The world positions of the base, each joint's frame, the tip and the
 /// tool point: the arm as a polyline, for drawing.
 ///
@@ -776,6 +837,34 @@ mod tests {
             for i in 0..3 {
                 for j in 0..3 {
                     prop_assert!((back[(i, j)] - rotation[(i, j)]).abs() < 1e-14);
+                }
+            }
+        }
+
+        /// The one-pass frame origins equal the origins composed prefix
+        /// by prefix ([`joint_points`]), on TEO (axis-aligned joints) and
+        /// the UR5 (rotated origins).
+        #[test]
+        fn frame_origins_equal_the_prefixes_poses(
+            q in teo_configuration(),
+            extra in prop::collection::vec(-3.0f64..3.0, 6),
+        ) {
+            let ur5 = parse_chain(
+                include_str!("../../tests/fixtures/ur5.urdf"),
+                "ur5.urdf",
+                None,
+                Some("tool0"),
+            )
+            .unwrap();
+            for (chain, q) in [(robot::teo(), q), (ur5, extra)] {
+                let (sin, cos): (Vec<f64>, Vec<f64>) = q.iter().map(|v| sin_cos(*v)).unzip();
+                let mut out = vec![[f64::NAN; 3]; chain.dof() + 1];
+                frame_origins_with_trig(&chain, &q, &sin, &cos, &mut out);
+                let expected = joint_points(&chain, &q);
+                // joint_points: the base, each joint's frame, the tip, the tool.
+                for (k, (a, b)) in out.iter().zip(&expected[1..]).enumerate() {
+                    let d = (0..3).map(|i| (a[i] - b[i]).abs()).fold(0.0, f64::max);
+                    prop_assert!(d < 1e-12, "frame {}: {:?} vs {:?}", k, a, b);
                 }
             }
         }

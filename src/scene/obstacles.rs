@@ -92,6 +92,9 @@ use crate::robot::{Chain, JointKind, kinematics, lever};
 /// Default penetration allowed, metres.
 pub const DEFAULT_MARGIN: f64 = 0.005;
 
+/// The world's axes, as a box's rows.
+const IDENTITY: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+
 /// Samples per chunk of [`Body::first_hit`]'s branch-free pre-pass.
 const CLEAR_CHUNK: usize = 32;
 
@@ -551,6 +554,24 @@ impl Shape {
                     clear[k] = (dot(normal, pa) - offset).min(dot(normal, pb) - offset) >= c;
                 }
             }
+            Self::Box { center, axes, half } if axes == IDENTITY => {
+                // The world's axes (a table): axes[j]·d is d[j] exactly
+                // (1·x + 0·y + 0·z, for finite values), so the same tests
+                // decide with a third of the arithmetic.
+                let h = half.map(|h| h + c);
+                for k in 0..n {
+                    let la = [ax[k] - center[0], ay[k] - center[1], az[k] - center[2]];
+                    let lb = [bx[k] - center[0], by[k] - center[1], bz[k] - center[2]];
+                    let mut out = false;
+                    // Bitwise, not lazy: no branch in the loop.
+                    #[allow(clippy::needless_bitwise_bool)]
+                    for j in 0..3 {
+                        out |= (la[j] >= h[j]) & (lb[j] >= h[j]);
+                        out |= (la[j] <= -h[j]) & (lb[j] <= -h[j]);
+                    }
+                    clear[k] = out;
+                }
+            }
             Self::Box { center, axes, half } => {
                 let h = half.map(|h| h + c);
                 for k in 0..n {
@@ -819,38 +840,27 @@ impl Body {
 
     /// The points the pairs need at one configuration, scalar: joint values
     /// `q` with their sines and cosines (one per chain joint), the tool
-    /// point given. `out` holds [`Body::points`] entries; the ones no pair
-    /// needs are left as they are.
+    /// point given. `out` holds [`Body::points`] entries.
+    ///
+    /// # Panics
+    /// If the chain has more than [`super::MAX_JOINTS`] joints.
     pub fn locate(
         &self,
+        chain: &Chain,
         q: &[f64],
         sin: &[f64],
         cos: &[f64],
         tool: [f64; 3],
         out: &mut [[f64; 3]],
     ) {
-        for &i in &self.computed {
-            if let Point::Prefix { chain, joints } = &self.points[i] {
-                let k = *joints;
-                let (mut x, mut y, mut z) = ([0.0], [0.0], [0.0]);
-                kinematics::tool_points_with_trig(
-                    chain,
-                    &q[..k],
-                    &sin[..k],
-                    &cos[..k],
-                    &mut x,
-                    &mut y,
-                    &mut z,
-                );
-                out[i] = [x[0], y[0], z[0]];
-            }
-        }
+        let mut origins = [[0.0; 3]; super::MAX_JOINTS + 1];
+        kinematics::frame_origins_with_trig(chain, q, sin, cos, &mut origins);
         for (i, point) in self.points.iter().enumerate() {
-            match point {
-                Point::Fixed(p) => out[i] = *p,
-                Point::Tool => out[i] = tool,
-                Point::Prefix { .. } => {}
-            }
+            out[i] = match point {
+                Point::Fixed(p) => *p,
+                Point::Tool => tool,
+                Point::Prefix { joints, .. } => origins[*joints],
+            };
         }
     }
 
