@@ -90,6 +90,9 @@ pub struct Motions {
     /// Chain joints the library does not move: the reaches hold while
     /// they keep the scene's initial values.
     fixed: Vec<usize>,
+    /// The last samples' offsets, sines and cosines, library-joint-major
+    /// (`[joint][primitive]`), for loops over the primitives.
+    last_by_joint: [Vec<f64>; 3],
 }
 
 impl Motions {
@@ -158,6 +161,13 @@ impl Motions {
                 })
             })
             .collect();
+        let count = library.len();
+        let last_by_joint = [&deltas, &sin_deltas, &cos_deltas].map(|values: &Vec<f64>| {
+            let size = (m - 1) * width;
+            (0..width)
+                .flat_map(|c| (0..count).map(move |id| values[(id + 1) * size - width + c]))
+                .collect()
+        });
         Ok(Self {
             joints,
             steps: m - 1,
@@ -165,10 +175,11 @@ impl Motions {
             deltas,
             sin_deltas,
             cos_deltas,
-            count: library.len(),
+            count,
             extremes,
             reach,
             fixed,
+            last_by_joint,
         })
     }
 
@@ -189,6 +200,15 @@ impl Motions {
     pub fn deltas(&self, id: usize) -> &[f64] {
         let size = self.steps * self.joints.len();
         &self.deltas[id * size..(id + 1) * size]
+    }
+
+    /// Library joint `c`'s offset at every primitive's last sample, with
+    /// their sines and cosines (`[primitive]` each): what [`Motions::last`]
+    /// gives, by joint.
+    pub(crate) fn last_of_joint(&self, c: usize) -> (&[f64], &[f64], &[f64]) {
+        let range = c * self.count..(c + 1) * self.count;
+        let [d, s, k] = &self.last_by_joint;
+        (&d[range.clone()], &s[range.clone()], &k[range])
     }
 
     /// The offsets of primitive `id`'s last sample, with their sines and
@@ -882,6 +902,19 @@ mod tests {
                     "{}: {dropped} pairs dropped, {kept} kept",
                     scene.name
                 );
+            }
+        }
+    }
+
+    #[test]
+    fn the_last_samples_by_joint_are_the_last_samples() {
+        for (_, motions) in kernel_setups() {
+            for c in 0..motions.joints.len() {
+                let (d, s, k) = motions.last_of_joint(c);
+                for id in 0..motions.len() {
+                    let (ld, ls, lk) = motions.last(id);
+                    assert_eq!((d[id], s[id], k[id]), (ld[c], ls[c], lk[c]));
+                }
             }
         }
     }

@@ -267,6 +267,73 @@ impl Bounds {
         }
         total.sqrt()
     }
+
+    /// [`Bounds::lower_bound`] for every action at once: `out[a]` for first
+    /// primitive `a`, whose last sample's tool point is `(x[a], y[a],
+    /// z[a])`. The same values bit for bit (the same operations in the same
+    /// order), in loops over the actions that vectorize; `total` holds one
+    /// value per action.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn lower_bounds(
+        &self,
+        state: &State,
+        measured: &[f64],
+        target: &[f64],
+        ends: [&[f64]; 3],
+        remaining: usize,
+        out: &mut [f64],
+    ) {
+        let m = remaining as f64;
+        let slack = m * self.end + ABSOLUTE;
+        out.fill(0.0);
+        for (i, (first, width, kind)) in self.features.iter().enumerate() {
+            let x = &target[*first..first + width];
+            match kind {
+                Kind::Position { axes, lipschitz } => {
+                    let allowance = 1000.0 * slack * lipschitz;
+                    for (a, total) in out.iter_mut().enumerate() {
+                        let mut d2 = 0.0;
+                        for (axis, b) in axes.iter().zip(x) {
+                            let v = ends[*axis][a] * 1000.0 - b;
+                            d2 += v * v;
+                        }
+                        let low = (d2.sqrt() - allowance).max(0.0);
+                        *total += low * low;
+                    }
+                }
+                Kind::Paint { centres, radius } => {
+                    let FeatureState::Paint(cells) = &state.features[i] else {
+                        continue;
+                    };
+                    let (now, goal) = (measured[*first], x[0]);
+                    let over = now - goal;
+                    for (a, total) in out.iter_mut().enumerate() {
+                        let low = if over > 0.0 {
+                            over
+                        } else {
+                            let travel = self.primitives[a].1 + m * self.end;
+                            let reach = radius + travel;
+                            let p = state.point;
+                            let mut count = cells.len();
+                            for (c, centre) in centres.iter().enumerate() {
+                                let d = [p[0] - centre[0], p[1] - centre[1], p[2] - centre[2]];
+                                if !cells.contains(c) && dot(d, d) < reach * reach {
+                                    count += 1;
+                                }
+                            }
+                            let most = 100.0 * count as f64 / centres.len() as f64;
+                            (goal - most).max(0.0)
+                        };
+                        *total += low * low;
+                    }
+                }
+                Kind::Unbounded => {}
+            }
+        }
+        for total in out.iter_mut() {
+            *total = total.sqrt();
+        }
+    }
 }
 
 #[cfg(test)]
@@ -380,6 +447,47 @@ mod tests {
             match problem.apply(states.last().unwrap(), a, &mut scratch) {
                 Some(s) => states.push(s),
                 None => break,
+            }
+        }
+        // The batched action bounds are the single ones, bit for bit,
+        // given the same end points.
+        let bounds = Bounds::new(&t.scene, m);
+        let mut measured = vec![0.0; t.scene.width()];
+        let mut batched = vec![0.0; m.len()];
+        for s in &states {
+            t.scene.measure(&s.scene, &mut measured);
+            let ends: Vec<[f64; 3]> = (0..m.len())
+                .map(|a| {
+                    let mut q = s.scene.q[..t.scene.chain.dof()].to_vec();
+                    for (d, &j) in m.last(a).0.iter().zip(&m.joints) {
+                        q[j] += d;
+                    }
+                    tool_point(&t.scene.chain, &q)
+                })
+                .collect();
+            let [x, y, z] = [0, 1, 2].map(|k| ends.iter().map(|e| e[k]).collect::<Vec<_>>());
+            for target in 0..problem.targets() {
+                for remaining in 0..3 {
+                    let goal = &t.points.values[target];
+                    bounds.lower_bounds(
+                        &s.scene,
+                        &measured,
+                        goal,
+                        [&x, &y, &z],
+                        remaining,
+                        &mut batched,
+                    );
+                    for (a, b) in batched.iter().enumerate() {
+                        let one = bounds.lower_bound(
+                            &s.scene,
+                            &measured,
+                            goal,
+                            Some((a, ends[a])),
+                            remaining,
+                        );
+                        prop_assert_eq!(b.to_bits(), one.to_bits(), "action {}", a);
+                    }
+                }
             }
         }
         for target in 0..problem.targets() {

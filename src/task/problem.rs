@@ -247,12 +247,17 @@ impl SceneProblem<'_> {
         }
         for (c, &j) in self.motions.joints.iter().enumerate() {
             let (s0, c0) = (ends.sin[j * n], ends.cos[j * n]);
+            let (deltas, sin_d, cos_d) = self.motions.last_of_joint(c);
+            let range = j * n..(j + 1) * n;
+            let (q, sin, cos) = (
+                &mut ends.q[range.clone()],
+                &mut ends.sin[range.clone()],
+                &mut ends.cos[range],
+            );
             for a in 0..n {
-                let (deltas, sin_d, cos_d) = self.motions.last(a);
-                let i = j * n + a;
-                ends.q[i] = state.q[j] + deltas[c];
-                ends.sin[i] = s0 * cos_d[c] + c0 * sin_d[c];
-                ends.cos[i] = c0 * cos_d[c] - s0 * sin_d[c];
+                q[a] = state.q[j] + deltas[a];
+                sin[a] = s0 * cos_d[a] + c0 * sin_d[a];
+                cos[a] = c0 * cos_d[a] - s0 * sin_d[a];
             }
         }
         kinematics::tool_points_with_trig(
@@ -425,16 +430,14 @@ impl Problem for SceneProblem<'_> {
         let (_, measured, ends) = scratch;
         self.end_points(&state.scene, ends);
         self.scene.measure(&state.scene, measured);
-        for (a, bound) in out.iter_mut().enumerate() {
-            let end = [ends.x[a], ends.y[a], ends.z[a]];
-            *bound = self.bounds.lower_bound(
-                &state.scene,
-                measured,
-                &self.points.values[target],
-                Some((a, end)),
-                remaining,
-            );
-        }
+        self.bounds.lower_bounds(
+            &state.scene,
+            measured,
+            &self.points.values[target],
+            [&ends.x, &ends.y, &ends.z],
+            remaining,
+            out,
+        );
     }
 }
 
