@@ -318,6 +318,7 @@ pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
         settings.points,
         settings.snap.then_some(quanta.as_slice()),
     )?;
+    cgda::task::check_points(&scene, &points, reference.source())?;
     let options = options(args, &settings)?;
     let threads = args.threads.unwrap_or_else(rayon::current_num_threads);
     let pool = rayon::ThreadPoolBuilder::new()

@@ -18,6 +18,10 @@
 //! kind = "position"        # the tool point in mm; `axes` picks some
 //! axes = ["x", "z"]
 //! [[features]]
+//! kind = "orientation"     # the tool frame's rotation vector, degrees
+//! form = "rotation_vector" # (rx_deg, ry_deg, rz_deg), or "quaternion"
+//! weight = 1.0             # cost of 1° in mm; reference = [x, y, z, w]
+//! [[features]]
 //! kind = "paint"           # a wall of cells, percentage painted
 //! center = [0.6, -0.5, 0.62]
 //! normal = [-1.0, 0.0, 0.0]
@@ -55,7 +59,10 @@
 //! A [`State`] is everything that determines what follows: the joint
 //! configuration, the last tool point and each feature's own state (the
 //! painted set). It is `Copy`, so search branches copy it instead of
-//! sharing. The feature kinds and how to add one: [`features`].
+//! sharing. The feature kinds and how to add one: [`features`]. The
+//! orientation kind ([`features::orientation`]) is compared by the angle
+//! between frames rather than by its columns' difference
+//! ([`Scene::distance`]).
 
 pub mod features;
 pub mod obstacles;
@@ -69,6 +76,7 @@ use serde::Deserialize;
 pub use features::{
     AnyFeature, Cells, Feature, FeatureSpec, FeatureState, Marker, Paint, Position, Target,
 };
+pub use features::{Orientation, Sample};
 
 pub use obstacles::{Body, CollisionSpec, Obstacle, ObstacleSpec, Shape};
 pub use start::Start;
@@ -126,6 +134,9 @@ pub struct Scene {
     widths: Vec<usize>,
     /// All feature columns, in order.
     column_names: Vec<String>,
+    /// Whether every feature's distance is the Euclidean one over its
+    /// columns (see [`Scene::distance`]).
+    euclidean: bool,
     /// Extra reachability targets from `[[reach]]`.
     pub reach: Vec<Target>,
     /// Declared joint limits (`[limits]`), for timing.
@@ -258,6 +269,7 @@ impl Scene {
         let body = Body::new(&chain, &file.collision, solids).map_err(bad)?;
         let widths = features.iter().map(|f| f.columns().len()).collect();
         let column_names = features.iter().flat_map(AnyFeature::columns).collect();
+        let euclidean = features.iter().all(AnyFeature::is_euclidean);
         Ok(Self {
             name: file.name.unwrap_or_else(|| source_name.to_owned()),
             chain,
@@ -266,6 +278,7 @@ impl Scene {
             features,
             widths,
             column_names,
+            euclidean,
             reach,
             limits: file.limits,
             body,
@@ -329,11 +342,58 @@ impl Scene {
     /// # Panics
     /// As [`Scene::observe`].
     pub fn measure(&self, state: &State, out: &mut [f64]) {
+        self.measure_at(&state.q[..self.chain.dof()], state, out);
+    }
+
+    /// As [`Scene::measure`], the chain being at `q` rather than at
+    /// `state.q`: for a sample inside a primitive, whose state keeps the
+    /// configuration the primitive started from until its end.
+    ///
+    /// # Panics
+    /// As [`Scene::observe`], or if `q` is not one value per chain joint
+    /// when a feature needs the pose.
+    pub fn measure_at(&self, q: &[f64], state: &State, out: &mut [f64]) {
+        let sample = Sample::new(state.point, &self.chain, q);
         let mut at = 0;
         for ((f, s), n) in self.features.iter().zip(&state.features).zip(&self.widths) {
-            f.measure(state.point, s, &mut out[at..at + n]);
+            f.measure(&sample, s, &mut out[at..at + n]);
             at += n;
         }
+    }
+
+    /// The distance between measured feature values and a target's (one
+    /// value per column each): √(Σ over features of each one's squared
+    /// distance, [`Feature::distance_squared`]), which is the Euclidean
+    /// norm over all columns when every feature's is
+    /// ([`Feature::is_euclidean`]: position, paint), summed in column order.
+    #[must_use]
+    #[inline]
+    pub fn distance(&self, measured: &[f64], target: &[f64]) -> f64 {
+        if self.euclidean {
+            return features::squared_distance(measured, target).sqrt();
+        }
+        let mut at = 0;
+        let mut total = 0.0;
+        for (f, n) in self.features.iter().zip(&self.widths) {
+            total += f.distance_squared(&measured[at..at + n], &target[at..at + n]);
+            at += n;
+        }
+        total.sqrt()
+    }
+
+    /// Refuses a target (one value per column) that a feature cannot be
+    /// compared with, such as a quaternion of nearly zero norm.
+    ///
+    /// # Errors
+    /// A message naming the feature (`features[i] (kind)`) and its reason.
+    pub fn check_target(&self, target: &[f64]) -> std::result::Result<(), String> {
+        let mut at = 0;
+        for (i, (f, n)) in self.features.iter().zip(&self.widths).enumerate() {
+            f.check_target(&target[at..at + n])
+                .map_err(|m| format!("features[{i}] ({}): {m}", f.columns().join(",")))?;
+            at += n;
+        }
+        Ok(())
     }
 
     /// Every target the task needs reached: the features' (paint cells)

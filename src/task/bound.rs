@@ -50,7 +50,10 @@
 //!   be painted: with at most P_max reachable, it is at least X − P_max off.
 //!   Percentages are computed the way [`crate::scene::Paint`] computes them,
 //!   so these bounds hold in floating point too.
-//! - other kinds: no bound.
+//! - other kinds (orientation): no bound. The cost is √(Σ over features of
+//!   each one's squared distance, [`crate::scene::Scene::distance`]) and
+//!   each bounded feature's `l_k` bounds its own distance, so a kind that
+//!   contributes 0 leaves √(Σ l_k²) a lower bound of the cost.
 //!
 //! Joint limits are not used: an infeasible sequence has no cost, so
 //! bounding the feasible ones bounds the subtree. The same holds for the
@@ -77,8 +80,7 @@ enum Kind {
     Position { axes: Vec<usize>, lipschitz: f64 },
     /// A paint wall (one column): cell centres and radius.
     Paint { centres: Vec<[f64; 3]>, radius: f64 },
-    /// No bound (only the test-only kind, so far).
-    #[cfg_attr(not(test), allow(dead_code))]
+    /// No bound (orientation, and the test-only kind).
     Unbounded,
 }
 
@@ -270,6 +272,7 @@ impl Bounds {
                     },
                     // A new kind is listed here with its bound, or with
                     // none.
+                    AnyFeature::Orientation(_) => Kind::Unbounded,
                     #[cfg(test)]
                     AnyFeature::Tally(_) => Kind::Unbounded,
                 };

@@ -79,6 +79,7 @@ mod solution;
 mod timed;
 
 pub use corridor::{Corridor, corridor_errors};
+pub use problem::check_points;
 pub use problem::{MAX_POINTS, Node, ScenePoints, SceneProblem, points_from_reference, replay};
 pub use solution::{PointResult, Solution, Stats, TimingSummary};
 pub use timed::{
@@ -528,15 +529,17 @@ impl Task {
     /// The search's target points on `reference` in `scene`.
     ///
     /// # Errors
-    /// As [`points_from_reference`].
+    /// As [`points_from_reference`] and [`check_points`].
     pub fn points(&self, scene: &Scene, reference: &TimeSeries) -> Result<ScenePoints> {
         let quanta = scene.quanta();
-        points_from_reference(
+        let points = points_from_reference(
             reference,
             scene.columns(),
             self.search.points,
             self.search.snap.then_some(quanta.as_slice()),
-        )
+        )?;
+        check_points(scene, &points, reference.source())?;
+        Ok(points)
     }
 
     /// The search options of the task at its own depth.

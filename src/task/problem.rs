@@ -129,6 +129,24 @@ pub fn points_from_reference(
     Ok(out)
 }
 
+/// Refuses target points a scene's features cannot be compared with
+/// ([`Scene::check_target`]: an orientation quaternion of nearly zero
+/// norm), naming the reference, the point and its time.
+///
+/// # Errors
+/// [`Error::InvalidValue`] for the first such point.
+pub fn check_points(scene: &Scene, points: &ScenePoints, source_name: &str) -> Result<()> {
+    for (k, (t, values)) in points.times.iter().zip(&points.values).enumerate() {
+        scene
+            .check_target(values)
+            .map_err(|message| Error::InvalidValue {
+                name: format!("{source_name}: point {} (t = {t:.3} s)", k + 1),
+                message,
+            })?;
+    }
+    Ok(())
+}
+
 /// A scene, a bound library and target points, as a search [`Problem`].
 #[derive(Debug)]
 pub struct SceneProblem<'a> {
@@ -327,13 +345,7 @@ impl Problem for SceneProblem<'_> {
     #[inline]
     fn cost(&self, state: &Node, target: usize, scratch: &mut Self::Scratch) -> f64 {
         self.scene.measure(&state.scene, &mut scratch.1);
-        scratch
-            .1
-            .iter()
-            .zip(&self.points.values[target])
-            .map(|(a, b)| (a - b) * (a - b))
-            .sum::<f64>()
-            .sqrt()
+        self.scene.distance(&scratch.1, &self.points.values[target])
     }
 
     /// The point's own corridor: nothing of the path before it counts.

@@ -236,8 +236,13 @@ pub fn time_path(
     let plain_points = plain
         .as_ref()
         .map_or_else(|| vec![tool_points[0]], |r| r.path.clone());
-    let (features, timed_states, timed_changes) = measure_along(scene, &tool_points);
-    let (_, plain_states, plain_changes) = measure_along(scene, &plain_points);
+    let timed_q: Vec<&[f64]> = (0..timed.len()).map(|r| timed.position(r)).collect();
+    let plain_q: Vec<&[f64]> = plain.as_ref().map_or_else(
+        || vec![&scene.initial[..]],
+        |r| r.joints.values().chunks(dof).collect(),
+    );
+    let (features, timed_states, timed_changes) = measure_along(scene, &tool_points, &timed_q);
+    let (_, plain_states, plain_changes) = measure_along(scene, &plain_points, &plain_q);
     let width = scene.width();
     let points = points
         .iter()
@@ -274,11 +279,13 @@ pub fn time_path(
 }
 
 /// The scene's features along tool points (the first is the initial
-/// configuration's): the values row by row, the feature states at each
-/// point, and the states at each change.
+/// configuration's) and the configurations they are the tool points of:
+/// the values row by row, the feature states at each point, and the states
+/// at each change.
 fn measure_along(
     scene: &Scene,
     tool_points: &[[f64; 3]],
+    configurations: &[&[f64]],
 ) -> (
     Vec<f64>,
     Vec<[FeatureState; MAX_FEATURES]>,
@@ -294,7 +301,11 @@ fn measure_along(
             state.point = *point;
             scene.observe(*point, &mut state.features);
         }
-        scene.measure(&state, &mut values[i * width..(i + 1) * width]);
+        scene.measure_at(
+            configurations[i],
+            &state,
+            &mut values[i * width..(i + 1) * width],
+        );
         if changes.last() != Some(&state.features) {
             changes.push(state.features);
         }

@@ -27,13 +27,19 @@
 use serde::Deserialize;
 use serde::de::DeserializeOwned;
 
+pub mod orientation;
 pub mod paint;
 pub mod position;
 #[cfg(test)]
 mod tests;
 
+pub use orientation::Orientation;
 pub use paint::{Cells, Paint};
 pub use position::Position;
+
+use std::cell::OnceCell;
+
+use crate::robot::{Chain, kinematics};
 
 /// A reachability target for `cgda scene check`.
 #[derive(Debug, Clone, PartialEq)]
@@ -55,6 +61,64 @@ pub struct Marker {
     pub active: bool,
 }
 
+/// Where a state's features are measured: its last sample's tool point
+/// and, computed on first use (full forward kinematics of the state's
+/// joints), the tool frame's orientation. Kinds that need only the point
+/// never pay for the pose.
+#[derive(Debug)]
+pub struct Sample<'a> {
+    point: [f64; 3],
+    configuration: Option<(&'a Chain, &'a [f64])>,
+    quaternion: OnceCell<[f64; 4]>,
+}
+
+impl<'a> Sample<'a> {
+    /// The sample at tool point `point`, the chain being at `q` (one value
+    /// per joint).
+    #[must_use]
+    pub fn new(point: [f64; 3], chain: &'a Chain, q: &'a [f64]) -> Self {
+        Self {
+            point,
+            configuration: Some((chain, q)),
+            quaternion: OnceCell::new(),
+        }
+    }
+
+    /// A sample known by its tool point alone, for features that need no
+    /// more (tests).
+    #[cfg(test)]
+    #[must_use]
+    pub(crate) fn at_point(point: [f64; 3]) -> Self {
+        Self {
+            point,
+            configuration: None,
+            quaternion: OnceCell::new(),
+        }
+    }
+
+    /// The tool point, metres, world frame.
+    #[must_use]
+    pub fn point(&self) -> [f64; 3] {
+        self.point
+    }
+
+    /// The tool frame's orientation (the chain's tip frame) in the world
+    /// frame: a unit Hamilton quaternion `[qx, qy, qz, qw]` with `qw ≥ 0`
+    /// ([`kinematics::Pose::quaternion`]), computed once per sample.
+    ///
+    /// # Panics
+    /// For a sample made without a configuration (test code only).
+    #[must_use]
+    pub fn quaternion(&self) -> [f64; 4] {
+        *self.quaternion.get_or_init(|| {
+            let (chain, q) = self
+                .configuration
+                .expect("a sample made from a point alone has no orientation");
+            kinematics::pose(chain, q).quaternion()
+        })
+    }
+}
+
 /// An object feature measured from the tool point: one kind.
 pub trait Feature: Sized + Send + Sync + std::fmt::Debug {
     /// Its `[[features]]` table, less `kind`.
@@ -73,9 +137,9 @@ pub trait Feature: Sized + Send + Sync + std::fmt::Debug {
     /// Sees the tool point at one sample. Called for every sample the
     /// search executes: keep it cheap and allocation-free.
     fn observe(&self, _point: [f64; 3], _state: &mut Self::State) {}
-    /// Writes one value per column for a state (its last tool point and
-    /// this feature's state) into `out`.
-    fn measure(&self, point: [f64; 3], state: &Self::State, out: &mut [f64]);
+    /// Writes one value per column for a state (its last sample, see
+    /// [`Sample`], and this feature's state) into `out`.
+    fn measure(&self, at: &Sample<'_>, state: &Self::State, out: &mut [f64]);
     /// The step between the values this feature can take, per column, if
     /// it is quantized (a 16-cell wall: 6.25 %); `None` if continuous.
     fn quantum(&self) -> Option<f64> {
@@ -89,6 +153,34 @@ pub trait Feature: Sized + Send + Sync + std::fmt::Debug {
     fn markers(&self, _state: &Self::State) -> Vec<Marker> {
         Vec::new()
     }
+    /// Whether the distance between this feature's values and a target's
+    /// is the Euclidean one over its columns (the default), so that the
+    /// scene can sum all such columns in one loop; `false` for a kind that
+    /// overrides [`Feature::distance_squared`].
+    fn is_euclidean(&self) -> bool {
+        true
+    }
+    /// The squared distance between measured values and a target's (this
+    /// feature's columns of each), which the search's cost sums over the
+    /// features: Σ (a − b)² by default.
+    fn distance_squared(&self, measured: &[f64], target: &[f64]) -> f64 {
+        squared_distance(measured, target)
+    }
+    /// Refuses a target this feature cannot be compared with (say why);
+    /// every target is fine by default.
+    ///
+    /// # Errors
+    /// A message naming the column and the problem.
+    fn check_target(&self, _target: &[f64]) -> Result<(), String> {
+        Ok(())
+    }
+}
+
+/// Σ (a − b)² over paired values, summed in order.
+#[must_use]
+#[inline]
+pub fn squared_distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(a, b)| (a - b) * (a - b)).sum()
 }
 
 /// Registers the feature kinds: `Variant => path::Type` per kind (an
@@ -177,9 +269,9 @@ macro_rules! features {
             ///
             /// # Panics
             /// As [`AnyFeature::observe`].
-            pub fn measure(&self, point: [f64; 3], state: &FeatureState, out: &mut [f64]) {
+            pub fn measure(&self, at: &Sample<'_>, state: &FeatureState, out: &mut [f64]) {
                 match (self, state) {
-                    $($(#[$attr])* (Self::$kind(f), FeatureState::$kind(s)) => f.measure(point, s, out),)+
+                    $($(#[$attr])* (Self::$kind(f), FeatureState::$kind(s)) => f.measure(at, s, out),)+
                     (f, s) => mismatch(f, s),
                 }
             }
@@ -197,6 +289,32 @@ macro_rules! features {
             pub fn targets(&self) -> Vec<Target> {
                 match self {
                     $($(#[$attr])* Self::$kind(f) => f.targets(),)+
+                }
+            }
+
+            /// See [`Feature::is_euclidean`].
+            #[must_use]
+            pub fn is_euclidean(&self) -> bool {
+                match self {
+                    $($(#[$attr])* Self::$kind(f) => f.is_euclidean(),)+
+                }
+            }
+
+            /// See [`Feature::distance_squared`].
+            #[must_use]
+            pub fn distance_squared(&self, measured: &[f64], target: &[f64]) -> f64 {
+                match self {
+                    $($(#[$attr])* Self::$kind(f) => f.distance_squared(measured, target),)+
+                }
+            }
+
+            /// See [`Feature::check_target`].
+            ///
+            /// # Errors
+            /// The kind's message.
+            pub fn check_target(&self, target: &[f64]) -> Result<(), String> {
+                match self {
+                    $($(#[$attr])* Self::$kind(f) => f.check_target(target),)+
                 }
             }
 
@@ -218,6 +336,7 @@ macro_rules! features {
 features! {
     Position => position::Position,
     Paint => paint::Paint,
+    Orientation => orientation::Orientation,
     #[cfg(test)] Tally => tests::tally::Tally,
 }
 

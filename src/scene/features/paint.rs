@@ -17,7 +17,7 @@
 
 use serde::Deserialize;
 
-use super::{Feature, Marker, Target};
+use super::{Feature, Marker, Sample, Target};
 
 /// The `[[features]]` fields of a paint wall.
 #[derive(Debug, Deserialize)]
@@ -381,7 +381,7 @@ impl Feature for Paint {
         }
     }
 
-    fn measure(&self, _point: [f64; 3], cells: &Cells, out: &mut [f64]) {
+    fn measure(&self, _at: &Sample<'_>, cells: &Cells, out: &mut [f64]) {
         // Only bits below `cells()` are ever set.
         out[0] = 100.0 * cells.len() as f64 / self.cells() as f64;
     }
@@ -529,11 +529,11 @@ mod tests {
         let mut out = [0.0];
         for (i, c) in wall.centres.clone().iter().enumerate() {
             wall.observe(*c, &mut cells);
-            wall.measure(*c, &cells, &mut out);
+            wall.measure(&Sample::at_point(*c), &cells, &mut out);
             assert!((out[0] - 6.25 * (i + 1) as f64).abs() < 1e-12, "{}", out[0]);
             // Far away again: what is painted stays painted.
             wall.observe([5.0, 5.0, 5.0], &mut cells);
-            wall.measure([5.0, 5.0, 5.0], &cells, &mut out);
+            wall.measure(&Sample::at_point([5.0, 5.0, 5.0]), &cells, &mut out);
             assert!((out[0] - 6.25 * (i + 1) as f64).abs() < 1e-12);
         }
     }

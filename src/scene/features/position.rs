@@ -3,7 +3,7 @@
 
 use serde::Deserialize;
 
-use super::Feature;
+use super::{Feature, Sample};
 
 /// The `[[features]]` fields of a position feature.
 #[derive(Debug, Deserialize)]
@@ -51,7 +51,8 @@ impl Feature for Position {
             .collect()
     }
 
-    fn measure(&self, point: [f64; 3], (): &(), out: &mut [f64]) {
+    fn measure(&self, at: &Sample<'_>, (): &(), out: &mut [f64]) {
+        let point = at.point();
         for (o, a) in out.iter_mut().zip(&self.axes) {
             *o = point[*a] * 1000.0;
         }
@@ -67,7 +68,7 @@ mod tests {
         let f = Position { axes: vec![2, 0] };
         assert_eq!(f.columns(), ["z_mm", "x_mm"]);
         let mut out = [0.0; 2];
-        f.measure([0.5, -0.25, 0.125], &(), &mut out);
+        f.measure(&Sample::at_point([0.5, -0.25, 0.125]), &(), &mut out);
         assert_eq!(out, [125.0, 500.0]);
     }
 

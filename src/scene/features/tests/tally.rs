@@ -4,7 +4,7 @@
 
 use serde::Deserialize;
 
-use crate::scene::features::Feature;
+use crate::scene::features::{Feature, Sample};
 
 /// The `[[features]]` fields of a tally.
 #[derive(Debug, Deserialize)]
@@ -64,7 +64,7 @@ impl Feature for Tally {
         state.max_z = state.max_z.max(point[2]);
     }
 
-    fn measure(&self, _point: [f64; 3], state: &TallyState, out: &mut [f64]) {
+    fn measure(&self, _at: &Sample<'_>, state: &TallyState, out: &mut [f64]) {
         out[0] = f64::from(state.samples);
         out[1] = f64::from(state.above);
         out[2] = state.max_z * 1000.0;
