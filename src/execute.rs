@@ -312,7 +312,7 @@ pub fn execute(scene: &Scene, motions: &Motions, sequence: &[usize]) -> Result<E
     for (position, &id) in sequence.iter().enumerate() {
         state = step(scene, motions, &state, id, &mut scratch, |q, point, s| {
             joints.extend_from_slice(q);
-            scene.measure(s, &mut row);
+            scene.measure_at(q, s, &mut row);
             features.extend_from_slice(&row);
             path.push(point);
         })
