@@ -229,6 +229,8 @@ pub(crate) fn generalize(args: &GeneralizeArgs) -> Result<()> {
     // what is generalized (after trimming).
     let mut warnings = series::identical(&reps);
     warnings.extend(reps.iter().flat_map(series::time_jumps));
+    warnings.extend(series::clocks(&reps));
+    warnings.extend(reps.iter().flat_map(series::rotation_flips));
     if let Some(still) = &still {
         let trimmed = reps
             .iter()

@@ -32,6 +32,7 @@ pub mod recording;
 mod units;
 
 pub use read::{has_header, parse, parse_table, read, read_table};
+pub use recording::{FLIP_MARGIN_DEG, clocks, rotation_flips};
 pub use recording::{
     Stillness, Trimmed, Warning, durations, identical, inspect, time_jumps, trim_idle,
 };

@@ -24,6 +24,29 @@
 //!   factor of [`DURATION_FACTOR`] (a recording cut short or left running);
 //! - a time step more than [`JUMP_FACTOR`] times the median step (a gap in
 //!   the log). Time going backwards is already an error when reading.
+//!
+//! ## Clocks
+//! A YARP `dataDumper` log's times are absolute (seconds since 1970, about
+//! 1.7·10⁹); cgda's CSVs and `cgda demos` outputs start near 0. A
+//! recording whose first time is at least [`ABSOLUTE_CLOCK_S`] (11.6 days)
+//! is taken to be on an absolute clock, and only such recordings are
+//! compared: relative clocks say nothing about when a recording was made,
+//! so nothing here can fire on them. [`clocks`] looks at the repetitions of
+//! one action, recorded one after another in one session:
+//! - two repetitions whose clocks overlap were recorded at the same time:
+//!   two sensors' logs of one demonstration (an arm log and a paint log),
+//!   not two repetitions;
+//! - a repetition whose clock is more than [`SESSION_GAP_FACTOR`] times the
+//!   median duration away from every other's (the lab's arm logs were
+//!   5,285 s off their paint logs) is from another session, or its
+//!   computer's clock is off: say by how many seconds.
+//!
+//! ## Orientation columns
+//! [`rotation_flips`] warns about the columns of an orientation feature
+//! ([`crate::scene::Orientation`]) that averaging would get wrong: a
+//! rotation vector (`rx_deg, ry_deg, rz_deg`) within [`FLIP_MARGIN_DEG`] of
+//! 180°, where it flips to the opposite axis, and a quaternion (`qx, qy,
+//! qz, qw`) that changes sign between two samples.
 
 use std::fmt;
 
@@ -38,6 +61,17 @@ pub const DURATION_FACTOR: f64 = 1.5;
 /// A time step more than this many times the series' median step is
 /// reported as a jump.
 pub const JUMP_FACTOR: f64 = 10.0;
+
+/// A recording whose first time is at least this (seconds; 11.6 days) is on
+/// an absolute clock.
+pub const ABSOLUTE_CLOCK_S: f64 = 1e6;
+
+/// A repetition on an absolute clock more than this many median durations
+/// away from every other repetition is reported.
+pub const SESSION_GAP_FACTOR: f64 = 10.0;
+
+/// A rotation vector closer than this to 180° (degrees) is reported.
+pub const FLIP_MARGIN_DEG: f64 = 10.0;
 
 /// A stillness threshold with its unit: features that change by less than
 /// `amount` (Euclidean norm over the columns, in `unit`) are still.
@@ -213,6 +247,40 @@ pub enum Warning {
         /// The median step, seconds.
         median_step: f64,
     },
+    /// Two repetitions on absolute clocks were recorded at the same time.
+    ClockOverlap {
+        /// The one that starts first.
+        first: String,
+        /// The one that starts while it runs.
+        second: String,
+        /// How long both run, seconds.
+        seconds: f64,
+    },
+    /// A repetition on an absolute clock is far from every other one.
+    ClockGap {
+        /// The file.
+        source_name: String,
+        /// The repetition nearest to it in time.
+        nearest: String,
+        /// Seconds between the two (from the end of the earlier to the
+        /// start of the later).
+        seconds: f64,
+        /// Signed seconds from the nearest one's start to this one's.
+        offset: f64,
+        /// The median duration, seconds.
+        median: f64,
+    },
+    /// Orientation columns that averaging would get wrong.
+    RotationFlip {
+        /// The file.
+        source_name: String,
+        /// The 1-based index of the first such sample.
+        sample: usize,
+        /// Its time, seconds.
+        at: f64,
+        /// What is wrong there.
+        what: String,
+    },
 }
 
 impl fmt::Display for Warning {
@@ -239,6 +307,33 @@ impl fmt::Display for Warning {
             } => write!(
                 f,
                 "{source_name}: time jumps by {step:.3} s before sample {sample} (t = {at:.3} s), more than {JUMP_FACTOR}× the median step of {median_step:.4} s; a gap in the log?"
+            ),
+            Self::ClockOverlap {
+                first,
+                second,
+                seconds,
+            } => write!(
+                f,
+                "{second}: recorded at the same time as {first} ({seconds:.2} s overlap on their absolute clocks): repetitions are recorded one after another, so these are two logs of one demonstration (an arm log and a paint log?), not two repetitions; generalize each kind of log on its own"
+            ),
+            Self::ClockGap {
+                source_name,
+                nearest,
+                seconds,
+                offset,
+                median,
+            } => write!(
+                f,
+                "{source_name}: its clock is {seconds:.0} s away from the nearest other repetition, {nearest} (starts {offset:+.0} s from it), more than {SESSION_GAP_FACTOR}× the median duration {median:.2} s: a recording of another session, or a computer whose clock is off by that much? Shift its timestamps if the clock is off, or leave it out"
+            ),
+            Self::RotationFlip {
+                source_name,
+                sample,
+                at,
+                what,
+            } => write!(
+                f,
+                "{source_name}: {what} at sample {sample} (t = {at:.3} s), so averaging repetitions there mixes one rotation's two coordinates; give the scene's orientation feature a `reference` near the recorded orientations and record rotation vectors relative to it"
             ),
         }
     }
@@ -338,13 +433,117 @@ pub fn durations(repetitions: &[TimeSeries]) -> Vec<Warning> {
         .collect()
 }
 
+/// The time range of a recording on an absolute clock (see the module
+/// docs), or `None`.
+fn absolute_span(series: &TimeSeries) -> Option<(f64, f64)> {
+    match series.times() {
+        [first, .., last] if *first >= ABSOLUTE_CLOCK_S => Some((*first, *last)),
+        [only] if *only >= ABSOLUTE_CLOCK_S => Some((*only, *only)),
+        _ => None,
+    }
+}
+
+/// Repetitions on absolute clocks that overlap, and those far from every
+/// other one (see the module docs); nothing for relative clocks.
+#[must_use]
+pub fn clocks(repetitions: &[TimeSeries]) -> Vec<Warning> {
+    let mut spans: Vec<(f64, f64, &str)> = repetitions
+        .iter()
+        .filter_map(|r| absolute_span(r).map(|(a, b)| (a, b, r.source())))
+        .collect();
+    if spans.len() < 2 {
+        return Vec::new();
+    }
+    spans.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut warnings = Vec::new();
+    for (i, (start, _, name)) in spans.iter().enumerate() {
+        if let Some((_, end, first)) = spans[..i].iter().find(|(_, end, _)| end > start) {
+            warnings.push(Warning::ClockOverlap {
+                first: (*first).to_owned(),
+                second: (*name).to_owned(),
+                seconds: end.min(spans[i].1) - start,
+            });
+        }
+    }
+    let median = median(spans.iter().map(|(a, b, _)| b - a).collect());
+    let gap = |a: &(f64, f64, &str), b: &(f64, f64, &str)| (b.0 - a.1).max(a.0 - b.1).max(0.0);
+    for (i, span) in spans.iter().enumerate() {
+        let nearest = spans
+            .iter()
+            .enumerate()
+            .filter(|(j, _)| *j != i)
+            .map(|(_, other)| (gap(span, other), other))
+            .min_by(|a, b| a.0.total_cmp(&b.0));
+        if let Some((seconds, other)) = nearest
+            && seconds > SESSION_GAP_FACTOR * median
+        {
+            warnings.push(Warning::ClockGap {
+                source_name: span.2.to_owned(),
+                nearest: other.2.to_owned(),
+                seconds,
+                offset: span.0 - other.0,
+                median,
+            });
+        }
+    }
+    warnings
+}
+
+/// A series' orientation columns that averaging would get wrong (see the
+/// module docs): its first sample of a rotation vector within
+/// [`FLIP_MARGIN_DEG`] of 180°, and its first quaternion sign change.
+#[must_use]
+pub fn rotation_flips(series: &TimeSeries) -> Vec<Warning> {
+    let columns = |names: &[&str]| -> Option<Vec<usize>> {
+        names.iter().map(|n| series.position(n)).collect()
+    };
+    let warn = |i: usize, what: String| Warning::RotationFlip {
+        source_name: series.source().to_owned(),
+        sample: i + 1,
+        at: series.times()[i],
+        what,
+    };
+    let mut warnings = Vec::new();
+    if let Some(r) = columns(&["rx_deg", "ry_deg", "rz_deg"]) {
+        let angle = |i: usize| {
+            let row = series.row(i);
+            r.iter().map(|&c| row[c] * row[c]).sum::<f64>().sqrt()
+        };
+        if let Some(i) = (0..series.len()).find(|&i| angle(i) > 180.0 - FLIP_MARGIN_DEG) {
+            warnings.push(warn(
+                i,
+                format!(
+                    "the rotation vector (rx_deg, ry_deg, rz_deg) turns {:.1}°, within {FLIP_MARGIN_DEG}° of 180° where it flips to the opposite axis,",
+                    angle(i)
+                ),
+            ));
+        }
+    }
+    if let Some(q) = columns(&["qx", "qy", "qz", "qw"]) {
+        let dot = |i: usize, j: usize| {
+            let (a, b) = (series.row(i), series.row(j));
+            q.iter().map(|&c| a[c] * b[c]).sum::<f64>()
+        };
+        if let Some(i) = (1..series.len()).find(|&i| dot(i - 1, i) < 0.0) {
+            warnings.push(warn(
+                i,
+                "the quaternion (qx, qy, qz, qw) changes sign (q and -q are one rotation)".into(),
+            ));
+        }
+    }
+    warnings
+}
+
 /// Everything [`Warning`] reports about the repetitions of one action:
-/// [`identical`], [`durations`], then each one's [`time_jumps`].
+/// [`identical`], [`durations`], [`clocks`], then each one's
+/// [`time_jumps`] and [`rotation_flips`].
 #[must_use]
 pub fn inspect(repetitions: &[TimeSeries]) -> Vec<Warning> {
     let mut warnings = identical(repetitions);
     warnings.extend(durations(repetitions));
+    warnings.extend(clocks(repetitions));
     warnings.extend(repetitions.iter().flat_map(time_jumps));
+    warnings.extend(repetitions.iter().flat_map(rotation_flips));
     warnings
 }
 
@@ -461,6 +660,117 @@ mod tests {
             text.starts_with("gap.csv: time jumps by 3.100 s before sample 21"),
             "{text}"
         );
+    }
+
+    /// `ramp(5, 20, 5)` (2.9 s) starting at `start` seconds.
+    fn at(start: f64, name: &str) -> TimeSeries {
+        let r = ramp(5, 20, 5);
+        TimeSeries::new(
+            name,
+            r.names().to_vec(),
+            r.times().iter().map(|t| t + start).collect(),
+            r.values().to_vec(),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn absolute_clocks_far_apart_or_overlapping_are_reported() {
+        const T0: f64 = 1.7e9;
+        // One session: a repetition every 10 s, one 5,285 s off.
+        let session: Vec<TimeSeries> = (0..4)
+            .map(|i| at(T0 + 10.0 * f64::from(i), &format!("rep{i}.log")))
+            .chain([at(T0 + 30.0 + 5285.0, "late.log")])
+            .collect();
+        let w = clocks(&session);
+        assert_eq!(w.len(), 1, "{w:?}");
+        let Warning::ClockGap {
+            source_name,
+            nearest,
+            seconds,
+            offset,
+            median,
+        } = &w[0]
+        else {
+            panic!("{w:?}");
+        };
+        assert_eq!(
+            (source_name.as_str(), nearest.as_str()),
+            ("late.log", "rep3.log")
+        );
+        // rep3 ends 2.9 s after it starts at T0 + 30 s.
+        assert!((seconds - 5282.1).abs() < 1e-6 && (offset - 5285.0).abs() < 1e-6);
+        assert!((median - 2.9).abs() < 1e-6);
+        let text = w[0].to_string();
+        assert!(
+            text.starts_with("late.log: its clock is 5282 s away from the nearest other repetition, rep3.log (starts +5285 s from it)"),
+            "{text}"
+        );
+        assert!(text.contains("Shift its timestamps"), "{text}");
+        // Two logs of one demonstration given as two repetitions.
+        let w = clocks(&[at(T0, "arm.log"), at(T0 + 1.0, "paint.log")]);
+        assert_eq!(w.len(), 1, "{w:?}");
+        assert!(
+            matches!(&w[0], Warning::ClockOverlap { first, second, seconds }
+                if first == "arm.log" && second == "paint.log" && (seconds - 1.9).abs() < 1e-6),
+            "{w:?}"
+        );
+        assert!(
+            w[0].to_string()
+                .contains("generalize each kind of log on its own")
+        );
+        // The same 5,285 s on relative clocks (starting near 0, as cgda's
+        // CSVs and `cgda demos` do) says nothing.
+        let relative: Vec<TimeSeries> = (0..4)
+            .map(|i| at(f64::from(i) * 0.1, &format!("rel{i}.csv")))
+            .chain([at(5285.0, "late.csv")])
+            .collect();
+        assert!(clocks(&relative).is_empty());
+    }
+
+    #[test]
+    fn rotation_vectors_near_180_degrees_and_quaternion_sign_changes_are_reported() {
+        let series = |names: &[&str], rows: &[&[f64]]| {
+            TimeSeries::new(
+                "rot.csv",
+                names.iter().map(|n| (*n).to_owned()).collect(),
+                (0..rows.len()).map(|i| i as f64 * 0.5).collect(),
+                rows.concat(),
+            )
+            .unwrap()
+        };
+        let r = ["rx_deg", "ry_deg", "rz_deg"];
+        let w = rotation_flips(&series(
+            &r,
+            &[&[0.0, 0.0, 90.0], &[0.0, 120.0, 100.0], &[0.0, 0.0, 171.0]],
+        ));
+        assert_eq!(w.len(), 1, "{w:?}");
+        let text = w[0].to_string();
+        assert!(
+            text.starts_with("rot.csv: the rotation vector (rx_deg, ry_deg, rz_deg) turns 171.0°, within 10° of 180°") && text.contains("sample 3 (t = 1.000 s)") && text.contains("`reference`"),
+            "{text}"
+        );
+        assert!(rotation_flips(&series(&r, &[&[0.0, 0.0, 90.0], &[0.0, 0.0, 169.0]])).is_empty());
+        let q = ["qx", "qy", "qz", "qw"];
+        let w = rotation_flips(&series(
+            &q,
+            &[
+                &[0.0, 0.0, 0.7, 0.71],
+                &[0.0, 0.0, 0.72, 0.69],
+                &[0.0, 0.0, -0.73, -0.68],
+            ],
+        ));
+        assert_eq!(w.len(), 1, "{w:?}");
+        assert!(w[0].to_string().contains("changes sign") && w[0].to_string().contains("sample 3"));
+        assert!(
+            rotation_flips(&series(
+                &q,
+                &[&[0.0, 0.0, 0.7, 0.71], &[0.0, 0.0, 0.72, 0.69]]
+            ))
+            .is_empty()
+        );
+        // Other columns are not orientation columns.
+        assert!(rotation_flips(&ramp(5, 20, 5)).is_empty());
     }
 
     #[test]
