@@ -703,10 +703,12 @@ mod tests {
         robot::parse_chain(&text, &path, None, Some(tip)).unwrap()
     }
 
-    /// UR5 and Panda (no iiwa URDF is in the fixtures), from a start pose:
-    /// every sample within the limits and within ±range of the start,
-    /// every joint under min(fraction × URDF limit, 90 deg/s), and the FK
-    /// of every sample finite. Several seeds each.
+    /// UR5, Panda and Kuka iiwa 14, from a start pose: every sample within
+    /// the limits and within ±range of the start, every joint under
+    /// min(fraction × URDF limit, 90 deg/s), and the FK of every sample
+    /// finite. Several seeds each. The iiwa's URDF (iiwa_stack's) says
+    /// 10 rad/s for every joint, so there the 90 deg/s cap is the one that
+    /// binds: before it, the guided motion reached about 160 deg/s.
     #[test]
     fn other_robots_stay_within_limits_range_and_speed_cap() {
         for (chain, start) in [
@@ -718,7 +720,14 @@ mod tests {
                 fixture("panda.urdf", "panda_link8"),
                 vec![0.0, -0.5, 0.0, -2.0, 0.0, 1.6, 0.8],
             ),
+            (
+                fixture("iiwa14.urdf", "iiwa_link_ee"),
+                vec![0.0, 0.5, 0.0, -1.2, 0.0, 0.8, 0.0],
+            ),
         ] {
+            if chain.joints()[0].name() == "iiwa_joint_1" {
+                assert!(chain.joints().iter().all(|j| j.velocity() == 10.0));
+            }
             for seed in 1..=5 {
                 let options = SimulateOptions {
                     seed,
