@@ -71,6 +71,7 @@ mod embedded_tasks;
 mod export;
 mod numeric_flags;
 mod obstacles;
+mod orientation;
 mod outputs;
 mod robot;
 mod search;
