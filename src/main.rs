@@ -67,7 +67,11 @@ enum Command {
     /// (`--units mm` reads `x_m` as `x_mm`, × 1000); --trim-idle drops each
     /// repetition's idle lead-in and tail. Warnings (stderr, not errors):
     /// repetitions with the same samples, durations more than 1.5× from the
-    /// median, time steps over 10× the median step.
+    /// median, time steps over 10× the median step. On absolute clocks (YARP
+    /// logs, times from 10⁶ s): repetitions recorded at the same time, or
+    /// more than 10 median durations from every other one. Orientation
+    /// columns: rotation vectors within 10° of 180° (where they flip) and
+    /// quaternion sign changes.
     Generalize(GeneralizeArgs),
     /// Synthesize demonstrations of a task (the reference experiments'
     /// recordings are not public).
@@ -93,6 +97,9 @@ enum Command {
     /// lexicographic order, appended to the sequence chosen so far; the first
     /// whose features come within ε of X_k (Euclidean, in the features' units)
     /// is kept. If none does, the closest one is kept and the point is unmet.
+    /// An orientation feature counts the angle between the hand's frame and
+    /// the target's, in degrees times its `weight`, instead of its columns'
+    /// difference.
     ///
     /// The result is a function of the inputs and flags alone, whatever
     /// --threads or the machine, with one exception: --time-limit, the one
