@@ -796,6 +796,32 @@ mod tests {
     }
 
     #[test]
+    fn the_distance_sums_each_features_own_and_is_euclidean_without_orientation() {
+        let position = Scene::load("teo-clean").unwrap();
+        let (a, b) = ([1.0, 2.0, 3.0], [4.0, 6.0, 3.0]);
+        assert_eq!(position.distance(&a, &b), 5.0);
+        let text = format!("{TEO_CLEAN}\n[[features]]\nkind = \"orientation\"\nweight = 2.0\n");
+        let both = Scene::parse(&text, "both.toml", None).unwrap();
+        assert_eq!(
+            both.columns(),
+            ["x_mm", "y_mm", "z_mm", "rx_deg", "ry_deg", "rz_deg"]
+        );
+        // 3-4-5 mm, and 179° against −179° about z: 2° apart, weighted 4.
+        let d = both.distance(
+            &[1.0, 2.0, 3.0, 0.0, 0.0, 179.0],
+            &[4.0, 6.0, 3.0, 0.0, 0.0, -179.0],
+        );
+        assert!((d - (25.0f64 + 16.0).sqrt()).abs() < 1e-9, "{d}");
+        // The orientation columns of the start are its FK's.
+        let mut out = [0.0; 6];
+        both.measure(&both.initial_state(), &mut out);
+        let q = kinematics::pose(&both.chain, &both.initial).quaternion();
+        let r = features::orientation::rotation_vector(q);
+        assert_eq!(out[3..], r);
+        assert!(both.check_target(&out).is_ok());
+    }
+
+    #[test]
     fn the_paper_scene_starts_with_one_cell_painted() {
         let scene = Scene::parse(TEO_PAINT_PAPER, "teo-paint-paper.toml", None).unwrap();
         assert!(scene.body.obstacles.is_empty());
