@@ -604,7 +604,7 @@ pub fn execute(scene: &Scene, motions: &Motions, sequence: &[usize]) -> Result<E
     for (position, &id) in sequence.iter().enumerate() {
         state = step(scene, motions, &state, id, &mut scratch, |q, point, s| {
             joints.extend_from_slice(q);
-            scene.measure(s, &mut row);
+            scene.measure_at(q, s, &mut row);
             features.extend_from_slice(&row);
             path.push(point);
         })
@@ -784,8 +784,9 @@ mod tests {
         (t.scene, motions, library)
     }
 
-    /// The embedded tasks, the paper's paint scene and the UR5 examples
-    /// (rotated joint origins), each with its library.
+    /// The embedded tasks, the paper's paint scene, the UR5 examples
+    /// (rotated joint origins) and the clean scene with an orientation
+    /// feature, each with a library.
     fn kernel_setups() -> &'static [(Scene, Motions)] {
         static CELL: std::sync::OnceLock<Vec<(Scene, Motions)>> = std::sync::OnceLock::new();
         CELL.get_or_init(|| {
@@ -793,18 +794,26 @@ mod tests {
             let (paint, paint_motions, library) = task_setup("teo-paint", 15);
             let paper = Scene::parse(crate::scene::TEO_PAINT_PAPER, "paper", None).unwrap();
             let paper_motions = Motions::bind(&paper, &library, "library").unwrap();
-            let [clean, ur5_paint, ur5_clean] = [
-                task_setup("teo-clean", 20),
+            let (clean, clean_motions, clean_library) = task_setup("teo-clean", 20);
+            // The clean scene with the hand's orientation measured too.
+            let text = format!(
+                "{}\n[[features]]\nkind = \"orientation\"\n",
+                crate::scene::TEO_CLEAN
+            );
+            let oriented = Scene::parse(&text, "oriented", None).unwrap();
+            let oriented_motions = Motions::bind(&oriented, &clean_library, "library").unwrap();
+            let [ur5_paint, ur5_clean] = [
                 task_setup(&format!("{ur5}ur5-paint.toml"), 15),
                 task_setup(&format!("{ur5}ur5-clean.toml"), 15),
             ]
             .map(|(s, m, _)| (s, m));
             vec![
-                clean,
+                (clean, clean_motions),
                 (paint, paint_motions),
                 ur5_paint,
                 ur5_clean,
                 (paper, paper_motions),
+                (oriented, oriented_motions),
             ]
         })
     }
@@ -840,7 +849,7 @@ mod tests {
         /// from states that random sequences reach.
         #[test]
         fn advance_equals_step_bit_for_bit(
-            which in 0usize..5,
+            which in 0usize..6,
             at in prop::collection::vec(0.0f64..1.0, 7),
             painted in any::<u64>(),
             ids in prop::collection::vec(0usize..40, 1..6),
