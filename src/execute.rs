@@ -444,8 +444,9 @@ pub fn advance(
 }
 
 /// [`step`]'s work on every sample, against the pairs screening left;
-/// without `RECORD` (no callback) features that screening found unaffected
-/// are not shown the samples.
+/// without `RECORD` (no callback) the features see the samples in one
+/// batch ([`Scene::observe_samples`]), and not at all when screening found
+/// them unaffected.
 #[inline]
 fn every_sample<const RECORD: bool>(
     scene: &Scene,
@@ -533,7 +534,10 @@ fn every_sample<const RECORD: bool>(
         });
     }
     let mut next = *state;
-    if !RECORD && screened.unaffected {
+    if !RECORD {
+        if !screened.unaffected {
+            scene.observe_samples([&scratch.x, &scratch.y, &scratch.z], &mut next.features);
+        }
         next.point = [scratch.x[n - 1], scratch.y[n - 1], scratch.z[n - 1]];
         for j in 0..dof {
             next.q[j] = scratch.q[j * n + n - 1];

@@ -337,6 +337,18 @@ impl Scene {
         }
     }
 
+    /// Lets every feature see the tool points of several samples, in
+    /// order: as [`Scene::observe`] on each.
+    ///
+    /// # Panics
+    /// As [`Scene::observe`].
+    #[inline]
+    pub fn observe_samples(&self, points: [&[f64]; 3], states: &mut [FeatureState; MAX_FEATURES]) {
+        for (f, s) in self.features.iter().zip(states) {
+            f.observe_samples(points, s);
+        }
+    }
+
     /// The feature values of a state, into `out` (one per column).
     ///
     /// # Panics

@@ -137,6 +137,14 @@ pub trait Feature: Sized + Send + Sync + std::fmt::Debug {
     /// Sees the tool point at one sample. Called for every sample the
     /// search executes: keep it cheap and allocation-free.
     fn observe(&self, _point: [f64; 3], _state: &mut Self::State) {}
+    /// Sees the tool points of several samples (`x`, `y`, `z`, one value
+    /// per sample each): the same state as [`Feature::observe`] on each
+    /// in turn. A kind may override it to batch the work.
+    fn observe_samples(&self, [x, y, z]: [&[f64]; 3], state: &mut Self::State) {
+        for ((x, y), z) in x.iter().zip(y).zip(z) {
+            self.observe([*x, *y, *z], state);
+        }
+    }
     /// Whether no tool point within `reach` metres of `point` would change
     /// `state` when observed: then the execution kernel may skip observing
     /// a primitive's samples (and computing them). It must never say yes
@@ -270,6 +278,18 @@ macro_rules! features {
             pub fn observe(&self, point: [f64; 3], state: &mut FeatureState) {
                 match (self, state) {
                     $($(#[$attr])* (Self::$kind(f), FeatureState::$kind(s)) => f.observe(point, s),)+
+                    (f, s) => mismatch(f, s),
+                }
+            }
+
+            /// See [`Feature::observe_samples`].
+            ///
+            /// # Panics
+            /// As [`AnyFeature::observe`].
+            #[inline]
+            pub fn observe_samples(&self, points: [&[f64]; 3], state: &mut FeatureState) {
+                match (self, state) {
+                    $($(#[$attr])* (Self::$kind(f), FeatureState::$kind(s)) => f.observe_samples(points, s),)+
                     (f, s) => mismatch(f, s),
                 }
             }

@@ -342,6 +342,34 @@ impl Feature for Paint {
         })
     }
 
+    // Contact painting: a branch-free pass finds the samples near the
+    // face (most are not), with the very test `observe` starts with; only
+    // those are observed.
+    fn observe_samples(&self, [x, y, z]: [&[f64]; 3], cells: &mut Cells) {
+        const CHUNK: usize = 32;
+        let Some((n, offset, contact)) = self.contact else {
+            for ((x, y), z) in x.iter().zip(y).zip(z) {
+                self.observe([*x, *y, *z], cells);
+            }
+            return;
+        };
+        let mut near = [false; CHUNK];
+        let mut begin = 0;
+        while begin < x.len() {
+            let end = x.len().min(begin + CHUNK);
+            for (k, flag) in (begin..end).zip(near.iter_mut()) {
+                let p = [x[k], y[k], z[k]];
+                *flag = (dot(n, p) - offset).abs() <= contact;
+            }
+            for (k, flag) in (begin..end).zip(near.iter()) {
+                if *flag {
+                    self.observe([x[k], y[k], z[k]], cells);
+                }
+            }
+            begin = end;
+        }
+    }
+
     fn observe(&self, p: [f64; 3], cells: &mut Cells) {
         if let Some((n, offset, contact)) = self.contact {
             // Off the front face by more than the contact distance, on
