@@ -92,6 +92,20 @@ use crate::robot::{Chain, JointKind, kinematics, lever};
 /// Default penetration allowed, metres.
 pub const DEFAULT_MARGIN: f64 = 0.005;
 
+/// Whether both ends, in a box's frame (`la`, `lb`), lie beyond one of
+/// its faces' planes at `h`: the slab clip of [`Shape::penetrates`].
+/// Bitwise, not lazy, so the caller's loop has no branch.
+#[allow(clippy::inline_always, clippy::needless_bitwise_bool)]
+#[inline(always)]
+fn beyond_one_face(la: [f64; 3], lb: [f64; 3], h: [f64; 3]) -> bool {
+    let mut out = false;
+    for j in 0..3 {
+        out |= (la[j] >= h[j]) & (lb[j] >= h[j]);
+        out |= (la[j] <= -h[j]) & (lb[j] <= -h[j]);
+    }
+    out
+}
+
 /// The world's axes, as a box's rows.
 const IDENTITY: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
 
@@ -562,14 +576,7 @@ impl Shape {
                 for k in 0..n {
                     let la = [ax[k] - center[0], ay[k] - center[1], az[k] - center[2]];
                     let lb = [bx[k] - center[0], by[k] - center[1], bz[k] - center[2]];
-                    let mut out = false;
-                    // Bitwise, not lazy: no branch in the loop.
-                    #[allow(clippy::needless_bitwise_bool)]
-                    for j in 0..3 {
-                        out |= (la[j] >= h[j]) & (lb[j] >= h[j]);
-                        out |= (la[j] <= -h[j]) & (lb[j] <= -h[j]);
-                    }
-                    clear[k] = out;
+                    clear[k] = beyond_one_face(la, lb, h);
                 }
             }
             Self::Box { center, axes, half } => {
@@ -579,14 +586,7 @@ impl Shape {
                     let pb = [bx[k], by[k], bz[k]];
                     let la = axes.map(|x| dot(x, sub(pa, center)));
                     let lb = axes.map(|x| dot(x, sub(pb, center)));
-                    let mut out = false;
-                    // Bitwise, not lazy: no branch in the loop.
-                    #[allow(clippy::needless_bitwise_bool)]
-                    for j in 0..3 {
-                        out |= (la[j] >= h[j]) & (lb[j] >= h[j]);
-                        out |= (la[j] <= -h[j]) & (lb[j] <= -h[j]);
-                    }
-                    clear[k] = out;
+                    clear[k] = beyond_one_face(la, lb, h);
                 }
             }
             Self::Capsule { .. } => clear.fill(false),
