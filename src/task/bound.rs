@@ -49,7 +49,7 @@
 use crate::execute::Motions;
 use crate::robot::Joint;
 use crate::robot::lever::{carry, lever_arms};
-use crate::scene::{AnyFeature, FeatureState, Scene, State};
+use crate::scene::{AnyFeature, Cells, FeatureState, Scene, State};
 
 /// Relative inflation of the motion bounds.
 const RELATIVE: f64 = 1e-9;
@@ -66,6 +66,36 @@ enum Kind {
     Paint { centres: Vec<[f64; 3]>, radius: f64 },
     /// No bound (orientation, and the test-only kind).
     Unbounded,
+}
+
+/// A paint wall's bound (see the module docs): the percentage `now` past
+/// the target `goal`, else how far `goal` is above the most that cells
+/// within `radius + travel` of `point` can add to those painted.
+fn paint_bound(
+    cells: &Cells,
+    centres: &[[f64; 3]],
+    radius: f64,
+    point: [f64; 3],
+    travel: f64,
+    now: f64,
+    goal: f64,
+) -> f64 {
+    let over = now - goal;
+    if over > 0.0 {
+        return over;
+    }
+    let reach = radius + travel;
+    let p = point;
+    let mut count = cells.len();
+    for (c, centre) in centres.iter().enumerate() {
+        let d = [p[0] - centre[0], p[1] - centre[1], p[2] - centre[2]];
+        if !cells.contains(c) && dot(d, d) < reach * reach {
+            count += 1;
+        }
+    }
+    // As `Paint::measure` computes it.
+    let most = 100.0 * count as f64 / centres.len() as f64;
+    (goal - most).max(0.0)
 }
 
 /// The bounds of one scene and library (see the module docs).
@@ -245,24 +275,15 @@ impl Bounds {
                     let FeatureState::Paint(cells) = &state.features[i] else {
                         continue;
                     };
-                    let (now, goal) = (measured[*first], x[0]);
-                    let over = now - goal;
-                    if over > 0.0 {
-                        over
-                    } else {
-                        let reach = radius + travel;
-                        let p = state.point;
-                        let mut count = cells.len();
-                        for (c, centre) in centres.iter().enumerate() {
-                            let d = [p[0] - centre[0], p[1] - centre[1], p[2] - centre[2]];
-                            if !cells.contains(c) && dot(d, d) < reach * reach {
-                                count += 1;
-                            }
-                        }
-                        // As `Paint::measure` computes it.
-                        let most = 100.0 * count as f64 / centres.len() as f64;
-                        (goal - most).max(0.0)
-                    }
+                    paint_bound(
+                        cells,
+                        centres,
+                        *radius,
+                        state.point,
+                        travel,
+                        measured[*first],
+                        x[0],
+                    )
                 }
                 Kind::Unbounded => 0.0,
             };
@@ -308,25 +329,17 @@ impl Bounds {
                     let FeatureState::Paint(cells) = &state.features[i] else {
                         continue;
                     };
-                    let (now, goal) = (measured[*first], x[0]);
-                    let over = now - goal;
                     for (a, total) in out.iter_mut().enumerate() {
-                        let low = if over > 0.0 {
-                            over
-                        } else {
-                            let travel = self.primitives[a].1 + m * self.end;
-                            let reach = radius + travel;
-                            let p = state.point;
-                            let mut count = cells.len();
-                            for (c, centre) in centres.iter().enumerate() {
-                                let d = [p[0] - centre[0], p[1] - centre[1], p[2] - centre[2]];
-                                if !cells.contains(c) && dot(d, d) < reach * reach {
-                                    count += 1;
-                                }
-                            }
-                            let most = 100.0 * count as f64 / centres.len() as f64;
-                            (goal - most).max(0.0)
-                        };
+                        let travel = self.primitives[a].1 + m * self.end;
+                        let low = paint_bound(
+                            cells,
+                            centres,
+                            *radius,
+                            state.point,
+                            travel,
+                            measured[*first],
+                            x[0],
+                        );
                         *total += low * low;
                     }
                 }
