@@ -465,10 +465,12 @@ pub fn pose(chain: &Chain, q: &[f64]) -> Pose {
 /// configuration, composing transforms from the base outwards, with the
 /// joints' sines and cosines given (one per joint, as `q`; ignored for
 /// prismatic joints). Scalar, no allocation; agrees with the tip-to-base
-/// kernel to rounding, not bit for bit.
+/// kernel to rounding, not bit for bit. An `out` of m ≤ dof entries gets
+/// the first m joints' origins only, and the walk stops there.
 ///
 /// # Panics
-/// If a slice is shorter than the chain needs.
+/// If `out` is empty, or `q`, `sin` or `cos` is shorter than the joints
+/// walked.
 pub fn frame_origins_with_trig(
     chain: &Chain,
     q: &[f64],
@@ -492,6 +494,9 @@ pub fn frame_origins_with_trig(
             axes = [0, 1, 2].map(|j| carry(&axes, [r[0][j], r[1][j], r[2][j]]));
         }
         out[k] = origin;
+        if k + 1 == out.len() {
+            return;
+        }
         if joint.kind() == JointKind::Prismatic {
             let t = carry(&axes, joint.axis().vector().map(|a| a * q[k]));
             origin = [origin[0] + t[0], origin[1] + t[1], origin[2] + t[2]];
@@ -865,6 +870,12 @@ mod tests {
                 for (k, (a, b)) in out.iter().zip(&expected[1..]).enumerate() {
                     let d = (0..3).map(|i| (a[i] - b[i]).abs()).fold(0.0, f64::max);
                     prop_assert!(d < 1e-12, "frame {}: {:?} vs {:?}", k, a, b);
+                }
+                // A shorter `out` stops the walk and gets the same bits.
+                for m in 1..=chain.dof() {
+                    let mut short = vec![[f64::NAN; 3]; m];
+                    frame_origins_with_trig(&chain, &q, &sin, &cos, &mut short);
+                    prop_assert_eq!(&short[..], &out[..m]);
                 }
             }
         }

@@ -78,7 +78,13 @@
 //! the same answer, sample and pair as checking every pair. Per sample, a
 //! branch-free pass over all samples first runs each test's cheap stage
 //! (the half-space test whole, a box's slab clip), so that the exact test
-//! runs only where that stage cannot decide.
+//! runs only where that stage cannot decide. The tool point lies on the
+//! last segment (the one ending at it), whose radius is no smaller, so
+//! the tool point's pair with an obstacle is screened as that segment's
+//! pair is, and scanned with it: it is tested only at the samples that
+//! segment's cheap stage does not clear (where it does, the same
+//! comparisons clear the tool point), and a hit on it still comes first
+//! at its sample, as the tool point is the first part.
 //!
 //! ## References
 //! - C. Ericson, *Real-Time Collision Detection*, Morgan Kaufmann 2005:
@@ -686,6 +692,18 @@ pub struct Body {
     pairs: Vec<Pair>,
     /// Points some pair needs, computed per sample ([`Point::Prefix`]).
     computed: Vec<usize>,
+    /// Fixed points some pair needs ([`Point::Fixed`]).
+    fixed: Vec<usize>,
+    /// Per pair, for a tool-point pair, the pair of the last segment (the
+    /// one ending at the tool point) with the same obstacle, when its
+    /// pre-pass clears every sample the tool point's would: see
+    /// [`Body::first_hit`].
+    implied_by: Vec<Option<usize>>,
+    /// The inverse: per pair, the tool-point pair it implies.
+    implies: Vec<Option<usize>>,
+    /// The most joints a [`Point::Prefix`] spans: how far
+    /// [`Body::locate`] walks the chain.
+    deepest: usize,
 }
 
 impl Body {
@@ -767,21 +785,69 @@ impl Body {
                 }
             }
         }
-        let mut computed: Vec<usize> = pairs
-            .iter()
-            .flat_map(|pair| [parts[pair.part].ends.0, parts[pair.part].ends.1])
-            .filter(|&i| matches!(points[i], Point::Prefix { .. }))
-            .collect();
-        computed.sort_unstable();
-        computed.dedup();
-        Ok(Self {
+        let mut body = Self {
             obstacles,
             margin,
             parts,
             points,
             pairs,
-            computed,
-        })
+            computed: Vec::new(),
+            fixed: Vec::new(),
+            implied_by: Vec::new(),
+            implies: Vec::new(),
+            deepest: 0,
+        };
+        body.index();
+        Ok(body)
+    }
+
+    /// The points the pairs need, and which tool-point pairs the last
+    /// segment's imply.
+    fn index(&mut self) {
+        let (parts, points, pairs) = (&self.parts, &self.points, &self.pairs);
+        let used = |wanted: fn(&Point) -> bool| {
+            let mut used: Vec<usize> = pairs
+                .iter()
+                .flat_map(|pair| [parts[pair.part].ends.0, parts[pair.part].ends.1])
+                .filter(|&i| wanted(&points[i]))
+                .collect();
+            used.sort_unstable();
+            used.dedup();
+            used
+        };
+        self.computed = used(|p| matches!(p, Point::Prefix { .. }));
+        self.fixed = used(|p| matches!(p, Point::Fixed(_)));
+        // The last segment contains the tool point, so a sample its
+        // pre-pass clears (both ends beyond one face, or past a half-space's
+        // plane, by its c) has the tool point beyond by c too, and the
+        // tool point's pair (c no larger: radius 0) cannot penetrate there:
+        // the same comparisons on the same coordinates.
+        let tool = points.len() - 1;
+        self.implied_by = pairs
+            .iter()
+            .map(|pair| {
+                if pair.part != 0 {
+                    return None;
+                }
+                pairs.iter().position(|other| {
+                    other.obstacle == pair.obstacle
+                        && parts[other.part].ends.1 == tool
+                        && other.part != 0
+                        && other.c >= pair.c
+                })
+            })
+            .collect();
+        self.implies = (0..pairs.len())
+            .map(|h| self.implied_by.iter().position(|i| *i == Some(h)))
+            .collect();
+        self.deepest = points
+            .iter()
+            .map(|point| match point {
+                Point::Prefix { joints, .. } => *joints,
+                Point::Fixed(_) | Point::Tool => 0,
+            })
+            .max()
+            .unwrap_or(0);
     }
 
     /// Whether there is anything to check.
@@ -854,7 +920,7 @@ impl Body {
         out: &mut [[f64; 3]],
     ) {
         let mut origins = [[0.0; 3]; super::MAX_JOINTS + 1];
-        kinematics::frame_origins_with_trig(chain, q, sin, cos, &mut origins);
+        kinematics::frame_origins_with_trig(chain, q, sin, cos, &mut origins[..=self.deepest]);
         for (i, point) in self.points.iter().enumerate() {
             out[i] = match point {
                 Point::Fixed(p) => *p,
@@ -871,7 +937,16 @@ impl Body {
     /// a pair.
     pub fn screen(&self, at: &[[f64; 3]], reach: &[f64], active: &mut [bool]) -> usize {
         let mut count = 0;
-        for (pair, flag) in self.pairs.iter().zip(active.iter_mut()) {
+        for ((pair, flag), implied) in self
+            .pairs
+            .iter()
+            .zip(active.iter_mut())
+            .zip(&self.implied_by)
+        {
+            if implied.is_some() {
+                // Decided by the last segment's pair, below.
+                continue;
+            }
             let (a, b) = self.parts[pair.part].ends;
             let d = reach[a].max(reach[b]);
             let keep = if !d.is_finite() {
@@ -890,7 +965,55 @@ impl Body {
             *flag = keep;
             count += usize::from(keep);
         }
+        // The tool point lies on the last segment, whose radius is no
+        // smaller: where that segment cannot penetrate, the point cannot
+        // either, and where it can, [`Body::first_hit`] scans the two
+        // together.
+        for (p, implied) in self.implied_by.iter().enumerate() {
+            if let Some(h) = *implied {
+                active[p] = active[h];
+                count += usize::from(active[p]);
+            }
+        }
         count
+    }
+
+    /// Writes into `buffer` the points the `active` pairs need, per sample
+    /// ([`Body::first_hit`]'s arguments).
+    fn fill(
+        &self,
+        n: usize,
+        q: &[f64],
+        sin: &[f64],
+        cos: &[f64],
+        active: &[bool],
+        buffer: &mut [f64],
+    ) {
+        for &i in &self.computed {
+            let needed = self.pairs.iter().zip(active).any(|(pair, &on)| {
+                let ends = self.parts[pair.part].ends;
+                on && (ends.0 == i || ends.1 == i)
+            });
+            if !needed {
+                continue;
+            }
+            if let Point::Prefix { chain, joints } = &self.points[i] {
+                let m = joints * n;
+                let (x, rest) = buffer[3 * n * i..3 * n * (i + 1)].split_at_mut(n);
+                let (y, z) = rest.split_at_mut(n);
+                kinematics::tool_points_with_trig(chain, &q[..m], &sin[..m], &cos[..m], x, y, z);
+            }
+        }
+        for &i in &self.fixed {
+            if let Point::Fixed(p) = &self.points[i] {
+                for (c, v) in buffer[3 * n * i..3 * n * (i + 1)]
+                    .chunks_exact_mut(n)
+                    .zip(p)
+                {
+                    c.fill(*v);
+                }
+            }
+        }
     }
 
     /// The first of `n` samples (joint-major `q`, `sin`, `cos` as in
@@ -912,31 +1035,7 @@ impl Body {
         if !active.iter().any(|a| *a) {
             return None;
         }
-        for &i in &self.computed {
-            let needed = self.pairs.iter().zip(active).any(|(pair, &on)| {
-                let ends = self.parts[pair.part].ends;
-                on && (ends.0 == i || ends.1 == i)
-            });
-            if !needed {
-                continue;
-            }
-            if let Point::Prefix { chain, joints } = &self.points[i] {
-                let m = joints * n;
-                let (x, rest) = buffer[3 * n * i..3 * n * (i + 1)].split_at_mut(n);
-                let (y, z) = rest.split_at_mut(n);
-                kinematics::tool_points_with_trig(chain, &q[..m], &sin[..m], &cos[..m], x, y, z);
-            }
-        }
-        for (i, point) in self.points.iter().enumerate() {
-            if let Point::Fixed(p) = point {
-                for (c, v) in buffer[3 * n * i..3 * n * (i + 1)]
-                    .chunks_exact_mut(n)
-                    .zip(p)
-                {
-                    c.fill(*v);
-                }
-            }
-        }
+        self.fill(n, q, sin, cos, active, buffer);
         let buffer: &[f64] = buffer;
         let coords = |i: usize| -> [&[f64]; 3] {
             if matches!(self.points[i], Point::Tool) {
@@ -946,46 +1045,79 @@ impl Body {
                 [&b[..n], &b[n..2 * n], &b[2 * n..]]
             }
         };
-        // Pair by pair over the samples, each up to the earliest hit so
-        // far: the first sample hit, and at it the first pair, as a
-        // sample-by-sample walk finds them.
-        let mut best: Option<(usize, usize, usize)> = None;
+        // The answer is the least (sample, pair) hit, pairs in their order:
+        // the first sample hit, and at it the first pair, as a
+        // sample-by-sample walk finds them. Each pair is scanned up to the
+        // best so far: through its sample if the pair comes before the best
+        // one's, else before it.
+        let end = |best: Option<(usize, usize)>, p: usize| {
+            best.map_or(n, |(k, q)| if p < q { k + 1 } else { k })
+        };
+        let hits = |pair: &Pair, k: usize| {
+            let (a, b) = self.parts[pair.part].ends;
+            let [ax, ay, az] = coords(a);
+            let [bx, by, bz] = coords(b);
+            let (a, b) = ([ax[k], ay[k], az[k]], [bx[k], by[k], bz[k]]);
+            if pair.reject2.is_finite() {
+                let m = [0, 1, 2].map(|j| 0.5 * (a[j] + b[j]) - pair.centre[j]);
+                if dot(m, m) > pair.reject2 {
+                    return false;
+                }
+            }
+            self.obstacles[pair.obstacle].shape.penetrates(a, b, pair.c)
+        };
+        let mut best: Option<(usize, usize)> = None;
         let mut clear = [false; CLEAR_CHUNK];
-        for (pair, _) in self.pairs.iter().zip(active).filter(|(_, on)| **on) {
-            let part = &self.parts[pair.part];
+        for (p, pair) in self.pairs.iter().enumerate() {
+            if !active[p] {
+                continue;
+            }
+            // A tool-point pair whose last segment's pair is active too is
+            // scanned with it: only where that pair's pre-pass does not
+            // clear a sample can the tool point penetrate.
+            let with = match self.implied_by[p] {
+                Some(h) if active[h] => Some(h),
+                Some(_) | None => None,
+            };
+            if self.implies[p].is_some_and(|t| active[t]) {
+                // Scanned with its tool-point pair, above.
+                continue;
+            }
+            let scan = with.unwrap_or(p);
+            let scanned = &self.pairs[scan];
+            let part = &self.parts[scanned.part];
             let [ax, ay, az] = coords(part.ends.0);
             let [bx, by, bz] = coords(part.ends.1);
-            let shape = &self.obstacles[pair.obstacle].shape;
-            let end = best.map_or(n, |b| b.0);
+            let shape = &self.obstacles[scanned.obstacle].shape;
+            let own_end = end(best, scan);
+            let tool_end = with.map_or(0, |_| end(best, p));
+            let stop_at = own_end.max(tool_end);
             let mut begin = 0;
-            'chunks: while begin < end {
-                let stop = end.min(begin + CLEAR_CHUNK);
+            'chunks: while begin < stop_at {
+                let stop = stop_at.min(begin + CLEAR_CHUNK);
                 let range = begin..stop;
                 let flags = &mut clear[..stop - begin];
                 clear_dispatch(
                     shape,
-                    pair.c,
+                    scanned.c,
                     [&ax[range.clone()], &ay[range.clone()], &az[range.clone()]],
                     [&bx[range.clone()], &by[range.clone()], &bz[range.clone()]],
                     flags,
                 );
                 for (k, _) in range.zip(flags.iter()).filter(|(_, c)| !**c) {
-                    let (a, b) = ([ax[k], ay[k], az[k]], [bx[k], by[k], bz[k]]);
-                    if pair.reject2.is_finite() {
-                        let m = [0, 1, 2].map(|j| 0.5 * (a[j] + b[j]) - pair.centre[j]);
-                        if dot(m, m) > pair.reject2 {
-                            continue;
-                        }
+                    if k < tool_end && hits(pair, k) {
+                        best = Some((k, p));
+                        break 'chunks;
                     }
-                    if shape.penetrates(a, b, pair.c) {
-                        best = Some((k, pair.part, pair.obstacle));
+                    if k < own_end && hits(scanned, k) {
+                        best = Some((k, scan));
                         break 'chunks;
                     }
                 }
                 begin = stop;
             }
         }
-        best
+        best.map(|(k, p)| (k, self.pairs[p].part, self.pairs[p].obstacle))
     }
 
     /// Every part's ends at configuration `q`, by scalar kinematics (for

@@ -280,6 +280,11 @@ mod kernel {
             .collect();
         assert!(hits.contains(&0), "the tool point is hit");
         assert!(hits.iter().any(|p| *p > 0), "a link is hit");
+        let (scene, _) = crowded();
+        assert!(
+            scene.body.implied_by.iter().any(Option::is_some),
+            "tool-point pairs are scanned with the last segment's"
+        );
         assert!(verdicts.contains(&Verdict::Clear));
     }
 
@@ -353,6 +358,24 @@ mod parts {
         let e = hit(elbow);
         assert!(
             matches!(&e, Error::Collision { part, .. } if part.starts_with("link ") ),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn the_last_segment_alone_in_a_solid_is_reported_before_the_tool_point() {
+        // A cube about the middle of the hand (the segment to the tool
+        // point, 0.27 m long): the tool point stays 8 cm outside it, so the
+        // tool-point pair, scanned with the segment's, reports nothing and
+        // the segment is the part hit.
+        let scene = Scene::load("teo-paint").unwrap();
+        let ends = scene.body.parts.len() - 1;
+        let (wrist, tool) = scene.body.part_ends(&scene.chain, &scene.initial)[ends];
+        let middle = [0, 1, 2].map(|k| 0.5 * (wrist[k] + tool[k]));
+        let e = hit(middle);
+        assert!(
+            matches!(&e, Error::Collision { part, obstacle, sample: 1, .. }
+                if part.ends_with("→ tool point") && obstacle == "cube"),
             "{e}"
         );
     }
