@@ -259,6 +259,8 @@ pub struct Scratch {
     /// The (part, obstacle) pairs a primitive's samples must be checked
     /// against.
     active: Vec<bool>,
+    /// Per pair, the faces its far end stays beyond ([`crate::scene::Body::screen`]).
+    beyond: Vec<u8>,
 }
 
 impl Scratch {
@@ -276,6 +278,7 @@ impl Scratch {
             body: vec![0.0; scene.body.buffer_len(n)],
             start: vec![[0.0; 3]; scene.body.points()],
             active: vec![true; scene.body.pairs()],
+            beyond: vec![0; scene.body.pairs()],
         }
     }
 }
@@ -323,6 +326,7 @@ fn screen(
         .all(|&j| state.q[j].to_bits() == scene.initial[j].to_bits());
     if !known {
         scratch.active.fill(true);
+        scratch.beyond.fill(0);
         return Screened {
             sin,
             cos,
@@ -345,7 +349,12 @@ fn screen(
             state.point,
             &mut scratch.start,
         );
-        body.screen(&scratch.start, reach, &mut scratch.active)
+        body.screen(
+            &scratch.start,
+            reach,
+            &mut scratch.active,
+            &mut scratch.beyond,
+        )
     };
     let width = motions.joints.len();
     let extremes = &motions.extremes[id * width..(id + 1) * width];
@@ -443,6 +452,27 @@ pub fn advance(
     Ok(next)
 }
 
+/// The first sample of `n` in `scratch` at which a part penetrates an
+/// obstacle ([`crate::scene::Body::first_hit`]), among the pairs screening
+/// left and the tool points do not settle.
+#[inline]
+fn first_hit(scene: &Scene, n: usize, scratch: &mut Scratch) -> Option<(usize, usize, usize)> {
+    scene.body.settle(
+        [&scratch.x, &scratch.y, &scratch.z],
+        &scratch.beyond,
+        &mut scratch.active,
+    );
+    scene.body.first_hit(
+        n,
+        &scratch.q,
+        &scratch.sin,
+        &scratch.cos,
+        [&scratch.x, &scratch.y, &scratch.z],
+        &scratch.active,
+        &mut scratch.body,
+    )
+}
+
 /// [`step`]'s work on every sample, against the pairs screening left;
 /// without `RECORD` (no callback) the features see the samples in one
 /// batch ([`Scene::observe_samples`]), and not at all when screening found
@@ -516,15 +546,7 @@ fn every_sample<const RECORD: bool>(
         &mut scratch.y,
         &mut scratch.z,
     );
-    if let Some((k, part, obstacle)) = scene.body.first_hit(
-        n,
-        &scratch.q,
-        &scratch.sin,
-        &scratch.cos,
-        [&scratch.x, &scratch.y, &scratch.z],
-        &scratch.active,
-        &mut scratch.body,
-    ) {
+    if let Some((k, part, obstacle)) = first_hit(scene, n, scratch) {
         return Err(Infeasible {
             primitive: id,
             joint: 0,

@@ -199,6 +199,7 @@ fn screening_takes_both_paths_on_every_setup() {
     for (scene, motions) in kernel_setups() {
         let mut scratch = Scratch::new(scene, motions);
         let (mut quiet, mut loud, mut dropped, mut kept) = (0, 0, 0, 0);
+        let (mut settled, mut unsettled) = (0, 0);
         for _ in 0..2000 {
             let at: Vec<f64> = (0..7).map(|_| rng.uniform()).collect();
             let state = state_at(scene, motions, &at, 0);
@@ -212,6 +213,33 @@ fn screening_takes_both_paths_on_every_setup() {
             let on = scratch.active.iter().filter(|a| **a).count();
             kept += on;
             dropped += scratch.active.len() - on;
+            // Settling on the primitive's tool points drops more, or none.
+            if on > 0 {
+                let dof = scene.chain.dof();
+                let (mut x, mut y, mut z) = (Vec::new(), Vec::new(), Vec::new());
+                for row in motions.deltas(id).chunks_exact(motions.joints.len()) {
+                    let mut q = state.q[..dof].to_vec();
+                    for (d, &j) in row.iter().zip(&motions.joints) {
+                        q[j] += d;
+                    }
+                    let p = crate::robot::kinematics::tool_point(&scene.chain, &q);
+                    x.push(p[0]);
+                    y.push(p[1]);
+                    z.push(p[2]);
+                }
+                let left = scene
+                    .body
+                    .settle([&x, &y, &z], &scratch.beyond, &mut scratch.active);
+                settled += on - left;
+                unsettled += left;
+            }
+        }
+        if !scene.body.is_empty() {
+            assert!(
+                settled > 0 && unsettled > 0,
+                "{}: settling dropped {settled} pairs and left {unsettled}",
+                scene.name
+            );
         }
         assert!(
             quiet > 0 && loud > 0,

@@ -84,7 +84,15 @@
 //! pair is, and scanned with it: it is tested only at the samples that
 //! segment's cheap stage does not clear (where it does, the same
 //! comparisons clear the tool point), and a hit on it still comes first
-//! at its sample, as the tool point is the first part.
+//! at its sample, as the tool point is the first part. And the last
+//! segment's far end (the wrist) needs kinematics per sample only when
+//! the primitive's tool points, which the features need anyway, do not
+//! settle the pair ([`Body::settle`]): screening also finds the faces'
+//! planes that the wrist stays beyond throughout (its start less its
+//! motion bound), and where the tool point too is beyond one of them at
+//! every sample, both ends of the segment are, and the pair (with the
+//! tool point's) is dropped. Hands held above a table, or in front of a
+//! wall, are settled this way.
 //!
 //! ## References
 //! - C. Ericson, *Real-Time Collision Detection*, Morgan Kaufmann 2005:
@@ -554,6 +562,67 @@ impl Shape {
         }
     }
 
+    /// The faces' planes, moved out by `c`, that every point within `d` of
+    /// `p` lies beyond, as a bit set: for a half-space bit 0 (its plane),
+    /// for a box bit 2j (+ side) and 2j + 1 (− side) of its axis j; none
+    /// for a capsule. `d` must hold the caller's rounding slack.
+    #[must_use]
+    pub fn faces_beyond(&self, p: [f64; 3], d: f64, c: f64) -> u8 {
+        match *self {
+            Self::HalfSpace { normal, offset } => u8::from(dot(normal, p) - offset - d >= c),
+            Self::Box { center, axes, half } => {
+                let l = axes.map(|x| dot(x, sub(p, center)));
+                let mut faces = 0;
+                for j in 0..3 {
+                    let h = half[j] + c;
+                    faces |= u8::from(l[j] - d >= h) << (2 * j);
+                    faces |= u8::from(l[j] + d <= -h) << (2 * j + 1);
+                }
+                faces
+            }
+            Self::Capsule { .. } => 0,
+        }
+    }
+
+    /// Whether every point of `p` (x, y, z, one value per sample) lies
+    /// beyond one of `faces` ([`Shape::faces_beyond`]) moved out by `c`,
+    /// by the comparisons the cheap stage of [`Shape::penetrates`] makes on
+    /// a segment's second end. Branch-free over the samples.
+    #[allow(clippy::needless_bitwise_bool)]
+    #[must_use]
+    pub fn always_beyond(&self, faces: u8, c: f64, p: [&[f64]; 3]) -> bool {
+        let (x, y, z) = (p[0], &p[1][..p[0].len()], &p[2][..p[0].len()]);
+        let face = |bit: usize| faces & (1 << bit) != 0;
+        let mut all = true;
+        match *self {
+            Self::HalfSpace { normal, offset } => {
+                for k in 0..x.len() {
+                    all &= dot(normal, [x[k], y[k], z[k]]) - offset >= c;
+                }
+            }
+            Self::Box { center, axes, half } => {
+                let h = half.map(|h| h + c);
+                let aligned = axes == IDENTITY;
+                for k in 0..x.len() {
+                    let pb = [x[k], y[k], z[k]];
+                    let lb = if aligned {
+                        [pb[0] - center[0], pb[1] - center[1], pb[2] - center[2]]
+                    } else {
+                        axes.map(|a| dot(a, sub(pb, center)))
+                    };
+                    let mut out = false;
+                    for j in 0..3 {
+                        out |= face(2 * j) & (lb[j] >= h[j]);
+                        out |= face(2 * j + 1) & (lb[j] <= -h[j]);
+                    }
+                    all &= out;
+                }
+            }
+            Self::Capsule { .. } => return false,
+        }
+        all
+    }
+
     /// Per sample k of `a` and `b` (x, y, z slices, one value per sample),
     /// whether the first stage of [`Shape::penetrates`] alone clears the
     /// segment: for a half-space its whole test, for a box its slab clip,
@@ -934,14 +1003,24 @@ impl Body {
     /// `reach[i]` metres from `at[i]` ([`Body::locate`]'s points where it
     /// starts): `active[p]` is set for the pairs that might penetrate, and
     /// their number returned (see the module docs). An infinite reach keeps
-    /// a pair.
-    pub fn screen(&self, at: &[[f64; 3]], reach: &[f64], active: &mut [bool]) -> usize {
+    /// a pair. For an active pair of the last segment, `beyond[p]` gets the
+    /// faces its far end (not the tool point) stays beyond throughout
+    /// ([`Shape::faces_beyond`]), for [`Body::settle`]; 0 for the others.
+    pub fn screen(
+        &self,
+        at: &[[f64; 3]],
+        reach: &[f64],
+        active: &mut [bool],
+        beyond: &mut [u8],
+    ) -> usize {
+        beyond.fill(0);
         let mut count = 0;
-        for ((pair, flag), implied) in self
+        for (p, ((pair, flag), implied)) in self
             .pairs
             .iter()
             .zip(active.iter_mut())
             .zip(&self.implied_by)
+            .enumerate()
         {
             if implied.is_some() {
                 // Decided by the last segment's pair, below.
@@ -964,6 +1043,10 @@ impl Body {
             };
             *flag = keep;
             count += usize::from(keep);
+            if keep && b == self.tool() && a != b && d.is_finite() {
+                let shape = &self.obstacles[pair.obstacle].shape;
+                beyond[p] = shape.faces_beyond(at[a], reach[a] + SCREEN_SLACK, pair.c);
+            }
         }
         // The tool point lies on the last segment, whose radius is no
         // smaller: where that segment cannot penetrate, the point cannot
@@ -976,6 +1059,33 @@ impl Body {
             }
         }
         count
+    }
+
+    /// Drops from `active` the pairs of the last segment whose far end
+    /// stays beyond a face (`beyond`, from [`Body::screen`]) that the tool
+    /// point, at `tool` (x, y, z, one value per sample), is beyond at every
+    /// sample too, with the tool point's pairs they imply: both ends beyond
+    /// one face's plane, the segment cannot penetrate, and these are the
+    /// comparisons [`Body::first_hit`]'s cheap stage makes on the tool
+    /// point. So the far end's points need no kinematics. Returns the
+    /// number of pairs left.
+    pub fn settle(&self, tool: [&[f64]; 3], beyond: &[u8], active: &mut [bool]) -> usize {
+        for (p, &faces) in beyond.iter().enumerate() {
+            if faces != 0
+                && active[p]
+                && self.obstacles[self.pairs[p].obstacle].shape.always_beyond(
+                    faces,
+                    self.pairs[p].c,
+                    tool,
+                )
+            {
+                active[p] = false;
+                if let Some(t) = self.implies[p] {
+                    active[t] = false;
+                }
+            }
+        }
+        active.iter().filter(|a| **a).count()
     }
 
     /// Writes into `buffer` the points the `active` pairs need, per sample

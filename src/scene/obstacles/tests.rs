@@ -146,6 +146,95 @@ proptest! {
     }
 }
 
+fn aligned(center: [f64; 3], size: [f64; 3]) -> Shape {
+    Obstacle::from_spec(
+        &ObstacleSpec::Box {
+            name: None,
+            center,
+            size,
+            x_axis: None,
+            z_axis: None,
+        },
+        0,
+    )
+    .unwrap()
+    .shape
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+    /// What [`Body::settle`] relies on: every point within `d` of `p`
+    /// lies beyond the faces [`Shape::faces_beyond`] names, so a segment
+    /// from any of them to tool points that [`Shape::always_beyond`]
+    /// passes is cleared by the cheap stage at every sample.
+    #[test]
+    fn a_far_end_beyond_a_face_and_the_tool_point_beyond_it_clear_the_segment(
+        p in v3(), d in 0.0f64..0.3, c in -0.01f64..0.05, centre in v3(),
+        size in [0.05f64..0.8, 0.05f64..0.8, 0.05f64..0.8],
+        tool in prop::collection::vec(v3(), 1..20), far in prop::collection::vec((v3(), 0.0f64..1.0), 20),
+    ) {
+        let n = tool.len();
+        let (x, y, z): (Vec<f64>, Vec<f64>, Vec<f64>) = tool.iter().map(|t| (t[0], t[1], t[2])).fold(
+            (Vec::new(), Vec::new(), Vec::new()),
+            |(mut x, mut y, mut z), t| { x.push(t.0); y.push(t.1); z.push(t.2); (x, y, z) },
+        );
+        // Far ends within d of p, one per sample.
+        let ends: Vec<[f64; 3]> = far[..n].iter().map(|(u, r)| {
+            let l = dot(*u, *u).sqrt().max(1e-9);
+            [0, 1, 2].map(|j| p[j] + u[j] / l * d * r)
+        }).collect();
+        let (ax, ay, az): (Vec<f64>, Vec<f64>, Vec<f64>) = (
+            ends.iter().map(|e| e[0]).collect(),
+            ends.iter().map(|e| e[1]).collect(),
+            ends.iter().map(|e| e[2]).collect(),
+        );
+        let mut named = 0;
+        for shape in [
+            boxed(centre, size),
+            aligned(centre, size),
+            Shape::HalfSpace { normal: unit(centre).unwrap_or([0.0, 0.0, 1.0]), offset: 0.1 },
+            Shape::Capsule { a: centre, b: size, radius: 0.1 },
+        ] {
+            let faces = shape.faces_beyond(p, d + 1e-12, c);
+            named += usize::from(faces != 0);
+            if faces == 0 || !shape.always_beyond(faces, c, [&x, &y, &z]) {
+                continue;
+            }
+            let mut clear = vec![false; n];
+            shape.clear_samples(c, [&ax, &ay, &az], [&x, &y, &z], &mut clear);
+            prop_assert!(clear.iter().all(|c| *c), "{:?}: faces {:b}", shape, faces);
+            for k in 0..n {
+                prop_assert!(!shape.penetrates(ends[k], tool[k], c));
+            }
+        }
+        // Capsules name no face.
+        prop_assert!(named <= 3);
+    }
+}
+
+#[test]
+fn faces_beyond_names_the_faces_a_ball_is_beyond() {
+    let table = aligned([0.5, -0.35, 0.15], [0.5, 0.6, 0.3]);
+    // 0.3 m above the top (z = 0.3), by less than that: the + z face.
+    assert_eq!(table.faces_beyond([0.5, -0.35, 0.6], 0.2, 0.0), 1 << 4);
+    assert_eq!(table.faces_beyond([0.5, -0.35, 0.6], 0.31, 0.0), 0);
+    // Beyond x's − face and z's + face at once.
+    assert_eq!(
+        table.faces_beyond([0.0, -0.35, 0.6], 0.1, 0.0),
+        (1 << 1) | (1 << 4)
+    );
+    let floor = Shape::HalfSpace {
+        normal: [0.0, 0.0, 1.0],
+        offset: 0.0,
+    };
+    assert_eq!(floor.faces_beyond([0.0, 0.0, 0.2], 0.1, 0.05), 1);
+    assert_eq!(floor.faces_beyond([0.0, 0.0, 0.2], 0.1, 0.15), 0);
+    // A tool point below the top at one sample of three is not always beyond.
+    let (x, y, z) = ([0.5; 3], [-0.35; 3], [0.4, 0.29, 0.4]);
+    assert!(!table.always_beyond(1 << 4, 0.0, [&x, &y, &z]));
+    assert!(table.always_beyond(1 << 4, -0.02, [&x, &y, &z]));
+}
+
 mod kernel {
     use std::sync::OnceLock;
 
