@@ -587,40 +587,89 @@ impl Shape {
     /// Whether every point of `p` (x, y, z, one value per sample) lies
     /// beyond one of `faces` ([`Shape::faces_beyond`]) moved out by `c`,
     /// by the comparisons the cheap stage of [`Shape::penetrates`] makes on
-    /// a segment's second end. Branch-free over the samples.
-    #[allow(clippy::needless_bitwise_bool)]
+    /// a segment's second end. Branch-free over the samples, in a copy
+    /// compiled for AVX2 where the CPU has it.
     #[must_use]
     pub fn always_beyond(&self, faces: u8, c: f64, p: [&[f64]; 3]) -> bool {
-        let (x, y, z) = (p[0], &p[1][..p[0].len()], &p[2][..p[0].len()]);
-        let face = |bit: usize| faces & (1 << bit) != 0;
-        let mut all = true;
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2, as checked on the line above.
+            #[allow(unsafe_code)]
+            unsafe {
+                return self.always_beyond_avx2(faces, c, p);
+            }
+        }
+        self.always_beyond_here(faces, c, p)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn always_beyond_avx2(&self, faces: u8, c: f64, p: [&[f64]; 3]) -> bool {
+        self.always_beyond_here(faces, c, p)
+    }
+
+    // Inlined whole into its AVX2 copy, on purpose.
+    #[allow(clippy::inline_always, clippy::needless_bitwise_bool)]
+    #[inline(always)]
+    fn always_beyond_here(&self, faces: u8, c: f64, p: [&[f64]; 3]) -> bool {
+        let n = p[0].len();
+        let (x, y, z) = (p[0], &p[1][..n], &p[2][..n]);
+        // Samples not beyond, counted: an integer sum vectorizes where a
+        // boolean one does not.
+        let mut not_beyond = 0usize;
         match *self {
             Self::HalfSpace { normal, offset } => {
-                for k in 0..x.len() {
-                    all &= dot(normal, [x[k], y[k], z[k]]) - offset >= c;
+                for k in 0..n {
+                    not_beyond += usize::from(dot(normal, [x[k], y[k], z[k]]) - offset < c);
+                }
+            }
+            Self::Box { center, axes, half } if faces.is_power_of_two() => {
+                // One face, the usual case: one coordinate per sample.
+                let bit = faces.trailing_zeros() as usize;
+                let j = bit / 2;
+                let h = half[j] + c;
+                let (a, plus) = (axes[j], bit.is_multiple_of(2));
+                let coord = [x, y, z][j];
+                let aligned = axes == IDENTITY;
+                for k in 0..n {
+                    // As the cheap stage computes it.
+                    let l = if aligned {
+                        coord[k] - center[j]
+                    } else {
+                        dot(a, sub([x[k], y[k], z[k]], center))
+                    };
+                    let beyond = if plus { l >= h } else { l <= -h };
+                    not_beyond += usize::from(!beyond);
                 }
             }
             Self::Box { center, axes, half } => {
                 let h = half.map(|h| h + c);
-                let aligned = axes == IDENTITY;
-                for k in 0..x.len() {
-                    let pb = [x[k], y[k], z[k]];
-                    let lb = if aligned {
-                        [pb[0] - center[0], pb[1] - center[1], pb[2] - center[2]]
-                    } else {
-                        axes.map(|a| dot(a, sub(pb, center)))
-                    };
+                let plus = [0, 1, 2].map(|j| faces & (1 << (2 * j)) != 0);
+                let minus = [0, 1, 2].map(|j| faces & (1 << (2 * j + 1)) != 0);
+                let beyond = |l: [f64; 3]| {
                     let mut out = false;
                     for j in 0..3 {
-                        out |= face(2 * j) & (lb[j] >= h[j]);
-                        out |= face(2 * j + 1) & (lb[j] <= -h[j]);
+                        out |= plus[j] & (l[j] >= h[j]);
+                        out |= minus[j] & (l[j] <= -h[j]);
                     }
-                    all &= out;
+                    out
+                };
+                if axes == IDENTITY {
+                    // As the cheap stage: the world's axes taken directly.
+                    for k in 0..n {
+                        let l = [x[k] - center[0], y[k] - center[1], z[k] - center[2]];
+                        not_beyond += usize::from(!beyond(l));
+                    }
+                } else {
+                    for k in 0..n {
+                        let pb = [x[k], y[k], z[k]];
+                        not_beyond += usize::from(!beyond(axes.map(|a| dot(a, sub(pb, center)))));
+                    }
                 }
             }
             Self::Capsule { .. } => return false,
         }
-        all
+        not_beyond == 0
     }
 
     /// Per sample k of `a` and `b` (x, y, z slices, one value per sample),
