@@ -107,8 +107,29 @@ pub(super) fn walk<P: Problem>(
             return walk;
         }
         let pos = base + level;
-        let prefix = &c[..=pos];
         let leaf = pos + 1 == depth;
+        // The leaves bounded away are skipped in one scan of their row of
+        // bounds, against the cost they must undercut, which changes only
+        // when a node is visited: the same skips as one `skip` each (most
+        // leaves of a point that is not met), without a call per leaf.
+        if leaf && let Some(needed) = ctx.seen(walk.best.as_ref()) {
+            let row = &mut bounds[level * n..(level + 1) * n];
+            if !bounded[level] {
+                problem.action_lower_bounds(
+                    &stack[level],
+                    point.target,
+                    depth - pos - 1,
+                    row,
+                    scratch,
+                );
+                bounded[level] = true;
+            }
+            match row[c[pos]..].iter().position(|&bound| bound < needed) {
+                Some(ahead) => c[pos] += ahead,
+                None => c[pos] = n - 1,
+            }
+        }
+        let prefix = &c[..=pos];
         // Only an inner prefix can have been found infeasible before: a
         // leaf is a node of this depth, never of a shallower one.
         if (leaf || !ctx.is_pruned(prefix))
@@ -310,11 +331,14 @@ pub(super) fn level<P: Problem>(ctx: &Context<'_, '_, P>, depth: usize) -> Walk 
     let next = AtomicU64::new(0);
     // The lowest unit found to hold an accepted node (or to time out).
     let first_stop = AtomicU64::new(u64::MAX);
-    let done: Mutex<Vec<(u64, Walk)>> = Mutex::new(Vec::new());
+    // The walks that hold something to combine, and the actions applied
+    // by the empty ones (most units of a point that is not met).
+    let done: Mutex<(Vec<(u64, Walk)>, u64)> = Mutex::new((Vec::new(), 0));
     let worker = || {
         let mut local = buffers(problem);
         let mut prefix = Prefix::new(point.start);
         let mut mine = Vec::new();
+        let mut empty_applied = 0;
         let mut head = [0usize; MAX_DEPTH];
         loop {
             let i = next.fetch_add(1, Ordering::Relaxed);
@@ -331,11 +355,17 @@ pub(super) fn level<P: Problem>(ctx: &Context<'_, '_, P>, depth: usize) -> Walk 
             if walk.accepted.is_some() || walk.timed_out {
                 first_stop.fetch_min(i, Ordering::Relaxed);
             }
-            mine.push((i, walk));
+            if walk.is_empty() {
+                empty_applied += walk.applied;
+            } else {
+                mine.push((i, walk));
+            }
         }
-        done.lock()
-            .unwrap_or_else(std::sync::PoisonError::into_inner)
-            .append(&mut mine);
+        let mut done = done
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        done.0.append(&mut mine);
+        done.1 += empty_applied;
     };
     let threads = rayon::current_num_threads().max(1);
     rayon::scope(|s| {
@@ -344,9 +374,11 @@ pub(super) fn level<P: Problem>(ctx: &Context<'_, '_, P>, depth: usize) -> Walk 
         }
         worker();
     });
-    let mut done = done
+    let (mut done, empty_applied) = done
         .into_inner()
         .unwrap_or_else(std::sync::PoisonError::into_inner);
     done.sort_unstable_by_key(|(i, _)| *i);
-    combine(done.into_iter().map(|(_, w)| w).collect())
+    let mut out = combine(done.into_iter().map(|(_, w)| w).collect());
+    out.applied += empty_applied;
+    out
 }

@@ -77,6 +77,21 @@ pub(super) struct Walk {
     pub(super) timed_out: bool,
 }
 
+impl Walk {
+    /// Whether the walk holds nothing but actions applied: no node, no
+    /// infeasible prefix, no time-out. [`combine`] takes only its
+    /// `applied` from such a walk, wherever it comes in the order, so a
+    /// level need not keep it (most of the units of a point that is not
+    /// met are empty: every leaf is bounded away).
+    pub(super) fn is_empty(&self) -> bool {
+        self.nodes == 0
+            && self.accepted.is_none()
+            && self.best.is_none()
+            && self.infeasible.is_empty()
+            && !self.timed_out
+    }
+}
+
 /// One depth of one point: the point and the prefixes pruned so far.
 pub(super) struct Context<'a, 'p, P: Problem> {
     pub(super) point: &'a Point<'p, P>,
@@ -128,7 +143,7 @@ impl<'a, 'p, P: Problem> Context<'a, 'p, P> {
     /// (and at least ε), or `None` when pruning is off or nothing is seen.
     /// Where the fallback does not matter (a look-ahead's rollout), ε: only
     /// the first accepted node must be found.
-    fn seen(&self, best: Option<&Best>) -> Option<f64> {
+    pub(super) fn seen(&self, best: Option<&Best>) -> Option<f64> {
         if !self.point.options.prune {
             return None;
         }
