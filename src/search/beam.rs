@@ -70,7 +70,7 @@ impl Strategy for Beam {
     const SUMMARY: &'static str =
         "Beam over points: keep the W partial solutions that met most points, M candidates each";
 
-    type Memory = Plan;
+    type Memory<P: Problem> = Plan;
 
     fn point<P: Problem>(&self, point: &Point<'_, P>, plan: &mut Plan) -> Result<Found> {
         if let Some(step) = plan.next(point.target, point.prefix) {

@@ -68,7 +68,7 @@ impl Strategy for Incremental {
     const SUMMARY: &'static str =
         "Stored state after P, depth-first stacks, parallel subtrees, exact pruning";
 
-    type Memory = ();
+    type Memory<P: Problem> = ();
 
     fn point<P: Problem>(&self, point: &Point<'_, P>, (): &mut ()) -> Result<Found> {
         sics::point(point, level)

@@ -78,7 +78,8 @@
 //! - "Nodes evaluated" counts the sequences C executed, feasible or not, up
 //!   to the accepted one in lexicographic order: what the sequential
 //!   algorithm executes (for the look-ahead engines, every node they
-//!   evaluate for a point, rollouts and partials included). Extensions of infeasible prefixes are not counted,
+//!   evaluate for a point, rollouts and partials included; a rollout
+//!   search the pilot takes from an equal state's counts as if run). Extensions of infeasible prefixes are not counted,
 //!   nor are nodes skipped by pruning (their bounds are computed, their
 //!   actions not applied). Work done in parallel past the accepted node is
 //!   not counted.
@@ -130,7 +131,10 @@ use crate::error::{Error, Field, Result};
 /// A search problem: states, a number of actions, and a cost.
 pub trait Problem: Sync {
     /// What an action leads to. Small and `Copy`: branches copy it.
-    type State: Copy + Send + Sync;
+    /// Equal states must be interchangeable: the same actions from them
+    /// lead to equal states at equal costs and bounds (a look-ahead reuses
+    /// the search of a state equal to one it searched, [`Pilot`]).
+    type State: Copy + Send + Sync + PartialEq;
     /// Per-thread buffers.
     type Scratch: Send;
     /// The start of the whole search.
@@ -382,8 +386,9 @@ pub trait Strategy: Default + Send + Sync {
     const SUMMARY: &'static str;
     /// What the strategy carries from one point to the next within one
     /// search (a look-ahead's plan, say); [`search`] makes a fresh one per
-    /// search, so a strategy itself holds no state. `()` for none.
-    type Memory: Default + Send;
+    /// search, so a strategy itself holds no state. `()` for none. It may
+    /// hold the problem's states.
+    type Memory<P: Problem>: Default + Send;
 
     /// Searches `point`: the actions to append, their cost, and the work.
     /// `memory` is this search's, as the previous points left it.
@@ -391,7 +396,11 @@ pub trait Strategy: Default + Send + Sync {
     /// # Errors
     /// [`Error::Interrupted`] (from [`Point::interrupted`]) once
     /// [`Point::stopped`] says so.
-    fn point<P: Problem>(&self, point: &Point<'_, P>, memory: &mut Self::Memory) -> Result<Found>;
+    fn point<P: Problem>(
+        &self,
+        point: &Point<'_, P>,
+        memory: &mut Self::Memory<P>,
+    ) -> Result<Found>;
 
     /// The most nodes one point's search can evaluate with `actions`
     /// actions to depth `depth`; [`search`] refuses to start when it is
@@ -557,7 +566,7 @@ pub fn search<S: Strategy, P: Problem>(
     let mut state = problem.initial();
     let mut steps: Vec<Step> = Vec::with_capacity(problem.targets());
     let mut scratch = problem.scratch();
-    let mut memory = S::Memory::default();
+    let mut memory = S::Memory::<P>::default();
     for target in 0..problem.targets() {
         observer.point_started(target, problem.targets());
         let point = Point {

@@ -16,7 +16,7 @@ impl Strategy for Naive {
     const SUMMARY: &'static str =
         "Re-execute P+C from the start for every node (the paper, literally)";
 
-    type Memory = ();
+    type Memory<P: Problem> = ();
 
     fn point<P: Problem>(&self, point: &Point<'_, P>, (): &mut ()) -> Result<Found> {
         sics::point(point, walk)

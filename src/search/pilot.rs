@@ -31,6 +31,19 @@
 //! incremental engine's walk, its exact pruning included; rollouts run
 //! their points one after another, each point parallel inside.
 //!
+//! A rollout point's search is a function of the point and the state it
+//! starts from, and different candidates often lead to equal states:
+//! primitives act in joint space, so [a, b] and [b, a] end at the same
+//! joints, and where nothing else differs (no paint, or the same cells
+//! painted) the states are equal. Every rollout point searched is kept in
+//! the search's memory, by point and start state ([`Problem::State`]'s
+//! equality), with what it found; a rollout that reaches a point from a
+//! state equal to a kept one takes the kept step instead of searching
+//! again. Its nodes are counted as if it ran (the nodes are the pilot
+//! method's, as without the reuse); the actions applied show the saving.
+//! A search cut short by the time limit is not kept. On the clean task's
+//! slowest failing runs about half the rollout points are such repeats.
+//!
 //! ## What it guarantees
 //! - The first candidate's rollout is SICS from here, and a committed
 //!   rollout's reach only grows from point to point (its tail is the next
@@ -59,7 +72,9 @@
 //!   first miss.
 //! - A point's nodes ([`Step::nodes`]) are every node evaluated for it: the
 //!   candidates' walk, up to the M-th acceptable node, and every rollout run
-//!   for it (a reused rollout's nodes were counted where it was run).
+//!   for it (the committed rollout reused at the next point was counted
+//!   where it was run; a rollout point taken from an equal state's search
+//!   counts that search's nodes again).
 //! - M = 10 by default, the prototype study's value (not tuned here).
 //!
 //! ## References
@@ -110,14 +125,65 @@ impl Plan {
     }
 }
 
+/// A rollout point's search, kept for a later rollout that reaches an
+/// equal state at the same point.
+#[derive(Debug, Clone)]
+struct Searched<S> {
+    /// The state it started from ([`Problem::begin`]'s).
+    start: S,
+    /// What it found.
+    step: Step,
+    /// The state after its actions, where it met the point.
+    end: Option<S>,
+}
+
+/// What the pilot carries from point to point: the committed rollout, and
+/// every rollout point searched, by point and start (see the module docs).
+#[derive(Debug, Clone)]
+pub struct Foresight<S> {
+    /// The committed rollout.
+    plan: Plan,
+    /// `searched[t]`: the rollout searches of point t, in the order run.
+    searched: Vec<Vec<Searched<S>>>,
+}
+
+impl<S> Default for Foresight<S> {
+    fn default() -> Self {
+        Self {
+            plan: Plan::default(),
+            searched: Vec::new(),
+        }
+    }
+}
+
+impl<S: PartialEq> Foresight<S> {
+    /// The search of point `target` from a state equal to `start`, if one
+    /// was run.
+    fn recall(&self, target: usize, start: &S) -> Option<&Searched<S>> {
+        self.searched.get(target)?.iter().find(|s| s.start == *start)
+    }
+
+    /// Keeps a search of point `target`.
+    fn keep(&mut self, target: usize, searched: Searched<S>) {
+        if self.searched.len() <= target {
+            self.searched.resize_with(target + 1, Vec::new);
+        }
+        self.searched[target].push(searched);
+    }
+}
+
 impl Strategy for Pilot {
     const NAME: &'static str = "pilot";
     const SUMMARY: &'static str =
         "Pilot method: try M acceptable sequences per point, commit the one whose SICS rollout meets most points in a row";
 
-    type Memory = Plan;
+    type Memory<P: Problem> = Foresight<P::State>;
 
-    fn point<P: Problem>(&self, point: &Point<'_, P>, plan: &mut Plan) -> Result<Found> {
+    fn point<P: Problem>(
+        &self,
+        point: &Point<'_, P>,
+        foresight: &mut Foresight<P::State>,
+    ) -> Result<Found> {
         let found = candidates(point, point.options.candidates.max(1))?;
         let mut nodes = found.nodes;
         let mut applied = found.applied;
@@ -136,10 +202,10 @@ impl Strategy for Pilot {
             }
             let mut after = point.prefix.to_vec();
             after.extend(candidate.seq.to_vec());
-            let steps = if let Some(steps) = reuse(plan, point.target, &after) {
+            let steps = if let Some(steps) = reuse(&foresight.plan, point.target, &after) {
                 steps
             } else {
-                let r = rollout(point, candidate.state, &mut after)?;
+                let r = rollout(point, candidate.state, &mut after, foresight)?;
                 nodes += r.nodes;
                 applied += r.applied;
                 time_limited |= r.timed_out;
@@ -154,7 +220,7 @@ impl Strategy for Pilot {
             }
         }
         let Some((k, steps)) = chosen else {
-            *plan = Plan::default();
+            foresight.plan = Plan::default();
             return Ok(Found {
                 step: Step {
                     actions: Vec::new(),
@@ -170,7 +236,7 @@ impl Strategy for Pilot {
         let actions = candidate.seq.to_vec();
         let mut after = point.prefix.to_vec();
         after.extend_from_slice(&actions);
-        *plan = Plan::of(point.target + 1, after, steps);
+        foresight.plan = Plan::of(point.target + 1, after, steps);
         Ok(Found {
             step: Step {
                 actions,
@@ -397,47 +463,77 @@ impl Observer for Lookahead<'_> {
 /// SICS (the incremental engine) from `state`, the state after `after`
 /// (P + a candidate for `point`), over the points after `point`, until
 /// the first it misses. `after` is extended with the met steps' actions.
+/// A point whose start equals one searched before in this search (in
+/// `foresight`) is not searched again: its step, nodes and end state are
+/// the kept ones.
 ///
 /// # Errors
 /// [`crate::Error::Interrupted`] when a stop is requested.
-pub(super) fn rollout<P: Problem>(
+fn rollout<P: Problem>(
     point: &Point<'_, P>,
     mut state: P::State,
     after: &mut Vec<usize>,
+    foresight: &mut Foresight<P::State>,
 ) -> Result<Rollout> {
     let problem = point.problem;
     let observer = Lookahead(point.observer);
     let mut scratch = problem.scratch();
     let mut out = Rollout::default();
     for target in point.target + 1..problem.targets() {
-        let ahead = Point {
-            problem,
-            options: point.options,
-            target,
-            start: problem.begin(&state, target),
-            prefix: after,
-            observer: &observer,
-            stop: point.stop,
-            deadline: point.deadline,
-            met: point.met,
-            fallback: false,
+        let start = problem.begin(&state, target);
+        let (step, end) = if let Some(kept) = foresight.recall(target, &start) {
+            // The same search, counted as if run again: the nodes are the
+            // pilot method's, the saving shows in the actions applied.
+            observer.nodes_evaluated(kept.step.nodes);
+            (kept.step.clone(), kept.end)
+        } else {
+            let ahead = Point {
+                problem,
+                options: point.options,
+                target,
+                start,
+                prefix: after,
+                observer: &observer,
+                stop: point.stop,
+                deadline: point.deadline,
+                met: point.met,
+                fallback: false,
+            };
+            let found = sics::point(&ahead, incremental::level)?;
+            out.applied += found.applied;
+            let mut end = None;
+            if found.step.met && !found.step.time_limited {
+                let mut s = start;
+                for &a in &found.step.actions {
+                    s = problem
+                        .apply(&s, a, &mut scratch)
+                        .expect("a met step is feasible");
+                    out.applied += 1;
+                }
+                end = Some(s);
+            }
+            // A search cut short by the time limit depends on timing: it
+            // is not kept.
+            if !found.step.time_limited {
+                foresight.keep(
+                    target,
+                    Searched {
+                        start,
+                        step: found.step.clone(),
+                        end,
+                    },
+                );
+            }
+            (found.step, end)
         };
-        let found = sics::point(&ahead, incremental::level)?;
-        state = ahead.start;
-        out.nodes += found.step.nodes;
-        out.applied += found.applied;
-        out.timed_out |= found.step.time_limited;
-        if !found.step.met || found.step.time_limited {
+        out.nodes += step.nodes;
+        out.timed_out |= step.time_limited;
+        let Some(end) = end.filter(|_| step.met && !step.time_limited) else {
             break;
-        }
-        for &a in &found.step.actions {
-            state = problem
-                .apply(&state, a, &mut scratch)
-                .expect("a met step is feasible");
-            out.applied += 1;
-        }
-        after.extend_from_slice(&found.step.actions);
-        out.steps.push(found.step);
+        };
+        state = end;
+        after.extend_from_slice(&step.actions);
+        out.steps.push(step);
     }
     Ok(out)
 }

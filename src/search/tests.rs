@@ -283,7 +283,7 @@ impl Strategy for Greedy {
     const NAME: &'static str = "greedy";
     const SUMMARY: &'static str = "The lowest-cost single action";
 
-    type Memory = ();
+    type Memory<P: Problem> = ();
 
     fn point<P: Problem>(&self, point: &Point<'_, P>, (): &mut ()) -> Result<Found> {
         if point.stopped() {
@@ -842,8 +842,66 @@ proptest! {
         prop_assert_eq!(&pilot, &many);
         prop_assert_eq!(pilot.work.nodes, many.work.nodes);
         // A problem without bounds gives the same.
-        prop_assert!(run_pilot(&p.0, epsilon, depth, m, true).same_choices(&pilot));
+        let unbounded = run_pilot(&p.0, epsilon, depth, m, true);
+        prop_assert!(unbounded.same_choices(&pilot));
+        // Reusing the searches of equal states changes nothing but the
+        // actions applied: with states that are never equal, the same
+        // steps and nodes.
+        let distinct = run_pilot(&Distinct(p.0), epsilon, depth, m, true);
+        prop_assert_eq!(&unbounded, &distinct);
+        prop_assert_eq!(unbounded.work.nodes, distinct.work.nodes);
+        prop_assert!(unbounded.work.applied <= distinct.work.applied);
     }
+}
+
+/// [`Sum`] whose states remember their path: no two paths lead to equal
+/// states, so the pilot finds no search to reuse.
+struct Distinct(Sum);
+
+impl Problem for Distinct {
+    type State = (f64, u64);
+    type Scratch = ();
+
+    fn initial(&self) -> (f64, u64) {
+        (0.0, 0)
+    }
+    fn actions(&self) -> usize {
+        self.0.actions()
+    }
+    fn scratch(&self) {}
+    fn apply(&self, (sum, path): &(f64, u64), action: usize, (): &mut ()) -> Option<(f64, u64)> {
+        let next = self.0.apply(sum, action, &mut ())?;
+        Some((
+            next,
+            path.wrapping_mul(1_000_003).wrapping_add(action as u64 + 1),
+        ))
+    }
+    fn cost(&self, (sum, _): &(f64, u64), target: usize, (): &mut ()) -> f64 {
+        self.0.cost(sum, target, &mut ())
+    }
+    fn targets(&self) -> usize {
+        self.0.targets()
+    }
+}
+
+#[test]
+fn the_pilot_reuses_the_search_of_a_state_it_reached_before() {
+    // Steps of +1 or +2, ε = 0.5, d = 2. Point 1 (3) accepts [0, 1] and
+    // [1, 0], which both lead to 3; point 2 (100) is out of reach. The
+    // second candidate's rollout searches point 2 from the state the
+    // first's did: it is not searched again, and counts the same nodes.
+    let sum = || Sum {
+        values: vec![1.0, 2.0],
+        limit: 100.0,
+        targets: vec![3.0, 100.0],
+    };
+    let pilot = run_pilot(&sum(), 0.5, 2, 10, true);
+    let distinct = run_pilot(&Distinct(sum()), 0.5, 2, 10, true);
+    assert_eq!(pilot, distinct, "the same steps and nodes");
+    assert_eq!(pilot.work.nodes, distinct.work.nodes);
+    // Point 2's search from 3, every action applied (no bounds): depth 1's
+    // two leaves, depth 2's two inner nodes and four leaves.
+    assert_eq!(distinct.work.applied - pilot.work.applied, 2 + 2 + 4);
 }
 
 /// The beam on `p` with `m` candidates and width `w`.
