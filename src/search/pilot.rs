@@ -64,7 +64,10 @@
 //! each tree searched (the point's and every rollout point's), not their
 //! sum; [`Options::time_limit`] bounds the point with its rollouts: when it
 //! runs out, the best candidate rolled out so far is committed and the
-//! point is marked time-limited.
+//! point is marked time-limited. The kept rollout searches take one state
+//! and one step each, for the whole search (O(M·K²) of them at worst); a
+//! rollout point looks among the kept searches of its own point, comparing
+//! states.
 //!
 //! ## Our interpretations
 //! - The reach counts the points met *in a row*: "the one that gets
