@@ -195,8 +195,10 @@ const SPECIAL: &[&str] = &[
 /// Random values per flag, beside the special ones.
 const RANDOM: usize = 3;
 
-/// Longest a run may take.
-const LIMIT: Duration = Duration::from_secs(10);
+/// Longest a run may take before it counts as a hang. This guards against
+/// runs that never end, not a speed target: the slowest run takes about
+/// 6 s alone, and a loaded CI machine once took it past an earlier 10 s.
+const LIMIT: Duration = Duration::from_mins(1);
 
 /// SplitMix64: a fixed seed, so every run of the test tries the same values.
 struct Rng(u64);
