@@ -227,9 +227,10 @@ fn screening_takes_both_paths_on_every_setup() {
                     y.push(p[1]);
                     z.push(p[2]);
                 }
-                let left = scene
+                scene
                     .body
                     .settle([&x, &y, &z], &scratch.beyond, &mut scratch.active);
+                let left = scratch.active.iter().filter(|a| **a).count();
                 settled += on - left;
                 unsettled += left;
             }

@@ -620,9 +620,8 @@ impl Body {
     /// sample too, with the tool point's pairs they imply: both ends beyond
     /// one face's plane, the segment cannot penetrate, and these are the
     /// comparisons [`Body::first_hit`]'s cheap stage makes on the tool
-    /// point. So the far end's points need no kinematics. Returns the
-    /// number of pairs left.
-    pub fn settle(&self, tool: [&[f64]; 3], beyond: &[u8], active: &mut [bool]) -> usize {
+    /// point. So the far end's points need no kinematics.
+    pub fn settle(&self, tool: [&[f64]; 3], beyond: &[u8], active: &mut [bool]) {
         for (p, &faces) in beyond.iter().enumerate() {
             if faces != 0
                 && active[p]
@@ -638,7 +637,6 @@ impl Body {
                 }
             }
         }
-        active.iter().filter(|a| **a).count()
     }
 
     /// Writes into `buffer` the points the `active` pairs need, per sample
