@@ -11,8 +11,9 @@
 //!
 //! Arguments: the task (`teo-clean`, `teo-paint`), the depth, ε (default:
 //! the task's), `noprune` to turn pruning off (or `prune` to keep it), and
-//! then any of `primitives=N` (the library's size; default the task's) and
-//! `export=FILE`. The thread count is rayon's (`RAYON_NUM_THREADS`). With a
+//! then any of `primitives=N` (the library's size; default the task's),
+//! `export=FILE` and `estimate=no` (no budget estimate: its warm-up is
+//! timed, so it would make instruction counts vary from run to run). The thread count is rayon's (`RAYON_NUM_THREADS`). With a
 //! tiny ε nothing is met and every point walks its full tree (paint's
 //! targets are then left unsnapped, so that none is reachable exactly).
 //!
@@ -88,7 +89,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let stop = AtomicBool::new(false);
     // The budget's estimate of one point's full tree (a warm-up), printed
     // beside what the search then takes per point.
-    let estimate = search::estimate(&problem, &options, &stop)?;
+    // `estimate=no` leaves it out: its timed warm-up runs for a while,
+    // not a fixed number of nodes, so instruction counts vary with it.
+    let estimate = match option("estimate") {
+        Some("no") => None,
+        _ => Some(search::estimate(&problem, &options, &stop)?),
+    };
     let started = Instant::now();
     let times = PointTimes::default();
     let out = search::search(&Incremental, &problem, &options, &times, &stop)?;
@@ -108,14 +114,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let times = times.0.into_inner().unwrap().1;
     let first_seconds = times.first().copied().unwrap_or(f64::NAN);
     let first_nodes = out.steps.first().map_or(0, |s| s.nodes);
-    println!(
-        "estimate (warm-up to depth {}): {:.0} nodes, {:.4} s; point 1: {first_nodes} nodes, {first_seconds:.4} s; estimated/actual: nodes {:.2}, time {:.2}",
-        estimate.warm_up_depth,
-        estimate.nodes,
-        estimate.seconds,
-        estimate.nodes / first_nodes as f64,
-        estimate.seconds / first_seconds,
-    );
+    if let Some(estimate) = estimate {
+        println!(
+            "estimate (warm-up to depth {}): {:.0} nodes, {:.4} s; point 1: {first_nodes} nodes, {first_seconds:.4} s; estimated/actual: nodes {:.2}, time {:.2}",
+            estimate.warm_up_depth,
+            estimate.nodes,
+            estimate.seconds,
+            estimate.nodes / first_nodes as f64,
+            estimate.seconds / first_seconds,
+        );
+    }
     if let Some(path) = option("export") {
         export(path, &t, &motions, &points, &options, &out, &times)?;
         println!("wrote {path}");
