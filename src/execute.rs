@@ -46,6 +46,12 @@
 //!   wall when the contact zone or every unpainted cell is farther) is not
 //!   shown the samples.
 //!
+//! What screening needs of the start state alone (its joints' sines and
+//! cosines, the body's points and each pair's clearance there) does not
+//! depend on the primitive: the [`Scratch`] keeps it, keyed by the state's
+//! bits, for the next primitive run from the same state, as a search runs
+//! a node's children one after another.
+//!
 //! When all three hold, [`advance`], the search's kernel, computes the
 //! primitive's last sample alone: the state after it is the same, bit for
 //! bit, as [`step`]'s (a property test on both embedded tasks, the
@@ -57,7 +63,7 @@
 use crate::error::{Error, Field, Result};
 use crate::primitives::Library;
 use crate::robot::kinematics;
-use crate::scene::{MAX_JOINTS, Scene, State};
+use crate::scene::{MAX_JOINTS, Scene, Standing, State};
 use crate::series::TimeSeries;
 
 /// Relative inflation of the reaches (see [`Motions::bind`]).
@@ -76,9 +82,11 @@ pub struct Motions {
     pub rate: f64,
     /// Offsets `[primitive][step][library joint]`, steps 1..m.
     deltas: Vec<f64>,
-    /// Their sines and cosines, for the angle-addition formulas.
-    sin_deltas: Vec<f64>,
-    cos_deltas: Vec<f64>,
+    /// The same offsets with their sines and cosines, for the
+    /// angle-addition formulas, `[primitive][library joint][step]`: the
+    /// kernel's loops over one joint's samples read them contiguously,
+    /// and vectorize.
+    by_joint: [Vec<f64>; 3],
     count: usize,
     /// Per primitive and library joint, the least and the greatest offset
     /// over its samples.
@@ -116,8 +124,16 @@ impl Motions {
             .iter()
             .flat_map(|p| p.samples[1..].iter().flatten().copied())
             .collect();
-        let (sin_deltas, cos_deltas) = deltas.iter().map(|d| kinematics::sin_cos(*d)).unzip();
         let width = joints.len();
+        let steps = m - 1;
+        let offsets: Vec<f64> = (0..library.len() * width * steps)
+            .map(|i| {
+                let (id, c, k) = (i / (width * steps), i / steps % width, i % steps);
+                deltas[(id * steps + k) * width + c]
+            })
+            .collect();
+        let (sines, cosines) = offsets.iter().map(|d| kinematics::sin_cos(*d)).unzip();
+        let by_joint = [offsets, sines, cosines];
         let extremes = library
             .primitives()
             .iter()
@@ -162,19 +178,17 @@ impl Motions {
             })
             .collect();
         let count = library.len();
-        let last_by_joint = [&deltas, &sin_deltas, &cos_deltas].map(|values: &Vec<f64>| {
-            let size = (m - 1) * width;
+        let last_by_joint = by_joint.each_ref().map(|values| {
             (0..width)
-                .flat_map(|c| (0..count).map(move |id| values[(id + 1) * size - width + c]))
+                .flat_map(|c| (0..count).map(move |id| values[(id * width + c + 1) * steps - 1]))
                 .collect()
         });
         Ok(Self {
             joints,
-            steps: m - 1,
+            steps,
             rate: library.rate_hz(),
             deltas,
-            sin_deltas,
-            cos_deltas,
+            by_joint,
             count,
             extremes,
             reach,
@@ -203,25 +217,12 @@ impl Motions {
     }
 
     /// Library joint `c`'s offset at every primitive's last sample, with
-    /// their sines and cosines (`[primitive]` each): what [`Motions::last`]
-    /// gives, by joint.
+    /// their sines and cosines (`[primitive]` each): where each primitive
+    /// ends, relative to where it starts.
     pub(crate) fn last_of_joint(&self, c: usize) -> (&[f64], &[f64], &[f64]) {
         let range = c * self.count..(c + 1) * self.count;
         let [d, s, k] = &self.last_by_joint;
         (&d[range.clone()], &s[range.clone()], &k[range])
-    }
-
-    /// The offsets of primitive `id`'s last sample, with their sines and
-    /// cosines: where it ends, relative to where it starts.
-    pub(crate) fn last(&self, id: usize) -> (&[f64], &[f64], &[f64]) {
-        let width = self.joints.len();
-        let end = (id + 1) * self.steps * width;
-        let range = end - width..end;
-        (
-            &self.deltas[range.clone()],
-            &self.sin_deltas[range.clone()],
-            &self.cos_deltas[range],
-        )
     }
 }
 
@@ -243,7 +244,9 @@ pub struct Infeasible {
     pub collision: Option<(usize, usize)>,
 }
 
-/// Reusable buffers for [`step`]: one per thread.
+/// Reusable buffers for [`step`]: one per thread, for the scene and the
+/// library it was made for (it keeps what it computed of the last state a
+/// primitive started from).
 #[derive(Debug, Clone)]
 pub struct Scratch {
     q: Vec<f64>,
@@ -255,12 +258,32 @@ pub struct Scratch {
     /// The arm's joint origins, for the obstacle check.
     body: Vec<f64>,
     /// The body's points where a primitive starts, for screening.
-    start: Vec<[f64; 3]>,
+    at: Vec<[f64; 3]>,
     /// The (part, obstacle) pairs a primitive's samples must be checked
     /// against.
     active: Vec<bool>,
     /// Per pair, the faces its far end stays beyond ([`crate::scene::Body::screen`]).
     beyond: Vec<u8>,
+    /// Per pair, what screening needs of the start ([`crate::scene::Body::stand`]).
+    standing: Vec<Standing>,
+    /// What screening computed of the last state a primitive started
+    /// from, whatever the primitive: a search runs every primitive from
+    /// one state in turn, so this is computed once for all of them.
+    start: Start,
+}
+
+/// What screening computes of a start state alone: the trig of its
+/// joints, whether its unmoved joints are where the scene starts them,
+/// and (in [`Scratch::start`] and [`Scratch::standing`]) the body's
+/// points and the pairs' clearances there.
+#[derive(Debug, Clone, Copy)]
+struct Start {
+    /// The state's joint values and tool point, bit for bit (`None`
+    /// before the first).
+    of: Option<([u64; MAX_JOINTS], [u64; 3])>,
+    sin: [f64; MAX_JOINTS],
+    cos: [f64; MAX_JOINTS],
+    known: bool,
 }
 
 impl Scratch {
@@ -276,9 +299,16 @@ impl Scratch {
             y: vec![0.0; n],
             z: vec![0.0; n],
             body: vec![0.0; scene.body.buffer_len(n)],
-            start: vec![[0.0; 3]; scene.body.points()],
+            at: vec![[0.0; 3]; scene.body.points()],
             active: vec![true; scene.body.pairs()],
             beyond: vec![0; scene.body.pairs()],
+            standing: vec![Standing::default(); scene.body.pairs()],
+            start: Start {
+                of: None,
+                sin: [0.0; MAX_JOINTS],
+                cos: [0.0; MAX_JOINTS],
+                known: false,
+            },
         }
     }
 }
@@ -312,18 +342,35 @@ fn screen(
     id: usize,
     scratch: &mut Scratch,
 ) -> Screened {
-    let dof = scene.chain.dof();
-    let mut sin = [0.0; MAX_JOINTS];
-    let mut cos = [0.0; MAX_JOINTS];
-    for j in 0..dof {
-        (sin[j], cos[j]) = kinematics::sin_cos(state.q[j]);
+    let body = &scene.body;
+    let of = Some((state.q.map(f64::to_bits), state.point.map(f64::to_bits)));
+    if scratch.start.of != of {
+        let start = &mut scratch.start;
+        start.of = of;
+        for j in 0..scene.chain.dof() {
+            (start.sin[j], start.cos[j]) = kinematics::sin_cos(state.q[j]);
+        }
+        // The reaches assume the joints the library does not move where
+        // the scene starts them, as in every state a search reaches.
+        start.known = motions
+            .fixed
+            .iter()
+            .all(|&j| state.q[j].to_bits() == scene.initial[j].to_bits());
+        if start.known && !body.is_empty() {
+            body.locate(
+                &scene.chain,
+                &state.q,
+                &start.sin,
+                &start.cos,
+                state.point,
+                &mut scratch.at,
+            );
+            body.stand(&scratch.at, &mut scratch.standing);
+        }
     }
-    // The reaches assume the joints the library does not move where the
-    // scene starts them, as in every state a search reaches.
-    let known = motions
-        .fixed
-        .iter()
-        .all(|&j| state.q[j].to_bits() == scene.initial[j].to_bits());
+    let Start {
+        sin, cos, known, ..
+    } = scratch.start;
     if !known {
         scratch.active.fill(true);
         scratch.beyond.fill(0);
@@ -335,22 +382,14 @@ fn screen(
             quiet: false,
         };
     }
-    let body = &scene.body;
     let points = body.points();
     let reach = &motions.reach[id * points..(id + 1) * points];
     let hits = if body.is_empty() {
         0
     } else {
-        body.locate(
-            &scene.chain,
-            &state.q,
-            &sin,
-            &cos,
-            state.point,
-            &mut scratch.start,
-        );
         body.screen(
-            &scratch.start,
+            &scratch.at,
+            &scratch.standing,
             reach,
             &mut scratch.active,
             &mut scratch.beyond,
@@ -428,15 +467,15 @@ pub fn advance(
         return every_sample::<false>(scene, motions, state, id, scratch, &screened, |_, _, _| {});
     }
     let dof = scene.chain.dof();
-    let (deltas, sin_d, cos_d) = motions.last(id);
     let mut next = *state;
     let (mut sin, mut cos) = (screened.sin, screened.cos);
     for (c, &j) in motions.joints.iter().enumerate() {
+        let (deltas, sin_d, cos_d) = motions.last_of_joint(c);
         // As `every_sample` computes the last sample: the same bits.
-        next.q[j] = state.q[j] + deltas[c];
+        next.q[j] = state.q[j] + deltas[id];
         let (s0, c0) = (screened.sin[j], screened.cos[j]);
-        sin[j] = s0 * cos_d[c] + c0 * sin_d[c];
-        cos[j] = c0 * cos_d[c] - s0 * sin_d[c];
+        sin[j] = s0 * cos_d[id] + c0 * sin_d[id];
+        cos[j] = c0 * cos_d[id] - s0 * sin_d[id];
     }
     let (mut x, mut y, mut z) = ([0.0], [0.0], [0.0]);
     kinematics::tool_points_with_trig(
@@ -489,13 +528,6 @@ fn every_sample<const RECORD: bool>(
 ) -> Result<State, Infeasible> {
     let dof = scene.chain.dof();
     let n = motions.steps;
-    let size = n * motions.joints.len();
-    let range = id * size..(id + 1) * size;
-    let (deltas, sin_d, cos_d) = (
-        &motions.deltas[range.clone()],
-        &motions.sin_deltas[range.clone()],
-        &motions.cos_deltas[range],
-    );
     let moving = motions.joints.len();
     // Fixed joints hold their value (and its trig) over the primitive.
     for j in 0..dof {
@@ -507,11 +539,13 @@ fn every_sample<const RECORD: bool>(
         let joint = &scene.chain.joints()[j];
         let start = state.q[j];
         let (s0, c0) = (screened.sin[j], screened.cos[j]);
+        let range = (id * moving + c) * n..(id * moving + c + 1) * n;
+        let [deltas, sin_d, cos_d] = motions.by_joint.each_ref().map(|v| &v[range.clone()]);
         // Screening usually shows every sample within the limits: then
         // the loop has no exit and vectorizes.
         if !screened.within {
-            for k in 0..n {
-                let v = start + deltas[k * moving + c];
+            for (k, d) in deltas.iter().enumerate() {
+                let v = start + d;
                 if !joint.admits(v) {
                     return Err(Infeasible {
                         primitive: id,
@@ -528,13 +562,15 @@ fn every_sample<const RECORD: bool>(
             &mut scratch.sin[j * n..(j + 1) * n],
             &mut scratch.cos[j * n..(j + 1) * n],
         );
+        // Equal lengths, seen by the compiler: no bounds checks, and the
+        // loop vectorizes.
+        let (deltas, sin_d, cos_d) = (&deltas[..n], &sin_d[..n], &cos_d[..n]);
         for k in 0..n {
-            let i = k * moving + c;
-            q[k] = start + deltas[i];
+            q[k] = start + deltas[k];
             // sin(q0 + Δ) and cos(q0 + Δ) by angle addition: a few
             // products instead of a polynomial per sample.
-            sin[k] = s0 * cos_d[i] + c0 * sin_d[i];
-            cos[k] = c0 * cos_d[i] - s0 * sin_d[i];
+            sin[k] = s0 * cos_d[k] + c0 * sin_d[k];
+            cos[k] = c0 * cos_d[k] - s0 * sin_d[k];
         }
     }
     kinematics::tool_points_with_trig(

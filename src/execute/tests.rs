@@ -187,6 +187,29 @@ proptest! {
             }
         }
     }
+
+    /// A scratch keeps what screening computed of the last start state
+    /// (for the siblings run from it next): whatever ran before, every
+    /// primitive from every state gives what a fresh scratch gives.
+    #[test]
+    fn a_used_scratch_runs_as_a_fresh_one(
+        which in 0usize..6,
+        at in prop::collection::vec(prop::collection::vec(0.0f64..1.0, 7), 2..4),
+        ids in prop::collection::vec(0usize..40, 1..12),
+    ) {
+        let (scene, motions) = &kernel_setups()[which];
+        let states: Vec<State> = at.iter().map(|a| state_at(scene, motions, a, 0)).collect();
+        let mut used = Scratch::new(scene, motions);
+        for (k, id) in ids.iter().enumerate() {
+            // Siblings from one state, then another state, and back.
+            let state = &states[k / 3 % states.len()];
+            let id = id % motions.len();
+            let fresh = advance(scene, motions, state, id, &mut Scratch::new(scene, motions));
+            prop_assert_eq!(advance(scene, motions, state, id, &mut used), fresh);
+            let fresh = step(scene, motions, state, id, &mut Scratch::new(scene, motions), |_, _, _| {});
+            prop_assert_eq!(step(scene, motions, state, id, &mut used, |_, _, _| {}), fresh);
+        }
+    }
 }
 
 /// The equality above covers both paths: on each setup some random
@@ -263,8 +286,10 @@ fn the_last_samples_by_joint_are_the_last_samples() {
         for c in 0..motions.joints.len() {
             let (d, s, k) = motions.last_of_joint(c);
             for id in 0..motions.len() {
-                let (ld, ls, lk) = motions.last(id);
-                assert_eq!((d[id], s[id], k[id]), (ld[c], ls[c], lk[c]));
+                let deltas = motions.deltas(id);
+                let last = deltas[deltas.len() - motions.joints.len() + c];
+                let (ls, lk) = crate::robot::kinematics::sin_cos(last);
+                assert_eq!((d[id], s[id], k[id]), (last, ls, lk));
             }
         }
     }

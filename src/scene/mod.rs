@@ -78,7 +78,7 @@ pub use features::{
 };
 pub use features::{Orientation, Sample};
 
-pub use obstacles::{Body, CollisionSpec, Obstacle, ObstacleSpec, Shape};
+pub use obstacles::{Body, CollisionSpec, Obstacle, ObstacleSpec, Shape, Standing};
 pub use start::Start;
 
 use crate::error::{Error, Result};

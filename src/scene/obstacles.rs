@@ -276,6 +276,16 @@ struct Pair {
     reject: f64,
 }
 
+/// What screening needs of a pair where a motion starts ([`Body::stand`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Standing {
+    /// The squared distance of the part's midpoint from the obstacle's
+    /// centre, m².
+    centre2: f64,
+    /// A lower bound on the part's clearance from the obstacle, metres.
+    clearance: f64,
+}
+
 /// A point of the arm whose position is computed per sample.
 #[derive(Debug, Clone)]
 enum Point {
@@ -552,27 +562,52 @@ impl Body {
         }
     }
 
+    /// What screening needs of each pair at the points `at` where a
+    /// motion starts ([`Body::locate`]'s), whatever the motion: the
+    /// squared distance of the part's midpoint from the obstacle's centre
+    /// and a lower bound on the clearance. Computed once per start, for
+    /// every primitive run from it ([`Body::screen`]). `out` holds
+    /// [`Body::pairs`] entries.
+    pub fn stand(&self, at: &[[f64; 3]], out: &mut [Standing]) {
+        for ((pair, implied), out) in self.pairs.iter().zip(&self.implied_by).zip(out) {
+            if implied.is_some() {
+                // Decided by the last segment's pair ([`Body::screen`]).
+                continue;
+            }
+            let (a, b) = self.parts[pair.part].ends;
+            let m = [0, 1, 2].map(|j| 0.5 * (at[a][j] + at[b][j]) - pair.centre[j]);
+            let shape = &self.obstacles[pair.obstacle].shape;
+            *out = Standing {
+                centre2: dot(m, m),
+                clearance: shape.clearance_bound(at[a], at[b], self.parts[pair.part].radius),
+            };
+        }
+    }
+
     /// Screens the pairs for a motion in which point i ends at most
     /// `reach[i]` metres from `at[i]` ([`Body::locate`]'s points where it
-    /// starts): `active[p]` is set for the pairs that might penetrate, and
-    /// their number returned (see the module docs). An infinite reach keeps
-    /// a pair. For an active pair of the last segment, `beyond[p]` gets the
-    /// faces its far end (not the tool point) stays beyond throughout
-    /// ([`Shape::faces_beyond`]), for [`Body::settle`]; 0 for the others.
+    /// starts, with [`Body::stand`]'s `standing` there): `active[p]` is set
+    /// for the pairs that might penetrate, and their number returned (see
+    /// the module docs). An infinite reach keeps a pair. For an active pair
+    /// of the last segment, `beyond[p]` gets the faces its far end (not the
+    /// tool point) stays beyond throughout ([`Shape::faces_beyond`]), for
+    /// [`Body::settle`]; 0 for the others.
     pub fn screen(
         &self,
         at: &[[f64; 3]],
+        standing: &[Standing],
         reach: &[f64],
         active: &mut [bool],
         beyond: &mut [u8],
     ) -> usize {
         beyond.fill(0);
         let mut count = 0;
-        for (p, ((pair, flag), implied)) in self
+        for (p, (((pair, flag), implied), standing)) in self
             .pairs
             .iter()
             .zip(active.iter_mut())
             .zip(&self.implied_by)
+            .zip(standing)
             .enumerate()
         {
             if implied.is_some() {
@@ -584,15 +619,12 @@ impl Body {
             let keep = if !d.is_finite() {
                 true
             } else if pair.reject.is_finite() && {
-                let m = [0, 1, 2].map(|j| 0.5 * (at[a][j] + at[b][j]) - pair.centre[j]);
                 let far = pair.reject + d + SCREEN_SLACK;
-                dot(m, m) > far * far
+                standing.centre2 > far * far
             } {
                 false
             } else {
-                let shape = &self.obstacles[pair.obstacle].shape;
-                let clearance = shape.clearance_bound(at[a], at[b], self.parts[pair.part].radius);
-                clearance - d < SCREEN_SLACK - self.margin
+                standing.clearance - d < SCREEN_SLACK - self.margin
             };
             *flag = keep;
             count += usize::from(keep);

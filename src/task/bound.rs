@@ -475,8 +475,8 @@ mod tests {
             let ends: Vec<[f64; 3]> = (0..m.len())
                 .map(|a| {
                     let mut q = s.scene.q[..t.scene.chain.dof()].to_vec();
-                    for (d, &j) in m.last(a).0.iter().zip(&m.joints) {
-                        q[j] += d;
+                    for (c, &j) in m.joints.iter().enumerate() {
+                        q[j] += m.last_of_joint(c).0[a];
                     }
                     tool_point(&t.scene.chain, &q)
                 })
