@@ -12,8 +12,11 @@
 //! Arguments: the task (`teo-clean`, `teo-paint`), the depth, ε (default:
 //! the task's), `noprune` to turn pruning off (or `prune` to keep it), and
 //! then any of `primitives=N` (the library's size; default the task's),
-//! `export=FILE` and `estimate=no` (no budget estimate: its warm-up is
-//! timed, so it would make instruction counts vary from run to run). The thread count is rayon's (`RAYON_NUM_THREADS`). With a
+//! `export=FILE`, `estimate=no` (no budget estimate: its warm-up is
+//! timed, so it would make instruction counts vary from run to run) and
+//! `obstacles=no` (the same library searched in the scene without its
+//! obstacles and with the paper's paint rule, as `cargo bench --bench
+//! execute`'s `_no_obstacles` scenes). The thread count is rayon's (`RAYON_NUM_THREADS`). With a
 //! tiny ε nothing is met and every point walks its full tree (paint's
 //! targets are then left unsnapped, so that none is reachable exactly).
 //!
@@ -30,8 +33,14 @@ use std::time::Instant;
 use cgda::execute::Motions;
 use cgda::guide::simulate;
 use cgda::primitives::{library, segment, xi_for_count};
+use cgda::scene::Scene;
 use cgda::search::{self, Incremental, Observer, Options};
 use cgda::task::{Instance, ScenePoints, SceneProblem, Task, points_from_reference};
+
+// For `without_obstacles` only.
+#[allow(dead_code)]
+#[path = "../benches/common/kernel.rs"]
+mod kernel;
 
 /// When each point started, and how long each took, seconds.
 #[derive(Default)]
@@ -51,7 +60,7 @@ impl Observer for PointTimes {
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let name = args.first().map_or("teo-clean", String::as_str);
-    let t = Task::load(name)?.instance()?;
+    let mut t = Task::load(name)?.instance()?;
     let depth = match args.get(1) {
         Some(d) => d.parse()?,
         None => t.task.search.depth,
@@ -73,6 +82,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let guided = simulate(&t.scene.chain, &t.task.guide_options(&t.scene))?;
     let segments = segment(&guided, t.task.primitives.tau_s)?;
     let xi = xi_for_count(&segments, count)?.xi;
+    if option("obstacles") == Some("no") {
+        // The same library (guided in the scene as it is), searched in
+        // the scene without its obstacles.
+        let text = cgda::scene::EMBEDDED
+            .iter()
+            .find(|(n, _)| *n == t.task.scene)
+            .ok_or("obstacles=no: the task's scene is not an embedded one")?
+            .1;
+        t.scene = Scene::parse(&kernel::without_obstacles(text), &t.task.scene, None)?;
+    }
     let motions = Motions::bind(&t.scene, &library(&segments, xi, "guided")?, "library")?;
     let points = if epsilon < t.task.search.epsilon {
         points_from_reference(&t.reference, t.scene.columns(), t.task.search.points, None)?

@@ -529,8 +529,9 @@ fn every_sample<const RECORD: bool>(
     let dof = scene.chain.dof();
     let n = motions.steps;
     let moving = motions.joints.len();
-    // Fixed joints hold their value (and its trig) over the primitive.
-    for j in 0..dof {
+    // Joints the library does not move hold their value (and its trig)
+    // over the primitive; the others are written below.
+    for &j in &motions.fixed {
         scratch.q[j * n..(j + 1) * n].fill(state.q[j]);
         scratch.sin[j * n..(j + 1) * n].fill(screened.sin[j]);
         scratch.cos[j * n..(j + 1) * n].fill(screened.cos[j]);
@@ -557,21 +558,17 @@ fn every_sample<const RECORD: bool>(
                 }
             }
         }
-        let (q, sin, cos) = (
-            &mut scratch.q[j * n..(j + 1) * n],
-            &mut scratch.sin[j * n..(j + 1) * n],
-            &mut scratch.cos[j * n..(j + 1) * n],
+        let row = j * n..(j + 1) * n;
+        kinematics::add_angles(
+            start,
+            (s0, c0),
+            [deltas, sin_d, cos_d],
+            [
+                &mut scratch.q[row.clone()],
+                &mut scratch.sin[row.clone()],
+                &mut scratch.cos[row],
+            ],
         );
-        // Equal lengths, seen by the compiler: no bounds checks, and the
-        // loop vectorizes.
-        let (deltas, sin_d, cos_d) = (&deltas[..n], &sin_d[..n], &cos_d[..n]);
-        for k in 0..n {
-            q[k] = start + deltas[k];
-            // sin(q0 + Δ) and cos(q0 + Δ) by angle addition: a few
-            // products instead of a polynomial per sample.
-            sin[k] = s0 * cos_d[k] + c0 * sin_d[k];
-            cos[k] = c0 * cos_d[k] - s0 * sin_d[k];
-        }
     }
     kinematics::tool_points_with_trig(
         &scene.chain,

@@ -115,6 +115,69 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     )
 }
 
+/// Joint values `start + Δ` with their sines and cosines by angle
+/// addition from the start's (`s0`, `c0`) and each offset's (`sin_d`,
+/// `cos_d`): a few products per value instead of a polynomial. Writes
+/// `q`, `sin` and `cos`, one per offset. The same bits on every CPU, as
+/// [`tool_points`] (the AVX2 copy has no fused multiply-add either).
+///
+/// # Panics
+/// If the slices' lengths differ.
+pub fn add_angles(
+    start: f64,
+    (s0, c0): (f64, f64),
+    [deltas, sin_d, cos_d]: [&[f64]; 3],
+    [q, sin, cos]: [&mut [f64]; 3],
+) {
+    let n = deltas.len();
+    assert!(
+        [sin_d.len(), cos_d.len(), q.len(), sin.len(), cos.len()] == [n; 5],
+        "add_angles: one value, sine and cosine per offset"
+    );
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2, as checked on the line above.
+        #[allow(unsafe_code)]
+        unsafe {
+            add_angles_avx2(start, s0, c0, [deltas, sin_d, cos_d], [q, sin, cos]);
+        }
+        return;
+    }
+    add_angles_in(start, s0, c0, [deltas, sin_d, cos_d], [q, sin, cos]);
+}
+
+/// [`add_angles`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn add_angles_avx2(start: f64, s0: f64, c0: f64, offsets: [&[f64]; 3], out: [&mut [f64]; 3]) {
+    add_angles_in(start, s0, c0, offsets, out);
+}
+
+#[inline(always)]
+fn add_angles_in(
+    start: f64,
+    s0: f64,
+    c0: f64,
+    [deltas, sin_d, cos_d]: [&[f64]; 3],
+    [q, sin, cos]: [&mut [f64]; 3],
+) {
+    // Equal lengths, seen by the compiler: no bounds checks, and the
+    // loop vectorizes.
+    let n = deltas.len();
+    let (sin_d, cos_d, q, sin, cos) = (
+        &sin_d[..n],
+        &cos_d[..n],
+        &mut q[..n],
+        &mut sin[..n],
+        &mut cos[..n],
+    );
+    for k in 0..n {
+        q[k] = start + deltas[k];
+        sin[k] = s0 * cos_d[k] + c0 * sin_d[k];
+        cos[k] = c0 * cos_d[k] - s0 * sin_d[k];
+    }
+}
+
 #[inline(always)]
 fn rotate_x(c: f64, s: f64, [x, y, z]: [f64; 3]) -> [f64; 3] {
     [x, c * y - s * z, s * y + c * z]
@@ -684,6 +747,33 @@ mod tests {
         tool_points(&chain, &q, &mut fast.0, &mut fast.1, &mut fast.2);
         points_in_chunks(&chain, &q, None, &mut base.0, &mut base.1, &mut base.2);
         assert_eq!(fast, base);
+    }
+
+    /// The angle-addition helper: the same bits from the dispatched copy
+    /// as from the baseline one, and the sines and cosines of the sums to
+    /// rounding.
+    #[test]
+    fn added_angles_are_the_sums_with_their_trig() {
+        let start = 1.3;
+        let deltas: Vec<f64> = (0..37u32)
+            .map(|i| (f64::from(i) * 0.37).sin() * 0.8)
+            .collect();
+        let n = deltas.len();
+        let (sin_d, cos_d): (Vec<f64>, Vec<f64>) = deltas.iter().map(|d| sin_cos(*d)).unzip();
+        let offsets = [deltas.as_slice(), &sin_d, &cos_d];
+        let mut fast = [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
+        let mut base = fast.clone();
+        let [q, s, c] = &mut fast;
+        add_angles(start, sin_cos(start), offsets, [q, s, c]);
+        let [q, s, c] = &mut base;
+        let (s0, c0) = sin_cos(start);
+        add_angles_in(start, s0, c0, offsets, [q, s, c]);
+        assert_eq!(fast, base);
+        for k in 0..n {
+            let (sin, cos) = sin_cos(start + deltas[k]);
+            assert_eq!(fast[0][k], start + deltas[k]);
+            assert!((fast[1][k] - sin).abs() < 1e-15 && (fast[2][k] - cos).abs() < 1e-15);
+        }
     }
 
     #[test]

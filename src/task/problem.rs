@@ -267,16 +267,16 @@ impl SceneProblem<'_> {
             let (s0, c0) = (ends.sin[j * n], ends.cos[j * n]);
             let (deltas, sin_d, cos_d) = self.motions.last_of_joint(c);
             let range = j * n..(j + 1) * n;
-            let (q, sin, cos) = (
-                &mut ends.q[range.clone()],
-                &mut ends.sin[range.clone()],
-                &mut ends.cos[range],
+            kinematics::add_angles(
+                state.q[j],
+                (s0, c0),
+                [deltas, sin_d, cos_d],
+                [
+                    &mut ends.q[range.clone()],
+                    &mut ends.sin[range.clone()],
+                    &mut ends.cos[range],
+                ],
             );
-            for a in 0..n {
-                q[a] = state.q[j] + deltas[a];
-                sin[a] = s0 * cos_d[a] + c0 * sin_d[a];
-                cos[a] = c0 * cos_d[a] - s0 * sin_d[a];
-            }
         }
         kinematics::tool_points_with_trig(
             &self.scene.chain,
