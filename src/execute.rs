@@ -278,9 +278,11 @@ pub struct Scratch {
 /// points and the pairs' clearances there.
 #[derive(Debug, Clone, Copy)]
 struct Start {
-    /// The state's joint values and tool point, bit for bit (`None`
-    /// before the first).
-    of: Option<([u64; MAX_JOINTS], [u64; 3])>,
+    /// The state's joint values and tool point (compared bit for bit),
+    /// and whether there was one yet.
+    q: [f64; MAX_JOINTS],
+    point: [f64; 3],
+    valid: bool,
     sin: [f64; MAX_JOINTS],
     cos: [f64; MAX_JOINTS],
     known: bool,
@@ -304,7 +306,9 @@ impl Scratch {
             beyond: vec![0; scene.body.pairs()],
             standing: vec![Standing::default(); scene.body.pairs()],
             start: Start {
-                of: None,
+                q: [0.0; MAX_JOINTS],
+                point: [0.0; 3],
+                valid: false,
                 sin: [0.0; MAX_JOINTS],
                 cos: [0.0; MAX_JOINTS],
                 known: false,
@@ -343,11 +347,18 @@ fn screen(
     scratch: &mut Scratch,
 ) -> Screened {
     let body = &scene.body;
-    let of = Some((state.q.map(f64::to_bits), state.point.map(f64::to_bits)));
-    if scratch.start.of != of {
+    let dof = scene.chain.dof();
+    let bits = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits());
+    let start = &scratch.start;
+    // A loop over the joints, not a comparison of whole arrays: that
+    // called `memcmp` on values just stored, 5 % of a full tree's time.
+    if !(start.valid && bits(&start.q[..dof], &state.q[..dof]) && bits(&start.point, &state.point))
+    {
         let start = &mut scratch.start;
-        start.of = of;
-        for j in 0..scene.chain.dof() {
+        start.valid = true;
+        start.q = state.q;
+        start.point = state.point;
+        for j in 0..dof {
             (start.sin[j], start.cos[j]) = kinematics::sin_cos(state.q[j]);
         }
         // The reaches assume the joints the library does not move where

@@ -130,8 +130,9 @@ pub fn add_angles(
     [q, sin, cos]: [&mut [f64]; 3],
 ) {
     let n = deltas.len();
+    // Each length on its own: comparing them as arrays calls `memcmp`.
     assert!(
-        [sin_d.len(), cos_d.len(), q.len(), sin.len(), cos.len()] == [n; 5],
+        sin_d.len() == n && cos_d.len() == n && q.len() == n && sin.len() == n && cos.len() == n,
         "add_angles: one value, sine and cosine per offset"
     );
     #[cfg(target_arch = "x86_64")]
