@@ -6,7 +6,9 @@
 //!   (clean: 20 primitives, d = 4; paint: 15 primitives, d = 3) and on the
 //!   full trees (ε so small that nothing is accepted), printed once;
 //! - full trees without pruning at depth 3 (paint) and 4 (clean): the FK
-//!   rate and 2 threads against 1.
+//!   rate and 2 threads against 1, in criterion's groups and, printed
+//!   once, as the median ratio of back-to-back runs (steadier on a shared
+//!   machine whose speed drifts).
 //!
 //! Run with `cargo bench --bench search`.
 
@@ -88,6 +90,61 @@ fn report_nodes(label: &str, t: &Instance, motions: &Motions, points: &ScenePoin
     );
 }
 
+/// Prints 2 threads against 1 on a full tree (ε = 1e-9, no pruning),
+/// measured in `rounds` rounds of one run on each, back to back: the
+/// median of the rounds' ratios, with each thread count's median time and
+/// FK rate. Criterion's groups run one thread count after the other, for
+/// seconds each, and this shared machine's speed changes by up to 2× from
+/// one minute to the next: a ratio of runs seconds apart is the steadier
+/// figure.
+fn report_scaling(
+    label: &str,
+    t: &Instance,
+    motions: &Motions,
+    points: &ScenePoints,
+    depth: usize,
+    rounds: usize,
+) {
+    let options = Options {
+        epsilon: 1e-9,
+        depth,
+        prune: false,
+        ..Options::default()
+    };
+    let pools = [pool(1), pool(2)];
+    let mut seconds = [Vec::new(), Vec::new()];
+    let mut samples = 0;
+    for _ in 0..rounds {
+        for (p, times) in pools.iter().zip(&mut seconds) {
+            let began = std::time::Instant::now();
+            samples = p.install(|| {
+                solve(t, motions, points, "incremental", &options)
+                    .work
+                    .samples
+            });
+            times.push(began.elapsed().as_secs_f64());
+        }
+    }
+    let median = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let ratios = seconds[0]
+        .iter()
+        .zip(&seconds[1])
+        .map(|(a, b)| a / b)
+        .collect();
+    let [one, two] = seconds.map(median);
+    eprintln!(
+        "threads {label} full tree (d = {depth}, {samples} FK samples), {rounds} rounds of 1 then 2 threads: \
+         median 1 thread {one:.3} s ({:.1} M samples/s), 2 threads {two:.3} s ({:.1} M/s); \
+         median ratio of a round {:.2}×",
+        samples as f64 / one / 1e6,
+        samples as f64 / two / 1e6,
+        median(ratios),
+    );
+}
+
 fn bench(c: &mut Criterion) {
     let (paint, motions) = task("teo-paint");
     let (clean, clean_motions) = task("teo-clean");
@@ -152,6 +209,8 @@ fn bench(c: &mut Criterion) {
 
     // Full trees without pruning (ε so small that nothing is accepted):
     // the parallel speed-up and the FK rate.
+    report_scaling("paint", &paint, &motions, &unsnapped(&paint), 3, 9);
+    report_scaling("clean", &clean, &clean_motions, &clean.points, 4, 5);
     for (label, t, m, points, depth) in [
         ("paint", &paint, &motions, unsnapped(&paint), 3),
         ("clean", &clean, &clean_motions, clean.points.clone(), 4),
