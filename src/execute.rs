@@ -274,8 +274,8 @@ pub struct Scratch {
 
 /// What screening computes of a start state alone: the trig of its
 /// joints, whether its unmoved joints are where the scene starts them,
-/// and (in [`Scratch::start`] and [`Scratch::standing`]) the body's
-/// points and the pairs' clearances there.
+/// and (in [`Scratch::at`] and [`Scratch::standing`]) the body's points
+/// and the pairs' clearances there.
 #[derive(Debug, Clone, Copy)]
 struct Start {
     /// The state's joint values and tool point (compared bit for bit),
@@ -350,8 +350,8 @@ fn screen(
     let dof = scene.chain.dof();
     let bits = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits());
     let start = &scratch.start;
-    // A loop over the joints, not a comparison of whole arrays: that
-    // called `memcmp` on values just stored, 5 % of a full tree's time.
+    // The chain's joints only, bit for bit, in a loop (comparing whole
+    // arrays would call `memcmp` on the kernel's path).
     if !(start.valid && bits(&start.q[..dof], &state.q[..dof]) && bits(&start.point, &state.point))
     {
         let start = &mut scratch.start;
