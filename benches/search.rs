@@ -90,6 +90,17 @@ fn report_nodes(label: &str, t: &Instance, motions: &Motions, points: &ScenePoin
     );
 }
 
+/// A full tree's options: ε so small that nothing is accepted, no
+/// pruning, so every feasible node to `depth` is evaluated.
+fn full_tree(depth: usize) -> Options {
+    Options {
+        epsilon: 1e-9,
+        depth,
+        prune: false,
+        ..Options::default()
+    }
+}
+
 /// Prints 2 threads against 1 on a full tree (ε = 1e-9, no pruning),
 /// measured in `rounds` rounds of one run on each, back to back: the
 /// median of the rounds' ratios, with each thread count's median time and
@@ -105,12 +116,7 @@ fn report_scaling(
     depth: usize,
     rounds: usize,
 ) {
-    let options = Options {
-        epsilon: 1e-9,
-        depth,
-        prune: false,
-        ..Options::default()
-    };
+    let options = full_tree(depth);
     let pools = [pool(1), pool(2)];
     let mut seconds = [Vec::new(), Vec::new()];
     let mut samples = 0;
@@ -215,12 +221,7 @@ fn bench(c: &mut Criterion) {
         ("paint", &paint, &motions, unsnapped(&paint), 3),
         ("clean", &clean, &clean_motions, clean.points.clone(), 4),
     ] {
-        let options = Options {
-            epsilon: 1e-9,
-            depth,
-            prune: false,
-            ..Options::default()
-        };
+        let options = full_tree(depth);
         let mut group = c.benchmark_group(format!("sics_{label}_full_tree_d{depth}"));
         group.sample_size(10);
         let samples =

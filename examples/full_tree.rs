@@ -16,8 +16,8 @@
 //! timed, so it would make instruction counts vary from run to run) and
 //! `obstacles=no` (the same library searched in the scene without its
 //! obstacles and with the paper's paint rule, as `cargo bench --bench
-//! execute`'s `_no_obstacles` scenes). The thread count is rayon's (`RAYON_NUM_THREADS`). With a
-//! tiny ε nothing is met and every point walks its full tree (paint's
+//! execute`'s `_no_obstacles` scenes). The thread count is rayon's
+//! (`RAYON_NUM_THREADS`). With a tiny ε nothing is met and every point walks its full tree (paint's
 //! targets are then left unsnapped, so that none is reachable exactly).
 //!
 //! `export=FILE` writes the workload and what the engine did with it, as
