@@ -10,6 +10,7 @@ use crate::error::{Field, Result};
 
 /// The feature is the sum of the chosen primitives' values; a sum beyond
 /// ±`limit` is infeasible.
+#[derive(Clone)]
 struct Sum {
     values: Vec<f64>,
     limit: f64,
@@ -847,10 +848,19 @@ proptest! {
         // Reusing the searches of equal states changes nothing but the
         // actions applied: with states that are never equal, the same
         // steps and nodes.
-        let distinct = run_pilot(&Distinct(p.0), epsilon, depth, m, true);
-        prop_assert_eq!(&unbounded, &distinct);
-        prop_assert_eq!(unbounded.work.nodes, distinct.work.nodes);
-        prop_assert!(unbounded.work.applied <= distinct.work.applied);
+        let distinct = Distinct(p.0.clone());
+        let apart = run_pilot(&distinct, epsilon, depth, m, true);
+        prop_assert_eq!(&unbounded, &apart);
+        prop_assert_eq!(unbounded.work.nodes, apart.work.nodes);
+        // The actions applied depend on which thread takes which unit
+        // (each re-applies its prefix), so they are compared on one.
+        let (reused, apart) = in_pool(1, || {
+            (
+                run_pilot(&p.0, epsilon, depth, m, true).work.applied,
+                run_pilot(&distinct, epsilon, depth, m, true).work.applied,
+            )
+        });
+        prop_assert!(reused <= apart, "{reused} > {apart}");
     }
 }
 
