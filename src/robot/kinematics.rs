@@ -140,7 +140,7 @@ pub fn add_angles(
         // SAFETY: the CPU supports AVX2, as checked on the line above.
         #[allow(unsafe_code)]
         unsafe {
-            add_angles_avx2(start, s0, c0, [deltas, sin_d, cos_d], [q, sin, cos]);
+            add_angles_avx2(start, s0, c0, deltas, sin_d, cos_d, q, sin, cos);
         }
         return;
     }
@@ -150,8 +150,21 @@ pub fn add_angles(
 /// [`add_angles`] compiled for AVX2.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn add_angles_avx2(start: f64, s0: f64, c0: f64, offsets: [&[f64]; 3], out: [&mut [f64]; 3]) {
-    add_angles_in(start, s0, c0, offsets, out);
+// Each slice its own argument: the compiler knows they do not overlap
+// (it does not for slices in an array), and the loop vectorizes.
+#[allow(clippy::too_many_arguments)]
+fn add_angles_avx2(
+    start: f64,
+    s0: f64,
+    c0: f64,
+    deltas: &[f64],
+    sin_d: &[f64],
+    cos_d: &[f64],
+    q: &mut [f64],
+    sin: &mut [f64],
+    cos: &mut [f64],
+) {
+    add_angles_in(start, s0, c0, [deltas, sin_d, cos_d], [q, sin, cos]);
 }
 
 #[inline(always)]
@@ -229,7 +242,11 @@ pub fn tool_point(chain: &Chain, q: &[f64]) -> [f64; 3] {
 /// # Panics
 /// If `q.len() != chain.dof() * n` or the output slices differ in length.
 pub fn tool_points(chain: &Chain, q: &[f64], x: &mut [f64], y: &mut [f64], z: &mut [f64]) {
-    dispatch(chain, q, None, x, y, z);
+    assert!(
+        q.len() == chain.dof() * x.len(),
+        "tool_points: q must hold dof × n values"
+    );
+    dispatch(chain, Span::whole(chain), q, None, x, y, z);
 }
 
 /// [`tool_points`] with the joints' sines and cosines given, joint-major
@@ -249,25 +266,114 @@ pub fn tool_points_with_trig(
     z: &mut [f64],
 ) {
     assert!(
-        sin.len() == q.len() && cos.len() == q.len(),
-        "one sine and cosine per joint value"
+        sin.len() == q.len() && cos.len() == q.len() && q.len() == chain.dof() * x.len(),
+        "one sine and cosine per joint value, dof × n of each"
     );
-    dispatch(chain, q, Some((sin, cos)), x, y, z);
+    dispatch(chain, Span::whole(chain), q, Some((sin, cos)), x, y, z);
+}
+
+/// The tool point in the frame that joint `joints` (0-based) is attached
+/// to, before its origin: where the chain's joints from `joints` on, at the
+/// values `q` with their sines and cosines `sin`, `cos` (one each per chain
+/// joint), put it. For [`head_points_with_trig`]: when those joints keep
+/// their values over many configurations, the two give, bit for bit, what
+/// [`tool_points_with_trig`] gives with every joint.
+///
+/// # Panics
+/// If `joints` exceeds the chain's joints or a slice is shorter than them.
+#[must_use]
+pub fn tail_point(chain: &Chain, joints: usize, q: &[f64], sin: &[f64], cos: &[f64]) -> [f64; 3] {
+    let dof = chain.dof();
+    let (mut x, mut y, mut z) = ([0.0], [0.0], [0.0]);
+    let span = Span {
+        joints: joints..dof,
+        from: chain.tip_offset().apply(chain.tool()),
+    };
+    dispatch(
+        chain,
+        span,
+        &q[..dof],
+        Some((&sin[..dof], &cos[..dof])),
+        &mut x,
+        &mut y,
+        &mut z,
+    );
+    [x[0], y[0], z[0]]
+}
+
+/// [`tool_points_with_trig`] over the chain's first `joints` joints only
+/// (`q`, `sin`, `cos` hold their rows, joint-major), from the point `from`
+/// in the frame joint `joints` is attached to ([`tail_point`]'s).
+///
+/// # Panics
+/// If `joints` exceeds the chain's joints or a slice has the wrong length.
+#[allow(clippy::too_many_arguments)]
+pub fn head_points_with_trig(
+    chain: &Chain,
+    joints: usize,
+    from: [f64; 3],
+    q: &[f64],
+    sin: &[f64],
+    cos: &[f64],
+    x: &mut [f64],
+    y: &mut [f64],
+    z: &mut [f64],
+) {
+    let n = x.len();
+    assert!(
+        joints <= chain.dof()
+            && q.len() == joints * n
+            && sin.len() == q.len()
+            && cos.len() == q.len(),
+        "head_points_with_trig: one value, sine and cosine per head joint and sample"
+    );
+    let span = Span {
+        joints: 0..joints,
+        from,
+    };
+    dispatch(chain, span, q, Some((sin, cos)), x, y, z);
 }
 
 type Trig<'a> = Option<(&'a [f64], &'a [f64])>;
 
-fn dispatch(chain: &Chain, q: &[f64], trig: Trig<'_>, x: &mut [f64], y: &mut [f64], z: &mut [f64]) {
+/// The joints a kinematics pass applies (rows `j * n` of its values, from
+/// the last to the first) and the point it starts from, in the frame of
+/// the last one's child.
+#[derive(Clone)]
+struct Span {
+    joints: std::ops::Range<usize>,
+    from: [f64; 3],
+}
+
+impl Span {
+    /// The whole chain, from the tool point.
+    fn whole(chain: &Chain) -> Self {
+        Self {
+            joints: 0..chain.dof(),
+            from: chain.tip_offset().apply(chain.tool()),
+        }
+    }
+}
+
+fn dispatch(
+    chain: &Chain,
+    span: Span,
+    q: &[f64],
+    trig: Trig<'_>,
+    x: &mut [f64],
+    y: &mut [f64],
+    z: &mut [f64],
+) {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU supports AVX2, as checked on the line above.
         #[allow(unsafe_code)]
         unsafe {
-            points_avx2(chain, q, trig, x, y, z);
+            points_avx2(chain, span, q, trig, x, y, z);
         }
         return;
     }
-    points_in_chunks(chain, q, trig, x, y, z);
+    points_in_chunks(chain, span, q, trig, x, y, z);
 }
 
 /// The same code compiled for AVX2: twice the lanes of the SSE2 baseline.
@@ -276,18 +382,20 @@ fn dispatch(chain: &Chain, q: &[f64], trig: Trig<'_>, x: &mut [f64], y: &mut [f6
 #[target_feature(enable = "avx2")]
 fn points_avx2(
     chain: &Chain,
+    span: Span,
     q: &[f64],
     trig: Trig<'_>,
     x: &mut [f64],
     y: &mut [f64],
     z: &mut [f64],
 ) {
-    points_in_chunks(chain, q, trig, x, y, z);
+    points_in_chunks(chain, span, q, trig, x, y, z);
 }
 
 #[inline(always)]
 fn points_in_chunks(
     chain: &Chain,
+    Span { joints, from }: Span,
     q: &[f64],
     trig: Trig<'_>,
     x: &mut [f64],
@@ -296,10 +404,10 @@ fn points_in_chunks(
 ) {
     let n = x.len();
     assert!(
-        y.len() == n && z.len() == n && q.len() == chain.dof() * n,
+        y.len() == n && z.len() == n && q.len() >= joints.end * n,
         "tool_points: q must hold dof × n values and x, y, z n each"
     );
-    let start = chain.tip_offset().apply(chain.tool());
+    let start = from;
     let mut sin = [0.0; CHUNK];
     let mut cos = [0.0; CHUNK];
     let mut begin = 0;
@@ -310,7 +418,12 @@ fn points_in_chunks(
         px.fill(start[0]);
         py.fill(start[1]);
         pz.fill(start[2]);
-        for (j, joint) in chain.joints().iter().enumerate().rev() {
+        for (j, joint) in chain.joints()[joints.clone()]
+            .iter()
+            .enumerate()
+            .map(|(i, joint)| (joints.start + i, joint))
+            .rev()
+        {
             let range = j * n + begin..j * n + end;
             let qj = &q[range.clone()];
             let (s, c) = if let Some((s, c)) = trig {
@@ -406,12 +519,12 @@ fn sweep(points: Points<'_>, f: impl Fn(f64, f64, f64, [f64; 3]) -> [f64; 3]) {
         py,
         pz,
     } = points;
-    let trig = q.iter().zip(sin).zip(cos);
-    for ((((v, s), c), x), (y, z)) in trig
-        .zip(px.iter_mut())
-        .zip(py.iter_mut().zip(pz.iter_mut()))
-    {
-        [*x, *y, *z] = f(*v, *s, *c, [*x, *y, *z]);
+    // Indexed, every slice cut to one length first: the loop has no
+    // bounds checks and vectorizes (a zip of six iterators did not).
+    let n = px.len();
+    let (q, sin, cos, py, pz) = (&q[..n], &sin[..n], &cos[..n], &mut py[..n], &mut pz[..n]);
+    for k in 0..n {
+        [px[k], py[k], pz[k]] = f(q[k], sin[k], cos[k], [px[k], py[k], pz[k]]);
     }
 }
 
@@ -730,6 +843,68 @@ mod tests {
         }
     }
 
+    /// The chain's last joints applied once ([`tail_point`]) and the
+    /// others per sample ([`head_points_with_trig`]) give what every joint
+    /// per sample gives, bit for bit, when the last ones keep their values:
+    /// on TEO's arm and on the UR5 (rotated origins), at every split.
+    #[test]
+    fn tail_then_head_is_the_whole_chain_bit_for_bit() {
+        let ur5 = parse_chain(
+            include_str!("../../tests/fixtures/ur5.urdf"),
+            "ur5.urdf",
+            None,
+            Some("tool0"),
+        )
+        .unwrap();
+        for (name, chain) in [("teo", robot::teo()), ("ur5", ur5)] {
+            let (dof, n) = (chain.dof(), 37);
+            for head in 0..=dof {
+                let mut q: Vec<f64> = (0..dof * n)
+                    .map(|i| (f64::from(i as u32) * 0.61).sin() * 2.0)
+                    .collect();
+                // The tail's joints hold one value over the samples.
+                for j in head..dof {
+                    let v = q[j * n];
+                    q[j * n..(j + 1) * n].fill(v);
+                }
+                let (sin, cos): (Vec<f64>, Vec<f64>) = q.iter().map(|v| sin_cos(*v)).unzip();
+                let mut whole = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+                tool_points_with_trig(
+                    &chain,
+                    &q,
+                    &sin,
+                    &cos,
+                    &mut whole.0,
+                    &mut whole.1,
+                    &mut whole.2,
+                );
+                let at = |v: &[f64]| (0..dof).map(|j| v[j * n]).collect::<Vec<_>>();
+                let from = tail_point(&chain, head, &at(&q), &at(&sin), &at(&cos));
+                let rows = head * n;
+                let mut split = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+                head_points_with_trig(
+                    &chain,
+                    head,
+                    from,
+                    &q[..rows],
+                    &sin[..rows],
+                    &cos[..rows],
+                    &mut split.0,
+                    &mut split.1,
+                    &mut split.2,
+                );
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                for (a, b) in [
+                    (&whole.0, &split.0),
+                    (&whole.1, &split.1),
+                    (&whole.2, &split.2),
+                ] {
+                    assert_eq!(bits(a), bits(b), "{name} split at {head}");
+                }
+            }
+        }
+    }
+
     #[test]
     fn dispatched_kernel_equals_baseline_kernel_bit_for_bit() {
         let chain = parse_chain(
@@ -746,7 +921,15 @@ mod tests {
         let mut fast = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
         let mut base = fast.clone();
         tool_points(&chain, &q, &mut fast.0, &mut fast.1, &mut fast.2);
-        points_in_chunks(&chain, &q, None, &mut base.0, &mut base.1, &mut base.2);
+        points_in_chunks(
+            &chain,
+            Span::whole(&chain),
+            &q,
+            None,
+            &mut base.0,
+            &mut base.1,
+            &mut base.2,
+        );
         assert_eq!(fast, base);
     }
 
