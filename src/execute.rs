@@ -25,7 +25,12 @@
 //! no allocation. The samples' sines and cosines come by angle addition
 //! from the start configuration's and the offsets' (precomputed when the
 //! library is bound): the tool points agree with
-//! [`kinematics::tool_point`] to about 1e-15 m, not bit for bit.
+//! [`kinematics::tool_point`] to about 1e-15 m, not bit for bit. Joints
+//! at the chain's end that the library does not move (TEO's two wrist
+//! joints) hold the scene's initial values in every state a search
+//! reaches: they are applied to the tool point once, when the library is
+//! bound ([`kinematics::tail_point`]), and per sample only the joints
+//! before them, with the same bits as the whole chain per sample.
 //!
 //! ## Screening: the samples that cannot matter
 //! Before a primitive's samples, the kernel bounds what they can do. When
@@ -101,6 +106,11 @@ pub struct Motions {
     /// The last samples' offsets, sines and cosines, library-joint-major
     /// (`[joint][primitive]`), for loops over the primitives.
     last_by_joint: [Vec<f64>; 3],
+    /// When the chain's last joints are ones the library does not move:
+    /// how many joints come before them, and the tool point in the frame
+    /// the first of them is attached to, with them at the scene's initial
+    /// values ([`kinematics::tail_point`]).
+    tail: Option<(usize, [f64; 3])>,
 }
 
 impl Motions {
@@ -177,6 +187,17 @@ impl Motions {
                 })
             })
             .collect();
+        let head = joints.iter().max().map_or(0, |j| j + 1);
+        let tail = (head < dof).then(|| {
+            let (sin, cos): (Vec<f64>, Vec<f64>) = scene.initial[..dof]
+                .iter()
+                .map(|v| kinematics::sin_cos(*v))
+                .unzip();
+            (
+                head,
+                kinematics::tail_point(&scene.chain, head, &scene.initial, &sin, &cos),
+            )
+        });
         let count = library.len();
         let last_by_joint = by_joint.each_ref().map(|values| {
             (0..width)
@@ -194,6 +215,7 @@ impl Motions {
             reach,
             fixed,
             last_by_joint,
+            tail,
         })
     }
 
@@ -214,6 +236,55 @@ impl Motions {
     pub fn deltas(&self, id: usize) -> &[f64] {
         let size = self.steps * self.joints.len();
         &self.deltas[id * size..(id + 1) * size]
+    }
+
+    /// Whether the joints the library does not move are, in `q` (one value
+    /// per chain joint), bit for bit where `scene` starts them, as in
+    /// every state a search reaches: the reaches and the tail hold.
+    #[inline]
+    pub(crate) fn fixed_at_start(&self, scene: &Scene, q: &[f64]) -> bool {
+        self.fixed
+            .iter()
+            .all(|&j| q[j].to_bits() == scene.initial[j].to_bits())
+    }
+
+    /// The tool points of `n = x.len()` samples (`q`, `sin`, `cos`
+    /// joint-major over the chain's joints, as
+    /// [`kinematics::tool_points_with_trig`] takes them). When
+    /// `fixed_at_start` (the joints the library does not move are at the
+    /// scene's initial values) and the chain ends in such joints, those
+    /// are applied once, when the library was bound, not per sample: the
+    /// same bits.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    pub(crate) fn tool_points(
+        &self,
+        chain: &crate::robot::Chain,
+        fixed_at_start: bool,
+        q: &[f64],
+        sin: &[f64],
+        cos: &[f64],
+        x: &mut [f64],
+        y: &mut [f64],
+        z: &mut [f64],
+    ) {
+        match self.tail {
+            Some((head, from)) if fixed_at_start => {
+                let rows = head * x.len();
+                kinematics::head_points_with_trig(
+                    chain,
+                    head,
+                    from,
+                    &q[..rows],
+                    &sin[..rows],
+                    &cos[..rows],
+                    x,
+                    y,
+                    z,
+                );
+            }
+            _ => kinematics::tool_points_with_trig(chain, q, sin, cos, x, y, z),
+        }
     }
 
     /// Library joint `c`'s offset at every primitive's last sample, with
@@ -363,10 +434,7 @@ fn screen(
         }
         // The reaches assume the joints the library does not move where
         // the scene starts them, as in every state a search reaches.
-        start.known = motions
-            .fixed
-            .iter()
-            .all(|&j| state.q[j].to_bits() == scene.initial[j].to_bits());
+        start.known = motions.fixed_at_start(scene, &state.q);
         if start.known && !body.is_empty() {
             body.locate(
                 &scene.chain,
@@ -489,8 +557,11 @@ pub fn advance(
         cos[j] = c0 * cos_d[id] - s0 * sin_d[id];
     }
     let (mut x, mut y, mut z) = ([0.0], [0.0], [0.0]);
-    kinematics::tool_points_with_trig(
+    // Quiet: screening found the unmoved joints where the scene starts
+    // them (it screens nothing otherwise).
+    motions.tool_points(
         &scene.chain,
+        true,
         &next.q[..dof],
         &sin[..dof],
         &cos[..dof],
@@ -581,8 +652,9 @@ fn every_sample<const RECORD: bool>(
             ],
         );
     }
-    kinematics::tool_points_with_trig(
+    motions.tool_points(
         &scene.chain,
+        scratch.start.known,
         &scratch.q,
         &scratch.sin,
         &scratch.cos,

@@ -278,8 +278,9 @@ impl SceneProblem<'_> {
                 ],
             );
         }
-        kinematics::tool_points_with_trig(
+        self.motions.tool_points(
             &self.scene.chain,
+            self.motions.fixed_at_start(self.scene, &state.q),
             &ends.q,
             &ends.sin,
             &ends.cos,
