@@ -9,38 +9,15 @@ use std::hint::black_box;
 
 use cgda::robot::{self, kinematics};
 
-const N: usize = 4096;
+#[path = "common/fk.rs"]
+mod fk;
 
-/// Deterministic configurations spread over the joint limits.
-fn configurations(chain: &robot::Chain) -> Vec<Vec<f64>> {
-    let mut state = 0x9E37_79B9_7F4A_7C15_u64;
-    (0..N)
-        .map(|_| {
-            chain
-                .joints()
-                .iter()
-                .map(|j| {
-                    state ^= state << 13;
-                    state ^= state >> 7;
-                    state ^= state << 17;
-                    let u = (state >> 11) as f64 / (1u64 << 53) as f64;
-                    j.lower() + u * (j.upper() - j.lower())
-                })
-                .collect()
-        })
-        .collect()
-}
+const N: usize = 4096;
 
 fn bench(c: &mut Criterion) {
     let chain = robot::teo();
-    let qs = configurations(&chain);
-    let dof = chain.dof();
-    let mut soa = vec![0.0; dof * N];
-    for (i, q) in qs.iter().enumerate() {
-        for (j, v) in q.iter().enumerate() {
-            soa[j * N + i] = *v;
-        }
-    }
+    let qs = fk::configurations(&chain, N);
+    let soa = fk::joint_major(&qs);
 
     let mut group = c.benchmark_group("fk_teo");
     group.throughput(Throughput::Elements(N as u64));

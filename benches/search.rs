@@ -8,7 +8,9 @@
 //! - full trees without pruning at depth 3 (paint) and 4 (clean): the FK
 //!   rate and 2 threads against 1, in criterion's groups and, printed
 //!   once, as the median ratio of back-to-back runs (steadier on a shared
-//!   machine whose speed drifts).
+//!   machine whose speed drifts), with the one-thread FK rate against the
+//!   batched kinematics alone's (`cargo bench --bench fk`'s
+//!   `cgda/batched`) measured the same way.
 //!
 //! Run with `cargo bench --bench search`.
 
@@ -19,9 +21,13 @@ use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use cgda::execute::Motions;
 use cgda::guide::simulate;
 use cgda::primitives::{library, segment, xi_for_count};
+use cgda::robot::kinematics;
 use cgda::search::{self, Options, Silent};
 use cgda::task::{Instance, Task};
 use cgda::task::{ScenePoints, SceneProblem};
+
+#[path = "common/fk.rs"]
+mod fk;
 
 /// An embedded task and its library at the task's primitive count.
 fn task(name: &str) -> (Instance, Motions) {
@@ -101,14 +107,60 @@ fn full_tree(depth: usize) -> Options {
     }
 }
 
-/// Prints 2 threads against 1 on a full tree (ε = 1e-9, no pruning),
-/// measured in `rounds` rounds of one run on each, back to back: the
-/// median of the rounds' ratios, with each thread count's median time and
-/// FK rate. Criterion's groups run one thread count after the other, for
+/// The batched forward kinematics alone, as `cargo bench --bench fk`'s
+/// `cgda/batched` runs it (TEO's tool point at 4096 configurations, trig
+/// by `sin_cos`), for the full trees' FK rate to be compared with.
+struct FkAlone {
+    chain: cgda::robot::Chain,
+    q: Vec<f64>,
+    out: [Vec<f64>; 3],
+}
+
+impl FkAlone {
+    const N: usize = 4096;
+    /// Batches per timed run: about as long as paint's full tree.
+    const BATCHES: usize = 64;
+
+    fn new() -> Self {
+        let chain = cgda::robot::teo();
+        let q = fk::joint_major(&fk::configurations(&chain, Self::N));
+        Self {
+            chain,
+            q,
+            out: [(); 3].map(|()| vec![0.0; Self::N]),
+        }
+    }
+
+    /// Seconds for [`FkAlone::BATCHES`] batches.
+    fn time(&mut self) -> f64 {
+        let began = std::time::Instant::now();
+        for _ in 0..Self::BATCHES {
+            let [x, y, z] = &mut self.out;
+            kinematics::tool_points(&self.chain, std::hint::black_box(&self.q), x, y, z);
+            std::hint::black_box(&self.out);
+        }
+        began.elapsed().as_secs_f64()
+    }
+
+    fn samples() -> f64 {
+        (Self::N * Self::BATCHES) as f64
+    }
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// Prints, for a full tree (ε = 1e-9, no pruning), 2 threads against 1
+/// and the FK rate on one thread against the batched kinematics alone's
+/// ([`FkAlone`]), each measured in `rounds` rounds of one run of each,
+/// back to back: the median of the rounds' ratios, with each run's median
+/// time and rate. Criterion's groups run one case after the other, for
 /// seconds each, and this shared machine's speed changes by up to 2× from
 /// one minute to the next: a ratio of runs seconds apart is the steadier
 /// figure.
-fn report_scaling(
+fn report_rates(
     label: &str,
     t: &Instance,
     motions: &Motions,
@@ -118,9 +170,12 @@ fn report_scaling(
 ) {
     let options = full_tree(depth);
     let pools = [pool(1), pool(2)];
+    let mut alone = FkAlone::new();
     let mut seconds = [Vec::new(), Vec::new()];
+    let mut fk_seconds = Vec::new();
     let mut samples = 0;
     for _ in 0..rounds {
+        fk_seconds.push(alone.time());
         for (p, times) in pools.iter().zip(&mut seconds) {
             let began = std::time::Instant::now();
             samples = p.install(|| {
@@ -131,23 +186,30 @@ fn report_scaling(
             times.push(began.elapsed().as_secs_f64());
         }
     }
-    let median = |mut v: Vec<f64>| {
-        v.sort_by(f64::total_cmp);
-        v[v.len() / 2]
-    };
-    let ratios = seconds[0]
+    let samples = samples as f64;
+    let threads = seconds[0]
         .iter()
         .zip(&seconds[1])
         .map(|(a, b)| a / b)
         .collect();
+    // Rate against rate: the FK alone's time per sample over the tree's.
+    let against = fk_seconds
+        .iter()
+        .zip(&seconds[0])
+        .map(|(f, one)| (samples / one) / (FkAlone::samples() / f))
+        .collect();
+    let fk = median(fk_seconds);
     let [one, two] = seconds.map(median);
     eprintln!(
-        "threads {label} full tree (d = {depth}, {samples} FK samples), {rounds} rounds of 1 then 2 threads: \
-         median 1 thread {one:.3} s ({:.1} M samples/s), 2 threads {two:.3} s ({:.1} M/s); \
-         median ratio of a round {:.2}×",
-        samples as f64 / one / 1e6,
-        samples as f64 / two / 1e6,
-        median(ratios),
+        "rates {label} full tree (d = {depth}, {samples} FK samples), {rounds} rounds of the batched FK \
+         alone, then the tree on 1 thread, then on 2: median FK alone {:.1} M samples/s; 1 thread \
+         {one:.3} s ({:.1} M samples/s, median ratio to the FK alone of a round {:.2}); 2 threads \
+         {two:.3} s ({:.1} M/s); 2 threads against 1, median ratio of a round {:.2}×",
+        FkAlone::samples() / fk / 1e6,
+        samples / one / 1e6,
+        median(against),
+        samples / two / 1e6,
+        median(threads),
     );
 }
 
@@ -215,8 +277,8 @@ fn bench(c: &mut Criterion) {
 
     // Full trees without pruning (ε so small that nothing is accepted):
     // the parallel speed-up and the FK rate.
-    report_scaling("paint", &paint, &motions, &unsnapped(&paint), 3, 9);
-    report_scaling("clean", &clean, &clean_motions, &clean.points, 4, 5);
+    report_rates("paint", &paint, &motions, &unsnapped(&paint), 3, 9);
+    report_rates("clean", &clean, &clean_motions, &clean.points, 4, 5);
     for (label, t, m, points, depth) in [
         ("paint", &paint, &motions, unsnapped(&paint), 3),
         ("clean", &clean, &clean_motions, clean.points.clone(), 4),
