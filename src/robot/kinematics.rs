@@ -272,12 +272,13 @@ pub fn tool_points_with_trig(
     dispatch(chain, Span::whole(chain), q, Some((sin, cos)), x, y, z);
 }
 
-/// The tool point in the frame that joint `joints` (0-based) is attached
-/// to, before its origin: where the chain's joints from `joints` on, at the
-/// values `q` with their sines and cosines `sin`, `cos` (one each per chain
-/// joint), put it. For [`head_points_with_trig`]: when those joints keep
-/// their values over many configurations, the two give, bit for bit, what
-/// [`tool_points_with_trig`] gives with every joint.
+/// The tool point in the frame of the link that joint `joints` (0-based)
+/// hangs from: where the chain's joints from `joints` on (their origins
+/// and motions), at the values `q` with their sines and cosines `sin`,
+/// `cos` (one each per chain joint), put it. For
+/// [`head_points_with_trig`]: when those joints keep their values over
+/// many configurations, the two give, bit for bit, what
+/// [`tool_points_with_trig`] gives with every joint per configuration.
 ///
 /// # Panics
 /// If `joints` exceeds the chain's joints or a slice is shorter than them.
@@ -303,7 +304,7 @@ pub fn tail_point(chain: &Chain, joints: usize, q: &[f64], sin: &[f64], cos: &[f
 
 /// [`tool_points_with_trig`] over the chain's first `joints` joints only
 /// (`q`, `sin`, `cos` hold their rows, joint-major), from the point `from`
-/// in the frame joint `joints` is attached to ([`tail_point`]'s).
+/// in the frame of the link joint `joints` hangs from ([`tail_point`]'s).
 ///
 /// # Panics
 /// If `joints` exceeds the chain's joints or a slice has the wrong length.
@@ -338,7 +339,7 @@ type Trig<'a> = Option<(&'a [f64], &'a [f64])>;
 
 /// The joints a kinematics pass applies (rows `j * n` of its values, from
 /// the last to the first) and the point it starts from, in the frame of
-/// the last one's child.
+/// the last one's child link.
 #[derive(Clone)]
 struct Span {
     joints: std::ops::Range<usize>,
