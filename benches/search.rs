@@ -118,7 +118,8 @@ struct FkAlone {
 
 impl FkAlone {
     const N: usize = 4096;
-    /// Batches per timed run: about as long as paint's full tree.
+    /// Batches per timed run: 262,144 samples, 5–14 ms on this machine
+    /// (paint's full tree takes 40–90 ms), long enough for the clock.
     const BATCHES: usize = 64;
 
     fn new() -> Self {
