@@ -100,6 +100,9 @@ pub struct Motions {
     /// far the point can move over the primitive's samples, metres
     /// (inflated for rounding; ∞ if unbounded).
     reach: Vec<f64>,
+    /// Per body point, the greatest of its reaches over the primitives:
+    /// a pair clear for it is clear for every primitive from that start.
+    most_reach: Vec<f64>,
     /// Chain joints the library does not move: the reaches hold while
     /// they keep the scene's initial values.
     fixed: Vec<usize>,
@@ -164,7 +167,7 @@ impl Motions {
         }
         let fixed = (0..dof).filter(|j| !moving[*j]).collect();
         let arms = scene.body.lever_arms(&scene.chain, &scene.initial, &moving);
-        let reach = library
+        let reach: Vec<f64> = library
             .primitives()
             .iter()
             .flat_map(|p| {
@@ -187,17 +190,17 @@ impl Motions {
                 })
             })
             .collect();
-        let head = joints.iter().max().map_or(0, |j| j + 1);
-        let tail = (head < dof).then(|| {
-            let (sin, cos): (Vec<f64>, Vec<f64>) = scene.initial[..dof]
-                .iter()
-                .map(|v| kinematics::sin_cos(*v))
-                .unzip();
-            (
-                head,
-                kinematics::tail_point(&scene.chain, head, &scene.initial, &sin, &cos),
-            )
-        });
+        let points = arms.len();
+        let most_reach = (0..points)
+            .map(|i| {
+                reach
+                    .iter()
+                    .skip(i)
+                    .step_by(points)
+                    .fold(0.0, |m: f64, r: &f64| m.max(*r))
+            })
+            .collect();
+        let tail = unmoved_tail(scene, &joints);
         let count = library.len();
         let last_by_joint = by_joint.each_ref().map(|values| {
             (0..width)
@@ -213,6 +216,7 @@ impl Motions {
             count,
             extremes,
             reach,
+            most_reach,
             fixed,
             last_by_joint,
             tail,
@@ -295,6 +299,24 @@ impl Motions {
         let [d, s, k] = &self.last_by_joint;
         (&d[range.clone()], &s[range.clone()], &k[range])
     }
+}
+
+/// [`Motions::tail`] for a library that moves the chain joints `joints`:
+/// the joints before the chain's unmoved last ones, and the tool point
+/// where those put it at the scene's initial values.
+fn unmoved_tail(scene: &Scene, joints: &[usize]) -> Option<(usize, [f64; 3])> {
+    let dof = scene.chain.dof();
+    let head = joints.iter().max().map_or(0, |j| j + 1);
+    (head < dof).then(|| {
+        let (sin, cos): (Vec<f64>, Vec<f64>) = scene.initial[..dof]
+            .iter()
+            .map(|v| kinematics::sin_cos(*v))
+            .unzip();
+        (
+            head,
+            kinematics::tail_point(&scene.chain, head, &scene.initial, &sin, &cos),
+        )
+    })
 }
 
 /// Why a primitive cannot run from a state.
@@ -444,7 +466,7 @@ fn screen(
                 state.point,
                 &mut scratch.at,
             );
-            body.stand(&scratch.at, &mut scratch.standing);
+            body.stand(&scratch.at, &motions.most_reach, &mut scratch.standing);
         }
     }
     let Start {

@@ -73,7 +73,11 @@
 //! larger of its ends' D, and a signed distance moves no faster than the
 //! point, so a pair whose clearance at the start (a cheap lower bound of
 //! it, [`Shape::clearance_bound`]) exceeds D − margin (plus 10⁻⁹ m for
-//! rounding) cannot penetrate at any sample. Only the pairs left are
+//! rounding) cannot penetrate at any sample. The clearances depend on the
+//! start alone ([`Body::stand`], once for all the primitives run from one
+//! state), and so does a pair clear for the library's greatest D of its
+//! ends: the test is monotonic in D, so such a pair is dropped for every
+//! primitive without testing it again. Only the pairs left are
 //! checked per sample, and only the joint origins they need are computed:
 //! the same answer, sample and pair as checking every pair. Per sample, a
 //! branch-free pass over all samples first runs each test's cheap stage
@@ -284,6 +288,9 @@ pub struct Standing {
     centre2: f64,
     /// A lower bound on the part's clearance from the obstacle, metres.
     clearance: f64,
+    /// Whether the pair cannot penetrate even when its ends move as far
+    /// as [`Body::stand`]'s `most`: then no motion within that reach can.
+    clear: bool,
 }
 
 /// A point of the arm whose position is computed per sample.
@@ -564,11 +571,13 @@ impl Body {
 
     /// What screening needs of each pair at the points `at` where a
     /// motion starts ([`Body::locate`]'s), whatever the motion: the
-    /// squared distance of the part's midpoint from the obstacle's centre
-    /// and a lower bound on the clearance. Computed once per start, for
-    /// every primitive run from it ([`Body::screen`]). `out` holds
-    /// [`Body::pairs`] entries.
-    pub fn stand(&self, at: &[[f64; 3]], out: &mut [Standing]) {
+    /// squared distance of the part's midpoint from the obstacle's centre,
+    /// a lower bound on the clearance, and whether the pair stays clear of
+    /// penetration for any motion in which point i moves at most `most[i]`
+    /// (the greatest reach of a library's primitives). Computed once per
+    /// start, for every primitive run from it ([`Body::screen`]). `out`
+    /// holds [`Body::pairs`] entries.
+    pub fn stand(&self, at: &[[f64; 3]], most: &[f64], out: &mut [Standing]) {
         for ((pair, implied), out) in self.pairs.iter().zip(&self.implied_by).zip(out) {
             if implied.is_some() {
                 // Decided by the last segment's pair ([`Body::screen`]).
@@ -577,10 +586,30 @@ impl Body {
             let (a, b) = self.parts[pair.part].ends;
             let m = [0, 1, 2].map(|j| 0.5 * (at[a][j] + at[b][j]) - pair.centre[j]);
             let shape = &self.obstacles[pair.obstacle].shape;
-            *out = Standing {
+            let mut standing = Standing {
                 centre2: dot(m, m),
                 clearance: shape.clearance_bound(at[a], at[b], self.parts[pair.part].radius),
+                clear: false,
             };
+            standing.clear = !self.may_penetrate(pair, &standing, most[a].max(most[b]));
+            *out = standing;
+        }
+    }
+
+    /// [`Body::screen`]'s test of one pair: whether it might penetrate
+    /// when its ends move at most `d` from where `standing` was taken.
+    /// Monotonic in `d`: a pair clear for some `d` is clear for less.
+    #[inline]
+    fn may_penetrate(&self, pair: &Pair, standing: &Standing, d: f64) -> bool {
+        if !d.is_finite() {
+            true
+        } else if pair.reject.is_finite() && {
+            let far = pair.reject + d + SCREEN_SLACK;
+            standing.centre2 > far * far
+        } {
+            false
+        } else {
+            standing.clearance - d < SCREEN_SLACK - self.margin
         }
     }
 
@@ -614,18 +643,14 @@ impl Body {
                 // Decided by the last segment's pair, below.
                 continue;
             }
+            if standing.clear {
+                // Clear for the library's greatest reach, so for this one.
+                *flag = false;
+                continue;
+            }
             let (a, b) = self.parts[pair.part].ends;
             let d = reach[a].max(reach[b]);
-            let keep = if !d.is_finite() {
-                true
-            } else if pair.reject.is_finite() && {
-                let far = pair.reject + d + SCREEN_SLACK;
-                standing.centre2 > far * far
-            } {
-                false
-            } else {
-                standing.clearance - d < SCREEN_SLACK - self.margin
-            };
+            let keep = self.may_penetrate(pair, standing, d);
             *flag = keep;
             count += usize::from(keep);
             if keep && b == self.tool() && a != b && d.is_finite() {
