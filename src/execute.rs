@@ -376,8 +376,11 @@ struct Start {
     q: [f64; MAX_JOINTS],
     point: [f64; 3],
     valid: bool,
+    /// Its joints' sines and cosines, which the kernel starts the angle
+    /// addition from.
     sin: [f64; MAX_JOINTS],
     cos: [f64; MAX_JOINTS],
+    /// Whether its unmoved joints are where the scene starts them.
     known: bool,
 }
 
@@ -413,9 +416,6 @@ impl Scratch {
 /// What screening a primitive found ([`screen`]).
 #[derive(Debug, Clone, Copy)]
 struct Screened {
-    /// The start configuration's sines and cosines.
-    sin: [f64; MAX_JOINTS],
-    cos: [f64; MAX_JOINTS],
     /// Whether no sample can leave the joint limits.
     within: bool,
     /// Whether no sample can change a feature.
@@ -469,15 +469,10 @@ fn screen(
             body.stand(&scratch.at, &motions.most_reach, &mut scratch.standing);
         }
     }
-    let Start {
-        sin, cos, known, ..
-    } = scratch.start;
-    if !known {
+    if !scratch.start.known {
         scratch.active.fill(true);
         scratch.beyond.fill(0);
         return Screened {
-            sin,
-            cos,
             within: false,
             unaffected: false,
             quiet: false,
@@ -511,8 +506,6 @@ fn screen(
         .zip(&state.features)
         .all(|(f, s)| f.unaffected(state.point, tool, s));
     Screened {
-        sin,
-        cos,
         within,
         unaffected,
         quiet: hits == 0 && within && unaffected,
@@ -542,7 +535,7 @@ pub fn step(
     on_sample: impl FnMut(&[f64], [f64; 3], &State),
 ) -> Result<State, Infeasible> {
     let screened = screen(scene, motions, state, id, scratch);
-    every_sample::<true>(scene, motions, state, id, scratch, &screened, on_sample)
+    every_sample::<true>(scene, motions, state, id, scratch, screened, on_sample)
 }
 
 /// [`step`] without the callback: the same result, bit for bit, but a
@@ -565,16 +558,18 @@ pub fn advance(
 ) -> Result<State, Infeasible> {
     let screened = screen(scene, motions, state, id, scratch);
     if !screened.quiet {
-        return every_sample::<false>(scene, motions, state, id, scratch, &screened, |_, _, _| {});
+        return every_sample::<false>(scene, motions, state, id, scratch, screened, |_, _, _| {});
     }
     let dof = scene.chain.dof();
     let mut next = *state;
-    let (mut sin, mut cos) = (screened.sin, screened.cos);
+    // The start's trig, kept by screening.
+    let Start { sin: s, cos: k, .. } = scratch.start;
+    let (mut sin, mut cos) = (s, k);
     for (c, &j) in motions.joints.iter().enumerate() {
         let (deltas, sin_d, cos_d) = motions.last_of_joint(c);
         // As `every_sample` computes the last sample: the same bits.
         next.q[j] = state.q[j] + deltas[id];
-        let (s0, c0) = (screened.sin[j], screened.cos[j]);
+        let (s0, c0) = (s[j], k[j]);
         sin[j] = s0 * cos_d[id] + c0 * sin_d[id];
         cos[j] = c0 * cos_d[id] - s0 * sin_d[id];
     }
@@ -627,7 +622,7 @@ fn every_sample<const RECORD: bool>(
     state: &State,
     id: usize,
     scratch: &mut Scratch,
-    screened: &Screened,
+    screened: Screened,
     mut on_sample: impl FnMut(&[f64], [f64; 3], &State),
 ) -> Result<State, Infeasible> {
     let dof = scene.chain.dof();
@@ -635,15 +630,17 @@ fn every_sample<const RECORD: bool>(
     let moving = motions.joints.len();
     // Joints the library does not move hold their value (and its trig)
     // over the primitive; the others are written below.
+    // The start's trig, kept by screening.
+    let (s, k) = (scratch.start.sin, scratch.start.cos);
     for &j in &motions.fixed {
         scratch.q[j * n..(j + 1) * n].fill(state.q[j]);
-        scratch.sin[j * n..(j + 1) * n].fill(screened.sin[j]);
-        scratch.cos[j * n..(j + 1) * n].fill(screened.cos[j]);
+        scratch.sin[j * n..(j + 1) * n].fill(s[j]);
+        scratch.cos[j * n..(j + 1) * n].fill(k[j]);
     }
     for (c, &j) in motions.joints.iter().enumerate() {
         let joint = &scene.chain.joints()[j];
         let start = state.q[j];
-        let (s0, c0) = (screened.sin[j], screened.cos[j]);
+        let (s0, c0) = (s[j], k[j]);
         let range = (id * moving + c) * n..(id * moving + c + 1) * n;
         let [deltas, sin_d, cos_d] = motions.by_joint.each_ref().map(|v| &v[range.clone()]);
         // Screening usually shows every sample within the limits: then
