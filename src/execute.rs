@@ -64,6 +64,14 @@
 //! joints the library does not move at the scene's initial values, as in
 //! every state a search reaches; a state with them elsewhere is not
 //! screened.
+//!
+//! One primitive's samples go through the kinematics at a time, though a
+//! call costs about as much before its first sample as 25 samples do on
+//! TEO. Laying 16 siblings' samples side by side for one call was tried:
+//! 3 % fewer instructions on the full trees, but 8–13 % more time: the
+//! rows (57 KB for 16) no longer stay in the first-level data cache
+//! between the kinematics and the obstacle check (3 times the misses, in
+//! `valgrind --tool=cachegrind`).
 
 use crate::error::{Error, Field, Result};
 use crate::primitives::Library;
