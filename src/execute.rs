@@ -299,6 +299,17 @@ impl Motions {
         }
     }
 
+    /// How far each of the `points` body points ([`crate::scene::Body::locate`]'s)
+    /// can move over primitive `id`'s samples, metres.
+    pub(crate) fn reach(&self, id: usize, points: usize) -> &[f64] {
+        &self.reach[id * points..(id + 1) * points]
+    }
+
+    /// Per body point, the greatest of its reaches over the primitives.
+    pub(crate) fn most_reach(&self) -> &[f64] {
+        &self.most_reach
+    }
+
     /// Library joint `c`'s offset at every primitive's last sample, with
     /// their sines and cosines (`[primitive]` each): where each primitive
     /// ends, relative to where it starts.
@@ -474,7 +485,7 @@ fn screen(
                 state.point,
                 &mut scratch.at,
             );
-            body.stand(&scratch.at, &motions.most_reach, &mut scratch.standing);
+            body.stand(&scratch.at, motions.most_reach(), &mut scratch.standing);
         }
     }
     if !scratch.start.known {
@@ -486,8 +497,7 @@ fn screen(
             quiet: false,
         };
     }
-    let points = body.points();
-    let reach = &motions.reach[id * points..(id + 1) * points];
+    let reach = motions.reach(id, body.points());
     let hits = if body.is_empty() {
         0
     } else {
@@ -603,18 +613,14 @@ pub fn advance(
 /// left and the tool points do not settle.
 #[inline]
 fn first_hit(scene: &Scene, n: usize, scratch: &mut Scratch) -> Option<(usize, usize, usize)> {
-    scene.body.settle(
-        [&scratch.x, &scratch.y, &scratch.z],
-        &scratch.beyond,
-        &mut scratch.active,
-    );
     scene.body.first_hit(
         n,
         &scratch.q,
         &scratch.sin,
         &scratch.cos,
         [&scratch.x, &scratch.y, &scratch.z],
-        &scratch.active,
+        &scratch.beyond,
+        &mut scratch.active,
         &mut scratch.body,
     )
 }

@@ -250,9 +250,12 @@ fn screening_takes_both_paths_on_every_setup() {
                     y.push(p[1]);
                     z.push(p[2]);
                 }
-                scene
-                    .body
-                    .settle([&x, &y, &z], &scratch.beyond, &mut scratch.active);
+                scene.body.settle(
+                    scene.body.tool(),
+                    [&x, &y, &z],
+                    &scratch.beyond,
+                    &mut scratch.active,
+                );
                 let left = scratch.active.iter().filter(|a| **a).count();
                 settled += on - left;
                 unsettled += left;

@@ -88,15 +88,18 @@
 //! pair is, and scanned with it: it is tested only at the samples that
 //! segment's cheap stage does not clear (where it does, the same
 //! comparisons clear the tool point), and a hit on it still comes first
-//! at its sample, as the tool point is the first part. And the last
-//! segment's far end (the wrist) needs kinematics per sample only when
-//! the primitive's tool points, which the features need anyway, do not
+//! at its sample, as the tool point is the first part. And a link's near
+//! end needs kinematics per sample only when its far end's points do not
 //! settle the pair ([`Body::settle`]): screening also finds the faces'
-//! planes that the wrist stays beyond throughout (its start less its
-//! motion bound), and where the tool point too is beyond one of them at
+//! planes that the near end stays beyond throughout (its start less its
+//! motion bound), and where the far end too is beyond one of them at
 //! every sample, both ends of the segment are, and the pair (with the
-//! tool point's) is dropped. Hands held above a table, or in front of a
-//! wall, are settled this way.
+//! tool point's, for the last segment) is dropped. The far ends' points
+//! come first: the tool points, which the features need anyway, then the
+//! joint origins from the tip towards the base, each computed only while
+//! a pair still needs it. Hands held above a table, or in front of a
+//! wall, settle the last segment (the wrist needs no kinematics), and a
+//! forearm above a table settles on the wrist (the elbow needs none).
 //!
 //! ## References
 //! - C. Ericson, *Real-Time Collision Detection*, Morgan Kaufmann 2005:
@@ -618,8 +621,8 @@ impl Body {
     /// starts, with [`Body::stand`]'s `standing` there): `active[p]` is set
     /// for the pairs that might penetrate, and their number returned (see
     /// the module docs). An infinite reach keeps a pair. For an active pair
-    /// of the last segment, `beyond[p]` gets the faces its far end (not the
-    /// tool point) stays beyond throughout ([`Shape::faces_beyond`]), for
+    /// of a link whose far end moves, `beyond[p]` gets the faces its near
+    /// end stays beyond throughout ([`Shape::faces_beyond`]), for
     /// [`Body::settle`]; 0 for the others.
     pub fn screen(
         &self,
@@ -653,7 +656,7 @@ impl Body {
             let keep = self.may_penetrate(pair, standing, d);
             *flag = keep;
             count += usize::from(keep);
-            if keep && b == self.tool() && a != b && d.is_finite() {
+            if keep && a != b && d.is_finite() && !matches!(self.points[b], Point::Fixed(_)) {
                 let shape = &self.obstacles[pair.obstacle].shape;
                 beyond[p] = shape.faces_beyond(at[a], reach[a] + SCREEN_SLACK, pair.c);
             }
@@ -671,22 +674,23 @@ impl Body {
         count
     }
 
-    /// Drops from `active` the pairs of the last segment whose far end
-    /// stays beyond a face (`beyond`, from [`Body::screen`]) that the tool
-    /// point, at `tool` (x, y, z, one value per sample), is beyond at every
-    /// sample too, with the tool point's pairs they imply: both ends beyond
-    /// one face's plane, the segment cannot penetrate, and these are the
-    /// comparisons [`Body::first_hit`]'s cheap stage makes on the tool
-    /// point. So the far end's points need no kinematics.
-    pub fn settle(&self, tool: [&[f64]; 3], beyond: &[u8], active: &mut [bool]) {
+    /// Drops from `active` the pairs of the links that end at point `end`
+    /// (the tool point, or a joint origin) whose near end stays beyond a
+    /// face (`beyond`, from [`Body::screen`]) that `end`, at `at` (x, y, z,
+    /// one value per sample), is beyond at every sample too, with the tool
+    /// point's pairs they imply: both ends beyond one face's plane, the
+    /// segment cannot penetrate, and these are the comparisons
+    /// [`Body::first_hit`]'s cheap stage makes on a segment's far end. So
+    /// the near end's points need no kinematics for that pair.
+    pub fn settle(&self, end: usize, at: [&[f64]; 3], beyond: &[u8], active: &mut [bool]) {
         for (p, &faces) in beyond.iter().enumerate() {
+            let pair = &self.pairs[p];
             if faces != 0
                 && active[p]
-                && self.obstacles[self.pairs[p].obstacle].shape.always_beyond(
-                    faces,
-                    self.pairs[p].c,
-                    tool,
-                )
+                && self.parts[pair.part].ends.1 == end
+                && self.obstacles[pair.obstacle]
+                    .shape
+                    .always_beyond(faces, pair.c, at)
             {
                 active[p] = false;
                 if let Some(t) = self.implies[p] {
@@ -697,18 +701,22 @@ impl Body {
     }
 
     /// Writes into `buffer` the points the `active` pairs need, per sample
-    /// ([`Body::first_hit`]'s arguments).
+    /// ([`Body::first_hit`]'s arguments), from the tip towards the base:
+    /// once a point is computed, the pairs of the links ending at it that
+    /// it settles ([`Body::settle`]) no longer need their near end.
+    #[allow(clippy::too_many_arguments)]
     fn fill(
         &self,
         n: usize,
         q: &[f64],
         sin: &[f64],
         cos: &[f64],
-        active: &[bool],
+        beyond: &[u8],
+        active: &mut [bool],
         buffer: &mut [f64],
     ) {
-        for &i in &self.computed {
-            let needed = self.pairs.iter().zip(active).any(|(pair, &on)| {
+        for &i in self.computed.iter().rev() {
+            let needed = self.pairs.iter().zip(&*active).any(|(pair, &on)| {
                 let ends = self.parts[pair.part].ends;
                 on && (ends.0 == i || ends.1 == i)
             });
@@ -720,6 +728,7 @@ impl Body {
                 let (x, rest) = buffer[3 * n * i..3 * n * (i + 1)].split_at_mut(n);
                 let (y, z) = rest.split_at_mut(n);
                 kinematics::tool_points_with_trig(chain, &q[..m], &sin[..m], &cos[..m], x, y, z);
+                self.settle(i, [&*x, &*y, &*z], beyond, active);
             }
         }
         for &i in &self.fixed {
@@ -737,8 +746,11 @@ impl Body {
     /// The first of `n` samples (joint-major `q`, `sin`, `cos` as in
     /// [`kinematics::tool_points_with_trig`], tool points `tool`) at which
     /// a part penetrates an obstacle: (sample, part, obstacle), among the
-    /// pairs `active` marks ([`Body::screen`]; all of them for a full
-    /// check). `buffer` holds [`Body::buffer_len`] values. No allocation.
+    /// pairs `active` marks ([`Body::screen`]; all of them, with `beyond`
+    /// all 0, for a full check), less those the tool points and the joint
+    /// origins computed settle ([`Body::settle`], which clears them in
+    /// `active`). `buffer` holds [`Body::buffer_len`] values. No
+    /// allocation.
     #[allow(clippy::too_many_arguments)]
     pub fn first_hit(
         &self,
@@ -747,13 +759,16 @@ impl Body {
         sin: &[f64],
         cos: &[f64],
         tool: [&[f64]; 3],
-        active: &[bool],
+        beyond: &[u8],
+        active: &mut [bool],
         buffer: &mut [f64],
     ) -> Option<(usize, usize, usize)> {
+        self.settle(self.tool(), tool, beyond, active);
         if !active.iter().any(|a| *a) {
             return None;
         }
-        self.fill(n, q, sin, cos, active, buffer);
+        self.fill(n, q, sin, cos, beyond, active, buffer);
+        let active: &[bool] = active;
         let buffer: &[f64] = buffer;
         let coords = |i: usize| -> [&[f64]; 3] {
             if matches!(self.points[i], Point::Tool) {

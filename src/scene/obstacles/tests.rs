@@ -243,6 +243,7 @@ mod kernel {
     use crate::execute::{Motions, Scratch, advance, step};
     use crate::guide::{SimulateOptions, simulate};
     use crate::primitives::extract;
+    use crate::robot::kinematics;
     use crate::robot::preset::TEO;
     use crate::scene::{Scene, State, TEO_PAINT};
 
@@ -375,6 +376,88 @@ mod kernel {
             "tool-point pairs are scanned with the last segment's"
         );
         assert!(verdicts.contains(&Verdict::Clear));
+    }
+
+    /// The comparison above covers the links settled on their far ends'
+    /// points (a joint origin, [`Body::settle`] inside
+    /// [`Body::first_hit`]): on the crowded scene, from the states random
+    /// sequences reach, some primitives' link pairs are settled so, and
+    /// some that could be (their near end stays beyond a face) are not.
+    #[test]
+    fn links_are_settled_on_their_far_ends_in_the_comparison() {
+        let (scene, motions) = crowded();
+        let (body, chain) = (&scene.body, &scene.chain);
+        let (dof, width) = (chain.dof(), motions.joints.len());
+        let mut scratch = Scratch::new(scene, motions);
+        let pairs = body.pairs();
+        let (mut active, mut beyond) = (vec![true; pairs], vec![0u8; pairs]);
+        let mut standing = vec![super::super::Standing::default(); pairs];
+        let mut at = vec![[0.0; 3]; body.points()];
+        let mut buffer = vec![0.0; body.buffer_len(motions.steps)];
+        let (mut settled, mut left) = (0, 0);
+        for start in 0..20 {
+            let mut state = scene.initial_state();
+            for k in 0..8 {
+                let id = (start * 11 + k * 17) % motions.len();
+                let n = motions.steps;
+                let mut q = vec![0.0; dof * n];
+                for (i, row) in motions.deltas(id).chunks_exact(width).enumerate() {
+                    for j in 0..dof {
+                        q[j * n + i] = state.q[j];
+                    }
+                    for (d, &j) in row.iter().zip(&motions.joints) {
+                        q[j * n + i] += d;
+                    }
+                }
+                let (sin, cos): (Vec<f64>, Vec<f64>) =
+                    q.iter().map(|v| kinematics::sin_cos(*v)).unzip();
+                let (mut x, mut y, mut z) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+                kinematics::tool_points_with_trig(chain, &q, &sin, &cos, &mut x, &mut y, &mut z);
+                let (s0, c0): (Vec<f64>, Vec<f64>) = state.q[..dof]
+                    .iter()
+                    .map(|v| kinematics::sin_cos(*v))
+                    .unzip();
+                body.locate(chain, &state.q, &s0, &c0, state.point, &mut at);
+                body.stand(&at, motions.most_reach(), &mut standing);
+                body.screen(
+                    &at,
+                    &standing,
+                    motions.reach(id, body.points()),
+                    &mut active,
+                    &mut beyond,
+                );
+                body.settle(body.tool(), [&x, &y, &z], &beyond, &mut active);
+                let before = active.clone();
+                body.first_hit(
+                    n,
+                    &q,
+                    &sin,
+                    &cos,
+                    [&x, &y, &z],
+                    &beyond,
+                    &mut active,
+                    &mut buffer,
+                );
+                for p in 0..pairs {
+                    let far = body.parts[body.pairs[p].part].ends.1;
+                    if before[p] && beyond[p] != 0 && far != body.tool() {
+                        if active[p] {
+                            left += 1;
+                        } else {
+                            settled += 1;
+                        }
+                    }
+                }
+                match step(scene, motions, &state, id, &mut scratch, |_, _, _| {}) {
+                    Ok(next) => state = next,
+                    Err(_) => break,
+                }
+            }
+        }
+        assert!(
+            settled > 0 && left > 0,
+            "{settled} link pairs settled, {left} left"
+        );
     }
 
     #[test]
