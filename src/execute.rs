@@ -610,7 +610,8 @@ pub fn advance(
 
 /// The first sample of `n` in `scratch` at which a part penetrates an
 /// obstacle ([`crate::scene::Body::first_hit`]), among the pairs screening
-/// left and the tool points do not settle.
+/// left that neither the tool points nor the joint origins computed
+/// settle.
 #[inline]
 fn first_hit(scene: &Scene, n: usize, scratch: &mut Scratch) -> Option<(usize, usize, usize)> {
     scene.body.first_hit(
