@@ -160,7 +160,10 @@ fn median(mut v: Vec<f64>) -> f64 {
 /// time and rate. Criterion's groups run one case after the other, for
 /// seconds each, and this shared machine's speed changes by up to 2× from
 /// one minute to the next: a ratio of runs seconds apart is the steadier
-/// figure.
+/// figure. Each round also runs two 1-thread searches at once, on two
+/// threads of their own: how much the machine gives two independent
+/// workers in that minute (its cores' shared clock and caches included),
+/// the yardstick for the search's own 2 threads.
 fn report_rates(
     label: &str,
     t: &Instance,
@@ -171,8 +174,10 @@ fn report_rates(
 ) {
     let options = full_tree(depth);
     let pools = [pool(1), pool(2)];
+    let pair = [pool(1), pool(1)];
     let mut alone = FkAlone::new();
     let mut seconds = [Vec::new(), Vec::new()];
+    let mut pair_seconds = Vec::new();
     let mut fk_seconds = Vec::new();
     let mut samples = 0;
     for _ in 0..rounds {
@@ -186,13 +191,27 @@ fn report_rates(
             });
             times.push(began.elapsed().as_secs_f64());
         }
+        let began = std::time::Instant::now();
+        std::thread::scope(|s| {
+            for p in &pair {
+                s.spawn(|| p.install(|| solve(t, motions, points, "incremental", &options)));
+            }
+        });
+        pair_seconds.push(began.elapsed().as_secs_f64());
     }
     let samples = samples as f64;
-    let threads = seconds[0]
+    let threads: Vec<f64> = seconds[0]
         .iter()
         .zip(&seconds[1])
         .map(|(a, b)| a / b)
         .collect();
+    // Two searches' work in the pair's time, against one's in one's.
+    let machine: Vec<f64> = seconds[0]
+        .iter()
+        .zip(&pair_seconds)
+        .map(|(one, both)| 2.0 * one / both)
+        .collect();
+    let share = threads.iter().zip(&machine).map(|(t, m)| t / m).collect();
     // Rate against rate: the FK alone's time per sample over the tree's.
     let against = fk_seconds
         .iter()
@@ -205,12 +224,16 @@ fn report_rates(
         "rates {label} full tree (d = {depth}, {samples} FK samples), {rounds} rounds of the batched FK \
          alone, then the tree on 1 thread, then on 2: median FK alone {:.1} M samples/s; 1 thread \
          {one:.3} s ({:.1} M samples/s, median ratio to the FK alone of a round {:.2}); 2 threads \
-         {two:.3} s ({:.1} M/s); 2 threads against 1, median ratio of a round {:.2}×",
+         {two:.3} s ({:.1} M/s); 2 threads against 1, median ratio of a round {:.2}×; two \
+         1-thread searches at once against one, median {:.2}× the work per second, so the 2 \
+         threads reach a median {:.2} of what the machine gives two workers",
         FkAlone::samples() / fk / 1e6,
         samples / one / 1e6,
         median(against),
         samples / two / 1e6,
         median(threads),
+        median(machine),
+        median(share),
     );
 }
 
