@@ -162,8 +162,8 @@ fn median(mut v: Vec<f64>) -> f64 {
 /// one minute to the next: a ratio of runs seconds apart is the steadier
 /// figure. Each round also runs two 1-thread searches at once, on two
 /// threads of their own: how much the machine gives two independent
-/// workers in that minute (its cores' shared clock and caches included),
-/// the yardstick for the search's own 2 threads.
+/// workers in that minute, whatever limits it, the yardstick for the
+/// search's own 2 threads.
 fn report_rates(
     label: &str,
     t: &Instance,
