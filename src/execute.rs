@@ -299,9 +299,10 @@ impl Motions {
         }
     }
 
-    /// How far each of the `points` body points ([`crate::scene::Body::locate`]'s)
-    /// can move over primitive `id`'s samples, metres.
-    pub(crate) fn reach(&self, id: usize, points: usize) -> &[f64] {
+    /// How far each body point ([`crate::scene::Body::locate`]'s) can move
+    /// over primitive `id`'s samples, metres.
+    pub(crate) fn reach(&self, id: usize) -> &[f64] {
+        let points = self.most_reach.len();
         &self.reach[id * points..(id + 1) * points]
     }
 
@@ -497,7 +498,7 @@ fn screen(
             quiet: false,
         };
     }
-    let reach = motions.reach(id, body.points());
+    let reach = motions.reach(id);
     let hits = if body.is_empty() {
         0
     } else {

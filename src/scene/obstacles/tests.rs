@@ -419,13 +419,7 @@ mod kernel {
                     .unzip();
                 body.locate(chain, &state.q, &s0, &c0, state.point, &mut at);
                 body.stand(&at, motions.most_reach(), &mut standing);
-                body.screen(
-                    &at,
-                    &standing,
-                    motions.reach(id, body.points()),
-                    &mut active,
-                    &mut beyond,
-                );
+                body.screen(&at, &standing, motions.reach(id), &mut active, &mut beyond);
                 body.settle(body.tool(), [&x, &y, &z], &beyond, &mut active);
                 let before = active.clone();
                 body.first_hit(
