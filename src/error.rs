@@ -21,6 +21,19 @@ pub enum Error {
         source: std::io::Error,
     },
 
+    /// An input file holds more than the size cap (see
+    /// [`crate::input::MAX_INPUT_BYTES`]): most likely a wrong path, such as
+    /// a device or a log that never ends.
+    #[error(
+        "{path}: holds more than {limit_bytes} bytes, the most an input may hold; check that this is the file meant"
+    )]
+    InputTooLarge {
+        /// The file.
+        path: PathBuf,
+        /// The cap, bytes.
+        limit_bytes: u64,
+    },
+
     /// A name that is neither a file nor one of the embedded files
     /// (scenes, tasks) that may be given by name.
     #[error(

@@ -190,8 +190,8 @@ pub(crate) fn embedded_or_file<'a>(
         return Ok(((*text).into(), spec, None));
     }
     let path = std::path::Path::new(spec);
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        if e.kind() == std::io::ErrorKind::NotFound {
+    let text = crate::input::read_text(path).map_err(|e| match e {
+        Error::Io { source, .. } if source.kind() == std::io::ErrorKind::NotFound => {
             Error::NotFileNorEmbedded {
                 name: spec.to_owned(),
                 available: embedded
@@ -199,11 +199,10 @@ pub(crate) fn embedded_or_file<'a>(
                     .map(|(n, _)| *n)
                     .collect::<Vec<_>>()
                     .join(", "),
-                source: e,
+                source,
             }
-        } else {
-            Error::io(path, e)
         }
+        other => other,
     })?;
     Ok((text.into(), spec, path.parent()))
 }

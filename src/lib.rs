@@ -9,6 +9,7 @@ pub mod figures;
 pub mod format;
 pub mod generalize;
 pub mod guide;
+pub mod input;
 pub mod output;
 pub mod plot;
 pub mod primitives;

@@ -57,6 +57,11 @@ pub const HORIZONTAL: [f64; 3] = [0.0, 0.0, 1.0];
 /// A repetition of the clean task lasts 8–12 s.
 pub const CIRCLE_DURATION_S: [f64; 2] = [8.0, 12.0];
 
+/// The longest repetition [`circle`] synthesizes, seconds: one hour, 108,000
+/// tracker samples. A demonstration lasts seconds; the cap refuses a
+/// duration whose samples would not fit in memory before any is allocated.
+pub const MAX_DURATION_S: f64 = 3600.0;
+
 /// Two orthonormal vectors spanning the plane of `normal` (unit): for
 /// world +z exactly x and y, so that a horizontal circle starts on its −x
 /// side. `u` is world x (or y, for a normal close to x) made orthogonal
@@ -148,10 +153,17 @@ pub fn circle(circle: &Circle, options: &Options) -> Result<Vec<TimeSeries>> {
         });
     }
     let [shortest, longest] = circle.duration_s;
-    if !(shortest.is_finite() && longest.is_finite() && shortest > 0.0 && longest >= shortest) {
+    if !(shortest.is_finite()
+        && longest.is_finite()
+        && shortest > 0.0
+        && longest >= shortest
+        && longest <= MAX_DURATION_S)
+    {
         return Err(Error::InvalidValue {
             name: "circle duration".into(),
-            message: format!("needs 0 < shortest <= longest seconds, got {shortest} and {longest}"),
+            message: format!(
+                "needs 0 < shortest <= longest <= {MAX_DURATION_S} seconds, got {shortest:?} and {longest:?}"
+            ),
         });
     }
     let n = circle.normal.map(|c| c / norm);
@@ -419,6 +431,9 @@ mod tests {
             ([0.0; 3], [8.0, 12.0], "non-zero"),
             (HORIZONTAL, [12.0, 8.0], "shortest <= longest"),
             (HORIZONTAL, [0.0, 8.0], "0 < shortest"),
+            // Once a "capacity overflow" panic, then unbounded memory.
+            (HORIZONTAL, [1e300, 1e300], "<= 3600 seconds"),
+            (HORIZONTAL, [1e6, 1e6], "<= 3600 seconds"),
         ] {
             let bad = Circle {
                 normal,

@@ -537,8 +537,7 @@ pub(crate) fn read_configurations(
     path: &Path,
     names: Option<Vec<String>>,
 ) -> Result<Configurations> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let text = cgda::input::read_text(path)?;
     let source = path.display().to_string();
     let first_is_header = series::has_header(&text);
     let (times, columns, rows): (Option<Vec<f64>>, Vec<String>, Vec<Vec<f64>>) = if first_is_header

@@ -105,8 +105,7 @@ pub(crate) struct ExecuteArgs {
 
 /// Reads a versioned JSON file (a library, a solution).
 pub(crate) fn load_json<T: VersionedFile>(path: &Path) -> Result<T> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let text = cgda::input::read_text(path)?;
     Ok(T::from_json(&text, &path.display().to_string())?)
 }
 

@@ -36,7 +36,7 @@ mod urdf;
 
 use std::path::Path;
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 
 pub use chain::Chain;
 pub use joint::{Axis, Joint, JointKind, Transform};
@@ -72,7 +72,7 @@ pub fn load(
     match source {
         RobotSource::Preset(preset) => preset.chain(base, tip, tool),
         RobotSource::Urdf(path) => {
-            let text = std::fs::read_to_string(path).map_err(|e| Error::io(*path, e))?;
+            let text = crate::input::read_text(path)?;
             let chain = parse_chain(&text, &path.display().to_string(), base, tip)?;
             match tool {
                 Some(t) => chain.with_tool(t),
@@ -96,6 +96,7 @@ pub fn teo() -> Chain {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::error::Error;
 
     #[test]
     fn teo_has_six_joints_with_limits_from_degrees() {

@@ -26,7 +26,7 @@ pub fn read_table(path: &Path) -> Result<Table> {
 }
 
 fn read_text(path: &Path) -> Result<String> {
-    std::fs::read_to_string(path).map_err(|e| Error::io(path, e))
+    crate::input::read_text(path)
 }
 
 /// Parses the text of a time-series file; `source_name` is used in errors.

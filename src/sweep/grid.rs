@@ -165,7 +165,7 @@ impl Grid {
     /// # Errors
     /// [`Error::Io`] if it cannot be read; otherwise as [`Grid::parse`].
     pub fn load(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let text = crate::input::read_text(path)?;
         Self::parse(&text, &path.display().to_string(), path.parent())
     }
 
@@ -249,7 +249,7 @@ fn sources(
             )));
         }
         let path = resolve(f);
-        let bytes = std::fs::read(&path).map_err(|e| Error::io(&path, e))?;
+        let bytes = crate::input::read_bytes(&path)?;
         sources.push(Source::File {
             name: f.clone(),
             path,
@@ -379,7 +379,7 @@ fn tasks(
         let text = if let Some((_, text)) = embedded {
             (*text).to_owned()
         } else {
-            std::fs::read_to_string(&spec).map_err(|e| Error::io(&spec, e))?
+            crate::input::read_text(Path::new(&spec))?
         };
         let depths = t.depths.clone().unwrap_or_else(|| vec![task.search.depth]);
         if depths.is_empty() {

@@ -331,7 +331,7 @@ pub fn to_csv(records: &[Record]) -> String {
 /// [`Error::Io`]; [`Error::BadHeader`] for a file that is not a sweep's
 /// results; as [`Record::parse`] for a bad row.
 pub fn read(path: &Path) -> Result<(Vec<Record>, Option<usize>)> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = crate::input::read_text(path)?;
     parse(&text, &path.display().to_string())
 }
 
@@ -383,7 +383,7 @@ pub(super) fn resume(
     }
     let (records, partial) = read(output)?;
     if let Some(line) = partial {
-        let text = std::fs::read(output).map_err(|e| Error::io(output, e))?;
+        let text = crate::input::read_bytes(output)?;
         let keep = text.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
         let file = OpenOptions::new()
             .write(true)
@@ -467,23 +467,31 @@ pub fn write(path: &Path, records: &[Record]) -> Result<()> {
 }
 
 /// `3, 7-9, 12`.
-fn ranges(ids: &[usize]) -> String {
+/// The runs in `0..runs` that `present` (ascending, each below `runs`)
+/// lacks, as ranges (`3, 7-9`), the first [`MAX_RANGES`] of them. Computed
+/// from the gaps, so that a part claiming a huge grid costs nothing.
+fn missing_ranges(present: impl Iterator<Item = usize>, runs: usize) -> String {
     let mut parts: Vec<String> = Vec::new();
-    let mut i = 0;
-    while i < ids.len() {
-        let mut j = i;
-        while j + 1 < ids.len() && ids[j + 1] == ids[j] + 1 {
-            j += 1;
+    let mut next = 0;
+    for id in present.chain(std::iter::once(runs)) {
+        if id > next {
+            if parts.len() == MAX_RANGES {
+                parts.push("…".to_owned());
+                break;
+            }
+            parts.push(if id == next + 1 {
+                next.to_string()
+            } else {
+                format!("{next}-{}", id - 1)
+            });
         }
-        parts.push(if i == j {
-            ids[i].to_string()
-        } else {
-            format!("{}-{}", ids[i], ids[j])
-        });
-        i = j + 1;
+        next = id + 1;
     }
     parts.join(", ")
 }
+
+/// How many ranges of missing runs [`merge`] lists.
+const MAX_RANGES: usize = 20;
 
 /// Joins the parts of a sharded sweep into the rows a single run writes:
 /// every run of the grid once, in run order. A run in several parts must
@@ -535,19 +543,19 @@ pub fn merge(parts: &[PathBuf]) -> Result<Vec<Record>> {
             hint: "every part is empty; run the shards first",
         });
     };
-    let missing: Vec<usize> = (0..runs).filter(|i| !rows.contains_key(i)).collect();
-    if !missing.is_empty() {
-        return Err(Error::MissingRuns {
-            runs,
-            missing_count: missing.len(),
-            missing: ranges(&missing),
-        });
-    }
     if let Some(&extra) = rows.keys().find(|&&i| i >= runs) {
         return Err(Error::GridMismatch {
             path: rows[&extra].1.to_path_buf(),
             found: format!("run {extra}"),
-            expected: format!("runs 0 to {} of its grid", runs - 1),
+            expected: format!("runs 0 to {} of its grid", runs.saturating_sub(1)),
+        });
+    }
+    // Every key is below `runs` now, so the count is exact.
+    if rows.len() < runs {
+        return Err(Error::MissingRuns {
+            runs,
+            missing_count: runs - rows.len(),
+            missing: missing_ranges(rows.keys().copied(), runs),
         });
     }
     Ok(rows.into_values().map(|(r, _)| r).collect())

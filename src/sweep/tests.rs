@@ -381,6 +381,44 @@ mod files {
     }
 
     #[test]
+    fn merging_a_part_that_claims_a_billion_runs_lists_the_gaps_without_allocating_them() {
+        // Once "memory allocation of 8589934592 bytes failed" (an abort).
+        let dir = tempfile::tempdir().unwrap();
+        let runs = 1_000_000_000;
+        let a = write(
+            dir.path(),
+            "a.csv",
+            &[
+                record(0, "ab", runs),
+                record(5, "ab", runs),
+                record(6, "ab", runs),
+            ],
+        );
+        let e = results::merge(std::slice::from_ref(&a)).unwrap_err();
+        assert!(
+            e.to_string().starts_with(
+                "999999997 of the grid's 1000000000 runs are in no part: 1-4, 7-999999999;"
+            ),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn missing_runs_are_listed_as_at_most_twenty_ranges() {
+        let dir = tempfile::tempdir().unwrap();
+        let every_other: Vec<_> = (0..60).step_by(2).map(|i| record(i, "ab", 60)).collect();
+        let a = write(dir.path(), "a.csv", &every_other);
+        let e = results::merge(std::slice::from_ref(&a))
+            .unwrap_err()
+            .to_string();
+        let listed = e.split(": ").nth(1).unwrap().split(';').next().unwrap();
+        let ranges: Vec<&str> = listed.split(", ").collect();
+        assert_eq!(ranges.len(), 21, "{e}");
+        assert_eq!(&ranges[..3], ["1", "3", "5"], "{e}");
+        assert_eq!(ranges[20], "…", "{e}");
+    }
+
+    #[test]
     fn merging_refuses_gaps_other_grids_and_disagreements() {
         let dir = tempfile::tempdir().unwrap();
         let a = write(
