@@ -5,11 +5,11 @@
 # (`cgda replay --state-at`). A copy of the page with a broken script must
 # fail the same check, so the check is known to catch a throwing page.
 #
-# Usage: tools/check_replay.sh [path/to/cgda]   (default: target/release/cgda)
+# Usage: tools/check_replay.sh [path/to/cgda]   (default: the release cgda in CARGO_TARGET_DIR or target/)
 # Installs Debian's chromium with apt-get when it is missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cgda="$(realpath "${1:-target/release/cgda}")"
+cgda="$(realpath "${1:-${CARGO_TARGET_DIR:-target}/release/cgda}")"
 if ! command -v chromium >/dev/null; then
     apt-get update -qq
     DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null

@@ -15,7 +15,7 @@ trap 'rm -rf "$dir"' EXIT
 cargo build --release --quiet --example full_tree
 for run in "teo-clean 4" "teo-paint 3"; do
     # shellcheck disable=SC2086
-    RAYON_NUM_THREADS=1 target/release/examples/full_tree $run 1e-9 noprune \
+    RAYON_NUM_THREADS=1 "${CARGO_TARGET_DIR:-target}"/release/examples/full_tree $run 1e-9 noprune \
         "export=$dir/workload.json" >/dev/null
     "$python" tools/sics_numpy.py "$dir/workload.json"
 done
