@@ -467,6 +467,16 @@ impl SimulateOptions {
                 ),
             });
         }
+        if self.joints.as_ref().is_some_and(Vec::is_empty) {
+            // Else the recording would hold only its time column.
+            return Err(Error::InvalidValue {
+                name: "guided joints".into(),
+                message: format!(
+                    "needs at least one joint of the chain to move, got none; the chain's joints are {}",
+                    chain.joint_names().collect::<Vec<_>>().join(", ")
+                ),
+            });
+        }
         for (name, lo, hi) in &self.ranges {
             chain.joint_index(name, "guide ranges")?;
             if !(lo.is_finite() && hi.is_finite() && lo < hi) {
@@ -830,6 +840,18 @@ mod tests {
             )
             .is_err()
         );
+    }
+
+    #[test]
+    fn an_empty_joint_list_is_refused_naming_the_chains_joints() {
+        // Once a recording of only its time column, at exit 0.
+        let options = SimulateOptions {
+            joints: Some(Vec::new()),
+            ..SimulateOptions::for_preset(&TEO)
+        };
+        let e = simulate(&robot::teo(), &options).unwrap_err().to_string();
+        assert!(e.starts_with("guided joints: needs at least one"), "{e}");
+        assert!(e.contains("FrontalRightElbow"), "{e}");
     }
 
     #[test]

@@ -226,6 +226,15 @@ pub(crate) fn check(args: &CheckArgs) -> Result<()> {
         reach.len()
     );
     print_start(&scene);
+    let start = scene.start();
+    if let Some((part, obstacle, c)) = start.penetrating().next() {
+        anyhow::bail!(
+            "{}: the start pose puts the {part} {:.1} mm into `{obstacle}` (margin {:.1} mm): no sequence from it is feasible; move the scene's initial configuration",
+            scene.name,
+            -c * 1000.0,
+            start.margin * 1000.0
+        );
+    }
     Ok(())
 }
 

@@ -8,6 +8,11 @@
 use super::{Joint, Transform};
 use crate::error::{Error, Result};
 
+/// The farthest a tool point may sit from its tip link, per axis: 100 m.
+/// No arm holds a longer tool; the cap keeps squared distances in mm
+/// (the search's costs) far from overflow.
+pub const MAX_TOOL_M: f64 = 100.0;
+
 /// A serial kinematic chain from a base link to a tip link, plus a tool
 /// point in the tip frame: joints with distinct names and finite offsets,
 /// checked by [`Chain::new`].
@@ -206,6 +211,15 @@ impl Chain {
                 format!("{tool:?} has a NaN or infinite coordinate; give a point in metres"),
             ));
         }
+        if tool.iter().any(|v| v.abs() > MAX_TOOL_M) {
+            // 1e300 m was accepted and gave the search infinite costs.
+            return Err(self.invalid(
+                "tool point",
+                format!(
+                    "{tool:?} is more than {MAX_TOOL_M} m from the tip link on an axis; give the tool point in metres"
+                ),
+            ));
+        }
         self.tool = tool;
         Ok(self)
     }
@@ -284,6 +298,10 @@ mod tests {
         refusal(chain(&["a"], Transform::IDENTITY, bad), at, "tool point");
         let c = chain(&["a"], Transform::IDENTITY, [0.0; 3]).unwrap();
         refusal(c.clone().with_tool([f64::NAN, 0.0, 0.0]), at, "tool point");
+        // Once accepted, with infinite search costs.
+        let m = refusal(c.clone().with_tool([1e300, 0.0, 0.0]), at, "tool point");
+        assert!(m.contains("more than 100 m from the tip link"), "{m}");
+        assert!(c.clone().with_tool([0.0, 0.0, -MAX_TOOL_M]).is_ok());
         assert_eq!(
             c.with_tool([1.0, 2.0, 3.0]).unwrap().tool(),
             [1.0, 2.0, 3.0]

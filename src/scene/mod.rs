@@ -529,7 +529,8 @@ fn initial_configuration(chain: &Chain, file: &SceneFile, source_name: &str) -> 
     Ok(q)
 }
 
-/// Refuses a `[[reach]]` entry with a NaN or infinite number, naming it.
+/// Refuses a `[[reach]]` entry with a NaN or infinite number, or a
+/// tolerance or radius that is not positive, naming it.
 fn check_reach_numbers(i: usize, spec: &ReachSpec) -> std::result::Result<(), String> {
     let fields: &[(&str, &[f64])] = match spec {
         ReachSpec::Point { point, tolerance } => &[
@@ -549,15 +550,29 @@ fn check_reach_numbers(i: usize, spec: &ReachSpec) -> std::result::Result<(), St
             ("tolerance", std::slice::from_ref(tolerance)),
         ],
     };
-    match fields
+    if let Some((field, values)) = fields
         .iter()
         .find(|(_, values)| values.iter().any(|v| !v.is_finite()))
     {
-        Some((field, values)) => Err(format!(
+        return Err(format!(
             "reach[{i}]: {field} {values:?} must be finite numbers"
-        )),
-        None => Ok(()),
+        ));
     }
+    let (ReachSpec::Point { tolerance, .. } | ReachSpec::Circle { tolerance, .. }) = spec;
+    // A tolerance of 0 or less makes every target unreachable.
+    if *tolerance <= 0.0 {
+        return Err(format!(
+            "reach[{i}]: tolerance {tolerance} must be a positive distance in metres"
+        ));
+    }
+    if let ReachSpec::Circle { radius, .. } = spec
+        && *radius <= 0.0
+    {
+        return Err(format!(
+            "reach[{i}]: radius {radius} must be a positive distance in metres"
+        ));
+    }
+    Ok(())
 }
 
 fn reach_targets(specs: &[ReachSpec]) -> std::result::Result<Vec<Target>, String> {
@@ -761,6 +776,19 @@ mod tests {
                 "point = [0.5,",
                 "point = [-inf,",
                 "reach[1]: point [-inf",
+            ),
+            // Once accepted: every target unreachable.
+            (
+                reach,
+                "tolerance = 0.01",
+                "tolerance = -1",
+                "reach[1]: tolerance -1 must be a positive distance",
+            ),
+            (
+                reach,
+                "radius = 0.15",
+                "radius = 0",
+                "reach[0]: radius 0 must be a positive distance",
             ),
         ] {
             let text = format!("{HEAD}{}", body.replacen(from, to, 1));
