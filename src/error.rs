@@ -434,6 +434,15 @@ pub enum Error {
         met: usize,
     },
 
+    /// Ctrl-C came before a set of outputs was written: none was.
+    #[error(
+        "interrupted before writing: none of the {files} output file(s) was written or changed"
+    )]
+    WriteInterrupted {
+        /// The files the batch held.
+        files: usize,
+    },
+
     /// A parameter of a library call is out of its valid range.
     #[error("{field}: {message}")]
     InvalidParameter {

@@ -185,14 +185,19 @@ const INTERRUPTED: u8 = 130;
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // Before any work: no command dies by Ctrl-C (see cli::interrupt_flag).
+    cli::interrupt_flag();
     match run(cli) {
         Ok(code) => code,
         Err(e) => {
             eprintln!("error: {}", cli::report(&e));
             // Every library error is bad input, except an interruption.
-            let interrupted = e
-                .chain()
-                .any(|c| matches!(c.downcast_ref(), Some(cgda::Error::Interrupted { .. })));
+            let interrupted = e.chain().any(|c| {
+                matches!(
+                    c.downcast_ref(),
+                    Some(cgda::Error::Interrupted { .. } | cgda::Error::WriteInterrupted { .. })
+                )
+            });
             ExitCode::from(if interrupted { INTERRUPTED } else { BAD_INPUT })
         }
     }

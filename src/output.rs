@@ -22,6 +22,7 @@
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use crate::error::{Error, Result};
 
@@ -113,10 +114,21 @@ impl Batch {
     /// file that could not be created, written or renamed. Either way no
     /// target is created or changed and no temporary is left.
     pub fn commit(self) -> Result<()> {
+        self.commit_unless(&AtomicBool::new(false))
+    }
+
+    /// As [`Batch::commit`], unless `stop` is set (by Ctrl-C) before the
+    /// first rename: then every temporary and directory the batch made is
+    /// removed and nothing is created or changed. Once the renames begin
+    /// they all complete, so an interrupt then leaves the whole set.
+    ///
+    /// # Errors
+    /// As [`Batch::commit`]; [`Error::WriteInterrupted`] when stopped.
+    pub fn commit_unless(self, stop: &AtomicBool) -> Result<()> {
         let outputs: Vec<(&str, &Path)> = self.paths().map(|p| ("an output", p)).collect();
         check_distinct(&outputs, &[])?;
         let mut created = Vec::new();
-        let result = self.write(&mut created);
+        let result = self.write(&mut created, stop);
         if result.is_err() {
             // Deepest first; `remove_dir` leaves a directory that is not
             // empty (someone else's files) alone.
@@ -127,7 +139,7 @@ impl Batch {
         result
     }
 
-    fn write(&self, created: &mut Vec<PathBuf>) -> Result<()> {
+    fn write(&self, created: &mut Vec<PathBuf>, stop: &AtomicBool) -> Result<()> {
         for dir in &self.dirs {
             create_dirs(dir, created).map_err(|source| Error::io(dir, source))?;
         }
@@ -155,6 +167,12 @@ impl Batch {
                 discard(&staged);
                 return Err(Error::io(target, source));
             }
+        }
+        if stop.load(Ordering::Relaxed) {
+            discard(&staged);
+            return Err(Error::WriteInterrupted {
+                files: staged.len(),
+            });
         }
         for i in 0..staged.len() {
             match backup(staged[i].target) {

@@ -560,6 +560,6 @@ pub(crate) fn write(demo: &Demo, dir: &Path) -> Result<Vec<PathBuf>> {
     outputs.file(dir.join("report.md"), md);
     outputs.file(dir.join("report.html"), html);
     let written = outputs.paths().map(Path::to_owned).collect();
-    outputs.commit()?;
+    crate::cli::commit(outputs)?;
     Ok(written)
 }

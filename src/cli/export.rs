@@ -122,7 +122,7 @@ pub(crate) fn run(args: &ExportArgs) -> Result<()> {
     let size = bytes.len();
     let mut outputs = Batch::new();
     outputs.file(&args.output, bytes);
-    outputs.commit()?;
+    super::commit(outputs)?;
     println!("{}", summary_line(&scene, &timed));
     let file = args.output.display();
     match args.to {

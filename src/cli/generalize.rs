@@ -177,7 +177,7 @@ fn write_demos(reps: &[TimeSeries], dir: &Path, task: &Task) -> Result<()> {
     for (rep, path) in reps.iter().zip(&paths) {
         outputs.file(path, rep.to_csv());
     }
-    outputs.commit()?;
+    super::commit(outputs)?;
     println!(
         "{} repetitions written to {} ({} samples each on average)",
         reps.len(),
@@ -261,7 +261,7 @@ pub(crate) fn generalize(args: &GeneralizeArgs) -> Result<()> {
         let figure = cgda::figures::generalization(&reps, &g, args.samples)?;
         outputs.file(path, figure.to_svg()?);
     }
-    outputs.commit()?;
+    super::commit(outputs)?;
     println!(
         "{} repetitions, D = {:.3} s, N = {} intervals of {:.3} s; {} features ({}) at {} samples -> {} (+ {})",
         reps.len(),

@@ -13,8 +13,40 @@ pub(crate) mod search;
 pub(crate) mod sweep;
 
 use std::path::Path;
+use std::sync::atomic::AtomicBool;
+use std::sync::{Arc, OnceLock};
 
 use cgda::error::{Error, Field};
+use cgda::output::Batch;
+
+/// The process's Ctrl-C flag. `main` installs its handler before any
+/// command runs, so that no command dies by the signal half-way through
+/// its writes: searches and sweeps poll the flag, and every command's
+/// outputs are committed through [`commit`], which writes nothing once it
+/// is set.
+pub(crate) fn interrupt_flag() -> Arc<AtomicBool> {
+    static FLAG: OnceLock<Arc<AtomicBool>> = OnceLock::new();
+    Arc::clone(FLAG.get_or_init(|| {
+        let flag = Arc::new(AtomicBool::new(false));
+        let f = Arc::clone(&flag);
+        // A handler already installed (a test harness) keeps its own.
+        let _ = ctrlc::set_handler(move || f.store(true, std::sync::atomic::Ordering::Relaxed));
+        flag
+    }))
+}
+
+/// Commits a command's outputs, all or nothing, unless Ctrl-C came first
+/// ([`Batch::commit_unless`]).
+pub(crate) fn commit(outputs: Batch) -> cgda::Result<()> {
+    outputs.commit_unless(&interrupt_flag())
+}
+
+/// Writes one output file as [`commit`] does.
+pub(crate) fn write_file(path: &Path, bytes: impl Into<Vec<u8>>) -> cgda::Result<()> {
+    let mut outputs = Batch::new();
+    outputs.file(path, bytes);
+    commit(outputs)
+}
 
 /// Refuses, before any work, an output that is one of the command's inputs
 /// or another of its outputs. Each entry is `(role, path)`, the role being

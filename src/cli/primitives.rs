@@ -170,7 +170,7 @@ pub(crate) fn simulate(args: &SimulateArgs) -> Result<()> {
     if let Some(path) = &args.plot {
         outputs.file(path, cgda::figures::guided(&guided).to_svg()?);
     }
-    outputs.commit()?;
+    super::commit(outputs)?;
     println!(
         "{:.1} s at {} Hz of {} joints ({}) -> {}",
         guided.duration(),
@@ -336,7 +336,7 @@ pub(crate) fn run(args: &PrimitivesArgs) -> Result<()> {
     if let Some(path) = &args.plot {
         outputs.file(path, cgda::figures::library(&library).to_svg()?);
     }
-    outputs.commit()?;
+    super::commit(outputs)?;
     println!("{}{note} -> {}", summary(&library), output.display());
     Ok(())
 }
@@ -381,7 +381,7 @@ fn sweep(args: &PrimitivesArgs, segments: &primitives::Segments) -> Result<()> {
         let figure = cgda::figures::sweep(std::slice::from_ref(segments), args.steps)?;
         outputs.file(path, figure.to_svg()?);
     }
-    outputs.commit()?;
+    super::commit(outputs)?;
     if let Some(path) = &args.plot {
         println!("the sweep drawn -> {}", path.display());
     }

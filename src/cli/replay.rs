@@ -56,7 +56,7 @@ pub(crate) fn run(args: &ReplayArgs) -> Result<()> {
     let size = html.len();
     let mut outputs = Batch::new();
     outputs.file(&args.output, html);
-    outputs.commit()?;
+    super::commit(outputs)?;
     let track = Track::new(&scene, &timed);
     let frames = replay::step(track.rate_hz, args.fps);
     println!(

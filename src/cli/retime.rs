@@ -262,7 +262,7 @@ pub(crate) fn run(args: &RetimeArgs) -> Result<()> {
         let figure = figures::timing(&scene.chain, &timed.timed, &timed.resolved.limits, &title);
         outputs.file(path, figure.to_svg()?);
     }
-    outputs.commit()?;
+    super::commit(outputs)?;
     print_points(&timed);
     println!("{}", summary_line(&scene, &timed));
     Ok(())

@@ -410,7 +410,7 @@ pub(crate) fn ik(args: &IkArgs) -> Result<bool> {
     if let Some(path) = &args.output {
         let names = chain.joint_names().map(String::from).collect();
         let table = Table::new(path.display().to_string(), names, r.q.clone())?;
-        cgda::output::write_atomic(path, table.to_csv().as_bytes())?;
+        super::write_file(path, table.to_csv())?;
         println!("configuration written to {}", path.display());
     }
     Ok(true)
@@ -520,7 +520,7 @@ pub(crate) fn fk(args: &FkArgs) -> Result<()> {
         Some(t) => TimeSeries::new(args.input.display().to_string(), names, t, values)?.to_csv(),
         None => Table::new(args.input.display().to_string(), names, values)?.to_csv(),
     };
-    cgda::output::write_atomic(&args.output, text.as_bytes())?;
+    super::write_file(&args.output, text)?;
     println!(
         "{} poses written to {}",
         configs.len(),

@@ -8,7 +8,7 @@ use clap::{Args, Subcommand};
 use cgda::execute::{self, Motions};
 use cgda::figures;
 use cgda::format::VersionedFile;
-use cgda::output::{Batch, write_atomic};
+use cgda::output::Batch;
 use cgda::primitives::Library;
 use cgda::scene::Scene;
 
@@ -172,7 +172,7 @@ pub(crate) fn show(args: &ShowArgs) -> Result<()> {
         }
         _ => figures::scene(&scene, &scene.initial_state(), None, &scene.name).to_svg()?,
     };
-    write_atomic(&args.output, svg.as_bytes())?;
+    super::write_file(&args.output, svg)?;
     println!("{} -> {}", scene.name, args.output.display());
     Ok(())
 }
@@ -308,7 +308,7 @@ pub(crate) fn run(args: &ExecuteArgs) -> Result<()> {
         let figure = super::search::features_figure(&scene, &run.features)?;
         outputs.file(path, figure.to_svg()?);
     }
-    outputs.commit()?;
+    super::commit(outputs)?;
     let last = run.features.row(run.features.len() - 1);
     let described: Vec<String> = scene
         .columns()

@@ -2,8 +2,7 @@
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Mutex};
+use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
@@ -219,15 +218,6 @@ impl Observer for Progress {
     }
 }
 
-/// Set by Ctrl-C; the search polls it.
-pub(crate) fn interrupt_flag() -> Arc<AtomicBool> {
-    let flag = Arc::new(AtomicBool::new(false));
-    let f = Arc::clone(&flag);
-    // If a handler is already installed (tests, demo), keep going without.
-    let _ = ctrlc::set_handler(move || f.store(true, Ordering::Relaxed));
-    flag
-}
-
 /// The search's settings: the flags, then the task's.
 struct Settings {
     task: Option<Task>,
@@ -330,7 +320,7 @@ pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
         problem = problem.with_corridor(&reference, limit)?;
     }
     let progress = Progress::new(points.times.len(), args.quiet);
-    let stop = interrupt_flag();
+    let stop = super::interrupt_flag();
     let started = Instant::now();
     let outcome =
         pool.install(|| search::search_named(&args.engine, &problem, &options, &progress, &stop));
@@ -441,7 +431,7 @@ fn write_outputs(
         let figure = figures::timing(&scene.chain, &timed.timed, &timed.resolved.limits, &title);
         outputs.file(path, figure.to_svg()?);
     }
-    outputs.commit()?;
+    super::commit(outputs)?;
     Ok(())
 }
 

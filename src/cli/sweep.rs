@@ -12,7 +12,7 @@ use cgda::output::write_atomic;
 use cgda::sweep::{self, Grid, Record, Shard, results};
 
 use super::check_outputs;
-use super::search::interrupt_flag;
+use super::interrupt_flag;
 
 /// The most worker threads `--threads` accepts, as for `cgda search`.
 const MAX_THREADS: u64 = 1024;
@@ -195,7 +195,7 @@ fn merge(args: &MergeArgs) -> Result<()> {
     if let Some(path) = &args.plot {
         outputs.file(path, plot(&records, &grid_name(&args.output))?);
     }
-    outputs.commit()?;
+    super::commit(outputs)?;
     print_summary(&records);
     println!(
         "{} runs from {} parts -> {}",

@@ -110,3 +110,144 @@ fn scene_check_refuses_a_tool_point_1e300_m_away_and_a_negative_reach_tolerance(
         assert_bad_input(&o, &[says], &dir.path().join("nothing"));
     }
 }
+
+/// Runs `args` in `dir` and sends it SIGINT after `delay`; its exit code,
+/// or `None` when the signal ended it before its handler was installed.
+#[cfg(unix)]
+fn interrupted(args: &[&str], dir: &std::path::Path, delay: std::time::Duration) -> Option<i32> {
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_cgda"))
+        .args(args)
+        .current_dir(dir)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(delay);
+    let _ = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status();
+    let status = child.wait().unwrap();
+    if let Some(code) = status.code() {
+        return Some(code);
+    }
+    use std::os::unix::process::ExitStatusExt;
+    assert_eq!(status.signal(), Some(2), "ended by another signal");
+    None
+}
+
+/// Every file under `dir`, recursively, relative names.
+fn files_under(dir: &std::path::Path) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                out.push(p.strip_prefix(dir).unwrap().display().to_string());
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// Ctrl-C at 20 moments spread over each command's run: it exits 130
+/// having written nothing, or 0 having written everything (the signal came
+/// once the renames had begun, or after), and never leaves a temporary.
+#[cfg(unix)]
+#[test]
+fn ctrl_c_at_any_moment_leaves_all_or_nothing_and_no_temporary() {
+    use std::time::Duration;
+    let dir = super::pipeline_dir();
+    let d = dir.path();
+    let o = cgda(
+        &[
+            "search",
+            "--task",
+            "teo-paint",
+            "--library",
+            "lib.json",
+            "--reference",
+            "paint.csv",
+            "-o",
+            "sol.json",
+        ],
+        d,
+    );
+    assert!(o.status.success(), "{}", super::stderr(&o));
+    let before = files_under(d);
+    let solution = ["--solution", "sol.json", "--library", "lib.json"];
+    let commands: [(&str, Vec<&str>, &str, u64); 5] = [
+        (
+            "demos",
+            vec!["demos", "clean", "--repetitions", "100", "-o"],
+            "out",
+            1500,
+        ),
+        ("retime", [&solution[..], &["-o"]].concat(), "out", 150),
+        (
+            "export",
+            [&solution[..], &["--to", "mcap", "-o"]].concat(),
+            "out",
+            150,
+        ),
+        (
+            "export",
+            [&solution[..], &["--to", "ros2-yaml", "-o"]].concat(),
+            "out",
+            150,
+        ),
+        ("replay", [&solution[..], &["-o"]].concat(), "out", 200),
+    ];
+    let mut outcomes = [0usize; 3]; // nothing (130), everything (0), killed early
+    for (command, rest, out, span_ms) in &commands {
+        let mut args = vec![*command];
+        args.extend(rest.iter().copied().filter(|a| a != command));
+        args.push(out);
+        for i in 0..20u64 {
+            // Spread over the run, in a scrambled order.
+            let delay = Duration::from_micros((i * 7 % 20) * span_ms * 1000 / 20 + 200);
+            let code = interrupted(&args, d, delay);
+            let now = files_under(d);
+            let tmp: Vec<&String> = now.iter().filter(|f| f.ends_with(".tmp")).collect();
+            assert!(
+                tmp.is_empty(),
+                "{args:?} after {delay:?}: temporaries {tmp:?}"
+            );
+            let written: Vec<&String> = now.iter().filter(|f| !before.contains(f)).collect();
+            match code {
+                Some(130) | None => {
+                    assert!(
+                        written.is_empty(),
+                        "{args:?} after {delay:?}: exit {code:?} wrote {written:?}"
+                    );
+                    outcomes[if code.is_some() { 0 } else { 2 }] += 1;
+                }
+                Some(0) => {
+                    let wanted = if *command == "demos" { 100 } else { 1 };
+                    assert_eq!(
+                        written.len(),
+                        wanted,
+                        "{args:?} after {delay:?}: {written:?}"
+                    );
+                    outcomes[1] += 1;
+                    let target = d.join(out);
+                    if target.is_dir() {
+                        std::fs::remove_dir_all(&target).unwrap();
+                    } else {
+                        std::fs::remove_file(&target).unwrap();
+                    }
+                }
+                other => panic!("{args:?} after {delay:?}: exit {other:?}"),
+            }
+        }
+    }
+    println!("exits 130, exits 0, killed before the handler: {outcomes:?}");
+    // The moments must catch the commands mid-run, not only before or after.
+    assert!(
+        outcomes[0] >= 10,
+        "exits 130, 0, killed before the handler: {outcomes:?}"
+    );
+}
