@@ -115,6 +115,7 @@ fn scene_check_refuses_a_tool_point_1e300_m_away_and_a_negative_reach_tolerance(
 /// or `None` when the signal ended it before its handler was installed.
 #[cfg(unix)]
 fn interrupted(args: &[&str], dir: &std::path::Path, delay: std::time::Duration) -> Option<i32> {
+    use std::os::unix::process::ExitStatusExt;
     let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_cgda"))
         .args(args)
         .current_dir(dir)
@@ -130,7 +131,6 @@ fn interrupted(args: &[&str], dir: &std::path::Path, delay: std::time::Duration)
     if let Some(code) = status.code() {
         return Some(code);
     }
-    use std::os::unix::process::ExitStatusExt;
     assert_eq!(status.signal(), Some(2), "ended by another signal");
     None
 }
@@ -211,7 +211,14 @@ fn ctrl_c_at_any_moment_leaves_all_or_nothing_and_no_temporary() {
             let delay = Duration::from_micros((i * 7 % 20) * span_ms * 1000 / 20 + 200);
             let code = interrupted(&args, d, delay);
             let now = files_under(d);
-            let tmp: Vec<&String> = now.iter().filter(|f| f.ends_with(".tmp")).collect();
+            let tmp: Vec<&String> = now
+                .iter()
+                .filter(|f| {
+                    std::path::Path::new(f)
+                        .extension()
+                        .is_some_and(|e| e.eq_ignore_ascii_case("tmp"))
+                })
+                .collect();
             assert!(
                 tmp.is_empty(),
                 "{args:?} after {delay:?}: temporaries {tmp:?}"
