@@ -521,6 +521,20 @@ pub enum Error {
         margin: f64,
     },
 
+    /// A query has every feature column of none of the actions it is to be
+    /// recognized among.
+    #[error(
+        "{source_name}: columns {found} do not include every feature of any action ({actions}); give actions whose feature columns the query has (pick the query's columns by name, or name a YARP log's columns)"
+    )]
+    NoCommonFeatures {
+        /// The query's source.
+        source_name: String,
+        /// Its columns.
+        found: String,
+        /// Each action with its feature columns.
+        actions: String,
+    },
+
     /// A column states another unit of the same quantity than the one
     /// expected (`x_m` where `x_mm` is wanted): converting on read fixes it.
     #[error(
@@ -603,6 +617,8 @@ pub enum Field {
     IdleThreshold,
     /// The search's corridor around the reference between points.
     Corridor,
+    /// The Sakoe–Chiba band of a DTW.
+    Window,
 }
 
 impl Field {
@@ -635,6 +651,7 @@ impl Field {
         Self::Units,
         Self::IdleThreshold,
         Self::Corridor,
+        Self::Window,
     ];
 }
 
@@ -668,6 +685,7 @@ impl std::fmt::Display for Field {
             Self::Units => "units",
             Self::IdleThreshold => "idle threshold",
             Self::Corridor => "corridor",
+            Self::Window => "DTW window",
         })
     }
 }

@@ -13,6 +13,7 @@ pub mod output;
 pub mod plot;
 pub mod primitives;
 pub mod profile;
+pub mod recognize;
 pub mod rng;
 pub mod robot;
 pub mod scene;

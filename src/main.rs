@@ -12,6 +12,7 @@ use cli::demo::DemoArgs;
 use cli::export::ExportArgs;
 use cli::generalize::{DemosCommand, GeneralizeArgs};
 use cli::primitives::{GuideCommand, PrimitivesArgs};
+use cli::recognize::RecognizeArgs;
 use cli::replay::ReplayArgs;
 use cli::retime::RetimeArgs;
 use cli::robot::RobotCommand;
@@ -174,6 +175,28 @@ enum Command {
     /// Exit status 0; 2 for bad input (the grid's file, line and key); 130
     /// when interrupted (Ctrl-C), keeping the rows written.
     Sweep(Box<SweepArgs>),
+    /// Recognize which action a demonstration is: DTW against generalized
+    /// actions.
+    ///
+    /// Each QUERY and each action's trajectory is rescaled to [0, 1] in
+    /// time and resampled (--samples); the query is compared with every
+    /// action whose feature columns it has, on those columns, by DTW with a
+    /// Euclidean per-sample distance. Features are first put on comparable
+    /// scales (--scaling): by default the columns sharing a unit (`x_mm`,
+    /// `y_mm`, `z_mm`) share one scale, their spread over every action's
+    /// trajectory. The score is the DTW distance / (samples × √features):
+    /// lower is closer; the best match is the lowest.
+    ///
+    /// --leave-one-out DIR... instead evaluates recognition: each DIR holds
+    /// the repetitions of one action; each repetition in turn is left out,
+    /// its action generalized without it (the other actions with all of
+    /// theirs), and it is recognized among them. Prints the confusion
+    /// matrix.
+    ///
+    /// Exit status 0; 2 for bad input (the message names the file, column
+    /// or flag).
+    #[command(allow_negative_numbers = true)]
+    Recognize(Box<RecognizeArgs>),
 }
 
 /// Exit status of a `search --require-all` with an unmet point.
@@ -227,6 +250,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             }
             Ok(())
         }
+        Command::Recognize(args) => cli::recognize::run(&args),
         Command::Guide(GuideCommand::Simulate(args)) => cli::primitives::simulate(&args),
         Command::Primitives(args) => cli::primitives::run(&args),
         Command::Generalize(args) => cli::generalize::generalize(&args),

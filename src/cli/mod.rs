@@ -5,6 +5,7 @@ pub(crate) mod demo;
 pub(crate) mod export;
 pub(crate) mod generalize;
 pub(crate) mod primitives;
+pub(crate) mod recognize;
 pub(crate) mod replay;
 pub(crate) mod retime;
 pub(crate) mod robot;
@@ -75,6 +76,7 @@ pub(crate) fn flag(field: Field) -> &'static str {
         Field::Units => "--units",
         Field::IdleThreshold => "--trim-idle",
         Field::Corridor => "--corridor",
+        Field::Window => "--window",
         // `Field` is non-exhaustive; a new field needs its flag above (the
         // test below fails until then).
         _ => "an option",

@@ -73,6 +73,7 @@ mod numeric_flags;
 mod obstacles;
 mod orientation;
 mod outputs;
+mod recognize;
 mod robot;
 mod search;
 mod stages;

@@ -172,8 +172,21 @@ fn cases() -> Vec<Case> {
             cases.push(case(base, flag));
         }
     }
+    cases.push(case(RECOGNIZE, "--samples"));
+    cases.push(case(RECOGNIZE, "--window"));
+    cases.push(case(
+        &["recognize", "--leave-one-out", "paint"],
+        "--interval",
+    ));
     cases
 }
+
+const RECOGNIZE: &[&str] = &[
+    "recognize",
+    "paint/paint_0.csv",
+    "--action",
+    "paint=paint.csv",
+];
 
 /// Values every flag gets: zero, negatives, NaN, infinities, the huge and
 /// the tiny, u64::MAX and one past it, a fraction.
@@ -373,6 +386,7 @@ fn every_numeric_flag_is_covered() {
         "<S>",
         "<FPS>",
         "<SECONDS>",
+        "<FRACTION>",
     ];
     let commands = [
         "generalize",
@@ -391,6 +405,7 @@ fn every_numeric_flag_is_covered() {
         "demos paint",
         "demos task",
         "demo",
+        "recognize",
     ];
     for command in commands {
         let text = help(&command.split(' ').collect::<Vec<_>>());
