@@ -162,7 +162,7 @@ fn samples(values: &[f64], width: usize, what: &str) -> Result<usize> {
             message: "has zero values per sample".into(),
         });
     }
-    if values.is_empty() || values.len() % width != 0 {
+    if values.is_empty() || !values.len().is_multiple_of(width) {
         return Err(Error::InvalidValue {
             name: what.into(),
             message: format!(
