@@ -3,10 +3,11 @@
 The bindings of the cgda Rust library (the extension module ``cgda._cgda``,
 built with pyo3 and maturin): the robot and its kinematics, the
 generalization of demonstrations, guided motor primitives, the execution of
-a sequence in a scene, the search (SICS and the robust engines) and the
-retiming of the found path. Arrays are numpy ``float64``, one row per
-sample; a *series* is a dict ``{"names": [...], "t": (n,), "values": (n, w)}``
-(what the CLI writes as CSV); JSON files (solution, generalization, library)
+a sequence in a scene, the search (SICS and the robust engines), the
+retiming of the found path, and the recognition of actions by DTW. Arrays
+are numpy ``float64``, one row per sample; a *series* is a dict
+``{"names": [...], "t": (n,), "values": (n, w)}`` (what the CLI writes as
+CSV); JSON files (solution, generalization, library)
 come back as the same plain dicts. Every error of the library is raised as
 :class:`CgdaError` with the library's message. Searches release the GIL.
 
@@ -22,7 +23,9 @@ from ._cgda import (
     demonstrations,
     execute,
     generalize,
+    leave_one_out,
     primitives,
+    recognize,
     retime,
     search,
     simulate_guided,
@@ -37,7 +40,9 @@ __all__ = [
     "demonstrations",
     "execute",
     "generalize",
+    "leave_one_out",
     "primitives",
+    "recognize",
     "retime",
     "search",
     "simulate_guided",

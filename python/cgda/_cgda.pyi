@@ -193,3 +193,35 @@ def retime(
     acceleration: Optional[float] = None,
     velocity: Optional[float] = None,
 ) -> TimedTrajectory: ...
+class RecognitionScore(TypedDict):
+    action: str
+    features: list[str]
+    distance: float
+    score: float
+
+class Recognition(TypedDict):
+    best: str
+    scores: list[RecognitionScore]
+    skipped: list[dict[str, Any]]
+    scales: list[dict[str, Any]]
+
+def recognize(
+    query: SeriesLike,
+    actions: dict[str, SeriesLike],
+    names: Optional[Sequence[str]] = None,
+    samples: int = 200,
+    window: Optional[float] = None,
+    scaling: str = "unit",
+) -> Recognition:
+    """Scores `query` against every action whose columns it has (DTW over
+    rescaled time, features on comparable scales); lowest score best."""
+def leave_one_out(
+    sets: dict[str, Sequence[SeriesLike]],
+    interval: float = 1.0,
+    names: Optional[Sequence[str]] = None,
+    samples: int = 200,
+    window: Optional[float] = None,
+    scaling: str = "unit",
+) -> dict[str, Any]:
+    """Each repetition left out, its action generalized without it, and
+    recognized: the confusion matrix and every trial."""

@@ -2,7 +2,7 @@
 //! pure-Python package `cgda` re-exports.
 //!
 //! Every function wraps the library's API (`cgda::robot`, `generalize`,
-//! `primitives`, `execute`, `search`, `task`, `timing`); nothing here
+//! `primitives`, `execute`, `search`, `task`, `timing`, `recognize`); nothing here
 //! re-implements an algorithm. The conventions at the boundary:
 //!
 //! - arrays are numpy `float64`, one row per sample; a *series* (a CSV file
@@ -17,6 +17,7 @@
 
 mod convert;
 mod pipeline;
+mod recognize;
 mod robot;
 mod search;
 
@@ -51,5 +52,7 @@ fn _cgda(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(pipeline::execute, m)?)?;
     m.add_function(wrap_pyfunction!(search::search, m)?)?;
     m.add_function(wrap_pyfunction!(search::retime, m)?)?;
+    m.add_function(wrap_pyfunction!(recognize::recognize, m)?)?;
+    m.add_function(wrap_pyfunction!(recognize::leave_one_out, m)?)?;
     Ok(())
 }
