@@ -10,7 +10,7 @@ use cgda::output::Batch;
 use cgda::series::{self, ReadOptions, Stillness, TimeSeries, Units};
 use cgda::task::{Demonstrations, Task};
 
-use super::{check_outputs, task_file};
+use super::check_outputs;
 
 #[derive(Args)]
 pub(crate) struct GeneralizeArgs {
@@ -155,22 +155,26 @@ pub(crate) fn demos(task: &str, args: &DemosArgs) -> Result<()> {
         }
     }
     let scene = task.load_scene()?;
-    write_demos(&task.synthesize(&scene)?, &args.output, &task)
+    write_demos(&task.synthesize(&scene)?, &args.output, &task, &scene)
 }
 
 /// Writes the repetitions into `dir` (created if missing), all or nothing.
-fn write_demos(reps: &[TimeSeries], dir: &Path, task: &Task) -> Result<()> {
+fn write_demos(
+    reps: &[TimeSeries],
+    dir: &Path,
+    task: &Task,
+    scene: &cgda::scene::Scene,
+) -> Result<()> {
     let paths: Vec<PathBuf> = reps.iter().map(|rep| dir.join(rep.source())).collect();
-    // The names are the task's; none may be the task or its scene.
-    check_outputs(
+    // The names are the task's; none may be the task, its scene or the
+    // scene's URDF.
+    super::check_read_through(
         &paths
             .iter()
             .map(|p| ("a demonstration written to -o", Some(p.as_path())))
             .collect::<Vec<_>>(),
-        &[
-            ("the task", task_file(&task.source)),
-            ("the task's scene", super::scene_file(&task.scene)),
-        ],
+        Some(task),
+        scene,
     )?;
     let mut outputs = Batch::new();
     outputs.dir(dir);

@@ -68,6 +68,28 @@ pub(crate) fn check_outputs(
     )?)
 }
 
+/// Refuses an output that is a file read through the loaded inputs
+/// rather than named on the command line: the task file (a solution's
+/// recorded task too), the scene file the task names, and the URDF the
+/// scene names. Call once the scene is loaded, before any other work.
+pub(crate) fn check_read_through(
+    outputs: &[(&str, Option<&Path>)],
+    task: Option<&cgda::task::Task>,
+    scene: &cgda::scene::Scene,
+) -> anyhow::Result<()> {
+    let mut inputs: Vec<(&str, Option<&Path>)> = Vec::new();
+    if let Some(task) = task {
+        inputs.push(("the task", task_file(&task.source)));
+    }
+    inputs.extend(
+        scene
+            .inputs()
+            .iter()
+            .map(|p| ("a file the scene is read from", Some(p.as_path()))),
+    );
+    check_outputs(outputs, &inputs)
+}
+
 /// The file a scene argument names: `None` for an embedded scene.
 pub(crate) fn scene_file(spec: &str) -> Option<&Path> {
     (!cgda::scene::is_embedded(spec)).then(|| Path::new(spec))

@@ -161,6 +161,13 @@ pub(crate) fn simulate(args: &SimulateArgs) -> Result<()> {
         &inputs,
     )?;
     let resolved = args.chain.resolve()?;
+    if let Some(scene) = &resolved.scene {
+        super::check_read_through(
+            &[("-o", Some(&args.output)), ("--plot", args.plot.as_deref())],
+            resolved.task.as_ref(),
+            scene,
+        )?;
+    }
     let options = simulate_options(args, &resolved)?;
     let guided = guide::simulate(&resolved.chain, &options)
         .with_context(|| format!("simulating on {}", resolved.origin))?;

@@ -228,6 +228,8 @@ impl SolutionArgs {
             Some(t) if self.scene.is_none() => t.load_scene()?,
             _ => Scene::load(&scene_spec)?,
         };
+        // The task the solution records, its scene and the scene's URDF.
+        super::check_read_through(outputs, task.as_ref(), &scene)?;
         let library = load_library(&self.library)?;
         let name = self.library.display().to_string();
         let timed = time(

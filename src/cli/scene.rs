@@ -159,6 +159,7 @@ pub(crate) fn show(args: &ShowArgs) -> Result<()> {
         ],
     )?;
     let scene = Scene::load(&args.scene)?;
+    super::check_read_through(&[("-o", Some(&args.output))], None, &scene)?;
     let sequence = sequence_of(args.sequence.as_deref(), args.solution.as_deref())?;
     let svg = match (&args.library, sequence) {
         (Some(lib), Some((sequence, what))) => {
@@ -292,6 +293,15 @@ pub(crate) fn run(args: &ExecuteArgs) -> Result<()> {
         (None, Some(task)) => cgda::task::Task::load(task)?.load_scene()?,
         (None, None) => anyhow::bail!("give --scene or --task"),
     };
+    super::check_read_through(
+        &[
+            ("-o", args.output.as_deref()),
+            ("--joints", args.joints.as_deref()),
+            ("--plot", args.plot.as_deref()),
+        ],
+        None,
+        &scene,
+    )?;
     let motions = bind(&scene, &args.library)?;
     let (sequence, _) = sequence_of(args.sequence.as_deref(), args.solution.as_deref())?
         .context("give --sequence or --solution")?;

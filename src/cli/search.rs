@@ -257,18 +257,23 @@ impl Settings {
     }
 }
 
+/// The files the search writes, by flag.
+fn outputs(args: &SearchArgs) -> [(&'static str, Option<&std::path::Path>); 7] {
+    [
+        ("-o", Some(&args.output)),
+        ("--joints", args.joints.as_deref()),
+        ("--joints-raw", args.joints_raw.as_deref()),
+        ("--features", args.features.as_deref()),
+        ("--features-raw", args.features_raw.as_deref()),
+        ("--plot", args.plot.as_deref()),
+        ("--plot-timing", args.plot_timing.as_deref()),
+    ]
+}
+
 /// Refuses an output that is an input or another output.
 fn check_files(args: &SearchArgs, settings: &Settings) -> Result<()> {
     check_outputs(
-        &[
-            ("-o", Some(&args.output)),
-            ("--joints", args.joints.as_deref()),
-            ("--joints-raw", args.joints_raw.as_deref()),
-            ("--features", args.features.as_deref()),
-            ("--features-raw", args.features_raw.as_deref()),
-            ("--plot", args.plot.as_deref()),
-            ("--plot-timing", args.plot_timing.as_deref()),
-        ],
+        &outputs(args),
         &[
             ("--task", args.task.as_deref().and_then(task_file)),
             (
@@ -294,6 +299,7 @@ pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
     let settings = Settings::of(args)?;
     check_files(args, &settings)?;
     let scene = Scene::load(&settings.scene)?;
+    super::check_read_through(&outputs(args), None, &scene)?;
     let library = load_library(&args.library)?;
     let library_name = args.library.display().to_string();
     let motions = Motions::bind(&scene, &library, &library_name)?;

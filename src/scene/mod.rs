@@ -69,7 +69,7 @@ pub mod obstacles;
 mod start;
 
 use std::collections::BTreeMap;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
@@ -144,6 +144,8 @@ pub struct Scene {
     /// The obstacles (`[[obstacles]]` and contact paint walls) and the
     /// arm's parts checked against them (see [`obstacles`]).
     pub body: Body,
+    /// The files the scene was read from (see [`Scene::inputs`]).
+    inputs: Vec<PathBuf>,
 }
 
 #[derive(Deserialize)]
@@ -205,7 +207,19 @@ impl Scene {
     /// field at fault, or the robot model's errors.
     pub fn load(spec: &str) -> Result<Self> {
         let (text, name, dir) = crate::format::embedded_or_file(spec, &EMBEDDED)?;
-        Self::parse(&text, name, dir)
+        let mut scene = Self::parse(&text, name, dir)?;
+        if dir.is_some() {
+            scene.inputs.insert(0, PathBuf::from(spec));
+        }
+        Ok(scene)
+    }
+
+    /// Every file the scene was read from: the scene file itself (when
+    /// loaded from one) and the robot's URDF. A command must not write
+    /// over any of them.
+    #[must_use]
+    pub fn inputs(&self) -> &[PathBuf] {
+        &self.inputs
     }
 
     /// Parses scene TOML; `dir` resolves a relative URDF path.
@@ -282,6 +296,13 @@ impl Scene {
             reach,
             limits: file.limits,
             body,
+            inputs: file
+                .robot
+                .model
+                .as_deref()
+                .map(|m| model_path(m, dir))
+                .into_iter()
+                .collect(),
         })
     }
 
@@ -457,6 +478,11 @@ pub struct Reach {
     pub q: Vec<f64>,
 }
 
+/// A `[robot]` model's path, resolved against the scene file's directory.
+fn model_path(model: &str, dir: Option<&Path>) -> PathBuf {
+    dir.map_or_else(|| PathBuf::from(model), |d| d.join(model))
+}
+
 /// The chain of a `[robot]` table: a preset by name, or a URDF path
 /// resolved against the scene file's directory.
 fn load_robot(
@@ -471,7 +497,7 @@ fn load_robot(
             Ok((preset.chain(base, tip, r.tool)?, Some(preset)))
         }
         (None, Some(model)) => {
-            let path = dir.map_or_else(|| Path::new(model).to_path_buf(), |d| d.join(model));
+            let path = model_path(model, dir);
             let chain = robot::load(&RobotSource::Urdf(&path), base, tip, r.tool).map_err(|e| {
                 match (&e, Preset::named(model)) {
                     // `model = "teo"` was how scenes named TEO before presets.

@@ -258,3 +258,87 @@ fn ctrl_c_at_any_moment_leaves_all_or_nothing_and_no_temporary() {
         "exits 130, 0, killed before the handler: {outcomes:?}"
     );
 }
+
+/// Outputs that are files named inside the inputs (each once exit 0, the
+/// input lost): refused with exit 2, the file unchanged.
+#[test]
+fn an_output_may_not_be_a_file_an_input_names() {
+    let dir = super::pipeline_dir();
+    let d = dir.path();
+    // A task naming its own scene file, whose robot is a URDF beside it.
+    std::fs::copy(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/ur5.urdf"),
+        d.join("ur5.urdf"),
+    )
+    .unwrap();
+    let scene = "format = 1\nname = \"ur5\"\n[robot]\nmodel = \"ur5.urdf\"\ntip = \"tool0\"\n\
+                 [initial_deg]\nshoulder_lift_joint = -60.0\nelbow_joint = 60.0\n\
+                 [[features]]\nkind = \"position\"\n";
+    std::fs::write(d.join("scene.toml"), scene).unwrap();
+    std::fs::write(d.join("ur5-scene.toml"), scene).unwrap();
+    let paint = include_str!("../../tasks/teo-paint.toml");
+    std::fs::write(
+        d.join("t.toml"),
+        paint.replace("scene = \"teo-paint\"", "scene = \"scene.toml\""),
+    )
+    .unwrap();
+    std::fs::write(d.join("paint.toml"), paint).unwrap();
+    let o = cgda(
+        &[
+            "search",
+            "--task",
+            "paint.toml",
+            "--library",
+            "lib.json",
+            "--reference",
+            "paint.csv",
+            "-o",
+            "sol.json",
+        ],
+        d,
+    );
+    assert!(o.status.success(), "{}", super::stderr(&o));
+    let solution = ["--solution", "sol.json", "--library", "lib.json"];
+    for (args, victim) in [
+        (
+            vec!["guide", "simulate", "--task", "t.toml", "-o", "scene.toml"],
+            "scene.toml",
+        ),
+        (
+            vec!["scene", "show", "ur5-scene.toml", "-o", "ur5.urdf"],
+            "ur5.urdf",
+        ),
+        (
+            [&["retime"], &solution[..], &["-o", "paint.toml"]].concat(),
+            "paint.toml",
+        ),
+        (
+            [&["replay"], &solution[..], &["-o", "paint.toml"]].concat(),
+            "paint.toml",
+        ),
+        (
+            [
+                &["export"],
+                &solution[..],
+                &["--to", "csv", "-o", "paint.toml"],
+            ]
+            .concat(),
+            "paint.toml",
+        ),
+    ] {
+        let before = std::fs::read(d.join(victim)).unwrap();
+        let o = cgda(&args, d);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", super::stderr(&o));
+        assert!(
+            super::stderr(&o).contains(&format!("{victim} ("))
+                && super::stderr(&o).contains("an input"),
+            "{args:?}: {}",
+            super::stderr(&o)
+        );
+        assert_eq!(
+            std::fs::read(d.join(victim)).unwrap(),
+            before,
+            "{args:?} changed {victim}"
+        );
+    }
+}
