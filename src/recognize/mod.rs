@@ -113,7 +113,8 @@ pub struct Options {
     /// Samples M per rescaled trajectory.
     pub samples: usize,
     /// Sakoe–Chiba band half-width as a fraction of the rescaled duration
-    /// (0 to 1; `None`: no band, as the paper's DTW).
+    /// (0 to 1; `None`: no band, as the paper's DTW): a radius of
+    /// round(window · (M − 1)) samples.
     pub window: Option<f64>,
     /// How features are scaled.
     pub scaling: Scaling,
