@@ -30,7 +30,11 @@ pub mod mcap;
 pub mod replay;
 pub mod ros2;
 #[cfg(test)]
+mod rosidl;
+#[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_ros2;
 
 use crate::robot::kinematics;
 use crate::scene::{AnyFeature, FeatureState, Scene};

@@ -18,9 +18,14 @@
 //! control_msgs/action/FollowJointTrajectory (goal)
 //!   trajectory_msgs/JointTrajectory trajectory
 //!   JointTolerance[] path_tolerance   # string name, float64 position,
-//!   JointTolerance[] goal_tolerance   #   velocity, acceleration, effort
+//!   JointTolerance[] goal_tolerance   #   velocity, acceleration
 //!   builtin_interfaces/Duration goal_time_tolerance
 //! ```
+//! `JointTolerance` has no `effort` on any ROS 2 release (humble, jazzy,
+//! rolling): a goal that names one is refused by `ros2 action send_goal`
+//! (`AttributeError`). The tests check every message written here, field
+//! by field, against the definitions of those three distros, vendored
+//! under `tests/fixtures/ros2/` with the commits they came from.
 //! The goal also has `multi_dof_trajectory` and, since control_msgs 5,
 //! `component_path_tolerance` and `component_goal_tolerance`. They are
 //! left out: `ros2 action send_goal` keeps a field's default when the
@@ -33,8 +38,8 @@
 //!   and the rate ([`super::row_time`]). The header's stamp is zero: the
 //!   controller starts the trajectory on receipt.
 //! - Tolerances: the path tolerance is left to the controller (empty);
-//!   the goal tolerance is one position tolerance per joint (velocity,
-//!   acceleration and effort 0, "unspecified" in `JointTolerance`).
+//!   the goal tolerance is one position tolerance per joint (velocity and
+//!   acceleration 0, "unspecified" in `JointTolerance`).
 //! - Floats are written so that YAML 1.1 (PyYAML, which the ROS 2 tools
 //!   use) reads them as floats ([`super::float`]); strings are JSON
 //!   strings, which are YAML double-quoted strings.
@@ -153,7 +158,6 @@ fn message(
                 ("position", Node::Float(options.goal_tolerance)),
                 ("velocity", Node::Float(0.0)),
                 ("acceleration", Node::Float(0.0)),
-                ("effort", Node::Float(0.0)),
             ])
         })
         .collect();

@@ -14,7 +14,7 @@ fn timed_paint() -> (Scene, TimedSolution, Vec<PointTarget>) {
 }
 
 /// Three points of one primitive each in an embedded scene, timed at 50 Hz.
-fn timed_in(scene: &str) -> (Scene, TimedSolution, Vec<PointTarget>) {
+pub(super) fn timed_in(scene: &str) -> (Scene, TimedSolution, Vec<PointTarget>) {
     let scene = Scene::load(scene).unwrap();
     let guided = simulate(&scene.chain, &SimulateOptions::for_preset(&TEO)).unwrap();
     let library = extract(&guided, 0.5, 1.2).unwrap();
@@ -40,11 +40,11 @@ fn timed_in(scene: &str) -> (Scene, TimedSolution, Vec<PointTarget>) {
     (scene, timed, targets)
 }
 
-fn names(scene: &Scene) -> Vec<String> {
+pub(super) fn names(scene: &Scene) -> Vec<String> {
     scene.chain.joint_names().map(String::from).collect()
 }
 
-fn options() -> ros2::Options {
+pub(super) fn options() -> ros2::Options {
     ros2::Options {
         frame_id: "world".into(),
         every: 1,
@@ -182,13 +182,9 @@ fn the_goal_yaml_has_the_messages_field_names_and_types() {
     let tolerances = key(goal, "goal_tolerance").as_vec().unwrap();
     assert_eq!(tolerances.len(), names.len());
     for (t, n) in tolerances.iter().zip(&names) {
-        assert_eq!(
-            keys(t),
-            ["name", "position", "velocity", "acceleration", "effort"]
-        );
+        assert_eq!(keys(t), ["name", "position", "velocity", "acceleration"]);
         assert_eq!(key(t, "name").as_str(), Some(n.as_str()));
         assert_eq!(key(t, "position").as_f64(), Some(0.01));
-        assert_eq!(key(t, "effort").as_f64(), Some(0.0));
     }
     assert_eq!(
         duration_of(key(goal, "goal_time_tolerance")),
