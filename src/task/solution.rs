@@ -126,10 +126,12 @@ pub struct TimingSummary {
     pub acceleration_limit_deg_s2: Vec<f64>,
     /// Per chain joint, where the acceleration limit came from.
     pub acceleration_source: Vec<String>,
-    /// Largest speed over its limit, by finite differences of the written
-    /// positions (at most 1).
+    /// Largest speed over its limit (at most 1), by the larger of two
+    /// measures of the written rows: the `_vel` column, and the first
+    /// differences of the positions at the output rate.
     pub peak_velocity_ratio: f64,
-    /// Largest acceleration over its limit, likewise (at most 1).
+    /// Largest acceleration over its limit (at most 1), likewise: the
+    /// `_acc` column, and the second differences of the positions.
     pub peak_acceleration_ratio: f64,
     /// Points reached more than one output sample after their time.
     pub late_points: usize,

@@ -70,7 +70,7 @@ impl TimedSolution {
     #[must_use]
     pub fn summary(&self, scene: &Scene) -> TimingSummary {
         let limits = &self.resolved.limits;
-        let (speed, accel) = self.timed.measured_peaks();
+        let (speed, accel) = self.timed.peaks();
         let ratio = |peaks: &[f64], limits: &[f64]| {
             peaks
                 .iter()

@@ -43,10 +43,15 @@
 //!    spline, in SI units. At an arrival row the position is the arrival
 //!    sample itself, bit for bit.
 //! 5. **Verified.** The written positions are differentiated at the
-//!    output rate; a joint whose finite-difference speed or acceleration
-//!    exceeds its limit (the constraints hold at the grid points, not
-//!    strictly between them) is re-planned with its limit lowered by the
-//!    excess, so the output never exceeds the limits whatever the input.
+//!    output rate, and the written velocities and accelerations (the
+//!    spline's values at the rows) are read as they are; a joint whose
+//!    speed or acceleration by either measure exceeds its limit (the
+//!    constraints hold at the grid points, not strictly between them: the
+//!    acceleration is quadratic in `s` within a step, and where the path
+//!    turns sharply, next to a sample, it bulges past the value at the
+//!    step's start, middle and end) is re-planned with its limit lowered
+//!    by the excess, so no written column and no difference of the
+//!    positions exceeds the limits, whatever the input.
 //!
 //! Why not Ruckig: it makes time-optimal jerk-limited motions between
 //! states, not along a given path, and the features are only those the
@@ -260,6 +265,41 @@ impl Timed {
         (speed, accel)
     }
 
+    /// Per joint, the largest speed and acceleration written in the rows
+    /// (the spline's `q' ṡ` and `q'' ṡ² + q' s̈`, the `_vel` and `_acc`
+    /// columns), in absolute value.
+    #[must_use]
+    pub fn written_peaks(&self) -> (Vec<f64>, Vec<f64>) {
+        let mut speed = vec![0.0_f64; self.dof];
+        let mut accel = vec![0.0_f64; self.dof];
+        for (v, a) in self
+            .velocities
+            .chunks_exact(self.dof)
+            .zip(self.accelerations.chunks_exact(self.dof))
+        {
+            for j in 0..self.dof {
+                speed[j] = speed[j].max(v[j].abs());
+                accel[j] = accel[j].max(a[j].abs());
+            }
+        }
+        (speed, accel)
+    }
+
+    /// Per joint, the largest speed and acceleration in the rows by any
+    /// measure: the written columns ([`Self::written_peaks`]) and the
+    /// differences of the written positions ([`Self::measured_peaks`]).
+    /// [`retime`] keeps these within the limits.
+    #[must_use]
+    pub fn peaks(&self) -> (Vec<f64>, Vec<f64>) {
+        let (mut speed, mut accel) = self.measured_peaks();
+        let (v, a) = self.written_peaks();
+        for j in 0..self.dof {
+            speed[j] = speed[j].max(v[j]);
+            accel[j] = accel[j].max(a[j]);
+        }
+        (speed, accel)
+    }
+
     /// The trajectory as a series: `t`, then each joint (rad), each
     /// `<joint>_vel` (rad/s) and each `<joint>_acc` (rad/s²).
     ///
@@ -357,7 +397,11 @@ pub fn retime(path: &Path, limits: &Limits, waypoints: &[Waypoint], rate_hz: f64
     for _ in 0..MAX_ROUNDS {
         let grid = Grid::new(path, &planning.velocity, &planning.acceleration, &stops);
         let timed = sample(path, &grid, waypoints, rate_hz)?;
-        let (speed, accel) = timed.measured_peaks();
+        // Both the positions' differences and the written columns: the
+        // columns are the spline's values at the rows, which lie between
+        // the grid's constraint points, where the acceleration (quadratic
+        // in `s` within a step) can pass the limit that holds at them.
+        let (speed, accel) = timed.peaks();
         let mut within = true;
         for j in 0..path.dof() {
             // 1e-9 relative: what rounding in the positions' last digits

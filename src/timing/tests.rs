@@ -184,7 +184,20 @@ fn waypoints(primitives: usize, spacing: f64) -> Vec<Waypoint> {
 /// What must hold of every timed trajectory.
 fn check_timed(path: &Path, limits: &Limits, timed: &Timed) {
     let (speed, accel) = timed.measured_peaks();
+    let (written_speed, written_accel) = timed.written_peaks();
+    let (all_speed, all_accel) = timed.peaks();
     for j in 0..path.dof() {
+        // The written columns keep the limits too, and `peaks` is the
+        // larger of the two measures.
+        assert!(written_speed[j] <= limits.velocity()[j] * (1.0 + 1e-9));
+        assert!(
+            written_accel[j] <= limits.acceleration()[j] * (1.0 + 1e-9),
+            "joint {j}: written {} > {}",
+            written_accel[j],
+            limits.acceleration()[j]
+        );
+        assert_eq!(all_speed[j], speed[j].max(written_speed[j]));
+        assert_eq!(all_accel[j], accel[j].max(written_accel[j]));
         assert!(
             speed[j] <= limits.velocity()[j] * (1.0 + 1e-9),
             "joint {j}: {} > {}",

@@ -391,3 +391,84 @@ fn a_guided_recording_faster_than_the_limits_is_warned_about() {
         stderr(&o)
     );
 }
+
+/// Over the population (guided seeds 1–40, both embedded tasks at their
+/// own settings), every written column keeps its limit: the `_vel` and
+/// `_acc` columns and the positions' differences, and the summary's peak
+/// ratios are exactly what the file gives (the CSV's numbers round-trip,
+/// so the tolerance is only the division's rounding, 1e-12 relative).
+#[test]
+fn over_seeds_1_to_40_the_written_columns_keep_the_limits_and_the_summary_is_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let run = |args: &[&str]| {
+        let o = cgda(args, d);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+    };
+    let mut worst_acc_column = 0.0_f64;
+    for (task, count) in [("teo-paint", "15"), ("teo-clean", "20")] {
+        run(&["demos", "task", task, "-o", task]);
+        let demos: Vec<String> = std::fs::read_dir(d.join(task))
+            .unwrap()
+            .map(|e| format!("{task}/{}", e.unwrap().file_name().to_string_lossy()))
+            .collect();
+        let mut args = vec!["generalize", "-o", "ref.csv"];
+        args.extend(demos.iter().map(String::as_str));
+        run(&args);
+        for seed in 1..=40 {
+            let seed = seed.to_string();
+            run(&["guide", "simulate", "--task", task, "--seed", &seed, "-o", "g.csv"]);
+            run(&["primitives", "--task", task, "--count", count, "g.csv", "-o", "lib.json"]);
+            let o = cgda(
+                &[
+                    "search", "--task", task, "--library", "lib.json", "--reference", "ref.csv",
+                    "-o", "sol.json", "--joints", "j.csv", "-q",
+                ],
+                d,
+            );
+            assert!(o.status.success(), "{task} seed {seed}: {}", stderr(&o));
+            let solution: serde_json::Value =
+                serde_json::from_str(&std::fs::read_to_string(d.join("sol.json")).unwrap())
+                    .unwrap();
+            let timing = &solution["timing"];
+            let rate = timing["rate_hz"].as_f64().unwrap();
+            let limit = |key: &str, j: usize| timing[key][j].as_f64().unwrap().to_radians();
+            let (header, rows) = read_csv(&d.join("j.csv"));
+            let joints = (header.len() - 1) / 3;
+            let column = |c: usize| rows.iter().map(|r| r[c].abs()).fold(0.0, f64::max);
+            let (mut speed, mut accel) = (0.0_f64, 0.0_f64);
+            for j in 0..joints {
+                let (v, a) = peaks(&rows, 1 + j, rate);
+                let (vc, ac) = (column(1 + joints + j), column(1 + 2 * joints + j));
+                let (vl, al) = (
+                    limit("velocity_limit_deg_s", j),
+                    limit("acceleration_limit_deg_s2", j),
+                );
+                for (what, value, lim) in [
+                    ("speed", v, vl),
+                    ("_vel", vc, vl),
+                    ("acceleration", a, al),
+                    ("_acc", ac, al),
+                ] {
+                    assert!(
+                        value <= lim * (1.0 + 1e-9),
+                        "{task} seed {seed} {}: {what} {value} > {lim}",
+                        header[1 + j]
+                    );
+                }
+                speed = speed.max(v.max(vc) / vl);
+                accel = accel.max(a.max(ac) / al);
+                worst_acc_column = worst_acc_column.max(ac / al);
+            }
+            for (key, file) in [("peak_velocity_ratio", speed), ("peak_acceleration_ratio", accel)] {
+                let summary = timing[key].as_f64().unwrap();
+                assert!(
+                    (summary - file).abs() <= 1e-12 * file,
+                    "{task} seed {seed}: {key} {summary} but the file gives {file}"
+                );
+            }
+        }
+    }
+    // The limits bind somewhere in the population (else this proves little).
+    assert!(worst_acc_column > 0.99, "{worst_acc_column}");
+}
