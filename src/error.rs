@@ -603,6 +603,8 @@ pub enum Field {
     IdleThreshold,
     /// The search's corridor around the reference between points.
     Corridor,
+    /// The lateness a search with time in it tolerates at a point.
+    LateTolerance,
 }
 
 impl Field {
@@ -635,6 +637,7 @@ impl Field {
         Self::Units,
         Self::IdleThreshold,
         Self::Corridor,
+        Self::LateTolerance,
     ];
 }
 
@@ -668,6 +671,7 @@ impl std::fmt::Display for Field {
             Self::Units => "units",
             Self::IdleThreshold => "idle threshold",
             Self::Corridor => "corridor",
+            Self::LateTolerance => "late tolerance",
         })
     }
 }

@@ -75,6 +75,7 @@ pub(crate) fn flag(field: Field) -> &'static str {
         Field::Units => "--units",
         Field::IdleThreshold => "--trim-idle",
         Field::Corridor => "--corridor",
+        Field::LateTolerance => "--late-tolerance",
         // `Field` is non-exhaustive; a new field needs its flag above (the
         // test below fails until then).
         _ => "an option",

@@ -44,6 +44,40 @@ impl TimingArgs {
     }
 }
 
+/// The limits [`time`] times a path under, for the same flags, task and
+/// scene: what time in the search bounds its arrivals with.
+pub(crate) fn search_limits(
+    scene: &Scene,
+    library: &Library,
+    task: Option<&Task>,
+    args: &TimingArgs,
+) -> Result<cgda::timing::Limits> {
+    check_flags(args)?;
+    if let Some(t) = task {
+        t.limits
+            .check(&scene.chain, &format!("{}: [limits]", t.source))?;
+    }
+    let flags = args.spec();
+    let mut specs = vec![("the command line".to_owned(), &flags)];
+    specs.extend(limit_specs(task, scene));
+    Ok(limits::resolve(&scene.chain, scene.preset, &specs, library)?.limits)
+}
+
+/// Refuses a speed or acceleration flag that is not a positive number.
+fn check_flags(args: &TimingArgs) -> Result<()> {
+    for (flag, value) in [
+        ("--acceleration", args.acceleration),
+        ("--velocity", args.velocity),
+    ] {
+        if let Some(v) = value.filter(|v| !(v.is_finite() && *v > 0.0)) {
+            anyhow::bail!(
+                "{flag}: {v} is not a limit; give a positive number of degrees per second"
+            );
+        }
+    }
+    Ok(())
+}
+
 /// Times `solution`'s path (see [`time_solution`]) under the flags, the
 /// task's and the scene's limits, warning on stderr about library joints
 /// faster than their speed limits.
@@ -55,16 +89,7 @@ pub(crate) fn time(
     solution: &Solution,
     args: &TimingArgs,
 ) -> Result<TimedSolution> {
-    for (flag, value) in [
-        ("--acceleration", args.acceleration),
-        ("--velocity", args.velocity),
-    ] {
-        if let Some(v) = value.filter(|v| !(v.is_finite() && *v > 0.0)) {
-            anyhow::bail!(
-                "{flag}: {v} is not a limit; give a positive number of degrees per second"
-            );
-        }
-    }
+    check_flags(args)?;
     if let Some(t) = task {
         t.limits
             .check(&scene.chain, &format!("{}: [limits]", t.source))?;

@@ -20,7 +20,7 @@ use cgda::search::{self, Observer, Step};
 use cgda::series::{self, TimeSeries};
 use cgda::task::{ScenePoints, SceneProblem, Solution, Stats, Task, TimedSolution};
 
-use super::retime::{TimingArgs, summary_line, time};
+use super::retime::{TimingArgs, search_limits, summary_line, time};
 use super::scene::load_library;
 use super::{check_outputs, scene_file, task_file};
 
@@ -124,6 +124,17 @@ pub(crate) struct SearchArgs {
     /// [default: the task's, or none].
     #[arg(long, value_name = "MM")]
     corridor: Option<f64>,
+    /// Time in the search: `on` refuses to accept a sequence that cannot
+    /// reach its point by t_k plus --late-tolerance under the timing
+    /// limits (a lower bound on the timed arrival; such a sequence stays a
+    /// fallback); `off` is the paper's search, points only [default: the
+    /// task's, or on].
+    #[arg(long = "timing", value_name = "on|off", value_parser = ["on", "off"])]
+    time_in_search: Option<String>,
+    /// The lateness a point tolerates with time in the search, seconds
+    /// [default: the task's, or one sample of the timed output].
+    #[arg(long, value_name = "S")]
+    late_tolerance: Option<f64>,
     /// Exit with status 1 unless every point is met.
     #[arg(long)]
     require_all: bool,
@@ -237,6 +248,8 @@ struct Settings {
     points: Option<usize>,
     snap: bool,
     corridor: Option<f64>,
+    timing: bool,
+    late_tolerance: Option<f64>,
 }
 
 impl Settings {
@@ -263,6 +276,13 @@ impl Settings {
             points: args.points.or(search.and_then(|s| s.points)),
             snap: !args.no_snap && (args.snap || search.is_some_and(|s| s.snap)),
             corridor: args.corridor.or(search.and_then(|s| s.corridor_mm)),
+            timing: args
+                .time_in_search
+                .as_deref()
+                .map_or(search.is_none_or(|s| s.timing), |t| t == "on"),
+            late_tolerance: args
+                .late_tolerance
+                .or(search.and_then(|s| s.late_tolerance_s)),
         })
     }
 }
@@ -329,6 +349,18 @@ pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
     if let Some(limit) = settings.corridor {
         problem = problem.with_corridor(&reference, limit)?;
     }
+    let rate = args
+        .timing
+        .rate
+        .unwrap_or_else(|| cgda::task::default_rate(&motions));
+    if settings.timing {
+        let limits = search_limits(&scene, &library, settings.task.as_ref(), &args.timing)?;
+        problem = problem.with_timing(&limits, rate, settings.late_tolerance)?;
+    }
+    let tolerance = problem.clock().map_or_else(
+        || settings.late_tolerance.unwrap_or(1.0 / rate),
+        cgda::task::Clock::tolerance_s,
+    );
     let progress = Progress::new(points.times.len(), args.quiet);
     let stop = interrupt_flag();
     let started = Instant::now();
@@ -360,6 +392,8 @@ pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
         // Only a time limit that cut a point short makes the result depend
         // on timing (the machine, its load, the thread count).
         "deterministic": cut_short == 0,
+        "timing": if settings.timing { "on" } else { "off" },
+        "late_tolerance_s": tolerance,
     });
     // Only where one was asked for: the paper's runs have no corridor.
     if let Some(limit) = settings.corridor {
@@ -387,6 +421,11 @@ pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
         &args.timing,
     )?;
     timed.record(&scene, &mut solution);
+    if let Some(clock) = problem.clock() {
+        let lengths: Vec<usize> = outcome.steps.iter().map(|s| s.actions.len()).collect();
+        solution.record_earliest(&clock.earliest(&lengths, &points.times, &outcome.sequence));
+    }
+    solution.judge_on_time(tolerance);
     write_outputs(
         args,
         &scene,
@@ -513,27 +552,44 @@ fn record_corridor(
 fn print_summary(s: &Solution) {
     let corridor = s.points.iter().any(|p| p.corridor_mm.is_some());
     println!(
-        "{:>5} {:>9} {:>24} {:>12} {:>5} {:>10}{}",
+        "{:>5} {:>9} {:>24} {:>12} {:>5} {:>10} {:>9} {:>7}{}",
         "point",
         "t (s)",
         "primitives",
         "cost",
         "met",
         "nodes",
+        "late (s)",
+        "on time",
         if corridor { "  corridor (mm)" } else { "" }
     );
     for p in &s.points {
         let ids: Vec<String> = p.primitives.iter().map(ToString::to_string).collect();
         println!(
-            "{:>5} {:>9.3} {:>24} {:>12} {:>5} {:>10}{}",
+            "{:>5} {:>9.3} {:>24} {:>12} {:>5} {:>10} {:>9} {:>7}{}",
             p.index,
             p.time_s,
             ids.join(","),
             p.cost.map_or_else(|| "-".into(), |c| format!("{c:.4}")),
             if p.met { "yes" } else { "no" },
             p.nodes,
+            p.lateness_s
+                .map_or_else(|| "-".into(), |l| format!("{:.3}", l.max(0.0))),
+            match p.met_on_time {
+                Some(true) => "yes",
+                Some(false) => "no",
+                None => "-",
+            },
             p.corridor_mm
                 .map_or_else(String::new, |c| format!("  {c:>13.1}"))
+        );
+    }
+    if let Some(on_time) = s.met_on_time {
+        println!(
+            "{on_time} of {} points met on time (within {:.3} s, time in the search {})",
+            s.points.len(),
+            s.late_tolerance_s.unwrap_or(0.0),
+            s.parameters["timing"].as_str().unwrap_or("off")
         );
     }
     println!(

@@ -172,6 +172,18 @@ pub trait Problem: Sync {
         let _ = (state, target);
         true
     }
+    /// How a node that costs `cost` < `epsilon` but is refused
+    /// ([`is_acceptable`](Problem::is_acceptable)) ranks as a fallback
+    /// candidate for `target`: the lowest rank is the fallback (ties: the
+    /// shallower, then the lexicographically smaller). It must be in
+    /// `[0, epsilon)`; a node at or above ε ranks by its cost. Any such
+    /// rank keeps the exact pruning exact: a subtree is skipped only when
+    /// its cost bound is at least ε, where no node ranks below ε. By
+    /// default its cost: the paper's fallback, the lowest cost seen.
+    fn fallback_rank(&self, state: &Self::State, target: usize, cost: f64, epsilon: f64) -> f64 {
+        let _ = (state, target, epsilon);
+        cost
+    }
     /// Samples (e.g. forward-kinematics evaluations) one [`apply`] costs,
     /// for [`Work::samples`]; 1 unless the problem says otherwise.
     ///

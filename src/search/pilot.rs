@@ -270,6 +270,9 @@ fn reuse(plan: &Plan, target: usize, after: &[usize]) -> Option<Vec<Step>> {
 pub(super) struct Candidate<S> {
     pub(super) seq: Seq,
     pub(super) cost: f64,
+    /// Its rank as a fallback ([`Problem::fallback_rank`]; the cost at or
+    /// above ε).
+    pub(super) rank: f64,
     pub(super) state: S,
 }
 
@@ -319,7 +322,7 @@ impl<P: Problem> Collect<'_, '_, P> {
             return Some(options.epsilon);
         }
         (self.lowest.len() == self.m)
-            .then(|| self.lowest.last().map(|w| w.cost.max(options.epsilon)))
+            .then(|| self.lowest.last().map(|w| w.rank.max(options.epsilon)))
             .flatten()
     }
 
@@ -328,17 +331,26 @@ impl<P: Problem> Collect<'_, '_, P> {
         let point = self.point;
         self.nodes += 1;
         let cost = point.problem.cost(&state, point.target, &mut self.scratch);
-        let candidate = Candidate {
+        let mut candidate = Candidate {
             seq: Seq::of(&self.c[..len]),
             cost,
+            rank: cost,
             state,
         };
-        if cost < point.options.epsilon && point.problem.is_acceptable(&state, point.target) {
+        let under = cost < point.options.epsilon;
+        if under && point.problem.is_acceptable(&state, point.target) {
             self.accepted.push(candidate);
             return self.accepted.len() >= self.m;
         }
         if self.accepted.is_empty() {
-            let at = self.lowest.partition_point(|w| w.cost <= cost);
+            if under {
+                candidate.rank =
+                    point
+                        .problem
+                        .fallback_rank(&state, point.target, cost, point.options.epsilon);
+            }
+            let rank = candidate.rank;
+            let at = self.lowest.partition_point(|w| w.rank <= rank);
             if at < self.m {
                 self.lowest.insert(at, candidate);
                 self.lowest.truncate(self.m);

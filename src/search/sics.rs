@@ -41,17 +41,20 @@ impl Seq {
 }
 
 /// The best node so far. Nodes are met shallower first, then in
-/// lexicographic order, so "strictly smaller cost replaces" gives the
-/// required ties (shallower, then lexicographically smaller).
+/// lexicographic order, so "strictly smaller rank replaces" gives the
+/// required ties (shallower, then lexicographically smaller). The rank is
+/// the cost unless the problem ranks a refused node under ε otherwise
+/// ([`Problem::fallback_rank`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct Best {
     pub(super) cost: f64,
+    pub(super) rank: f64,
     pub(super) seq: Seq,
 }
 
 fn better(candidate: Option<&Best>, current: Option<&Best>) -> bool {
     match (candidate, current) {
-        (Some(c), Some(b)) => c.cost < b.cost,
+        (Some(c), Some(b)) => c.rank < b.rank,
         (Some(_), None) => true,
         _ => false,
     }
@@ -97,13 +100,13 @@ pub(super) struct Context<'a, 'p, P: Problem> {
     pub(super) point: &'a Point<'p, P>,
     /// Infeasible prefixes (relative to P) found at shallower depths.
     pruned: &'a [Seq],
-    /// The lowest cost seen at shallower depths, if any.
+    /// The lowest rank seen at shallower depths, if any.
     earlier: Option<f64>,
 }
 
 impl<'a, 'p, P: Problem> Context<'a, 'p, P> {
     /// One depth of `point`, with the infeasible prefixes found at
-    /// shallower depths (sorted) and the lowest cost seen there.
+    /// shallower depths (sorted) and the lowest rank seen there.
     pub(super) fn new(point: &'a Point<'p, P>, pruned: &'a [Seq], earlier: Option<f64>) -> Self {
         Self {
             point,
@@ -151,9 +154,9 @@ impl<'a, 'p, P: Problem> Context<'a, 'p, P> {
             return Some(self.point.options.epsilon);
         }
         let seen = match (self.earlier, best) {
-            (Some(a), Some(b)) => a.min(b.cost),
+            (Some(a), Some(b)) => a.min(b.rank),
             (Some(a), None) => a,
-            (None, Some(b)) => b.cost,
+            (None, Some(b)) => b.rank,
             (None, None) => return None,
         };
         Some(seen.max(self.point.options.epsilon))
@@ -169,21 +172,36 @@ impl<'a, 'p, P: Problem> Context<'a, 'p, P> {
         walk: &mut Walk,
     ) -> bool {
         walk.nodes += 1;
-        let cost = self.point.problem.cost(state, self.point.target, scratch);
-        if walk.best.is_none_or(|b| cost < b.cost) {
+        let (problem, target, epsilon) = (
+            self.point.problem,
+            self.point.target,
+            self.point.options.epsilon,
+        );
+        let cost = problem.cost(state, target, scratch);
+        let under = cost < epsilon;
+        if under && problem.is_acceptable(state, target) {
+            let best = Best {
+                cost,
+                rank: cost,
+                seq: Seq::of(c),
+            };
+            if walk.best.is_none_or(|b| cost < b.rank) {
+                walk.best = Some(best);
+            }
+            walk.accepted = Some(best);
+            return true;
+        }
+        let rank = if under {
+            problem.fallback_rank(state, target, cost, epsilon)
+        } else {
+            cost
+        };
+        if walk.best.is_none_or(|b| rank < b.rank) {
             walk.best = Some(Best {
                 cost,
+                rank,
                 seq: Seq::of(c),
             });
-        }
-        if cost < self.point.options.epsilon
-            && self.point.problem.is_acceptable(state, self.point.target)
-        {
-            walk.accepted = Some(Best {
-                cost,
-                seq: Seq::of(c),
-            });
-            return true;
         }
         false
     }
@@ -230,7 +248,7 @@ pub(super) fn point<P: Problem>(
     let mut time_limited = false;
     for depth in 1..=point.options.depth {
         point.observer().depth_started(depth);
-        let walk = level(&Context::new(point, &pruned, best.map(|b| b.cost)), depth);
+        let walk = level(&Context::new(point, &pruned, best.map(|b| b.rank)), depth);
         if point.stopped() {
             return Err(point.interrupted(depth));
         }

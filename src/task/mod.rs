@@ -20,6 +20,8 @@
 //! snap = true                # round quantized targets to reachable values
 //! depth = 3
 //! # corridor_mm = 40.0     # optional: refuse paths farther than this from the reference
+//! # timing = false         # optional: the paper's search, time ignored (default true)
+//! # late_tolerance_s = 0.08 # optional: lateness tolerated (default one output sample)
 //!
 //! [primitives]
 //! tau_s = 0.5
@@ -71,16 +73,21 @@ use crate::series::TimeSeries;
 use crate::synthetic;
 use crate::timing::limits::LimitSpec;
 
+mod arrival;
 mod bound;
+mod clock;
 mod corridor;
 mod problem;
 mod run;
 mod solution;
 mod timed;
 
+pub use arrival::Arrivals;
+pub use clock::{CHECK_SHARE, Clock, MAX_TIMED_PRIMITIVES};
 pub use corridor::{Corridor, corridor_errors};
 pub use problem::check_points;
 pub use problem::{MAX_POINTS, Node, ScenePoints, SceneProblem, points_from_reference, replay};
+pub use run::default_rate;
 pub use solution::{PointResult, Solution, Stats, TimingSummary};
 pub use timed::{
     PointPath, PointTiming, REMEASURE_TOLERANCE, TimedSolution, limit_specs, time_path,
@@ -141,6 +148,22 @@ pub struct SearchSettings {
     /// ([`SceneProblem::with_corridor`]); `None` (the default) for none.
     #[serde(default)]
     pub corridor_mm: Option<f64>,
+    /// Beyond the paper: time in the search. A sequence whose bound on
+    /// the timing stage's arrival is later than its point's t_k plus
+    /// [`late_tolerance_s`](Self::late_tolerance_s) is not accepted, only
+    /// kept as a fallback ([`SceneProblem::with_timing`]). `false` is the
+    /// paper's search: points only, time ignored. Default true.
+    #[serde(default = "time_in_search")]
+    pub timing: bool,
+    /// The lateness tolerated at a point, seconds; `None` (the default)
+    /// for one sample of the timing stage's output.
+    #[serde(default)]
+    pub late_tolerance_s: Option<f64>,
+}
+
+/// Time is in the search unless a task says otherwise.
+fn time_in_search() -> bool {
+    true
 }
 
 impl SearchSettings {
@@ -602,6 +625,14 @@ fn check_search(s: &SearchSettings, source_name: &str) -> Result<()> {
     if let Some(message) = s.corridor_problem() {
         return Err(bad("[search] corridor_mm", message));
     }
+    if let Some(t) = s.late_tolerance_s.filter(|t| !(t.is_finite() && *t >= 0.0)) {
+        return Err(bad(
+            "[search] late_tolerance_s",
+            format!(
+                "must be a number of seconds, 0 or more, got {t}; leave it out for one output sample"
+            ),
+        ));
+    }
     if let Some(k) = s.points.filter(|k| *k > MAX_POINTS) {
         return Err(bad(
             "[search] points",
@@ -678,3 +709,5 @@ fn check_sizes_and_numbers(file: &TaskFile, source_name: &str) -> Result<()> {
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod time_tests;

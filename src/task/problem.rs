@@ -17,7 +17,9 @@
 //! Refusing acceptance leaves the costs, and so the lower bounds, as they
 //! are: the exact pruning stays exact. Without a limit nothing is checked.
 
+use super::arrival::Arrivals;
 use super::bound::Bounds;
+use super::clock::{Clock, MAX_TIMED_PRIMITIVES, Time};
 use super::corridor::Corridor;
 use crate::error::{Error, Field, Result};
 use crate::execute::{Execution, Motions, Scratch, advance, execute, step};
@@ -25,6 +27,7 @@ use crate::robot::kinematics;
 use crate::scene::{Scene, State};
 use crate::search::{Outcome, Problem};
 use crate::series::TimeSeries;
+use crate::timing::Limits;
 
 /// Most points K a reference may be cut into (each is one search).
 pub const MAX_POINTS: usize = 100_000;
@@ -156,6 +159,8 @@ pub struct SceneProblem<'a> {
     bounds: Bounds,
     /// The corridor's curves and its limit, mm, when one is asked for.
     corridor: Option<(Corridor, f64)>,
+    /// Time in the search, when asked for.
+    clock: Option<Clock>,
 }
 
 /// A node of the scene's search: the scene's state, and what the corridor
@@ -168,6 +173,9 @@ pub struct Node {
     target: usize,
     /// Whether a sample of them left the corridor.
     outside: bool,
+    /// With time in the search, its bounds (the `clock` module's docs);
+    /// the default without.
+    time: Time,
 }
 
 impl Node {
@@ -176,6 +184,13 @@ impl Node {
     #[must_use]
     pub fn left_corridor(&self) -> bool {
         self.outside
+    }
+
+    /// With time in the search, the bound on when the timing stage reaches
+    /// this node, seconds; 0 without.
+    #[must_use]
+    pub fn earliest_arrival_s(&self) -> f64 {
+        self.time.lower()
     }
 }
 
@@ -190,7 +205,84 @@ impl<'a> SceneProblem<'a> {
             points,
             bounds: Bounds::new(scene, motions),
             corridor: None,
+            clock: None,
         }
+    }
+
+    /// The same problem with time in the search: a node whose bound on its
+    /// arrival (see the `arrival` module's docs, `src/task/arrival.rs`) is
+    /// later than its point's t_k plus `tolerance_s` is not acceptable: it
+    /// is not accepted under ε but stays a fallback candidate. `limits`
+    /// are the timing stage's (one per chain joint), `rate_hz` its output
+    /// rate; `tolerance_s` defaults to one output sample.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a rate that is not positive and
+    /// finite, a tolerance that is negative or not finite, or limits for
+    /// another number of joints than the scene's chain.
+    pub fn with_timing(
+        mut self,
+        limits: &Limits,
+        rate_hz: f64,
+        tolerance_s: Option<f64>,
+    ) -> Result<Self> {
+        if !(rate_hz.is_finite() && rate_hz > 0.0) {
+            return Err(Error::InvalidParameter {
+                field: Field::Rate,
+                message: format!("{rate_hz} Hz is not a sample rate; it must be positive"),
+            });
+        }
+        let tolerance_s = tolerance_s.unwrap_or(1.0 / rate_hz);
+        if !(tolerance_s.is_finite() && tolerance_s >= 0.0) {
+            return Err(Error::InvalidParameter {
+                field: Field::LateTolerance,
+                message: format!("must be a number of seconds, 0 or more, got {tolerance_s}"),
+            });
+        }
+        if self.motions.len() > MAX_TIMED_PRIMITIVES {
+            return Err(Error::InvalidParameter {
+                field: Field::Actions,
+                message: format!(
+                    "{} primitives; time in the search tells at most {MAX_TIMED_PRIMITIVES} apart",
+                    self.motions.len()
+                ),
+            });
+        }
+        if limits.velocity().len() != self.scene.chain.dof() {
+            return Err(Error::InvalidParameter {
+                field: Field::Acceleration,
+                message: format!(
+                    "limits for {} joints, but the chain has {}",
+                    limits.velocity().len(),
+                    self.scene.chain.dof()
+                ),
+            });
+        }
+        self.clock = Some(Clock::new(
+            Arrivals::new(self.motions, limits),
+            limits.clone(),
+            rate_hz,
+            tolerance_s,
+        ));
+        Ok(self)
+    }
+
+    /// Time in the search, if it was asked for ([`with_timing`]).
+    ///
+    /// [`with_timing`]: SceneProblem::with_timing
+    #[must_use]
+    pub fn clock(&self) -> Option<&Clock> {
+        self.clock.as_ref()
+    }
+
+    /// `node` after `action`: its arrival bound advanced, with time in the
+    /// search.
+    #[inline]
+    fn timed(&self, mut node: Node, action: usize) -> Node {
+        if let Some(clock) = &self.clock {
+            node.time = clock.advance(node.time, action);
+        }
+        node
     }
 
     /// The same problem where a node whose hand leaves its point's
@@ -300,6 +392,7 @@ impl Problem for SceneProblem<'_> {
             scene: self.scene.initial_state(),
             target: 0,
             outside: false,
+            time: Time::default(),
         }
     }
 
@@ -326,7 +419,7 @@ impl Problem for SceneProblem<'_> {
                 &mut scratch.0,
             )
             .ok()?;
-            return Some(Node { scene, ..*state });
+            return Some(self.timed(Node { scene, ..*state }, action));
         };
         let mut outside = state.outside;
         let scene = step(
@@ -340,11 +433,14 @@ impl Problem for SceneProblem<'_> {
             },
         )
         .ok()?;
-        Some(Node {
-            scene,
-            outside,
-            ..*state
-        })
+        Some(self.timed(
+            Node {
+                scene,
+                outside,
+                ..*state
+            },
+            action,
+        ))
     }
 
     #[inline]
@@ -354,25 +450,71 @@ impl Problem for SceneProblem<'_> {
     }
 
     /// The point's own corridor: nothing of the path before it counts.
+    /// With time in the search, the arrival bound restarts from t_{k−1} on
+    /// the output clock where it is earlier (the timing stage never
+    /// arrives early).
     fn begin(&self, state: &Node, target: usize) -> Node {
+        let time = self.clock.as_ref().map_or(state.time, |clock| {
+            clock.begin(
+                self.motions,
+                state.time,
+                &state.scene.q,
+                target,
+                &self.points.times,
+            )
+        });
         Node {
-            scene: state.scene,
             target,
             outside: false,
+            time,
+            ..*state
         }
     }
 
-    /// Refuses a node whose hand left the corridor (see the module docs).
+    /// Refuses a node whose hand left the corridor, or, with time in the
+    /// search, that cannot arrive by t_k plus the tolerance (see the
+    /// module docs).
     fn is_acceptable(&self, state: &Node, target: usize) -> bool {
         debug_assert!(
             self.corridor.is_none() || state.target == target,
             "the node was begun for another point"
         );
         !state.outside
+            && self.clock.as_ref().is_none_or(|clock| {
+                clock.on_time(
+                    self.motions,
+                    &state.time,
+                    &state.scene.q,
+                    target,
+                    &self.points.times,
+                )
+            })
     }
 
     fn targets(&self) -> usize {
         self.points.values.len()
+    }
+
+    /// With time in the search, a node under ε refused for time ranks by
+    /// how late the check from above says it is (the least late first,
+    /// all before any node at or above ε): the `clock` module's docs. A
+    /// node refused for the corridor ranks by its cost.
+    fn fallback_rank(&self, state: &Node, target: usize, cost: f64, epsilon: f64) -> f64 {
+        match &self.clock {
+            Some(clock) if !state.outside => {
+                let late = (clock.upper(
+                    self.motions,
+                    &state.time,
+                    &state.scene.q,
+                    target,
+                    &self.points.times,
+                ) - self.points.times[target])
+                    .max(0.0);
+                // In [0, ε), increasing with the lateness.
+                epsilon * (late / (1.0 + late))
+            }
+            _ => cost,
+        }
     }
 
     /// Forward-kinematics samples per primitive.

@@ -48,6 +48,14 @@ pub struct PointResult {
     /// see `task::corridor_errors`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub corridor_mm: Option<f64>,
+    /// With time in the search: its bound on when the timing stage reaches
+    /// this point, seconds (the `arrival` module of `task`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub earliest_s: Option<f64>,
+    /// Whether the point is met and, on the timed trajectory, reached no
+    /// later than `time_s` plus the late tolerance (when timed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub met_on_time: Option<bool>,
 }
 
 /// Search statistics.
@@ -110,6 +118,13 @@ pub struct Solution {
     /// The timed trajectory's summary, when it was made.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub timing: Option<TimingSummary>,
+    /// Points met and, on the timed trajectory, on time within the late
+    /// tolerance (when timed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub met_on_time: Option<usize>,
+    /// The late tolerance those are judged by, seconds (when timed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub late_tolerance_s: Option<f64>,
 }
 
 /// What timing the found path gave, as written to `solution.json`.
@@ -190,6 +205,8 @@ impl Solution {
                 lateness_s: None,
                 remeasured: None,
                 corridor_mm: None,
+                earliest_s: None,
+                met_on_time: None,
             })
             .collect();
         let costs: Vec<f64> = results.iter().filter_map(|p| p.cost).collect();
@@ -205,6 +222,32 @@ impl Solution {
             mean_cost,
             stats,
             timing: None,
+            met_on_time: None,
+            late_tolerance_s: None,
+        }
+    }
+
+    /// Judges each timed point ([`super::TimedSolution::record`] first):
+    /// met on time when met and its lateness is at most `tolerance_s`
+    /// (within 10⁻⁹ relative, as the timing summary's late points); sets
+    /// the total too. Points without a lateness are left as they are.
+    pub fn judge_on_time(&mut self, tolerance_s: f64) {
+        let mut total = 0;
+        for p in &mut self.points {
+            if let Some(late) = p.lateness_s {
+                let on_time = p.met && late <= tolerance_s * (1.0 + 1e-9);
+                p.met_on_time = Some(on_time);
+                total += usize::from(on_time);
+            }
+        }
+        self.met_on_time = Some(total);
+        self.late_tolerance_s = Some(tolerance_s);
+    }
+
+    /// Records the search's arrival bounds, one per point.
+    pub fn record_earliest(&mut self, earliest: &[f64]) {
+        for (p, e) in self.points.iter_mut().zip(earliest) {
+            p.earliest_s = Some(*e);
         }
     }
 }
@@ -260,6 +303,7 @@ impl VersionedFile for Solution {
                 ("search_time_s", p.search_time_s),
                 ("arrival_s", p.arrival_s),
                 ("lateness_s", p.lateness_s),
+                ("earliest_s", p.earliest_s),
             ] {
                 if let Some(v) = value {
                     check_number(source_name, &field(name), v)?;

@@ -61,12 +61,14 @@
 //! - F. N. Fritsch, R. E. Carlson, "Monotone piecewise cubic
 //!   interpolation", *SIAM J. Numer. Anal.* 17(2), 1980.
 
+mod fastest;
 pub mod limits;
 mod path;
 mod scaling;
 #[cfg(test)]
 mod tests;
 
+pub use fastest::fastest;
 pub use path::{Jet, Path};
 pub use scaling::STEPS_PER_SEGMENT;
 
