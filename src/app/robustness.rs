@@ -69,6 +69,7 @@ pub(crate) fn run(quick: bool) -> Result<Robustness> {
             library: vec![LibraryOptions::default()],
             engines: engines(),
             max_nodes: search::Options::default().max_nodes,
+            timing: None,
         };
         let found = sweep::search_runs(&grid, &grid.runs(), &AtomicBool::new(false), &|_| Ok(()))?;
         summaries.extend(sweep::summarize(&found.records));

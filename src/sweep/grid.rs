@@ -78,6 +78,7 @@ impl PrimitivesKeys {
 struct SearchKeys {
     engines: Vec<String>,
     max_nodes: Option<u64>,
+    timing: Option<bool>,
 }
 
 #[derive(Deserialize)]
@@ -208,6 +209,7 @@ impl Grid {
             library: p.library_options(),
             engines: s.engines.clone(),
             max_nodes: s.max_nodes.unwrap_or(search::Options::default().max_nodes),
+            timing: s.timing,
         };
         let runs = grid.run_count();
         if runs > MAX_RUNS {

@@ -19,6 +19,7 @@
 //! [search]
 //! engines = ["incremental"] # names from `search::ENGINES`
 //! max_nodes = 50000000      # optional: the node budget per point
+//! timing = false            # optional: time in the search on or off, over the tasks' own
 //!
 //! [[tasks]]
 //! task = "teo-paint"        # an embedded task or a task file, relative to this file
@@ -87,6 +88,7 @@
 
 mod grid;
 pub mod results;
+mod timeliness;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -98,6 +100,7 @@ use rayon::prelude::*;
 
 pub use grid::FORMAT;
 pub use results::{Record, Summary, summarize};
+pub use timeliness::Timeliness;
 
 use crate::error::{Error, Result};
 use crate::guide::{self, Guided};
@@ -129,6 +132,9 @@ pub struct Grid {
     pub engines: Vec<String>,
     /// The node budget per point ([`search::Options::max_nodes`]).
     pub max_nodes: u64,
+    /// Time in the search for every run, over the tasks' own
+    /// ([`crate::task::SearchSettings::timing`]); `None` for theirs.
+    pub timing: Option<bool>,
 }
 
 /// A task of a grid.
@@ -387,6 +393,9 @@ impl Grid {
     pub fn fingerprint(&self) -> String {
         use std::fmt::Write as _;
         let mut text = format!("cgda sweep grid {FORMAT}\nmax_nodes {}\n", self.max_nodes);
+        if let Some(timing) = self.timing {
+            let _ = writeln!(text, "timing {timing}");
+        }
         for t in &self.tasks {
             let _ = writeln!(text, "task {} {:016x}", t.spec, t.digest);
         }
@@ -622,17 +631,22 @@ pub fn search_runs(
                 ..task.search_options()
             };
             let started = Instant::now();
-            let searched = instance.search(
+            let searched = instance.search_timed(
                 library,
                 library.source(),
                 &grid.engines[run.engine],
                 &options,
+                grid.timing.unwrap_or(task.search.timing),
                 &Silent,
                 stop,
             );
             let seconds = started.elapsed().as_secs_f64();
-            let outcome = match searched {
-                Ok((_, outcome)) => outcome,
+            let searched = searched.and_then(|(motions, outcome)| {
+                let timed = Timeliness::of(instance, library, &motions, &outcome)?;
+                Ok((outcome, timed))
+            });
+            let (outcome, timed) = match searched {
+                Ok(found) => found,
                 Err(Error::Interrupted { .. }) => return Ok(None),
                 Err(e) => {
                     return Err(Error::InvalidValue {
@@ -646,7 +660,8 @@ pub fn search_runs(
                     });
                 }
             };
-            let record = Record::of(grid, &fingerprint, total, run, library, &outcome, seconds);
+            let record = Record::of(grid, &fingerprint, total, run, library, &outcome, seconds)
+                .with_timeliness(&timed);
             sink(&record)?;
             Ok(Some(record))
         })

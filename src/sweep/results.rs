@@ -9,7 +9,10 @@
 //! met), `nodes` (evaluated, [`crate::search::Work::nodes`]: the same with
 //! any thread count), `library_primitives` and `library_xi_rad` (the
 //! library's real size and ξ), `max_cost` (the largest point cost; empty
-//! if no sequence was feasible); and last the [`MACHINE_COLUMNS`], which
+//! if no sequence was feasible), then what timing its path said
+//! ([`super::Timeliness`]): `met_on_time` (points met and on time within
+//! the task's late tolerance), `late_points`, `max_lateness_s` and
+//! `all_met_on_time`; and last the [`MACHINE_COLUMNS`], which
 //! depend on the machine and the thread count: `applied` (actions applied,
 //! [`crate::search::Work::applied`], which counts the work done in
 //! parallel past the accepted node) and `seconds`, the search's wall
@@ -32,7 +35,7 @@ const LEADING: [&str; 9] = [
     "run", "grid", "runs", "task", "source", "seed", "tau_s", "count", "xi_rad",
 ];
 /// The columns after them.
-const TRAILING: [&str; 11] = [
+const TRAILING: [&str; 15] = [
     "engine",
     "depth",
     "points",
@@ -42,6 +45,10 @@ const TRAILING: [&str; 11] = [
     "library_primitives",
     "library_xi_rad",
     "max_cost",
+    "met_on_time",
+    "late_points",
+    "max_lateness_s",
+    "all_met_on_time",
     "applied",
     "seconds",
 ];
@@ -108,6 +115,14 @@ pub struct Record {
     pub library_xi_rad: f64,
     /// The largest point cost, in the task's feature units.
     pub max_cost: Option<f64>,
+    /// Points met and, timed, on time.
+    pub met_on_time: usize,
+    /// Points timed late.
+    pub late_points: usize,
+    /// The largest lateness, seconds (0 when none is late).
+    pub max_lateness_s: f64,
+    /// Whether every point was met on time.
+    pub all_met_on_time: bool,
     /// The search's wall time, seconds.
     pub seconds: f64,
 }
@@ -159,8 +174,22 @@ impl Record {
             library_primitives: library.len(),
             library_xi_rad: library.xi_rad(),
             max_cost: (!costs.is_empty()).then(|| costs.iter().copied().fold(f64::MIN, f64::max)),
+            met_on_time: 0,
+            late_points: 0,
+            max_lateness_s: 0.0,
+            all_met_on_time: false,
             seconds,
         }
+    }
+
+    /// The row with what timing its path said.
+    #[must_use]
+    pub fn with_timeliness(mut self, t: &super::Timeliness) -> Self {
+        self.met_on_time = t.met_on_time;
+        self.late_points = t.late_points;
+        self.max_lateness_s = t.max_lateness_s;
+        self.all_met_on_time = t.met_on_time == self.points;
+        self
     }
 
     /// The input cells: task to depth (what identifies the run in its
@@ -198,6 +227,10 @@ impl Record {
             self.library_primitives.to_string(),
             self.library_xi_rad.to_string(),
             optional(self.max_cost),
+            self.met_on_time.to_string(),
+            self.late_points.to_string(),
+            self.max_lateness_s.to_string(),
+            self.all_met_on_time.to_string(),
             self.applied.to_string(),
             format!("{:.6}", self.seconds),
         ]);
@@ -256,16 +289,15 @@ impl Record {
                 name: format!("{source_name}: line {line}"),
                 message: e.to_string(),
             })?;
-        let all_met = match cells[o + 4] {
-            "true" => true,
-            "false" => false,
-            other => {
-                return Err(Error::InvalidValue {
-                    name: format!("{source_name}: line {line}, column `all_met`"),
-                    message: format!("`{other}` is neither true nor false"),
-                });
-            }
+        let flag = |i: usize| match cells[i] {
+            "true" => Ok(true),
+            "false" => Ok(false),
+            other => Err(Error::InvalidValue {
+                name: format!("{source_name}: line {line}, column `{}`", names[i]),
+                message: format!("`{other}` is neither true nor false"),
+            }),
         };
+        let all_met = flag(o + 4)?;
         Ok(Self {
             run: whole(0)? as usize,
             grid: cells[1].to_owned(),
@@ -294,8 +326,12 @@ impl Record {
             } else {
                 Some(number(o + 8)?)
             },
-            applied: whole(o + 9)?,
-            seconds: number(o + 10)?,
+            met_on_time: whole(o + 9)? as usize,
+            late_points: whole(o + 10)? as usize,
+            max_lateness_s: number(o + 11)?,
+            all_met_on_time: flag(o + 12)?,
+            applied: whole(o + 13)?,
+            seconds: number(o + 14)?,
         })
     }
 
@@ -575,6 +611,12 @@ pub struct Summary {
     pub runs: usize,
     /// Runs meeting every point.
     pub all_met: usize,
+    /// Runs meeting every point on time (timed).
+    pub all_met_on_time: usize,
+    /// Points met on time, over all runs.
+    pub points_on_time: usize,
+    /// Points, over all runs.
+    pub points: usize,
     /// Median nodes evaluated.
     pub median_nodes: f64,
     /// Median search seconds.
@@ -641,6 +683,9 @@ pub fn summarize(records: &[Record]) -> Vec<Summary> {
                 depth: first.depth,
                 runs: g.len(),
                 all_met: g.iter().filter(|r| r.all_met).count(),
+                all_met_on_time: g.iter().filter(|r| r.all_met_on_time).count(),
+                points_on_time: g.iter().map(|r| r.met_on_time).sum(),
+                points: g.iter().map(|r| r.points).sum(),
                 median_nodes: median(g.iter().map(|r| r.nodes as f64).collect()),
                 median_seconds: median(g.iter().map(|r| r.seconds).collect()),
                 max_seconds: g.iter().map(|r| r.seconds).fold(0.0, f64::max),
@@ -657,11 +702,13 @@ pub fn summary_table(summaries: &[Summary]) -> String {
     for c in LibraryOptions::COLUMNS {
         let _ = write!(text, " {c} |");
     }
-    text.push_str(" d | every point met | median nodes | median s | max s |\n|---|---|---|---|");
+    text.push_str(
+        " d | every point met on time | points on time | every point met | median nodes | median s | max s |\n|---|---|---|---|",
+    );
     for _ in LibraryOptions::COLUMNS {
         text.push_str("---|");
     }
-    text.push_str("---|---|---|---|---|\n");
+    text.push_str("---|---|---|---|---|---|---|\n");
     for s in summaries {
         let size = match (s.count, s.xi_rad) {
             (Some(n), _) => format!("{n} primitives"),
@@ -674,8 +721,17 @@ pub fn summary_table(summaries: &[Summary]) -> String {
         }
         let _ = writeln!(
             text,
-            " {} | {} / {} | {:.0} | {:.3} | {:.3} |",
-            s.depth, s.all_met, s.runs, s.median_nodes, s.median_seconds, s.max_seconds
+            " {} | {} / {} | {} / {} | {} / {} | {:.0} | {:.3} | {:.3} |",
+            s.depth,
+            s.all_met_on_time,
+            s.runs,
+            s.points_on_time,
+            s.points,
+            s.all_met,
+            s.runs,
+            s.median_nodes,
+            s.median_seconds,
+            s.max_seconds
         );
     }
     text

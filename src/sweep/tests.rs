@@ -276,6 +276,10 @@ mod files {
             library_primitives: 10,
             library_xi_rad: 2.310_232_419_768_770_5,
             max_cost: Some(6.25),
+            met_on_time: 3,
+            late_points: 12,
+            max_lateness_s: 1.25,
+            all_met_on_time: false,
             seconds: 0.25,
         }
     }
@@ -299,7 +303,10 @@ mod files {
             ),
             "{line}"
         );
-        assert!(line.ends_with(",,2345,0.250000\n"), "{line}");
+        assert!(
+            line.ends_with(",,3,12,1.25,false,2345,0.250000\n"),
+            "{line}"
+        );
         let back = Record::parse(line.trim_end(), "r.csv", 2).unwrap();
         assert_eq!(back, r);
         assert_eq!(back.line(), line);
@@ -317,7 +324,7 @@ mod files {
             .to_string();
         assert_eq!(e, "r.csv: line 7, column `nodes`: `many` is not a number");
         let e = Record::parse("1,2,3", "r.csv", 2).unwrap_err().to_string();
-        assert!(e.contains("line 2: 3 fields, expected 22"), "{e}");
+        assert!(e.contains("line 2: 3 fields, expected 26"), "{e}");
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("x.csv");
         std::fs::write(&path, "t,x\n0,1\n").unwrap();
@@ -417,6 +424,8 @@ mod files {
     fn summaries_group_the_sources() {
         let mut rows: Vec<Record> = (0..4).map(|i| record(i, "ab", 4)).collect();
         rows[1].all_met = true;
+        rows[1].all_met_on_time = true;
+        rows[1].met_on_time = 16;
         rows[1].nodes = 10;
         rows[2].seconds = 2.0;
         rows[3].engine = "naive".into();
@@ -431,6 +440,10 @@ mod files {
             (1234.0, 0.25, 2.0)
         );
         let table = results::summary_table(&s);
-        assert!(table.contains("| teo-paint | incremental | 0.5 | 10 primitives | false | false | 3 | 1 / 3 | 1234 | 0.250 | 2.000 |"), "{table}");
+        assert_eq!(
+            (s[0].all_met_on_time, s[0].points_on_time, s[0].points),
+            (1, 22, 48)
+        );
+        assert!(table.contains("| teo-paint | incremental | 0.5 | 10 primitives | false | false | 3 | 1 / 3 | 22 / 48 | 1 / 3 | 1234 | 0.250 | 2.000 |"), "{table}");
     }
 }

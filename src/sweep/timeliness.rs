@@ -1,0 +1,65 @@
+//! A run's outcome timed: which points were met on time.
+
+use crate::error::Result;
+use crate::execute::Motions;
+use crate::primitives::Library;
+use crate::search::Outcome;
+use crate::task::{Instance, PointPath, default_rate, limit_specs, replay, time_path};
+
+/// What timing a run's path said of its points, against the task's late
+/// tolerance (default one output sample).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Timeliness {
+    /// Points met and, timed, no later than `t_k` plus the tolerance.
+    pub met_on_time: usize,
+    /// Points timed later than `t_k` plus the tolerance, met or not.
+    pub late_points: usize,
+    /// The largest lateness, seconds (0 when none is late).
+    pub max_lateness_s: f64,
+}
+
+impl Timeliness {
+    /// Times `outcome` (searched in `instance` with `library`, bound as
+    /// `motions`) under the task's and scene's limits at the library's
+    /// rate, as `cgda search` does.
+    ///
+    /// # Errors
+    /// As [`time_path`].
+    pub fn of(
+        instance: &Instance,
+        library: &Library,
+        motions: &Motions,
+        outcome: &Outcome,
+    ) -> Result<Self> {
+        let (_, achieved) = replay(&instance.scene, motions, outcome)?;
+        let points: Vec<PointPath<'_>> = outcome
+            .steps
+            .iter()
+            .zip(&instance.points.times)
+            .zip(&achieved)
+            .map(|((s, &time_s), a)| PointPath {
+                primitives: &s.actions,
+                time_s,
+                achieved: a,
+            })
+            .collect();
+        let specs = limit_specs(Some(&instance.task), &instance.scene);
+        let timed = time_path(&instance.scene, library, &points, &specs, None)?;
+        let tolerance = instance
+            .task
+            .search
+            .late_tolerance_s
+            .unwrap_or(1.0 / default_rate(motions))
+            * (1.0 + 1e-9);
+        let mut out = Self::default();
+        for (step, p) in outcome.steps.iter().zip(&timed.points) {
+            if p.lateness_s > tolerance {
+                out.late_points += 1;
+                out.max_lateness_s = out.max_lateness_s.max(p.lateness_s);
+            } else if step.met {
+                out.met_on_time += 1;
+            }
+        }
+        Ok(out)
+    }
+}
