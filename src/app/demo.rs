@@ -131,11 +131,15 @@ fn search_run(index: usize, data: &Instance, library: &Library, depth: usize) ->
         ..data.task.search_options()
     };
     let started = Instant::now();
-    let (motions, outcome) = data.search(
+    // The paper's search, time ignored, as the demo has always run it (its
+    // grid's run time and results); the "on time" column says what timing
+    // made of each run's points. `cgda search` puts time in the search.
+    let (motions, outcome) = data.search_timed(
         library,
         "demo library",
         Incremental::NAME,
         &options,
+        false,
         &Silent,
         &AtomicBool::new(false),
     )?;

@@ -15,7 +15,7 @@ use super::demo::{Demo, RunResult};
 use super::figures as choose;
 
 /// Columns of `results.csv`.
-pub(crate) const COLUMNS: [&str; 18] = [
+pub(crate) const COLUMNS: [&str; 19] = [
     "task",
     "tau_s",
     "xi_rad",
@@ -34,7 +34,20 @@ pub(crate) const COLUMNS: [&str; 18] = [
     "peak_acceleration_ratio",
     "remeasure_differences",
     "worst_corridor_mm",
+    "points_met_on_time",
 ];
+
+/// Points of `r` met and, timed, no later than one output sample after
+/// their time.
+fn met_on_time(r: &RunResult) -> usize {
+    let tolerance = (1.0 + 1e-9) / r.timed.timed.rate_hz();
+    r.timed
+        .points
+        .iter()
+        .zip(&r.per_point)
+        .filter(|(p, (met, ..))| *met && p.lateness_s <= tolerance)
+        .count()
+}
 
 /// The unit of a scene's costs: the one its feature columns share (`mm`,
 /// `%`), or empty.
@@ -58,7 +71,7 @@ pub(crate) fn results_csv(demo: &Demo) -> String {
         let t = r.timed.summary(&demo.tasks[r.task].scene);
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             demo.tasks[r.task].task.label,
             r.tau,
             r.xi,
@@ -76,7 +89,8 @@ pub(crate) fn results_csv(demo: &Demo) -> String {
             t.peak_velocity_ratio,
             t.peak_acceleration_ratio,
             t.remeasure_differences,
-            super::corridor::worst(r).map_or_else(String::new, |c| c.to_string())
+            super::corridor::worst(r).map_or_else(String::new, |c| c.to_string()),
+            met_on_time(r)
         );
     }
     out
@@ -86,14 +100,14 @@ pub(crate) fn results_csv(demo: &Demo) -> String {
 pub(crate) fn results_table(demo: &Demo) -> String {
     let runs: &[RunResult] = &demo.runs;
     let mut out = String::from(
-        "| task  | τ (s) | ξ (rad) | primitives | d | met     | max cost   | mean cost  | nodes     | seconds | timed (s) | late |\n\
-         |-------|-------|---------|------------|---|---------|------------|------------|-----------|---------|-----------|------|\n",
+        "| task  | τ (s) | ξ (rad) | primitives | d | met     | max cost   | mean cost  | nodes     | seconds | timed (s) | late | on time |\n\
+         |-------|-------|---------|------------|---|---------|------------|------------|-----------|---------|-----------|------|---------|\n",
     );
     for r in runs {
         let t = r.timed.summary(&demo.tasks[r.task].scene);
         let _ = writeln!(
             out,
-            "| {:<5} | {:>5} | {:>7.3} | {:>10} | {} | {:>3}/{:<3} | {:>7.2} {:<2} | {:>7.2} {:<2} | {:>9} | {:>7.3} | {:>9.2} | {:>4} |",
+            "| {:<5} | {:>5} | {:>7.3} | {:>10} | {} | {:>3}/{:<3} | {:>7.2} {:<2} | {:>7.2} {:<2} | {:>9} | {:>7.3} | {:>9.2} | {:>4} | {:>3}/{:<3} |",
             demo.tasks[r.task].task.label,
             r.tau,
             r.xi,
@@ -108,7 +122,9 @@ pub(crate) fn results_table(demo: &Demo) -> String {
             r.nodes,
             r.seconds,
             t.duration_s,
-            t.late_points
+            t.late_points,
+            met_on_time(r),
+            r.points
         );
     }
     out

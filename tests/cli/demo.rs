@@ -45,7 +45,7 @@ fn quick_demo_writes_the_report_and_meets_both_tasks() {
         lines.next().unwrap(),
         "task,tau_s,xi_rad,primitives,depth,points_met,points,max_cost,mean_cost,cost_unit,nodes,seconds,\
          timed_s,late_points,peak_velocity_ratio,peak_acceleration_ratio,remeasure_differences,\
-         worst_corridor_mm"
+         worst_corridor_mm,points_met_on_time"
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     let all_met = |task: &str| rows.iter().any(|r| r[0] == task && r[5] == r[6]);
