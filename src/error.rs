@@ -641,6 +641,8 @@ pub enum Field {
     Corridor,
     /// The Sakoe–Chiba band of a DTW.
     Window,
+    /// The lateness a search with time in it tolerates at a point.
+    LateTolerance,
 }
 
 impl Field {
@@ -674,6 +676,7 @@ impl Field {
         Self::IdleThreshold,
         Self::Corridor,
         Self::Window,
+        Self::LateTolerance,
     ];
 }
 
@@ -708,6 +711,7 @@ impl std::fmt::Display for Field {
             Self::IdleThreshold => "idle threshold",
             Self::Corridor => "corridor",
             Self::Window => "DTW window",
+            Self::LateTolerance => "late tolerance",
         })
     }
 }

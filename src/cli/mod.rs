@@ -131,6 +131,7 @@ pub(crate) fn flag(field: Field) -> &'static str {
         Field::IdleThreshold => "--trim-idle",
         Field::Corridor => "--corridor",
         Field::Window => "--window",
+        Field::LateTolerance => "--late-tolerance",
         // `Field` is non-exhaustive; a new field needs its flag above (the
         // test below fails until then).
         _ => "an option",
