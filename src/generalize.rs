@@ -24,6 +24,19 @@
 //! The generalized trajectory is then sampled at M evenly spaced times over
 //! [0, D], ends included ([`Generalization::sample`]).
 //!
+//! ## The ends
+//! The nodes lie half an interval inside [0, D], so the first and last
+//! half interval are outside them. [`Ends::Extrapolate`] (the default) is
+//! the paper's and SciPy's linear RBF there: it continues the slope of
+//! the first and last pair of nodes, and where the demonstrations level
+//! off (a wall fully painted, a circle closing) it overshoots them.
+//! [`Ends::Hold`] keeps the end nodes' values there instead,
+//! `f(clamp(t, t_0, t_{N−1}))`, which never leaves the range of the
+//! interval averages. [`Generalization::farthest`] measures how far the
+//! sampled trajectory strays from every repetition (the distance in
+//! feature space to the nearest point of any of them), so a caller can
+//! warn when that exceeds a distance (a task's ε).
+//!
 //! ## Our interpretation
 //! The paper pools samples by interval in rescaled time and averages them;
 //! it does not say what time the average stands at. We put it at the
@@ -40,9 +53,46 @@ mod sidecar;
 
 pub use sidecar::GeneralizationParts;
 
+use serde::{Deserialize, Serialize};
+
 use crate::error::{Error, Field, Result};
 use crate::format::number;
 use crate::series::{MAX_SAMPLES, TimeSeries};
+
+/// What the generalized trajectory is outside its first and last nodes
+/// (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Ends {
+    /// The linear RBF as it is, extrapolating linearly: the paper's and
+    /// `scipy.interpolate.Rbf`'s.
+    #[default]
+    Extrapolate,
+    /// The end nodes' values, held to 0 and to D.
+    Hold,
+}
+
+impl Ends {
+    /// The name in files (`extrapolate`, `hold`).
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Extrapolate => "extrapolate",
+            Self::Hold => "hold",
+        }
+    }
+}
+
+/// Where a sampled trajectory is farthest from every repetition
+/// ([`Generalization::farthest`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Farthest {
+    /// The sample's time, seconds.
+    pub time_s: f64,
+    /// Its Euclidean distance, in the features' units, to the nearest
+    /// point of any repetition ([`distance_to_repetitions`]).
+    pub distance: f64,
+}
 
 /// Most temporal intervals N a generalization may have: the RBF weights
 /// come from an N × N linear solve.
@@ -171,6 +221,7 @@ pub fn generalize(repetitions: &[TimeSeries], interval: f64) -> Result<Generaliz
             averages,
             samples: counts,
             weights,
+            ends: Ends::Extrapolate,
         },
     })
 }
@@ -200,6 +251,42 @@ fn rbf_weights(nodes: &[f64], values: &[Vec<f64>], width: usize) -> Result<Vec<V
         .collect()
 }
 
+/// The Euclidean distance (features' units) from `value` to the nearest
+/// point of any repetition's polyline (its samples joined by straight
+/// segments, in feature space, whatever their times).
+#[must_use]
+pub fn distance_to_repetitions(value: &[f64], repetitions: &[TimeSeries]) -> f64 {
+    let mut best = f64::INFINITY;
+    for rep in repetitions {
+        for i in 0..rep.len() {
+            let a = rep.row(i);
+            let b = rep.row((i + 1).min(rep.len() - 1));
+            // The nearest point of segment a→b: a + w (b − a), w ∈ [0, 1].
+            let (mut ab, mut av) = (0.0, 0.0);
+            for ((a, b), v) in a.iter().zip(b).zip(value) {
+                ab += (b - a) * (b - a);
+                av += (v - a) * (b - a);
+            }
+            let w = if ab > 0.0 {
+                (av / ab).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let d2: f64 = a
+                .iter()
+                .zip(b)
+                .zip(value)
+                .map(|((a, b), v)| {
+                    let p = a + w * (b - a);
+                    (v - p) * (v - p)
+                })
+                .sum();
+            best = best.min(d2);
+        }
+    }
+    best.sqrt()
+}
+
 impl Generalization {
     /// Number of features.
     #[must_use]
@@ -213,6 +300,11 @@ impl Generalization {
     /// If `out.len()` differs from the number of features.
     pub fn evaluate_into(&self, t: f64, out: &mut [f64]) {
         assert_eq!(out.len(), self.width(), "one output per feature");
+        let nodes = &self.parts.node_times_s;
+        let t = match self.parts.ends {
+            Ends::Extrapolate => t,
+            Ends::Hold => t.clamp(nodes[0], nodes[nodes.len() - 1]),
+        };
         for (o, w) in out.iter_mut().zip(&self.parts.weights) {
             *o = w
                 .iter()
@@ -228,6 +320,64 @@ impl Generalization {
         let mut out = vec![0.0; self.width()];
         self.evaluate_into(t, &mut out);
         out
+    }
+
+    /// The same generalization with `ends` outside its end nodes.
+    #[must_use]
+    pub fn with_ends(mut self, ends: Ends) -> Self {
+        self.parts.ends = ends;
+        self
+    }
+
+    /// What it is outside its end nodes.
+    #[must_use]
+    pub fn ends(&self) -> Ends {
+        self.parts.ends
+    }
+
+    /// Over `m` evenly spaced samples of [0, D] (those of
+    /// [`Self::sample`]), the one farthest from every repetition: per
+    /// sample, [`distance_to_repetitions`], the distance in feature space
+    /// to the nearest point of any repetition (times aside: a target the
+    /// demonstrations reached at another moment is still one they
+    /// reached).
+    ///
+    /// # Errors
+    /// As [`Self::sample`]; [`Error::ColumnMismatch`] when a repetition's
+    /// columns are not the generalization's; [`Error::TooFewSamples`] for
+    /// a repetition with fewer than two samples.
+    pub fn farthest(&self, repetitions: &[TimeSeries], m: usize) -> Result<Farthest> {
+        let sampled = self.sample(m)?;
+        for rep in repetitions {
+            if rep.names() != self.features() {
+                return Err(crate::series::column_mismatch(
+                    rep.source(),
+                    rep.names(),
+                    self.features(),
+                    "the generalization",
+                ));
+            }
+            if rep.len() < 2 {
+                return Err(Error::TooFewSamples {
+                    source_name: rep.source().to_owned(),
+                    found: rep.len(),
+                });
+            }
+        }
+        let mut worst = Farthest {
+            time_s: 0.0,
+            distance: 0.0,
+        };
+        for (i, t) in sampled.times().iter().enumerate() {
+            let nearest = distance_to_repetitions(sampled.row(i), repetitions);
+            if nearest > worst.distance {
+                worst = Farthest {
+                    time_s: *t,
+                    distance: nearest,
+                };
+            }
+        }
+        Ok(worst)
     }
 
     /// The trajectory at `m` evenly spaced times over [0, D], both ends
@@ -293,16 +443,43 @@ mod tests {
                 "{name}: average {a} vs {b}"
             );
         }
-        let sampled = g.sample(times.len()).unwrap();
-        for (i, (t, row)) in times.iter().zip(&values).enumerate() {
-            assert!((sampled.times()[i] - t).abs() < 1e-12);
-            for (a, b) in sampled.row(i).iter().zip(row) {
-                assert!(
-                    (a - b).abs() <= 1e-9 * b.abs().max(1.0),
-                    "{name} at t={t}: {a} vs {b}"
-                );
+        let hold_values: Vec<Vec<f64>> =
+            serde_json::from_value(expected["hold_values"].clone()).unwrap();
+        assert_eq!(g.ends(), Ends::Extrapolate, "the paper's by default");
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1.0);
+        for (g, values, ends) in [
+            (g.clone(), &values, "extrapolate"),
+            (g.clone().with_ends(Ends::Hold), &hold_values, "hold"),
+        ] {
+            assert_eq!(g.ends().name(), ends);
+            let sampled = g.sample(times.len()).unwrap();
+            for (i, (t, row)) in times.iter().zip(values).enumerate() {
+                assert!((sampled.times()[i] - t).abs() < 1e-12);
+                for (a, b) in sampled.row(i).iter().zip(row) {
+                    assert!(close(*a, *b), "{name} {ends} at t={t}: {a} vs {b}");
+                }
             }
+            let farthest = g.farthest(&reps, times.len()).unwrap();
+            let want = &expected["farthest"][ends];
+            // Where nothing strays (the distance is rounding), any time is
+            // the farthest.
+            if farthest.distance > 1e-9 {
+                assert!(close(farthest.time_s, want["time_s"].as_f64().unwrap()));
+            }
+            let distance = want["distance"].as_f64().unwrap();
+            assert!(
+                (farthest.distance - distance).abs() <= 1e-9 * distance.max(1.0),
+                "{name} {ends}: {farthest:?} vs {want}"
+            );
         }
+        // Holding differs from extrapolating only outside the end nodes.
+        let (first, last) = (g.node_times_s()[0], g.node_times_s()[g.intervals() - 1]);
+        let held = g.clone().with_ends(Ends::Hold);
+        for t in [first, 0.5 * (first + last), last] {
+            assert_eq!(held.evaluate(t), g.evaluate(t));
+        }
+        assert_eq!(held.evaluate(0.0), held.evaluate(first));
+        assert_ne!(held.evaluate(0.0), g.evaluate(0.0));
     }
 
     #[test]
@@ -369,6 +546,28 @@ mod tests {
                 "{e}"
             );
         }
+    }
+
+    #[test]
+    fn sidecar_round_trips_the_ends_and_reads_old_files_as_extrapolating() {
+        let reps = [series("a", &[0.0, 1.0, 2.0, 3.0], &[0.0, 1.0, 3.0, 3.0], 1)];
+        let g = generalize(&reps, 1.0).unwrap().with_ends(Ends::Hold);
+        let text = g.to_json();
+        assert!(text.contains(r#""ends": "hold""#), "{text}");
+        let back = Generalization::from_json(&text, "a.json").unwrap();
+        assert_eq!(back, g);
+        assert_eq!(back.evaluate(0.0), back.evaluate(back.node_times_s()[0]));
+        let old = text.replace(r#","ends": "hold""#, "").replace(
+            r#",
+  "ends": "hold""#,
+            "",
+        );
+        assert!(!old.contains("ends"), "{old}");
+        let old = Generalization::from_json(&old, "old.json").unwrap();
+        assert_eq!(old.ends(), Ends::Extrapolate);
+        // A repetition with other columns is refused.
+        let other = [series("b", &[0.0, 1.0], &[0.0, 1.0, 2.0, 3.0], 2)];
+        assert!(g.farthest(&other, 10).is_err());
     }
 
     #[test]

@@ -8,7 +8,12 @@ Writes small noisy repetitions (a spatial 3-feature circle and a 1-feature
 painted percentage) to tests/fixtures/generalize/, then computes, with the
 interval definition of src/generalize.rs, the interval averages and
 scipy.interpolate.Rbf(function='linear') through them, sampled at 200
-evenly spaced times over [0, D].
+evenly spaced times over [0, D]: as it is (`values`, the paper's
+extrapolation past the end nodes) and evaluated at the times clipped to
+[t_0, t_{N-1}] (`hold_values`, `--ends hold`). For each, `farthest`: the
+sample farthest from every repetition (the Euclidean distance to the
+nearest point of any repetition's polyline in feature space) and that
+distance.
 """
 import json
 from pathlib import Path
@@ -42,9 +47,34 @@ def generalize(reps, interval=1.0):
     averages = sums / counts[:, None]
     nodes = np.array([(k + 0.5) / n * d for k in range(n)])
     times = np.array([d * i / (SAMPLES - 1) for i in range(SAMPLES)])
-    values = np.column_stack([Rbf(nodes, averages[:, f], function="linear")(times)
-                              for f in range(averages.shape[1])])
-    return averages, times, values
+    rbfs = [Rbf(nodes, averages[:, f], function="linear") for f in range(averages.shape[1])]
+    values = np.column_stack([rbf(times) for rbf in rbfs])
+    held = np.clip(times, nodes[0], nodes[-1])
+    hold_values = np.column_stack([rbf(held) for rbf in rbfs])
+    return averages, times, values, hold_values, d
+
+
+def distance(value, reps):
+    """Distance from value to the nearest point of any repetition's polyline."""
+    best = np.inf
+    for _, rv in reps:
+        a, b = rv[:-1], rv[1:]
+        ab = b - a
+        den = (ab * ab).sum(axis=1)
+        w = np.where(den > 0, ((value - a) * ab).sum(axis=1) / np.where(den > 0, den, 1), 0)
+        p = a + np.clip(w, 0, 1)[:, None] * ab
+        best = min(best, np.sqrt(((value - p) ** 2).sum(axis=1)).min())
+    return best
+
+
+def farthest(reps, times, values):
+    """The sample farthest from every repetition, in feature space."""
+    best = (0.0, 0.0)
+    for t, row in zip(times, values):
+        nearest = distance(row, reps)
+        if nearest > best[1]:
+            best = (float(t), float(nearest))
+    return {"time_s": best[0], "distance": best[1]}
 
 
 def main():
@@ -74,8 +104,11 @@ def main():
         reps.append((t, v))
     sets["paint"] = reps
     for name, reps in sets.items():
-        averages, times, values = generalize(reps)
-        expected = {"averages": averages.tolist(), "times": times.tolist(), "values": values.tolist()}
+        averages, times, values, hold_values, d = generalize(reps)
+        expected = {"averages": averages.tolist(), "times": times.tolist(), "values": values.tolist(),
+                    "hold_values": hold_values.tolist(),
+                    "farthest": {"extrapolate": farthest(reps, times, values),
+                                 "hold": farthest(reps, times, hold_values)}}
         (OUT / f"{name}_expected.json").write_text(json.dumps(expected))
         print(f"{name}: N = {len(averages)} intervals, {len(reps)} repetitions")
 

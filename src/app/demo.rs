@@ -216,6 +216,25 @@ fn repetitions_summary(tasks: &[Instance]) -> String {
 ///
 /// # Errors
 /// Only if an embedded default is broken: every input is generated here.
+/// Warns of a task whose reference lies farther than its ε from every
+/// demonstration.
+fn warn_far_references(tasks: &[Instance], progress: &mut dyn FnMut(&str)) -> Result<()> {
+    for t in tasks {
+        let far = t.farthest_from_demonstrations()?;
+        if far.distance > t.task.search.epsilon {
+            progress(&format!(
+                "warning: {}'s reference lies {:.3} from every demonstration at t = {:.2} s, more than ε = {} (ends: {})",
+                t.task.name,
+                far.distance,
+                far.time_s,
+                t.task.search.epsilon,
+                t.task.generalize.ends.name()
+            ));
+        }
+    }
+    Ok(())
+}
+
 pub(crate) fn run(quick: bool, progress: &mut dyn FnMut(&str)) -> Result<Demo> {
     let started = Instant::now();
     let grid = if quick { QUICK } else { FULL };
@@ -227,6 +246,7 @@ pub(crate) fn run(quick: bool, progress: &mut dyn FnMut(&str)) -> Result<Demo> {
         "1/4 demonstrations: {} repetitions, generalized",
         repetitions_summary(&tasks)
     ));
+    warn_far_references(&tasks, progress)?;
     let first = &tasks[0];
     let guide = first.task.guide_options(&first.scene);
     if let Some(other) = tasks

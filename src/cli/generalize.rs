@@ -6,6 +6,7 @@ use anyhow::Result;
 use clap::{Args, Subcommand};
 
 use cgda::format::VersionedFile;
+use cgda::generalize::Ends;
 use cgda::output::Batch;
 use cgda::series::{self, ReadOptions, Stillness, TimeSeries, Units};
 use cgda::task::{Demonstrations, Task};
@@ -43,12 +44,41 @@ pub(crate) struct GeneralizeArgs {
     /// Samples of the generalized trajectory over [0, D], ends included.
     #[arg(long, default_value_t = 200)]
     pub(crate) samples: usize,
+    /// Outside the first and last interval nodes (the first and last half
+    /// interval): `extrapolate`, the linear RBF's own continuation (the
+    /// paper's, SciPy's), or `hold`, the end nodes' values.
+    #[arg(long, value_enum, default_value_t = EndsArg::Extrapolate)]
+    pub(crate) ends: EndsArg,
+    /// Warn when a sample of the result lies farther than this, in the
+    /// features' units (the Euclidean norm over them), from every point
+    /// of every repetition: a target no demonstration came near. Give the task's ε (`20` for clean's mm, `0.1` for
+    /// paint's %).
+    #[arg(long, value_name = "DISTANCE")]
+    pub(crate) warn_distance: Option<f64>,
     /// The generalized trajectory (CSV).
     #[arg(short, long)]
     pub(crate) output: PathBuf,
     /// Also draw the repetitions, interval averages and result (SVG).
     #[arg(long)]
     pub(crate) plot: Option<PathBuf>,
+}
+
+/// `--ends`.
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub(crate) enum EndsArg {
+    /// The linear RBF's linear extrapolation (the paper's, SciPy's).
+    Extrapolate,
+    /// The end nodes' values held to 0 and D.
+    Hold,
+}
+
+impl From<EndsArg> for Ends {
+    fn from(e: EndsArg) -> Self {
+        match e {
+            EndsArg::Extrapolate => Self::Extrapolate,
+            EndsArg::Hold => Self::Hold,
+        }
+    }
 }
 
 #[derive(Subcommand)]
@@ -187,6 +217,32 @@ fn write_demos(reps: &[TimeSeries], dir: &Path, task: &Task) -> Result<()> {
     Ok(())
 }
 
+/// `--warn-distance`: warns when the result strays farther from every
+/// repetition.
+fn warn_far(
+    args: &GeneralizeArgs,
+    g: &cgda::generalize::Generalization,
+    reps: &[TimeSeries],
+) -> Result<()> {
+    let Some(limit) = args.warn_distance else {
+        return Ok(());
+    };
+    let far = g.farthest(reps, args.samples)?;
+    if far.distance > limit {
+        eprintln!(
+            "warning: at t = {:.3} s the result lies {:.4} from every repetition, more than --warn-distance {limit}{}",
+            far.time_s,
+            far.distance,
+            if args.ends == EndsArg::Extrapolate {
+                "; --ends hold keeps the end nodes' values instead of extrapolating past them"
+            } else {
+                ""
+            }
+        );
+    }
+    Ok(())
+}
+
 pub(crate) fn generalize(args: &GeneralizeArgs) -> Result<()> {
     let sidecar = args.output.with_extension("json");
     check_outputs(
@@ -251,8 +307,14 @@ pub(crate) fn generalize(args: &GeneralizeArgs) -> Result<()> {
     for warning in warnings {
         eprintln!("warning: {warning}");
     }
-    let g = cgda::generalize::generalize(&reps, args.interval)?;
+    if let Some(d) = args.warn_distance
+        && !(d.is_finite() && d > 0.0)
+    {
+        anyhow::bail!("--warn-distance: must be a positive distance, got {d}");
+    }
+    let g = cgda::generalize::generalize(&reps, args.interval)?.with_ends(args.ends.into());
     let sampled = g.sample(args.samples)?;
+    warn_far(args, &g, &reps)?;
     // Everything is computed: now write, all or nothing.
     let mut outputs = Batch::new();
     outputs.file(&args.output, sampled.to_csv());
@@ -263,7 +325,7 @@ pub(crate) fn generalize(args: &GeneralizeArgs) -> Result<()> {
     }
     outputs.commit()?;
     println!(
-        "{} repetitions, D = {:.3} s, N = {} intervals of {:.3} s; {} features ({}) at {} samples -> {} (+ {})",
+        "{} repetitions, D = {:.3} s, N = {} intervals of {:.3} s; {} features ({}) at {} samples, ends {} -> {} (+ {})",
         reps.len(),
         g.duration_s(),
         g.intervals(),
@@ -271,6 +333,7 @@ pub(crate) fn generalize(args: &GeneralizeArgs) -> Result<()> {
         g.width(),
         g.features().join(","),
         args.samples,
+        g.ends().name(),
         args.output.display(),
         sidecar.display()
     );

@@ -29,6 +29,10 @@ pub struct GeneralizationParts {
     pub samples: Vec<usize>,
     /// RBF weights, one row of N per feature.
     pub weights: Vec<Vec<f64>>,
+    /// What the trajectory is outside the end nodes (absent in files
+    /// written before it existed: the RBF's extrapolation).
+    #[serde(default)]
+    pub ends: super::Ends,
 }
 
 impl VersionedFile for Generalization {

@@ -28,6 +28,7 @@
 //! [generalize]
 //! interval_s = 1.0
 //! samples = 200
+//! # ends = "hold"           # optional: "extrapolate" (the paper's, default) or "hold"
 //!
 //! [demonstrations]           # synthetic stand-ins for the recordings
 //! kind = "paint"             # or "circle", with center (m), radius (m), noise_mm,
@@ -196,6 +197,10 @@ pub struct GeneralizeSettings {
     pub interval_s: f64,
     /// Samples of the generalized trajectory over [0, D].
     pub samples: usize,
+    /// What the trajectory is outside its end nodes (`ends =
+    /// "extrapolate"`, the paper's and the default, or `"hold"`).
+    #[serde(default)]
+    pub ends: generalize::Ends,
 }
 
 /// Synthetic demonstrations: which synthesizer, with its parameters.
@@ -321,6 +326,21 @@ pub struct Instance {
     pub reference: TimeSeries,
     /// The search's target points.
     pub points: ScenePoints,
+}
+
+impl Instance {
+    /// Where the sampled reference is farthest from every demonstration
+    /// ([`Generalization::farthest`]), to compare with ε: a reference
+    /// farther than ε from every repetition asks for something no
+    /// demonstration did.
+    ///
+    /// # Errors
+    /// Only for an inconsistent instance (never one [`Task::instance`]
+    /// built).
+    pub fn farthest_from_demonstrations(&self) -> Result<generalize::Farthest> {
+        self.generalization
+            .farthest(&self.repetitions, self.task.generalize.samples)
+    }
 }
 
 impl Task {
@@ -560,7 +580,8 @@ impl Task {
     pub fn instance(&self) -> Result<Instance> {
         let scene = self.load_scene()?;
         let repetitions = self.synthesize(&scene)?;
-        let generalization = generalize::generalize(&repetitions, self.generalize.interval_s)?;
+        let generalization = generalize::generalize(&repetitions, self.generalize.interval_s)?
+            .with_ends(self.generalize.ends);
         let reference = generalization.sample(self.generalize.samples)?;
         let points = self.points(&scene, &reference)?;
         Ok(Instance {

@@ -44,6 +44,64 @@ fn demos_then_generalize_writes_trajectory_sidecar_and_plot() {
     assert!(stdout(&o).starts_with("4 repetitions"), "{}", stdout(&o));
 }
 
+/// The clean task's demonstrations: extrapolated, the reference ends
+/// farther than ε = 20 mm from every demonstration, and `generalize`
+/// warns; held, it stays within it, and the sidecar says so.
+#[test]
+fn generalize_ends_extrapolate_or_hold_and_warns_of_a_reference_far_from_the_demonstrations() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let o = cgda(&["demos", "task", "teo-clean", "-o", "demos"], d);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let demos: Vec<String> = (0..7).map(|i| format!("demos/clean_{i}.csv")).collect();
+    let run = |ends: &str| {
+        let mut args: Vec<&str> = vec!["generalize", "--ends", ends, "--warn-distance", "20"];
+        args.extend(demos.iter().map(String::as_str));
+        let out = format!("{ends}.csv");
+        args.extend(["-o", &out]);
+        let o = cgda(&args, d);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let last = std::fs::read_to_string(d.join(&out)).unwrap();
+        let last: Vec<f64> = last
+            .lines()
+            .last()
+            .unwrap()
+            .split(',')
+            .map(|v| v.parse().unwrap())
+            .collect();
+        (stderr(&o), stdout(&o), last)
+    };
+    let (warned, said, extrapolated) = run("extrapolate");
+    assert!(
+        warned.contains("more than --warn-distance 20") && warned.contains("--ends hold"),
+        "{warned}"
+    );
+    assert!(said.contains("ends extrapolate"), "{said}");
+    let (quiet, said, held) = run("hold");
+    assert!(!quiet.contains("warning"), "{quiet}");
+    assert!(said.contains("ends hold"), "{said}");
+    let sidecar = std::fs::read_to_string(d.join("hold.json")).unwrap();
+    assert!(sidecar.contains(r#""ends": "hold""#), "{sidecar}");
+    // The demonstrations' circle is at z = 350 mm: extrapolated, the last
+    // target rises far above it; held, it stays near.
+    assert!(extrapolated[3] - 350.0 > 20.0, "{extrapolated:?}");
+    assert!((held[3] - 350.0).abs() < 20.0, "{held:?}");
+    let o = cgda(
+        &[
+            "generalize",
+            "--warn-distance",
+            "-1",
+            "demos/clean_0.csv",
+            "-o",
+            "x.csv",
+        ],
+        d,
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--warn-distance: must be a positive distance"));
+    assert!(!d.join("x.csv").exists());
+}
+
 #[test]
 fn generalize_bad_inputs_exit_2_without_output() {
     let dir = tempfile::tempdir().unwrap();
