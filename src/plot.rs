@@ -163,14 +163,42 @@ impl Panel {
         (x, y)
     }
 
-    /// The legend corner that covers the fewest data points.
-    fn legend_corner(&self, x: (f64, f64), y: (f64, f64)) -> SeriesLabelPosition {
+    /// The legend's size as fractions of the plot area (`plot` pixels):
+    /// plotters draws 12 px labels one per entry, after an 18 px swatch.
+    fn legend_fraction(&self, plot: (u32, u32)) -> Option<(f64, f64)> {
+        let labels: Vec<&String> = self
+            .series
+            .iter()
+            .filter_map(|s| s.label.as_ref())
+            .collect();
+        if labels.is_empty() {
+            return None;
+        }
+        let chars = labels.iter().map(|l| l.chars().count()).max().unwrap_or(0);
+        let width = 7.0 * chars as f64 + 50.0;
+        let height = 17.0 * labels.len() as f64 + 14.0;
+        Some((
+            (width / f64::from(plot.0.max(1))).min(1.0),
+            (height / f64::from(plot.1.max(1))).min(0.9),
+        ))
+    }
+
+    /// The legend corner that covers the fewest data points, and how
+    /// many it covers, for a legend of `size` (fractions of the plot).
+    fn legend_corner(
+        &self,
+        x: (f64, f64),
+        y: (f64, f64),
+        size: (f64, f64),
+    ) -> (SeriesLabelPosition, usize) {
         let corners = [
             (SeriesLabelPosition::UpperRight, true, true),
             (SeriesLabelPosition::UpperLeft, false, true),
             (SeriesLabelPosition::LowerRight, true, false),
             (SeriesLabelPosition::LowerLeft, false, false),
         ];
+        // The box with a margin of 3 % around it.
+        let (fw, fh) = (size.0 + 0.03, size.1 + 0.03);
         let covered = |right: bool, upper: bool| {
             self.series
                 .iter()
@@ -178,15 +206,16 @@ impl Panel {
                 .filter(|(px, py)| {
                     let u = (px - x.0) / (x.1 - x.0);
                     let v = (py - y.0) / (y.1 - y.0);
-                    (if right { u > 0.55 } else { u < 0.45 })
-                        && (if upper { v > 0.65 } else { v < 0.35 })
+                    (if right { u > 1.0 - fw } else { u < fw })
+                        && (if upper { v > 1.0 - fh } else { v < fh })
                 })
                 .count()
         };
         corners
             .into_iter()
-            .min_by_key(|&(_, right, upper)| covered(right, upper))
-            .map_or(SeriesLabelPosition::UpperRight, |c| c.0)
+            .map(|(corner, right, upper)| (corner, covered(right, upper)))
+            .min_by_key(|c| c.1)
+            .unwrap_or((SeriesLabelPosition::UpperRight, 0))
     }
 
     fn draw<DB: DrawingBackend>(
@@ -196,7 +225,24 @@ impl Panel {
         let (w, h) = area.dim_in_pixel();
         let aspect = f64::from(w.saturating_sub(62 + 16).max(1))
             / f64::from(h.saturating_sub(38 + 16 + 24).max(1));
-        let ((x0, x1), (y0, y1)) = self.ranges(aspect);
+        let ((mut x0, mut x1), (y0, mut y1)) = self.ranges(aspect);
+        let plot = (w.saturating_sub(62 + 16), h.saturating_sub(38 + 16 + 24));
+        // The legend goes where it covers no data; where every corner
+        // would, the y range grows upwards by the legend's height (the x
+        // range too, around its centre, on equal axes) and it goes there.
+        let legend_at = self.legend_fraction(plot).map(|size| {
+            let (corner, covered) = self.legend_corner((x0, x1), (y0, y1), size);
+            if covered == 0 || self.y_range.is_some() {
+                return corner;
+            }
+            let grow = 1.0 / (1.0 - (size.1 + 0.03));
+            y1 = y0 + (y1 - y0) * grow;
+            if self.equal_axes {
+                let (c, half) = (f64::midpoint(x0, x1), 0.5 * (x1 - x0) * grow);
+                (x0, x1) = (c - half, c + half);
+            }
+            SeriesLabelPosition::UpperRight
+        });
         let mut chart = ChartBuilder::on(area)
             .caption(&self.title, ("sans-serif", 16))
             .margin(8)
@@ -218,30 +264,51 @@ impl Panel {
             let c = color(s.color);
             let edge = |v: f64| v.clamp(-AXIS_LIMIT, AXIS_LIMIT);
             let pts = s.points.iter().map(|&(x, y)| (edge(x), edge(y)));
-            let drawn =
-                match s.style {
-                    Style::Thin => chart.draw_series(LineSeries::new(pts, c.stroke_width(1))),
-                    Style::Thick => chart.draw_series(LineSeries::new(pts, c.stroke_width(3))),
-                    Style::Dotted => chart.draw_series(pts.map(|p| Circle::new(p, 1, c.filled()))),
-                    Style::Dots => chart.draw_series(pts.map(|p| Circle::new(p, 4, c.filled()))),
-                    Style::Crosses => {
-                        chart.draw_series(pts.map(|p| Cross::new(p, 5, c.stroke_width(2))))
-                    }
-                    Style::Squares => chart.draw_series(pts.map(|p| {
-                        EmptyElement::at(p) + Rectangle::new([(-7, -7), (7, 7)], c.filled())
-                    })),
-                    Style::Area => chart.draw_series(std::iter::once(Polygon::new(
-                        pts.collect::<Vec<_>>(),
-                        c.mix(0.45).filled(),
-                    ))),
+            let drawn = match s.style {
+                Style::Thin => chart.draw_series(LineSeries::new(pts, c.stroke_width(1))),
+                Style::Thick => chart.draw_series(LineSeries::new(pts, c.stroke_width(3))),
+                Style::Dotted => {
+                    // Dots 6 px apart on the page, whatever the data's
+                    // spacing (closer, they read as a solid line).
+                    let mut last: Option<(i32, i32)> = None;
+                    let kept: Vec<(f64, f64)> = pts
+                        .filter(|p| {
+                            let at = chart.backend_coord(p);
+                            let far = last
+                                .is_none_or(|l| (at.0 - l.0).pow(2) + (at.1 - l.1).pow(2) >= 36);
+                            if far {
+                                last = Some(at);
+                            }
+                            far
+                        })
+                        .collect();
+                    chart.draw_series(kept.into_iter().map(|p| Circle::new(p, 1, c.filled())))
                 }
-                .map_err(plot_error)?;
+                Style::Dots => chart.draw_series(pts.map(|p| Circle::new(p, 4, c.filled()))),
+                Style::Crosses => {
+                    chart.draw_series(pts.map(|p| Cross::new(p, 5, c.stroke_width(2))))
+                }
+                Style::Squares => {
+                    chart.draw_series(pts.map(|p| {
+                        EmptyElement::at(p) + Rectangle::new([(-7, -7), (7, 7)], c.filled())
+                    }))
+                }
+                Style::Area => chart.draw_series(std::iter::once(Polygon::new(
+                    pts.collect::<Vec<_>>(),
+                    c.mix(0.45).filled(),
+                ))),
+            }
+            .map_err(plot_error)?;
             if let Some(label) = &s.label {
                 legend = true;
                 let style = s.style;
                 drawn.label(label).legend(move |(x, y)| match style {
-                    Style::Thin | Style::Thick | Style::Dotted => {
+                    Style::Thin | Style::Thick => {
                         PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)).into_dyn()
+                    }
+                    // A hairline: thinner than the solid lines' swatches.
+                    Style::Dotted => {
+                        PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(1)).into_dyn()
                     }
                     Style::Crosses => Cross::new((x + 9, y), 4, c.stroke_width(2)).into_dyn(),
                     Style::Dots | Style::Squares | Style::Area => {
@@ -256,7 +323,7 @@ impl Panel {
                 .background_style(WHITE.mix(0.85))
                 .border_style(RGBColor(200, 200, 200))
                 .label_font(("sans-serif", 12))
-                .position(self.legend_corner((x0, x1), (y0, y1)))
+                .position(legend_at.unwrap_or(SeriesLabelPosition::UpperRight))
                 .draw()
                 .map_err(plot_error)?;
         }
@@ -290,8 +357,18 @@ impl Figure {
     pub fn to_svg(&self) -> Result<String> {
         let columns = self.columns.min(self.panels.len().max(1));
         let rows = self.panels.len().div_ceil(columns).max(1);
+        // Wide enough for every caption and the title (sans-serif runs at
+        // about 0.6 of its size per character): a text wider than its
+        // area is clipped on both sides.
+        let text_width =
+            |text: &str, size: f64| (0.6 * size * text.chars().count() as f64) as u32 + 24;
+        let panel_width = self
+            .panels
+            .iter()
+            .map(|p| text_width(&p.title, 16.0))
+            .fold(self.panel_size.0, u32::max);
         let size = (
-            self.panel_size.0 * columns as u32,
+            (panel_width * columns as u32).max(text_width(&self.title, 20.0)),
             self.panel_size.1 * rows as u32 + 40,
         );
         let mut svg = String::new();

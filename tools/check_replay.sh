@@ -73,6 +73,17 @@ if [[ "$painting" != 1 ]]; then
     exit 1
 fi
 
+# Changing `#t=` on an open page moves it: a copy that sets the hash to
+# 100 after loading at 5.3 must show the frame of 100 (the last loop's).
+sed 's|</body>|<script>setTimeout(function () { window.location.hash = "t=100"; }, 200);</script></body>|' \
+    replay.html >hash.html
+if check hash.html 5.3 "$frame:$cells"; then
+    echo "hash.html: a #t= change on the open page is followed"
+else
+    echo "error: the page did not follow a #t= change" >&2
+    status=1
+fi
+
 # The check must catch a page whose script throws.
 sed 's/const frames = data.rows.length;/const frames = data.rows.length; undefinedFunction();/' replay.html >broken.html
 if cmp -s replay.html broken.html; then

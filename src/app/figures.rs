@@ -68,8 +68,8 @@ pub(crate) fn timing_of_best(demo: &Demo, index: usize) -> Option<Figure> {
     let best = demo.best(index)?;
     best.execution.as_ref()?;
     let title = format!(
-        "{}: joint speeds and accelerations of the best run ({} primitives, d = {}), timed",
-        demo.tasks[index].task.label, best.primitives, best.depth
+        "{}: joint speeds and accelerations of the best run (τ = {} s, {} primitives, d = {}), timed",
+        demo.tasks[index].task.label, best.tau, best.primitives, best.depth
     );
     Some(figures::timing(
         &demo.tasks[index].scene.chain,
@@ -85,8 +85,8 @@ pub(crate) fn scene_after_best(demo: &Demo, index: usize) -> Option<Figure> {
     let best = demo.best(index)?;
     let e = best.execution.as_ref()?;
     let title = format!(
-        "Paint wall after the best run ({} primitives, d = {}, {}/{} points met)",
-        best.primitives, best.depth, best.met, best.points
+        "Paint wall after the best run (τ = {} s, {} primitives, d = {}, {}/{} points met)",
+        best.tau, best.primitives, best.depth, best.met, best.points
     );
     Some(figures::scene(
         &demo.tasks[index].scene,

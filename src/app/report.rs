@@ -414,11 +414,7 @@ fn sections(demo: &Demo) -> Vec<(&'static str, String, Vec<String>)> {
             timing_section(demo),
             labels.iter().map(|l| format!("timing_{l}.svg")).collect(),
         ),
-        (
-            "Robustness",
-            super::robustness::section(&demo.robustness),
-            Vec::new(),
-        ),
+        ("Robustness", super::robustness::section(demo), Vec::new()),
     ]
 }
 

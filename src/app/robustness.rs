@@ -83,11 +83,43 @@ pub(crate) fn run(quick: bool) -> Result<Robustness> {
 }
 
 /// The section's text.
-pub(crate) fn section(r: &Robustness) -> String {
+pub(crate) fn section(demo: &super::demo::Demo) -> String {
+    // What the default seed gave in this run, at each task's own setting:
+    // measured here, never a claim carried over from another version.
+    let own: Vec<String> = demo
+        .tasks
+        .iter()
+        .enumerate()
+        .filter_map(|(i, t)| {
+            let run = demo.runs_of(i).find(|run| {
+                super::demo::same_tau(run.tau, t.task.primitives.tau_s)
+                    && run.primitives == t.task.primitives.count
+                    && run.depth == t.task.search.depth
+            })?;
+            Some(format!(
+                "{} meets {} of {} points",
+                t.task.label, run.met, run.points
+            ))
+        })
+        .collect();
+    text(&demo.robustness, &own)
+}
+
+/// The section's text, with `own`: what the default seed met at each
+/// task's own setting in this run.
+fn text(r: &Robustness, own: &[String]) -> String {
     let (first, last) = (r.seeds.start(), r.seeds.end());
     let n = last - first + 1;
+    let measured = if own.is_empty() {
+        String::new()
+    } else {
+        format!(
+            " With it, at each task's own setting, {} (this run).",
+            own.join(" and ")
+        )
+    };
     let mut text = format!(
-        "The default guided seed, {}, is a documented example: it was chosen from seeds 1–40 because both tasks meet every point with it, and is not typical. The evidence is the rate over many recordings: each task at its own setting (τ, primitive count, depth) with the libraries of guide simulate seeds {first}–{last}, by cgda sweep.",
+        "The default guided seed, {}, is one documented example, not a typical recording.{measured} The evidence is the rate over many recordings: each task at its own setting (τ, primitive count, depth) with the libraries of guide simulate seeds {first}–{last}, by cgda sweep.",
         cgda::guide::DEFAULT_SEED
     );
     for s in &r.summaries {
@@ -128,10 +160,15 @@ mod tests {
         assert_eq!(r.summaries.len(), tasks * engines().len());
         let seeds = (QUICK_SEEDS.end() - QUICK_SEEDS.start() + 1) as usize;
         assert!(r.summaries.iter().all(|s| s.runs == seeds));
-        let text = section(&r);
+        let text = text(&r, &["paint meets 15 of 16 points".into()]);
         assert!(
-            text.contains("seeds 1–2") && text.contains("is a documented example"),
+            text.contains("seeds 1–2")
+                && text.contains("is one documented example")
+                && text.contains(
+                    "With it, at each task's own setting, paint meets 15 of 16 points (this run)."
+                ),
             "{text}"
         );
+        assert!(!text.contains("because both tasks meet every point"));
     }
 }

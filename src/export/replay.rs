@@ -106,8 +106,9 @@ fn data(scene: &Scene, timed: &TimedSolution, targets: &[PointTarget], options: 
                 .map(|(c, p)| json!({"corners": c.map(mm), "painted_row": p}))
         })
         .collect();
-    let mut points: Vec<[f64; 3]> = scene.targets().iter().map(|t| mm(t.point)).collect();
-    // A position feature with all three axes: its targets are points too.
+    let scene_points: Vec<[f64; 3]> = scene.targets().iter().map(|t| mm(t.point)).collect();
+    let mut points: Vec<[f64; 3]> = Vec::new();
+    // A position feature with all three axes: its targets are points.
     let mut at = 0;
     for f in &scene.features {
         let width = f.columns().len();
@@ -143,6 +144,7 @@ fn data(scene: &Scene, timed: &TimedSolution, targets: &[PointTarget], options: 
         "tool": tool,
         "cells": cells,
         "targets": points,
+        "scene_targets": scene_points,
         "columns": columns,
         "features": features,
         "points": targets.iter().map(|k| k.time_s).collect::<Vec<_>>(),
@@ -157,7 +159,9 @@ pub fn to_html(
     targets: &[PointTarget],
     options: &Options,
 ) -> String {
-    let data = data(scene, timed, targets, options).to_string();
+    let data = data(scene, timed, targets, options);
+    let legend = legend(scene, &data);
+    let data = data.to_string();
     // `</script>` inside the JSON would end the element.
     let data = data.replace("</", "<\\/");
     let title = escape(&options.title);
@@ -172,14 +176,48 @@ pub fn to_html(
          <div id=\"controls\"><button id=\"play\" type=\"button\">play</button> \
          <input id=\"slider\" type=\"range\" min=\"0\" value=\"0\" step=\"1\"> \
          <span id=\"clock\"></span> <span id=\"values\"></span></div>\n\
-         <p class=\"legend\"><span style=\"color:#222\">■</span> arm <span style=\"color:#d62728\">■</span> painted cell \
-         <span style=\"color:#1f77b4\">■</span> hand's trail <span style=\"color:#2ca02c\">●</span> targets</p>\n\
+         <p class=\"legend\">{legend}</p>\n\
          <div id=\"state\" data-frame=\"\" data-time=\"\" data-painted=\"\" data-errors=\"0\"></div>\n\
          <pre id=\"errors\"></pre>\n\
          <script type=\"application/json\" id=\"data\">{data}</script>\n\
          <script>{SCRIPT}</script>\n</body></html>\n"
     );
     html
+}
+
+/// The legend of what this scene's page draws, and only that.
+fn legend(scene: &Scene, data: &Value) -> String {
+    let has = |key: &str| data[key].as_array().is_some_and(|a| !a.is_empty());
+    let mut items = vec![
+        ("#222", "■", "arm"),
+        ("#ff7f0e", "●", "hand"),
+        ("#1f77b4", "■", "hand's trail"),
+    ];
+    if has("cells") {
+        items.push(("#d62728", "■", "painted cell"));
+    }
+    if has("scene_targets") {
+        let what = if has("cells") {
+            "cell centres"
+        } else if scene
+            .features
+            .iter()
+            .any(|f| matches!(f, AnyFeature::Position(_)))
+        {
+            "the scene's target points"
+        } else {
+            "scene targets"
+        };
+        items.push(("#9467bd", "○", what));
+    }
+    if has("targets") {
+        items.push(("#2ca02c", "●", "reference targets"));
+    }
+    items
+        .iter()
+        .map(|(color, mark, what)| format!("<span style=\"color:{color}\">{mark}</span> {what}"))
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 fn escape(text: &str) -> String {

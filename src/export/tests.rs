@@ -331,6 +331,8 @@ fn the_replay_page_is_self_contained_and_carries_every_frame() {
     assert_eq!(data["arm"].as_array().unwrap().len(), frames);
     assert_eq!(data["tool"].as_array().unwrap().len(), frames);
     assert_eq!(data["cells"].as_array().unwrap().len(), 16);
+    assert!(html.contains("painted cell") && html.contains("cell centres"));
+    assert!(html.contains(r#"addEventListener("hashchange""#));
     assert_eq!(data["step"], 2);
 }
 
@@ -373,6 +375,11 @@ fn a_scene_without_a_wall_has_no_cells_channel_and_positions_as_targets() {
     let start = html.find(r#"id="data">"#).unwrap() + 10;
     let end = start + html[start..].find("</script>").unwrap();
     let data: serde_json::Value = serde_json::from_str(&html[start..end]).unwrap();
-    assert_eq!(data["targets"].as_array().unwrap().len(), circle + 3);
+    // Drawn apart: the scene's points (the circle) and the reference's.
+    assert_eq!(data["scene_targets"].as_array().unwrap().len(), circle);
+    assert_eq!(data["targets"].as_array().unwrap().len(), 3);
+    // The legend names only what this page draws.
+    assert!(!html.contains("painted cell"), "clean has no wall");
+    assert!(html.contains("reference targets") && html.contains("the scene's target points"));
     assert!(data["cells"].as_array().unwrap().is_empty());
 }
