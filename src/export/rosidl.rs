@@ -254,7 +254,11 @@ impl Registry {
             .collect();
         packages.sort();
         for package_dir in packages {
-            let package = package_dir.file_name().unwrap().to_string_lossy().into_owned();
+            let package = package_dir
+                .file_name()
+                .unwrap()
+                .to_string_lossy()
+                .into_owned();
             for kind in ["msg", "action"] {
                 let Ok(entries) = std::fs::read_dir(package_dir.join(kind)) else {
                     continue;
@@ -266,9 +270,10 @@ impl Registry {
                     let stem = path.file_stem().unwrap().to_string_lossy().into_owned();
                     let at = |e: String| format!("{}: {e}", path.display());
                     if kind == "msg" {
-                        registry
-                            .messages
-                            .insert(format!("{package}/{stem}"), parse_block(&text, &package).map_err(at)?);
+                        registry.messages.insert(
+                            format!("{package}/{stem}"),
+                            parse_block(&text, &package).map_err(at)?,
+                        );
                     } else {
                         let blocks: Vec<&str> = split_action(&text);
                         if blocks.len() != 3 {
@@ -343,7 +348,10 @@ impl Registry {
         };
         match field.array {
             Array::Fixed(n) if items.len() != n => {
-                return Err(format!("{path}: {} items, the array holds {n}", items.len()));
+                return Err(format!(
+                    "{path}: {} items, the array holds {n}",
+                    items.len()
+                ));
             }
             Array::Bounded(n) if items.len() > n => {
                 return Err(format!("{path}: {} items, more than {n}", items.len()));
@@ -402,7 +410,11 @@ pub fn distro(distro: &str) -> Registry {
         .join("tests/fixtures/ros2")
         .join(distro);
     let registry = Registry::load(&root).unwrap_or_else(|e| panic!("{e}"));
-    assert!(registry.unresolved().is_empty(), "{distro}: {:?}", registry.unresolved());
+    assert!(
+        registry.unresolved().is_empty(),
+        "{distro}: {:?}",
+        registry.unresolved()
+    );
     registry
 }
 

@@ -35,7 +35,10 @@ fn sorted(v: Value) -> Value {
 }
 
 fn field_names(registry: &Registry, ty: &str) -> Vec<String> {
-    registry.messages[ty].iter().map(|f| f.name.clone()).collect()
+    registry.messages[ty]
+        .iter()
+        .map(|f| f.name.clone())
+        .collect()
 }
 
 #[test]
@@ -79,11 +82,11 @@ fn every_exported_goal_and_trajectory_fills_the_messages_of_every_distro() {
         let (scene, timed, _) = timed_in(scene);
         let names = names(&scene);
         for every in [1, 7] {
-            let options = ros2::Options {
-                every,
-                ..options()
-            };
-            for (kind, ty) in [(ros2::Message::Goal, GOAL), (ros2::Message::Trajectory, TRAJECTORY)] {
+            let options = ros2::Options { every, ..options() };
+            for (kind, ty) in [
+                (ros2::Message::Goal, GOAL),
+                (ros2::Message::Trajectory, TRAJECTORY),
+            ] {
                 let from_yaml = yaml(&ros2::to_yaml(kind, &names, &timed, &options));
                 let from_json = json(&ros2::to_json(kind, &names, &timed, &options));
                 for (distro, r) in DISTROS.iter().zip(&registries) {
@@ -103,7 +106,12 @@ fn every_exported_goal_and_trajectory_fills_the_messages_of_every_distro() {
 fn the_check_refuses_what_rosidl_refuses() {
     let r = rosidl::distro("rolling");
     let (scene, timed, _) = timed_in("teo-paint");
-    let goal = yaml(&ros2::to_yaml(ros2::Message::Goal, &names(&scene), &timed, &options()));
+    let goal = yaml(&ros2::to_yaml(
+        ros2::Message::Goal,
+        &names(&scene),
+        &timed,
+        &options(),
+    ));
     r.check(&goal, GOAL).unwrap();
     // Edits `goal` at a path of keys (and list indices) and checks it.
     let refused = |path: &[&str], edit: &dyn Fn(&mut Value)| -> String {
@@ -124,10 +132,16 @@ fn the_check_refuses_what_rosidl_refuses() {
         let Value::Map(entries) = t else { panic!() };
         entries.push(("effort".into(), Value::Real(0.0)));
     });
-    assert!(e.contains("goal_tolerance[0].effort") && e.contains("no field"), "{e}");
+    assert!(
+        e.contains("goal_tolerance[0].effort") && e.contains("no field"),
+        "{e}"
+    );
     let set = |v: Value| move |at: &mut Value| *at = v.clone();
     let point = ["trajectory", "points", "1", "time_from_start"];
-    let e = refused(&[&point[..], &["nanosec"]].concat(), &set(Value::Int(1 << 32)));
+    let e = refused(
+        &[&point[..], &["nanosec"]].concat(),
+        &set(Value::Int(1 << 32)),
+    );
     assert!(e.contains("nanosec") && e.contains("outside"), "{e}");
     let e = refused(&[&point[..], &["nanosec"]].concat(), &set(Value::Int(-1)));
     assert!(e.contains("outside"), "{e}");
@@ -135,7 +149,10 @@ fn the_check_refuses_what_rosidl_refuses() {
     assert!(e.contains("outside"), "{e}");
     let e = refused(&[&point[..], &["sec"]].concat(), &set(Value::Real(1.0)));
     assert!(e.contains("is not a Integer"), "{e}");
-    let e = refused(&["trajectory", "points", "0", "positions", "0"], &set(Value::Int(0)));
+    let e = refused(
+        &["trajectory", "points", "0", "positions", "0"],
+        &set(Value::Int(0)),
+    );
     assert!(e.contains("positions[0]"), "{e}");
     let e = refused(&["trajectory", "joint_names", "0"], &set(Value::Int(3)));
     assert!(e.contains("joint_names[0]"), "{e}");
@@ -163,9 +180,21 @@ fn the_grammar_reads_arrays_bounds_constants_and_defaults() {
         [
             ("s", &rosidl::Base::Str(Some(8)), rosidl::Array::Scalar),
             ("f", &rosidl::Base::Float, rosidl::Array::Fixed(3)),
-            ("b", &rosidl::Base::Integer(0, 255), rosidl::Array::Bounded(2)),
-            ("h", &rosidl::Base::Message("mine/Header".into()), rosidl::Array::Scalar),
-            ("t", &rosidl::Base::Message("pkg/T".into()), rosidl::Array::Scalar),
+            (
+                "b",
+                &rosidl::Base::Integer(0, 255),
+                rosidl::Array::Bounded(2)
+            ),
+            (
+                "h",
+                &rosidl::Base::Message("mine/Header".into()),
+                rosidl::Array::Scalar
+            ),
+            (
+                "t",
+                &rosidl::Base::Message("pkg/T".into()),
+                rosidl::Array::Scalar
+            ),
         ]
     );
     assert!(rosidl::parse_block("float64 BadName", "p").is_err());
@@ -173,11 +202,30 @@ fn the_grammar_reads_arrays_bounds_constants_and_defaults() {
     let mut r = Registry::default();
     r.messages.insert("p/M".into(), fields[1..3].to_vec());
     let real = Value::Real(0.0);
-    r.check(&json(r#"{"f": [1.0, 2.0, 3.0], "b": [1, 2]}"#), "p/M").unwrap();
+    r.check(&json(r#"{"f": [1.0, 2.0, 3.0], "b": [1, 2]}"#), "p/M")
+        .unwrap();
     assert!(r.check(&json(r#"{"f": [1.0, 2.0]}"#), "p/M").is_err());
     assert!(r.check(&json(r#"{"b": [1, 2, 3]}"#), "p/M").is_err());
     assert!(r.check(&json(r#"{"b": [256]}"#), "p/M").is_err());
-    assert!(r.check(&Value::Map(vec![("f".into(), real.clone()), ("f".into(), real)]), "p/M").is_err());
+    assert!(
+        r.check(
+            &Value::Map(vec![("f".into(), real.clone()), ("f".into(), real)]),
+            "p/M"
+        )
+        .is_err()
+    );
+}
+
+/// `v` without the `...` items that stand for elided ones.
+fn drop_elisions(v: &mut Value) {
+    match v {
+        Value::Map(entries) => entries.iter_mut().for_each(|(_, v)| drop_elisions(v)),
+        Value::List(items) => {
+            items.retain(|i| *i != Value::Str("...".into()));
+            items.iter_mut().for_each(drop_elisions);
+        }
+        _ => {}
+    }
 }
 
 /// The README's sample goal, its `...` elisions dropped, is a goal too.
@@ -186,16 +234,6 @@ fn the_readme_sample_goal_fills_the_message() {
     let readme = include_str!("../../README.md");
     let start = readme.find("```yaml\ntrajectory:").expect("the sample") + 8;
     let end = start + readme[start..].find("```").unwrap();
-    fn drop_elisions(v: &mut Value) {
-        match v {
-            Value::Map(entries) => entries.iter_mut().for_each(|(_, v)| drop_elisions(v)),
-            Value::List(items) => {
-                items.retain(|i| *i != Value::Str("...".into()));
-                items.iter_mut().for_each(drop_elisions);
-            }
-            _ => {}
-        }
-    }
     let mut sample = yaml(&readme[start..end]);
     drop_elisions(&mut sample);
     assert!(sample.get("goal_tolerance").is_some());

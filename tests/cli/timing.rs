@@ -417,12 +417,33 @@ fn over_seeds_1_to_40_the_written_columns_keep_the_limits_and_the_summary_is_the
         run(&args);
         for seed in 1..=40 {
             let seed = seed.to_string();
-            run(&["guide", "simulate", "--task", task, "--seed", &seed, "-o", "g.csv"]);
-            run(&["primitives", "--task", task, "--count", count, "g.csv", "-o", "lib.json"]);
+            run(&[
+                "guide", "simulate", "--task", task, "--seed", &seed, "-o", "g.csv",
+            ]);
+            run(&[
+                "primitives",
+                "--task",
+                task,
+                "--count",
+                count,
+                "g.csv",
+                "-o",
+                "lib.json",
+            ]);
             let o = cgda(
                 &[
-                    "search", "--task", task, "--library", "lib.json", "--reference", "ref.csv",
-                    "-o", "sol.json", "--joints", "j.csv", "-q",
+                    "search",
+                    "--task",
+                    task,
+                    "--library",
+                    "lib.json",
+                    "--reference",
+                    "ref.csv",
+                    "-o",
+                    "sol.json",
+                    "--joints",
+                    "j.csv",
+                    "-q",
                 ],
                 d,
             );
@@ -460,7 +481,10 @@ fn over_seeds_1_to_40_the_written_columns_keep_the_limits_and_the_summary_is_the
                 accel = accel.max(a.max(ac) / al);
                 worst_acc_column = worst_acc_column.max(ac / al);
             }
-            for (key, file) in [("peak_velocity_ratio", speed), ("peak_acceleration_ratio", accel)] {
+            for (key, file) in [
+                ("peak_velocity_ratio", speed),
+                ("peak_acceleration_ratio", accel),
+            ] {
                 let summary = timing[key].as_f64().unwrap();
                 assert!(
                     (summary - file).abs() <= 1e-12 * file,
