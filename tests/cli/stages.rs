@@ -89,8 +89,7 @@ fn generalize_ends_extrapolate_or_hold_and_warns_of_a_reference_far_from_the_dem
     let o = cgda(
         &[
             "generalize",
-            "--warn-distance",
-            "-1",
+            "--warn-distance=0",
             "demos/clean_0.csv",
             "-o",
             "x.csv",
