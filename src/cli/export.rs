@@ -92,6 +92,14 @@ pub(crate) fn run(args: &ExportArgs) -> Result<()> {
             anyhow::bail!("{flag}: {v} is not a tolerance; give a number, 0 or more");
         }
     }
+    // builtin_interfaces/Duration's `sec` is an int32.
+    if args.goal_time_tolerance > f64::from(i32::MAX) {
+        anyhow::bail!(
+            "--goal-time-tolerance: {} s does not fit a ROS 2 Duration, whose sec is an int32 (at most {} s)",
+            args.goal_time_tolerance,
+            i32::MAX
+        );
+    }
     let Loaded {
         scene,
         solution,

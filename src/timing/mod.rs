@@ -673,6 +673,16 @@ fn sample(path: &Path, grid: &Grid, waypoints: &[Waypoint], rate: f64) -> Result
     if rows > MAX_ROWS {
         return Err(too_long(rate));
     }
+    if rows < 2 && end > 0.0 {
+        // 5e-324 Hz once wrote the start row alone.
+        return Err(Error::InvalidParameter {
+            field: Field::Rate,
+            message: format!(
+                "{rate} Hz gives a {end:.3} s motion one row; a timed trajectory needs its start and its end, so give at least {:.3e} Hz",
+                1.0 / end
+            ),
+        });
+    }
     let dof = path.dof();
     let mut positions = Vec::with_capacity(rows * dof);
     let mut velocities = Vec::with_capacity(rows * dof);

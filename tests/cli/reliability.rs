@@ -342,3 +342,48 @@ fn an_output_may_not_be_a_file_an_input_names() {
         );
     }
 }
+
+/// Values outside what a message format or a trajectory can hold (both
+/// once exit 0: one row, and a `sec` outside int32).
+#[test]
+fn export_refuses_a_rate_of_one_row_and_a_tolerance_outside_int32() {
+    let dir = super::pipeline_dir();
+    let d = dir.path();
+    let o = cgda(
+        &[
+            "search",
+            "--task",
+            "teo-paint",
+            "--library",
+            "lib.json",
+            "--reference",
+            "paint.csv",
+            "-o",
+            "sol.json",
+        ],
+        d,
+    );
+    assert!(o.status.success(), "{}", super::stderr(&o));
+    let solution = [
+        "--solution",
+        "sol.json",
+        "--library",
+        "lib.json",
+        "-o",
+        "out",
+    ];
+    for (extra, says) in [
+        (
+            vec!["--to", "csv", "--rate", "5e-324"],
+            "a timed trajectory needs its start and its end",
+        ),
+        (
+            vec!["--to", "ros2-yaml", "--goal-time-tolerance", "1e300"],
+            "whose sec is an int32 (at most 2147483647 s)",
+        ),
+    ] {
+        let args = [&["export"], &solution[..], &extra[..]].concat();
+        let o = cgda(&args, d);
+        assert_bad_input(&o, &[says], &d.join("out"));
+    }
+}
