@@ -521,6 +521,29 @@ pub enum Error {
         margin: f64,
     },
 
+    /// A URDF's mesh file was found in none of the places its name can
+    /// resolve to.
+    #[error(
+        "link `{link}`: mesh `{filename}` not found; tried {tried}. Give the folder that holds its package in the package search path (or ROS_PACKAGE_PATH)"
+    )]
+    MissingMesh {
+        /// The link whose `<collision>` names it.
+        link: String,
+        /// The `filename` as the URDF writes it.
+        filename: String,
+        /// Every path tried, comma-separated.
+        tried: String,
+    },
+
+    /// A mesh file that cannot be read as a mesh.
+    #[error("{path}: {message}")]
+    BadMesh {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong and what to do.
+        message: String,
+    },
+
     /// A column states another unit of the same quantity than the one
     /// expected (`x_m` where `x_mm` is wanted): converting on read fixes it.
     #[error(

@@ -203,6 +203,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
         Command::Demo(args) => cli::demo::demo(&args),
         Command::Robot(RobotCommand::Info(args)) => cli::robot::info(&args),
         Command::Robot(RobotCommand::Fk(args)) => cli::robot::fk(&args),
+        Command::Robot(RobotCommand::Collision(args)) => cli::collision::collision(&args),
         Command::Robot(RobotCommand::Ik(args)) => {
             if !cli::robot::ik(&args)? {
                 return Ok(ExitCode::from(UNMET));

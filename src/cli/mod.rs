@@ -1,6 +1,7 @@
 //! The subcommands, one module each, and the wording of library errors on
 //! the command line.
 
+pub(crate) mod collision;
 pub(crate) mod demo;
 pub(crate) mod export;
 pub(crate) mod generalize;

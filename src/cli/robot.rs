@@ -40,6 +40,13 @@ pub(crate) enum RobotCommand {
     /// --tolerance-deg); 1 when it is out of reach (the closest
     /// configuration is printed, nothing is written); 2 for bad input.
     Ik(IkArgs),
+    /// The body the obstacle check tests: per link, the capsules fitted to
+    /// its `<collision>` geometry (boxes, cylinders, spheres, STL and OBJ
+    /// meshes), how far the geometry reaches beyond them (0: every vertex
+    /// inside) and how loose they are. With --robot, fits that URDF's
+    /// geometry (--write saves it as a body file); else prints the
+    /// preset's body.
+    Collision(super::collision::CollisionArgs),
 }
 
 #[derive(Args)]

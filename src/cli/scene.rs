@@ -238,12 +238,27 @@ fn print_start(scene: &Scene) {
         "start: tool point at ({:.3}, {:.3}, {:.3}) m",
         p[0], p[1], p[2]
     );
+    if scene.body.source.starts_with("warning") {
+        eprintln!("{}", scene.body.source);
+    }
+    println!("start: the body is {}", scene.body.source);
     match start.clearances.first() {
         None => println!("start: the scene has no obstacles"),
         Some((part, obstacle, c)) => println!(
             "start: closest to an obstacle: the {part}, {:.1} mm from `{obstacle}`",
             c * 1000.0
         ),
+    }
+    // Every part's nearest obstacle (the clearances come closest first).
+    for part in &scene.body.parts {
+        if let Some((_, obstacle, c)) = start.clearances.iter().find(|c| c.0 == part.name) {
+            println!(
+                "start:   {:<40} {:>8.1} mm from `{obstacle}` (radius {:.1} mm)",
+                part.name,
+                c * 1000.0,
+                part.radius * 1000.0
+            );
+        }
     }
     let mut bad = false;
     for (part, obstacle, c) in start.penetrating() {

@@ -27,6 +27,7 @@
 //!   fuel cell system", *Cybernetics and Systems* 43(3), 2012.
 
 mod chain;
+pub mod collision;
 pub mod ik;
 mod joint;
 pub mod kinematics;

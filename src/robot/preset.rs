@@ -35,6 +35,10 @@ pub struct Preset {
     /// Acceleration limit of every joint, deg/s², where the maker gives
     /// none in the URDF: a stated assumption (see `timing::limits`).
     pub acceleration_deg_s2: Option<f64>,
+    /// The body: capsules fitted to the robot's collision meshes, as a
+    /// body file ([`super::collision::file`]) for the chain from `base` to
+    /// `tip`; `None` where the preset has no geometry.
+    pub body: Option<&'static str>,
 }
 
 /// The right arm of the humanoid TEO, from its public `OpenRAVE` model (see
@@ -71,6 +75,9 @@ pub const TEO: Preset = Preset {
     // these joints, and above the 67 deg/s² the simulated guide itself
     // reaches with the embedded tasks' settings.
     acceleration_deg_s2: Some(100.0),
+    // TEO's public meshes (roboticslab-uc3m/teo-bullet-models), fitted by
+    // tools/teo_body.py; see models/teo-body.toml for the provenance.
+    body: Some(include_str!("../../models/teo-body.toml")),
 };
 
 /// Every embedded robot.
@@ -118,6 +125,26 @@ impl Preset {
         )?;
         let default_tool = if tip == self.tip { self.tool } else { [0.0; 3] };
         chain.with_tool(tool.unwrap_or(default_tool))
+    }
+
+    /// The capsules of the preset's body that `chain` carries: none when
+    /// the preset has no body or the chain starts elsewhere than the
+    /// preset's base (the capsules count joints from it); those beyond a
+    /// shorter chain's joints are left to [`crate::scene::Body`] to drop.
+    ///
+    /// # Errors
+    /// [`Error::InvalidValue`] if the embedded body file is not valid.
+    pub fn capsules(&self, chain: &Chain) -> Result<Vec<super::collision::Capsule>> {
+        match self.body {
+            Some(text) if chain.base() == self.base => {
+                let file = super::collision::file::BodyFile::parse(
+                    text,
+                    &format!("embedded {} body", self.name),
+                )?;
+                Ok(file.capsules())
+            }
+            _ => Ok(Vec::new()),
+        }
     }
 
     /// The via-point range of `joint` in radians, if the preset gives one.

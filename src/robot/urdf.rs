@@ -345,7 +345,7 @@ fn check_joint_numbers(j: &urdf_rs::Joint, source_name: &str) -> Result<()> {
     Ok(())
 }
 
-fn transform_of(pose: &urdf_rs::Pose) -> Transform {
+pub(super) fn transform_of(pose: &urdf_rs::Pose) -> Transform {
     let [r, p, y] = *pose.rpy;
     let rotation = if r == 0.0 && p == 0.0 && y == 0.0 {
         None

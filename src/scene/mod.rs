@@ -78,7 +78,7 @@ pub use features::{
 };
 pub use features::{Orientation, Sample};
 
-pub use obstacles::{Body, CollisionSpec, Obstacle, ObstacleSpec, Shape, Standing};
+pub use obstacles::{Body, BodyModel, CollisionSpec, Obstacle, ObstacleSpec, Shape, Standing};
 pub use start::Start;
 
 use crate::error::{Error, Result};
@@ -173,6 +173,10 @@ struct RobotSection {
     base: Option<String>,
     tip: Option<String>,
     tool: Option<[f64; 3]>,
+    /// Folders to look for a URDF's `package://` meshes in, relative to
+    /// the scene file.
+    #[serde(default)]
+    packages: Vec<String>,
 }
 
 #[derive(Deserialize)]
@@ -266,7 +270,14 @@ impl Scene {
                 solids.extend(p.solid(format!("paint wall features[{i}]")));
             }
         }
-        let body = Body::new(&chain, &file.collision, solids).map_err(bad)?;
+        let body = robot_body(
+            (&file.robot, &file.collision),
+            &chain,
+            preset,
+            source_name,
+            dir,
+            solids,
+        )?;
         let widths = features.iter().map(|f| f.columns().len()).collect();
         let column_names = features.iter().flat_map(AnyFeature::columns).collect();
         let euclidean = features.iter().all(AnyFeature::is_euclidean);
@@ -503,6 +514,79 @@ fn load_robot(
             ),
         }),
     }
+}
+
+/// The body the `[collision]` table asks for: the robot's own capsules (a
+/// preset's body, or fitted to a URDF's `<collision>` geometry), else the
+/// scene's radii, saying why in [`Body::source`].
+fn robot_body(
+    (robot, spec): (&RobotSection, &CollisionSpec),
+    chain: &Chain,
+    preset: Option<&'static Preset>,
+    source_name: &str,
+    dir: Option<&Path>,
+    solids: Vec<Obstacle>,
+) -> Result<Body> {
+    use crate::robot::collision::{self, FitOptions, PackagePath};
+    let bad = |message: String| Error::InvalidValue {
+        name: source_name.to_owned(),
+        message,
+    };
+    if spec.body == Some(BodyModel::Radii) {
+        return Body::new(chain, spec, solids).map_err(bad);
+    }
+    let (capsules, origin) = if let Some(p) = preset {
+        (p.capsules(chain)?, format!("preset `{}`'s body", p.name))
+    } else if let Some(model) = &robot.model {
+        let path = dir.map_or_else(|| Path::new(model).to_path_buf(), |d| d.join(model));
+        let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+        let packages = PackagePath(
+            robot
+                .packages
+                .iter()
+                .map(|p| dir.map_or_else(|| Path::new(p).to_path_buf(), |d| d.join(p)))
+                .collect(),
+        );
+        let (_, links) = collision::read(
+            &text,
+            &path.display().to_string(),
+            robot.base.as_deref(),
+            robot.tip.as_deref(),
+            path.parent(),
+            &packages,
+        )?;
+        let fits = collision::fit::fit(&links, &FitOptions::default());
+        (
+            fits.into_iter().flat_map(|f| f.capsules).collect(),
+            format!("{}'s <collision> geometry", path.display()),
+        )
+    } else {
+        (Vec::new(), String::new())
+    };
+    let moving: Vec<&collision::Capsule> = capsules
+        .iter()
+        .filter(|c| c.joints > 0 && c.joints <= chain.dof())
+        .collect();
+    if moving.is_empty() {
+        let mut body = Body::new(chain, spec, solids).map_err(bad)?;
+        body.source = format!(
+            "warning: the robot has no collision geometry on the arm's links, so the arm is the scene's capsules: link_radius = {} m about the joint-to-joint segments, hand_radius = {} m to the tool point",
+            spec.link_radius.unwrap_or(0.0),
+            spec.hand_radius.unwrap_or(0.0)
+        );
+        return Ok(body);
+    }
+    let mut body = Body::with_capsules(chain, spec, solids, &capsules).map_err(bad)?;
+    body.source = format!(
+        "{} capsules fitted to {origin}{}",
+        moving.len(),
+        if spec.link_radius.is_some() {
+            " (link_radius is not used; body = \"radii\" uses it)"
+        } else {
+            ""
+        }
+    );
+    Ok(body)
 }
 
 fn initial_configuration(chain: &Chain, file: &SceneFile, source_name: &str) -> Result<Vec<f64>> {

@@ -110,9 +110,13 @@ use serde::Deserialize;
 
 use crate::robot::{Chain, JointKind, kinematics, lever};
 
+mod links;
 mod shape;
 
 pub use shape::Shape;
+
+/// The fitted capsules a body can be built from ([`Body::with_capsules`]).
+pub use crate::robot::collision::Capsule;
 pub(crate) use shape::unit;
 use shape::{clear_dispatch, cross, dot, sub};
 
@@ -136,6 +140,22 @@ pub struct CollisionSpec {
     pub link_radius: Option<f64>,
     /// The last segment's radius (to the tool point), metres [default 0].
     pub hand_radius: Option<f64>,
+    /// Which body is checked [default: the robot's own, where its
+    /// description has collision geometry].
+    pub body: Option<BodyModel>,
+}
+
+/// Which shapes stand for the arm ([`CollisionSpec::body`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BodyModel {
+    /// The capsules fitted to the robot's collision geometry (a preset's
+    /// body, a URDF's `<collision>` elements); the scene's radii where the
+    /// robot has none.
+    Robot,
+    /// Capsules of `link_radius` about the segments between the joint
+    /// origins, and of `hand_radius` to the tool point.
+    Radii,
 }
 
 /// An `[[obstacles]]` table.
@@ -302,8 +322,13 @@ enum Point {
     /// Where no joint moves it (the first joint's origin).
     Fixed([f64; 3]),
     /// The end of the chain's first `joints` joints: a joint's origin or
-    /// the tip frame's.
-    Prefix { chain: Box<Chain>, joints: usize },
+    /// the tip frame's, or (`local`) a point fixed in the frame after
+    /// them, the chain's tool point (a link capsule's end).
+    Prefix {
+        chain: Box<Chain>,
+        joints: usize,
+        local: bool,
+    },
     /// The tool point.
     Tool,
 }
@@ -317,6 +342,8 @@ pub struct Part {
     ends: (usize, usize),
     /// Capsule radius, metres.
     pub radius: f64,
+    /// Half its axis' length, metres (fixed: both ends move with one link).
+    half_length: f64,
 }
 
 /// The arm as parts to check, and which (part, obstacle) pairs can touch:
@@ -332,6 +359,9 @@ pub struct Body {
     points: Vec<Point>,
     /// (part, obstacle) pairs that can touch, by part.
     pairs: Vec<Pair>,
+    /// Where the parts came from, in words (for reports): the robot's
+    /// geometry, or the scene's radii and why.
+    pub source: String,
     /// Points some pair needs, computed per sample ([`Point::Prefix`]).
     computed: Vec<usize>,
     /// Fixed points some pair needs ([`Point::Fixed`]).
@@ -378,21 +408,39 @@ impl Body {
             name: "tool point".into(),
             ends: (tool, tool),
             radius: 0.0,
+            half_length: 0.0,
         }];
         for i in 1..points.len() {
             parts.push(Part {
                 name: format!("link {} → {}", names[i - 1], names[i]),
                 ends: (i - 1, i),
                 radius: if i == tool { hand } else { link },
+                half_length: 0.5 * (reach[i] - reach[i - 1]),
             });
         }
-        let anchor = first;
+        Ok(Self::assemble(
+            obstacles, margin, parts, points, &reach, first,
+        ))
+    }
+
+    /// The body of `parts` over `points` (each with its reach from
+    /// `anchor`, the first joint's origin), and the pairs that can touch
+    /// `obstacles`.
+    fn assemble(
+        obstacles: Vec<Obstacle>,
+        margin: f64,
+        parts: Vec<Part>,
+        points: Vec<Point>,
+        reach: &[f64],
+        anchor: [f64; 3],
+    ) -> Self {
         let mut pairs = Vec::new();
         for (p, part) in parts.iter().enumerate() {
-            let ball = reach[part.ends.1] + part.radius;
-            // The segment's length is fixed (one joint offset), so a
-            // sphere about its midpoint holds it.
-            let half_length = 0.5 * (reach[part.ends.1] - reach[part.ends.0]);
+            let ball = reach[part.ends.1].max(reach[part.ends.0]) + part.radius;
+            // The segment's length is fixed (one joint offset, or a
+            // capsule's axis in its link), so a sphere about its midpoint
+            // holds it.
+            let half_length = part.half_length;
             for (o, obstacle) in obstacles.iter().enumerate() {
                 if !ball.is_finite() || obstacle.shape.clearance(anchor, anchor, ball) < -margin {
                     let c = part.radius - margin;
@@ -433,6 +481,8 @@ impl Body {
             parts,
             points,
             pairs,
+            source: "the scene's link_radius and hand_radius about the joint-to-joint segments"
+                .into(),
             computed: Vec::new(),
             fixed: Vec::new(),
             implied_by: Vec::new(),
@@ -440,7 +490,7 @@ impl Body {
             deepest: 0,
         };
         body.index();
-        Ok(body)
+        body
     }
 
     /// The points the pairs need, and which tool-point pairs the last
@@ -485,8 +535,12 @@ impl Body {
         self.deepest = points
             .iter()
             .map(|point| match point {
-                Point::Prefix { joints, .. } => *joints,
-                Point::Fixed(_) | Point::Tool => 0,
+                Point::Prefix {
+                    joints,
+                    local: false,
+                    ..
+                } => *joints,
+                Point::Prefix { local: true, .. } | Point::Fixed(_) | Point::Tool => 0,
             })
             .max()
             .unwrap_or(0);
@@ -535,7 +589,7 @@ impl Body {
             .map(|point| {
                 let mut arms = match point {
                     Point::Fixed(_) => Vec::new(),
-                    Point::Prefix { chain, joints } => {
+                    Point::Prefix { chain, joints, .. } => {
                         lever::lever_arms(chain, &initial[..*joints], &moving[..*joints])
                     }
                     Point::Tool => lever::lever_arms(chain, initial, moving),
@@ -567,7 +621,29 @@ impl Body {
             out[i] = match point {
                 Point::Fixed(p) => *p,
                 Point::Tool => tool,
-                Point::Prefix { joints, .. } => origins[*joints],
+                Point::Prefix {
+                    joints,
+                    local: false,
+                    ..
+                } => origins[*joints],
+                Point::Prefix {
+                    chain,
+                    joints,
+                    local: true,
+                } => {
+                    let j = *joints;
+                    let (mut x, mut y, mut z) = ([0.0], [0.0], [0.0]);
+                    kinematics::tool_points_with_trig(
+                        chain,
+                        &q[..j],
+                        &sin[..j],
+                        &cos[..j],
+                        &mut x,
+                        &mut y,
+                        &mut z,
+                    );
+                    [x[0], y[0], z[0]]
+                }
             };
         }
     }
@@ -723,7 +799,7 @@ impl Body {
             if !needed {
                 continue;
             }
-            if let Point::Prefix { chain, joints } = &self.points[i] {
+            if let Point::Prefix { chain, joints, .. } = &self.points[i] {
                 let m = joints * n;
                 let (x, rest) = buffer[3 * n * i..3 * n * (i + 1)].split_at_mut(n);
                 let (y, z) = rest.split_at_mut(n);
@@ -861,7 +937,7 @@ impl Body {
         let at = |i: usize| match &self.points[i] {
             Point::Fixed(p) => *p,
             Point::Tool => tool,
-            Point::Prefix { chain, joints } => kinematics::tool_point(chain, &q[..*joints]),
+            Point::Prefix { chain, joints, .. } => kinematics::tool_point(chain, &q[..*joints]),
         };
         self.parts
             .iter()
@@ -927,6 +1003,7 @@ fn arm_points(chain: &Chain) -> Result<(Vec<Point>, Vec<String>, Vec<f64>, [f64;
             Point::Prefix {
                 chain: Box::new(prefix),
                 joints: k,
+                local: false,
             },
             joints[k].name().to_owned(),
             &mut points,
@@ -947,6 +1024,7 @@ fn arm_points(chain: &Chain) -> Result<(Vec<Point>, Vec<String>, Vec<f64>, [f64;
             Point::Prefix {
                 chain: Box::new(tip),
                 joints: joints.len(),
+                local: false,
             },
             chain.tip().to_owned(),
             &mut points,
