@@ -12,9 +12,10 @@
 //! `lower ≤ upper`, positive speed limits, finite offsets and distinct
 //! joint names.
 //!
-//! Only kinematics is read: inertia, visuals, collisions, meshes,
+//! The chain reads kinematics only: inertia, visuals, collisions, meshes,
 //! transmissions and Gazebo tags are ignored, so a URDF whose mesh files
-//! are missing loads fine.
+//! are missing loads as a chain. The body the obstacle check tests is read
+//! apart, from the links' `<collision>` geometry ([`collision`]).
 //!
 //! Embedded robots are [`Preset`]s: the right arm of the humanoid TEO
 //! ([`preset::TEO`]), from its public `OpenRAVE` model (`models/teo.urdf`).

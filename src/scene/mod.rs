@@ -12,6 +12,7 @@
 //! base = "world"           # optional: link names and the tool point (m)
 //! tip = "right_wrist_frontal_link"
 //! tool = [0.0, 0.00892, -0.2672]
+//! packages = ["../share"]  # optional: folders for `package://` meshes
 //! [initial_deg]            # or [initial_rad]; joints not named are 0
 //! FrontalRightElbow = -40.0
 //! [[features]]
@@ -34,7 +35,9 @@
 //!                          # default; the wall is then a solid slab), or
 //!                          # "none": the paper's distance-only rule
 //! [collision]              # optional: margin and capsule radii, m
-//! link_radius = 0.04
+//! body = "robot"           # the robot's own collision geometry, fitted
+//!                          # (the default; "radii": link_radius' capsules)
+//! link_radius = 0.04       # the fallback for a robot without geometry
 //! [[obstacles]]            # optional: half_space, box, capsule
 //! kind = "half_space"
 //! point = [0.0, 0.0, 0.0]
@@ -51,7 +54,9 @@
 //! ```
 //!
 //! The embedded scenes `teo-clean` and `teo-paint` are `scenes/*.toml`.
-//! Both have a floor and 4 cm link capsules, `teo-clean` its table, and
+//! Both have a floor and TEO's own body (capsules fitted to its meshes),
+//! `teo-clean` its table (its top 10 cm under the circle, for the real
+//! hand's fingers), and
 //! `teo-paint` paints by contact (0.03 m) on a solid wall; the paper's
 //! semantics (distance only, no solids) are `contact = "none"` and no
 //! `[[obstacles]]`. Obstacles: [`obstacles`]; the start pose's check:

@@ -39,6 +39,17 @@
 //! radius = 0.15
 //! ```
 //!
+//! ## The robot's own body
+//! Where the robot's description has collision geometry (a preset's body,
+//! a URDF's `<collision>` elements; `[collision] body = "robot"`, the
+//! default), the links are not the radii's capsules but capsules fitted to
+//! that geometry, every vertex inside ([`crate::robot::collision`]), each
+//! between two points fixed in its link's frame ([`Body::with_capsules`]);
+//! the tool point and the held object (the last segment, of `hand_radius`)
+//! stay. Everything below applies to them alike. `body = "radii"` keeps
+//! the radii model; a robot without geometry falls back to it, and
+//! [`Body::source`] says so.
+//!
 //! ## Our interpretation
 //! Samples are checked, not the motion between them: at the guided
 //! recordings' 50 Hz a hand at 0.3 m/s moves 6 mm between samples, about

@@ -87,15 +87,24 @@ mod tests {
         )
         .unwrap();
         let s = walled.start();
-        // The hand crosses the 5 cm slab; the tool point, 4.9 cm past the
-        // face, is 1 mm from its back.
-        let (part, obstacle, _) = s.penetrating().next().unwrap();
-        assert_eq!(
-            (part.as_str(), obstacle.as_str()),
-            (
-                "link AxialRightWrist → tool point",
+        // The hand crosses the 5 cm slab (the held object, from the wrist
+        // to the tool point, and the hand's capsules); the tool point, 4.9
+        // cm past the face, is 1 mm from its back.
+        let deep: Vec<(&str, &str)> = s
+            .penetrating()
+            .map(|(p, o, _)| (p.as_str(), o.as_str()))
+            .collect();
+        assert!(
+            deep.contains(&(
+                "held object AxialRightWrist → tool point",
                 "paint wall features[0]"
-            )
+            )),
+            "{deep:?}"
+        );
+        assert!(
+            deep.iter()
+                .any(|(p, _)| p.starts_with("link right_wrist_frontal_link capsule")),
+            "{deep:?}"
         );
         let tool = s.clearances.iter().find(|p| p.0 == "tool point").unwrap();
         assert!((tool.2 + 0.001).abs() < 0.001, "{tool:?}");

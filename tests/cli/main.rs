@@ -66,6 +66,7 @@ fn pipeline_dir() -> tempfile::TempDir {
 }
 
 mod audit;
+mod body;
 mod demo;
 mod embedded_tasks;
 mod export;

@@ -250,6 +250,12 @@ fn along(pts: &[[f64; 3]], order: &[usize], u: [f64; 3]) -> ([f64; 3], [f64; 3],
     (a, b, r)
 }
 
+/// A capsule's ends and radius.
+type Fitted = ([f64; 3], [f64; 3], f64);
+
+/// Point groups and the capsules fitted to them.
+type Groups = Vec<(Vec<usize>, Fitted)>;
+
 /// The principal axes of `pts` (unit, by decreasing spread).
 fn principal_axes(pts: &[[f64; 3]]) -> [[f64; 3]; 3] {
     let n = pts.len() as f64;
@@ -282,7 +288,7 @@ fn one_capsule(pts: &[[f64; 3]]) -> ([f64; 3], [f64; 3], f64) {
         let (a, b, r) = along(pts, &order, u);
         (volume(norm(sub(b, a)), r), (a, b, r))
     };
-    let mut best: Option<(f64, [f64; 3], ([f64; 3], [f64; 3], f64))> = None;
+    let mut best: Option<(f64, [f64; 3], Fitted)> = None;
     for start in principal_axes(pts) {
         let (mut u, (mut v, mut shape)) = (start, cost(start));
         let mut step = 0.25;
@@ -343,16 +349,20 @@ fn split(pts: &[[f64; 3]], idx: &[usize]) -> Option<(Vec<usize>, Vec<usize>)> {
         }
         side = next;
     }
-    let (a, b): (Vec<(usize, bool)>, Vec<(usize, bool)>) =
-        idx.iter().copied().zip(side).partition(|(_, s)| !*s);
-    let (a, b): (Vec<usize>, Vec<usize>) = (
-        a.into_iter().map(|(i, _)| i).collect(),
-        b.into_iter().map(|(i, _)| i).collect(),
-    );
+    let a: Vec<usize> = idx
+        .iter()
+        .zip(&side)
+        .filter(|(_, s)| !**s)
+        .map(|(i, _)| *i)
+        .collect();
+    let b: Vec<usize> = idx
+        .iter()
+        .zip(&side)
+        .filter(|(_, s)| **s)
+        .map(|(i, _)| *i)
+        .collect();
     (!a.is_empty() && !b.is_empty()).then_some((a, b))
 }
-
-type Fitted = ([f64; 3], [f64; 3], f64);
 
 fn fit_group(pts: &[[f64; 3]], idx: &[usize]) -> Fitted {
     let sub_pts: Vec<[f64; 3]> = idx.iter().map(|&i| pts[i]).collect();
@@ -415,7 +425,7 @@ pub fn fit_points(
     // Every greedy step's fit, 1 to max capsules.
     let mut steps = vec![groups.clone()];
     while groups.len() < options.max_capsules.max(1) {
-        let mut best: Option<(f64, Vec<(Vec<usize>, Fitted)>)> = None;
+        let mut best: Option<(f64, Groups)> = None;
         for (i, (g, _)) in groups.iter().enumerate() {
             let Some((x, y)) = split(pts, g) else {
                 continue;

@@ -6,6 +6,9 @@ use std::path::Path;
 
 use crate::error::{Error, Result};
 
+/// Distinct vertices, and triangles as indices into them.
+pub(super) type Mesh = (Vec<[f64; 3]>, Vec<[usize; 3]>);
+
 /// The distinct vertices of the mesh at `path`, sorted by their bits (so
 /// the result does not depend on the file's triangle order), as f64, and
 /// its triangles as indices into them.
@@ -14,7 +17,7 @@ use crate::error::{Error, Result};
 /// [`Error::Io`] if it cannot be opened; [`Error::BadMesh`] for an
 /// extension other than `.stl` or `.obj`, a file its reader refuses, no
 /// vertex, or a non-finite vertex.
-pub(super) fn vertices(path: &Path) -> Result<(Vec<[f64; 3]>, Vec<[usize; 3]>)> {
+pub(super) fn vertices(path: &Path) -> Result<Mesh> {
     let bad = |message: String| Error::BadMesh {
         path: path.to_path_buf(),
         message,

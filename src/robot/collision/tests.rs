@@ -1,5 +1,6 @@
 use super::fit::{FitOptions, beyond, fit, fit_points, link_points, segment_distance};
 use super::*;
+use std::fmt::Write as _;
 
 fn write_binary_stl(path: &Path, triangles: &[[[f32; 3]; 3]]) {
     let mut bytes = vec![0u8; 80];
@@ -47,7 +48,7 @@ fn meshes_of_each_format_give_their_distinct_vertices() {
     for t in &TETRA {
         text += "facet normal 0 0 0\nouter loop\n";
         for v in t {
-            text += &format!("vertex {} {} {}\n", v[0], v[1], v[2]);
+            let _ = writeln!(text, "vertex {} {} {}", v[0], v[1], v[2]);
         }
         text += "endloop\nendfacet\n";
     }
@@ -204,7 +205,8 @@ fn primitives_are_held_by_their_hull_points_and_their_capsules() {
                             (b - 0.5) * size[1],
                             (a * b - 0.5) * size[2],
                         ];
-                        p[face / 2] = if face % 2 == 0 { 0.5 } else { -0.5 } * size[face / 2];
+                        p[face / 2] =
+                            if face.is_multiple_of(2) { 0.5 } else { -0.5 } * size[face / 2];
                         p
                     }
                     Geometry::Cylinder { radius, length } => {
@@ -280,10 +282,10 @@ fn a_fit_holds_every_point_and_splits_only_a_two_part_shape() {
     );
     for pts in [&rod, &two] {
         let caps = fit_points(pts, &none, &FitOptions::default());
-        for p in pts.iter() {
+        for &p in pts {
             assert!(
                 caps.iter()
-                    .any(|(a, b, r)| segment_distance(*a, *b, *p) <= *r),
+                    .any(|(a, b, r)| segment_distance(*a, *b, p) <= *r),
                 "{p:?} outside"
             );
         }

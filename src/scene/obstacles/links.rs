@@ -102,8 +102,12 @@ impl Body {
             // The far end second: it settles pairs (`Body::settle`).
             let ends = if reach[a] > reach[b] { (b, a) } else { (a, b) };
             let d = [0, 1, 2].map(|j| capsule.b[j] - capsule.a[j]);
+            let nth = capsules[..c]
+                .iter()
+                .filter(|o| o.link == capsule.link)
+                .count();
             extra.push(Part {
-                name: format!("link {} capsule {}", capsule.link, c),
+                name: format!("link {} capsule {nth}", capsule.link),
                 ends,
                 radius: capsule.radius,
                 half_length: 0.5 * dot(d, d).sqrt(),

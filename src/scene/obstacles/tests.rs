@@ -248,31 +248,56 @@ mod kernel {
     use crate::scene::{Scene, State, TEO_PAINT};
 
     /// The paint scene with a table, a torso and a ceiling too: every kind,
-    /// and obstacles the arm meets often.
+    /// and obstacles the arm meets often; its arm the radii model's
+    /// capsules (`robot = false`) or TEO's fitted body.
+    fn crowded_with(robot: bool) -> (Scene, Motions) {
+        let extra = "\n[[obstacles]]\nkind = \"box\"\nname = \"table\"\ncenter = [0.45, -0.45, 0.2]\nsize = [0.4, 0.5, 0.4]\nx_axis = [1.0, 0.2, 0.0]\n[[obstacles]]\nkind = \"capsule\"\nname = \"torso\"\na = [0.0, 0.0, 0.3]\nb = [0.0, 0.0, 0.9]\nradius = 0.22\n[[obstacles]]\nkind = \"half_space\"\nname = \"ceiling\"\npoint = [0.0, 0.0, 1.05]\nnormal = [0.0, 0.0, -1.0]\n";
+        let text = if robot {
+            TEO_PAINT.to_owned()
+        } else {
+            TEO_PAINT.replace(
+                "[collision]\n",
+                "[collision]\nbody = \"radii\"\nlink_radius = 0.04\n",
+            )
+        };
+        // And a block just outside the elbow, which the arm's links
+        // meet where the tool point does not.
+        let plain = Scene::parse(&text, "plain.toml", None).unwrap();
+        let upper = plain
+            .body
+            .parts
+            .iter()
+            .position(|p| {
+                p.name == "link SagittalRightShoulder → AxialRightShoulder"
+                    || p.name == "link right_shoulder_axial_link capsule 0"
+            })
+            .unwrap();
+        let ends = plain.body.part_ends(&plain.chain, &plain.initial)[upper];
+        // The elbow's end: the lower of the two.
+        let e = if ends.0[2] < ends.1[2] {
+            ends.0
+        } else {
+            ends.1
+        };
+        let block = format!(
+            "[[obstacles]]\nkind = \"box\"\nname = \"block\"\ncenter = {:?}\nsize = [0.2, 0.1, 0.2]\n",
+            [e[0], e[1] - 0.12, e[2]]
+        );
+        let scene = Scene::parse(&format!("{text}{extra}{block}"), "crowded.toml", None).unwrap();
+        let guided = simulate(&scene.chain, &SimulateOptions::for_preset(&TEO)).unwrap();
+        let library = extract(&guided, 0.5, 1.2).unwrap();
+        let motions = Motions::bind(&scene, &library, "lib.json").unwrap();
+        (scene, motions)
+    }
+
     fn crowded() -> &'static (Scene, Motions) {
         static CELL: OnceLock<(Scene, Motions)> = OnceLock::new();
-        CELL.get_or_init(|| {
-            let extra = "\n[[obstacles]]\nkind = \"box\"\nname = \"table\"\ncenter = [0.45, -0.45, 0.2]\nsize = [0.4, 0.5, 0.4]\nx_axis = [1.0, 0.2, 0.0]\n[[obstacles]]\nkind = \"capsule\"\nname = \"torso\"\na = [0.0, 0.0, 0.3]\nb = [0.0, 0.0, 0.9]\nradius = 0.22\n[[obstacles]]\nkind = \"half_space\"\nname = \"ceiling\"\npoint = [0.0, 0.0, 1.05]\nnormal = [0.0, 0.0, -1.0]\n";
-            // And a block just outside the elbow, which the arm's links
-            // meet where the tool point does not.
-            let plain = Scene::load("teo-paint").unwrap();
-            let upper = plain
-                .body
-                .parts
-                .iter()
-                .position(|p| p.name == "link SagittalRightShoulder → AxialRightShoulder")
-                .unwrap();
-            let e = plain.body.part_ends(&plain.chain, &plain.initial)[upper].1;
-            let block = format!(
-                "[[obstacles]]\nkind = \"box\"\nname = \"block\"\ncenter = {:?}\nsize = [0.2, 0.1, 0.2]\n",
-                [e[0], e[1] - 0.12, e[2]]
-            );
-            let scene = Scene::parse(&format!("{TEO_PAINT}{extra}{block}"), "crowded.toml", None).unwrap();
-            let guided = simulate(&scene.chain, &SimulateOptions::for_preset(&TEO)).unwrap();
-            let library = extract(&guided, 0.5, 1.2).unwrap();
-            let motions = Motions::bind(&scene, &library, "lib.json").unwrap();
-            (scene, motions)
-        })
+        CELL.get_or_init(|| crowded_with(false))
+    }
+
+    fn crowded_robot() -> &'static (Scene, Motions) {
+        static CELL: OnceLock<(Scene, Motions)> = OnceLock::new();
+        CELL.get_or_init(|| crowded_with(true))
     }
 
     /// What the brute force says of a primitive.
@@ -317,7 +342,13 @@ mod kernel {
     /// Runs `seq` while the fast and the brute check agree; the
     /// verdicts, or the first disagreement.
     fn compare(seq: &[usize]) -> Result<Vec<Verdict>, String> {
-        let (scene, motions) = crowded();
+        compare_in(crowded(), seq)
+    }
+
+    fn compare_in(
+        (scene, motions): &(Scene, Motions),
+        seq: &[usize],
+    ) -> Result<Vec<Verdict>, String> {
         let mut scratch = Scratch::new(scene, motions);
         let mut state = scene.initial_state();
         let mut verdicts = Vec::new();
@@ -352,6 +383,30 @@ mod kernel {
             prop_assert!(scene.body.pairs() < scene.body.parts.len() * scene.body.obstacles.len(), "some pairs are skipped");
             compare(&seq).map_err(TestCaseError::fail)?;
         }
+
+        #[test]
+        fn the_fast_check_equals_every_capsule_against_every_obstacle_on_teos_body(seq in prop::collection::vec(0usize..64, 1..12)) {
+            compare_in(crowded_robot(), &seq).map_err(TestCaseError::fail)?;
+        }
+    }
+
+    #[test]
+    fn the_comparison_on_teos_body_sees_hits_on_capsules_and_the_tool_point() {
+        let mut hits = Vec::new();
+        for start in 0..40 {
+            let seq: Vec<usize> = (0..10).map(|i| (start * 7 + i * 13) % 64).collect();
+            for v in compare_in(crowded_robot(), &seq).unwrap() {
+                if let Verdict::Hit(_, p, _) = v {
+                    hits.push(p);
+                }
+            }
+        }
+        let (scene, _) = crowded_robot();
+        let names: Vec<&str> = hits
+            .iter()
+            .map(|&p| scene.body.parts[p].name.as_str())
+            .collect();
+        assert!(names.iter().any(|n| n.contains("capsule")), "{names:?}");
     }
 
     #[test]
@@ -479,13 +534,26 @@ mod parts {
     use crate::robot::preset::TEO;
     use crate::scene::{Scene, TEO_PAINT};
 
-    /// teo-paint with a 10 cm cube about `at`, and the error executing
+    /// teo-paint with the radii model's body (4 cm capsules about the
+    /// joint-to-joint segments), which these tests name the parts of.
+    fn radii() -> String {
+        TEO_PAINT.replace(
+            "[collision]\n",
+            "[collision]\nbody = \"radii\"\nlink_radius = 0.04\n",
+        )
+    }
+
+    fn radii_scene() -> Scene {
+        Scene::parse(&radii(), "radii.toml", None).unwrap()
+    }
+
+    /// That scene with a 10 cm cube about `at`, and the error executing
     /// the first primitive gives.
     fn hit(at: [f64; 3]) -> Error {
         let extra = format!(
             "\n[[obstacles]]\nkind = \"box\"\nname = \"cube\"\ncenter = {at:?}\nsize = [0.1, 0.1, 0.1]\n"
         );
-        let scene = Scene::parse(&format!("{TEO_PAINT}{extra}"), "cube.toml", None).unwrap();
+        let scene = Scene::parse(&format!("{}{extra}", radii()), "cube.toml", None).unwrap();
         let guided = simulate(&scene.chain, &SimulateOptions::for_preset(&TEO)).unwrap();
         let library = extract(&guided, 0.5, 1.2).unwrap();
         let motions = Motions::bind(&scene, &library, "lib.json").unwrap();
@@ -494,7 +562,7 @@ mod parts {
 
     #[test]
     fn the_tool_point_in_a_solid_is_infeasible() {
-        let scene = Scene::load("teo-paint").unwrap();
+        let scene = radii_scene();
         let e = hit(scene.initial_state().point);
         assert!(
             matches!(&e, Error::Collision { part, obstacle, sample: 1, .. } if part == "tool point" && obstacle == "cube"),
@@ -505,7 +573,7 @@ mod parts {
 
     #[test]
     fn an_elbow_alone_in_a_solid_is_infeasible() {
-        let scene = Scene::load("teo-paint").unwrap();
+        let scene = radii_scene();
         let ends = scene.body.part_ends(&scene.chain, &scene.initial);
         // The upper arm ends at the elbow: AxialRightShoulder's origin.
         let upper = scene
@@ -534,7 +602,7 @@ mod parts {
         // point, 0.27 m long): the tool point stays 8 cm outside it, so the
         // tool-point pair, scanned with the segment's, reports nothing and
         // the segment is the part hit.
-        let scene = Scene::load("teo-paint").unwrap();
+        let scene = radii_scene();
         let ends = scene.body.parts.len() - 1;
         let (wrist, tool) = scene.body.part_ends(&scene.chain, &scene.initial)[ends];
         let middle = [0, 1, 2].map(|k| 0.5 * (wrist[k] + tool[k]));
