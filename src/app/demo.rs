@@ -352,11 +352,12 @@ impl Demo {
 mod tests {
     use super::*;
 
-    /// A regression test on the embedded tasks' seeds. With obstacles and
-    /// contact painting the best paint run meets 15 of 16 points (16 with
-    /// the paper's distance-only rule and no solid wall).
+    /// A regression test on the embedded tasks' seeds. With obstacles,
+    /// contact painting and TEO's real body the best paint run meets 14 of
+    /// 16 points (15 with the radii model's capsules, 16 with the paper's
+    /// distance-only rule and no solid wall).
     #[test]
-    fn quick_demo_meets_clean_and_15_of_16_paint_points() {
+    fn quick_demo_meets_clean_and_14_of_16_paint_points() {
         let demo = run(true, &mut |_| {}).unwrap();
         assert_eq!(demo.tasks.len(), 2);
         let clean = demo.tasks.iter().position(|t| t.task.name == "teo-clean");
@@ -364,7 +365,7 @@ mod tests {
         assert_eq!(best.met, best.points);
         let paint = demo.tasks.iter().position(|t| t.task.name == "teo-paint");
         let best = demo.best(paint.unwrap()).unwrap();
-        assert_eq!((best.met, best.points), (15, 16));
+        assert_eq!((best.met, best.points), (14, 16));
         assert_eq!(demo.figure_library().unwrap().len(), 15);
     }
 }

@@ -261,3 +261,47 @@ fn timed_motions_of_both_tasks_over_20_guided_seeds_keep_every_mesh_vertex_withi
         );
     }
 }
+
+#[test]
+fn a_urdf_without_collision_geometry_falls_back_to_the_radii_with_a_warning() {
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = |collision: &str| {
+        format!(
+            r#"<robot name="arm"><link name="base"/><link name="upper">{collision}</link><link name="tip"/>
+<joint name="j1" type="revolute"><parent link="base"/><child link="upper"/><origin xyz="0 0 0.5"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+<joint name="j2" type="revolute"><parent link="upper"/><child link="tip"/><origin xyz="0 0 -0.4"/><axis xyz="0 1 0"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint></robot>"#
+        )
+    };
+    let scene = "format = 1\n[robot]\nmodel = \"arm.urdf\"\ntip = \"tip\"\n[collision]\nlink_radius = 0.03\n[[obstacles]]\nkind = \"half_space\"\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\n[[features]]\nkind = \"position\"\n";
+    std::fs::write(dir.path().join("scene.toml"), scene).unwrap();
+    std::fs::write(dir.path().join("arm.urdf"), urdf("")).unwrap();
+    let o = cgda(&["scene", "check", "scene.toml"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("warning: the robot has no collision geometry")
+            && stderr(&o).contains("link_radius = 0.03"),
+        "{}",
+        stderr(&o)
+    );
+    // With a box on the upper link, its capsule is checked instead.
+    let boxed = r#"<collision><origin xyz="0 0 -0.2"/><geometry><box size="0.05 0.05 0.4"/></geometry></collision>"#;
+    std::fs::write(dir.path().join("arm.urdf"), urdf(boxed)).unwrap();
+    let o = cgda(&["scene", "check", "scene.toml"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = super::stdout(&o);
+    assert!(!stderr(&o).contains("warning"), "{}", stderr(&o));
+    assert!(
+        out.contains("1 capsules fitted to") && out.contains("link upper capsule 0"),
+        "{out}"
+    );
+    // A mesh that is not there: the link and the paths tried.
+    let mesh = r#"<collision><geometry><mesh filename="package://arm_description/upper.stl"/></geometry></collision>"#;
+    std::fs::write(dir.path().join("arm.urdf"), urdf(mesh)).unwrap();
+    let o = cgda(&["scene", "check", "scene.toml"], dir.path());
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("link `upper`") && stderr(&o).contains("arm_description/upper.stl"),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -50,11 +50,12 @@ fn quick_demo_writes_the_report_and_meets_both_tasks() {
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     let all_met = |task: &str| rows.iter().any(|r| r[0] == task && r[5] == r[6]);
     assert!(all_met("clean"), "a clean run meets every point:\n{csv}");
-    // With obstacles and contact painting the quick grid's best paint run
-    // meets 15 of 16 points on the embedded seeds (a regression value).
+    // With obstacles, contact painting and TEO's real body the quick
+    // grid's best paint run meets 14 of 16 points on the embedded seeds (a
+    // regression value; 15 with the radii model's capsules).
     assert!(
-        rows.iter().any(|r| r[0] == "paint" && r[5] == "15"),
-        "a paint run meets 15 points:\n{csv}"
+        rows.iter().any(|r| r[0] == "paint" && r[5] == "14"),
+        "a paint run meets 14 points:\n{csv}"
     );
     // The worst corridor error: a distance for clean (position features),
     // none for paint; the best clean run's per point in the report.

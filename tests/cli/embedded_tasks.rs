@@ -37,12 +37,13 @@ fn solve<S: Strategy>(t: &Instance, m: &Motions, depth: usize, engine: &S) -> Ou
 }
 
 /// A regression test on the default seed (chosen, not typical: see
-/// `guide::DEFAULT_SEED`), at the task's own settings. With obstacles and
-/// contact painting it meets 14 of 16 points (all 16 under the paper's
-/// distance-only rule and the old start pose): the last two targets, 93.75
-/// and 100 %, stay 6.25 and 12.5 % short.
+/// `guide::DEFAULT_SEED`), at the task's own settings. With obstacles,
+/// contact painting and TEO's real body it meets 11 of 16 points (14 with
+/// the radii model's capsules, all 16 under the paper's distance-only rule
+/// and the old start pose): the last five targets stay 6.25 to 31.25 %
+/// short.
 #[test]
-fn default_seed_regression_paint_meets_14_of_16_points_with_15_primitives_at_depth_3() {
+fn default_seed_regression_paint_meets_11_of_16_points_with_15_primitives_at_depth_3() {
     let t = task("teo-paint");
     assert_eq!(t.points.values.len(), 16);
     let (count, depth) = (t.task.primitives.count, t.task.search.depth);
@@ -51,8 +52,11 @@ fn default_seed_regression_paint_meets_14_of_16_points_with_15_primitives_at_dep
     let out = solve(&t, &m, depth, &Incremental);
     let costs: Vec<Option<f64>> = out.steps.iter().map(|s| s.cost).collect();
     let met = out.steps.iter().filter(|s| s.met).count();
-    assert_eq!(met, 14, "{costs:?}");
-    assert_eq!(costs[14..], [Some(6.25), Some(12.5)]);
+    assert_eq!(met, 11, "{costs:?}");
+    assert_eq!(
+        costs[11..],
+        [Some(6.25), Some(12.5), Some(18.75), Some(25.0), Some(31.25)]
+    );
     // The engines agree on the whole search, sequence and costs (the
     // nodes differ: the incremental engine prunes).
     let naive = solve(&t, &m, depth, &Naive);
