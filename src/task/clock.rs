@@ -11,9 +11,12 @@
 //!   lower bound and meets ε: the timing stage's own time-optimal plan of
 //!   the point's stretch of path (the samples of its primitives, with the
 //!   sample before them so that the slope where they start is the timed
-//!   path's), entered at rest and stopped at its end, under the timing
-//!   limits less [`CHECK_SHARE`]. Entering with speed, and passing the end
-//!   without stopping, can only be faster in the timing stage's plan; its
+//!   path's, and after them their last-but-one again, so that every joint
+//!   reverses at the end, the most curved end PCHIP can give the stretch
+//!   whatever follows), entered at rest and stopped at its end, under the
+//!   timing limits less [`CHECK_SHARE`]. Entering with speed, and passing
+//!   the end without stopping, can only be faster in the timing stage's
+//!   plan; its
 //!   verification may re-plan a joint a little below its limit (by the
 //!   excess it measured, at most about 1 % on the timing's own tests),
 //!   which the share covers. So `U_k = max(t̂_k, ⌈U_{k−1} + T_k⌉)` (`t̂`
@@ -267,8 +270,14 @@ impl Clock {
                 base[j] += o;
             }
         }
+        // What follows is unknown: a sample back where the stretch came
+        // from makes every moving joint reverse at its end, the most
+        // curved last interval PCHIP can give it (slope 0 at its end).
+        let rows = samples.len() / dof;
+        let back = samples[(rows - 2) * dof..(rows - 1) * dof].to_vec();
+        samples.extend_from_slice(&back);
         Path::new(dof, samples).map_or(f64::INFINITY, |path| {
-            timing::fastest(&path, &self.limits, from, CHECK_SHARE)
+            timing::fastest(&path, &self.limits, from, rows - 1, CHECK_SHARE)
         })
     }
 }

@@ -157,7 +157,7 @@ fn a_primitive_s_bound_is_below_its_fastest_crossing() {
         checked += 1;
         let path =
             crate::timing::Path::new(t.scene.chain.dof(), run.joints.values().to_vec()).unwrap();
-        let fastest = crate::timing::fastest(&path, &resolved.limits, 0, 1.0);
+        let fastest = crate::timing::fastest(&path, &resolved.limits, 0, usize::MAX, 1.0);
         let bound = arrivals.of(None, p);
         assert!(
             bound > 0.0 && bound <= fastest,
