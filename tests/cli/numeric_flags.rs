@@ -178,6 +178,7 @@ fn cases() -> Vec<Case> {
         &["recognize", "--leave-one-out", "paint"],
         "--interval",
     ));
+    cases.push(case(SEARCH, "--late-tolerance"));
     cases
 }
 

@@ -152,6 +152,10 @@ fn corridor_flag_refuses_points_met_off_the_reference_and_is_recorded() {
             "clean.csv",
             "--depth",
             "2",
+            // The paper's search: this test is about the corridor, and
+            // with time in the search this library meets no point on time.
+            "--timing",
+            "off",
             "-o",
             out,
             "--quiet",

@@ -143,6 +143,11 @@ fn orientation_runs_end_to_end_one_seed_regression() {
             "1",
             "--epsilon",
             "5",
+            // The paper's search: the execution's own features are met
+            // exactly, but its primitives cannot be crossed at the
+            // reference's pace (the run's clock is not the timing stage's).
+            "--timing",
+            "off",
             "-o",
             "own.json",
             "-q",

@@ -194,6 +194,11 @@ fn the_example_robot_runs_both_tasks_end_to_end() {
             "lib.json",
             "--reference",
             "reference.csv",
+            // The paper's search: this test is about another robot running
+            // the pipeline; with time in the search it meets no point on
+            // time with this library.
+            "--timing",
+            "off",
             "-q",
             "-o",
             "solution.json",
