@@ -169,10 +169,17 @@ fn a_primitive_s_bound_is_below_its_fastest_crossing() {
 
 /// With time out of the search, the search is the paper's, bit for bit:
 /// the same sequences and costs as the problem without a clock (the
-/// default seed's, pinned before time entered the search).
+/// default seed's, pinned before time entered the search, in the scene of
+/// that time: the arm as the scene's capsules, kept as a fixture).
 #[test]
 fn timing_off_regression_is_the_paper_search_on_the_default_seed() {
-    let t = instance("teo-paint");
+    let mut task = Task::load("teo-paint").unwrap();
+    task.scene = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fixtures/scenes/teo-paint-radii.toml"
+    )
+    .to_owned();
+    let t = task.instance().unwrap();
     let guided = simulate(&t.scene.chain, &t.task.guide_options(&t.scene)).unwrap();
     let segments = segment(&guided, t.task.primitives.tau_s).unwrap();
     let choice = xi_for_count(&segments, t.task.primitives.count).unwrap();

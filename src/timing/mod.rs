@@ -524,15 +524,27 @@ fn schedule(grid: &Grid, waypoints: &[Waypoint], rate: f64) -> Result<Schedule> 
             } else {
                 (earliest * rate - 1e-9).ceil() / rate
             };
-            let (ceiling, _) = fit(grid, g, b, x, target - clock);
-            grid.forward(g, b, x, ceiling, Some(&mut buffer));
+            let mut target = target;
             let mut t = clock;
-            for (k, pair) in buffer.windows(2).enumerate() {
-                t += grid.step_time(pair[0], pair[1]);
-                let at = g + k + 1;
-                xs[at] = pair[1];
-                enter[at] = t;
-                leave[at] = t;
+            // The stretch's duration is not continuous in the ceiling
+            // everywhere (where lowered limits make a step's speed switch
+            // constraints), so the fit can miss a tick; the next ticks
+            // after it are tried, so that the arrival stays on the clock.
+            for _ in 0..MAX_TICK_TRIES {
+                let (ceiling, _) = fit(grid, g, b, x, target - clock);
+                grid.forward(g, b, x, ceiling, Some(&mut buffer));
+                t = clock;
+                for (k, pair) in buffer.windows(2).enumerate() {
+                    t += grid.step_time(pair[0], pair[1]);
+                    let at = g + k + 1;
+                    xs[at] = pair[1];
+                    enter[at] = t;
+                    leave[at] = t;
+                }
+                if !t.is_finite() || (t - target).abs() <= 1e-9 * target.max(1.0) {
+                    break;
+                }
+                target = ((t * rate - 1e-9).ceil() / rate).max(target + 1.0 / rate);
             }
             if !t.is_finite() {
                 return Err(Error::InvalidParameter {
@@ -663,6 +675,9 @@ fn fit(grid: &Grid, from: usize, to: usize, x: f64, duration: f64) -> (f64, f64)
     }
     (b.exp(), db)
 }
+
+/// How many output ticks [`schedule`] tries for an arrival its fit misses.
+const MAX_TICK_TRIES: usize = 4;
 
 /// Samples the scheduled path at the output clock.
 fn sample(path: &Path, grid: &Grid, waypoints: &[Waypoint], rate: f64) -> Result<Timed> {
