@@ -373,6 +373,15 @@ pub fn retime(path: &Path, limits: &Limits, waypoints: &[Waypoint], rate_hz: f64
             message: format!("{rate_hz} Hz is not a sample rate; it must be positive"),
         });
     }
+    if !(1.0 / rate_hz).is_finite() {
+        // 5e-324 Hz once wrote the start row alone.
+        return Err(Error::InvalidParameter {
+            field: Field::Rate,
+            message: format!(
+                "{rate_hz:e} Hz puts the rows infinitely far apart; a timed trajectory needs its start and its end, so give a rate whose period is finite"
+            ),
+        });
+    }
     if limits.velocity.len() != path.dof() {
         return Err(Error::InvalidParameter {
             field: Field::Acceleration,

@@ -194,6 +194,9 @@ fn orientation_runs_end_to_end_one_seed_regression() {
             depth,
             "--epsilon",
             "20",
+            // The paper's search, as for the execution's own features.
+            "--timing",
+            "off",
             "-o",
             output,
             "-q",
