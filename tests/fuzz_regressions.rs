@@ -84,3 +84,8 @@ fn solution() {
 fn sweep() {
     replay("sweep", harness::sweep);
 }
+
+#[test]
+fn merge() {
+    replay("merge", harness::merge);
+}

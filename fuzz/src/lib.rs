@@ -206,10 +206,15 @@ fn exercise_scene(scene: &Scene) {
     exercise_chain(&scene.chain);
 }
 
+/// Longest guided motion the `task` target simulates, seconds.
+const GUIDE_DURATION_S: f64 = 2.0;
+/// Highest rate the `task` target simulates a guided motion at, Hz.
+const GUIDE_RATE: f64 = 50.0;
+
 /// The task TOML, then what a task gives without a long run: its search
-/// and guide options, and its points on a short reference, in its scene
-/// when that is an embedded one (a path is not read) or else the paint
-/// scene.
+/// and guide options, its demonstrations, a short guided motion, and its
+/// points on a short reference, in its scene when that is an embedded one
+/// (a path is not read) or else the paint scene.
 pub fn task(data: &[u8]) {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
@@ -224,7 +229,20 @@ pub fn task(data: &[u8]) {
     } else {
         paint_scene()
     };
-    let _ = task.guide_options(&scene);
+    // The demonstrations (`duration_s = [1e300, 1e300]` once panicked
+    // here); the synthesizer's caps bound their size.
+    let _ = task.synthesize(&scene);
+    // A guided motion from the task's `[guide]`, cut short so that a run
+    // stays cheap: at most 2 s at 50 Hz (a NaN or negative duration or
+    // rate is kept, for the check to refuse).
+    let mut guide = task.guide_options(&scene);
+    if guide.duration > GUIDE_DURATION_S {
+        guide.duration = GUIDE_DURATION_S;
+    }
+    if guide.rate > GUIDE_RATE {
+        guide.rate = GUIDE_RATE;
+    }
+    let _ = cgda::guide::simulate(&scene.chain, &guide);
     let names = scene.columns().to_vec();
     let times = vec![0.0, 0.5, 1.5, 3.0];
     let values = (0..times.len() * names.len()).map(|i| i as f64).collect();
@@ -288,5 +306,56 @@ pub fn sweep(data: &[u8]) {
                 .expect("a row reads back what it writes");
             assert_eq!(back, record, "results row round trip");
         }
+    }
+}
+
+/// The line that separates the parts of a `merge` input.
+pub const PART_MARKER: &str = "=== part ===";
+
+/// The parts of a sharded sweep's results: the input split on
+/// [`PART_MARKER`] lines into one to three files of a fresh temporary
+/// folder, joined by `cgda::sweep::results::merge`. Where the merge
+/// succeeds, its rows are every run of the grid once, in run order.
+pub fn merge(data: &[u8]) {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    static CALLS: AtomicUsize = AtomicUsize::new(0);
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    let mut parts = vec![String::new()];
+    for line in text.split_inclusive('\n') {
+        if line.trim_end_matches(['\r', '\n']) == PART_MARKER && parts.len() < 3 {
+            parts.push(String::new());
+        } else {
+            parts.last_mut().expect("one part at least").push_str(line);
+        }
+    }
+    let dir = std::env::temp_dir().join(format!(
+        "cgda-fuzz-merge-{}-{}",
+        std::process::id(),
+        CALLS.fetch_add(1, Ordering::Relaxed)
+    ));
+    std::fs::create_dir_all(&dir).expect("a temporary folder");
+    let paths: Vec<_> = parts
+        .iter()
+        .enumerate()
+        .map(|(i, part)| {
+            let path = dir.join(format!("part-{i}.csv"));
+            std::fs::write(&path, part).expect("a temporary part");
+            path
+        })
+        .collect();
+    let merged = cgda::sweep::results::merge(&paths);
+    std::fs::remove_dir_all(&dir).expect("the temporary folder removed");
+    if let Ok(records) = merged {
+        assert!(!records.is_empty(), "a merge that succeeds has rows");
+        assert!(
+            records.iter().enumerate().all(|(i, r)| r.run == i),
+            "every run once, in run order"
+        );
+        assert!(
+            records.iter().all(|r| r.runs == records.len()),
+            "as many rows as the grid has runs"
+        );
     }
 }
