@@ -62,6 +62,14 @@ pub const CIRCLE_DURATION_S: [f64; 2] = [8.0, 12.0];
 /// duration whose samples would not fit in memory before any is allocated.
 pub const MAX_DURATION_S: f64 = 3600.0;
 
+/// Most tracker samples [`circle`] synthesizes over all its repetitions:
+/// ten million, 320 MB of times and positions (four `f64` each), about
+/// 93 hours at [`TRACKER_RATE`]. Each cap alone ([`MAX_REPETITIONS`],
+/// [`MAX_DURATION_S`]) admits 1000 one-hour repetitions, 3.5 GB, which ran
+/// out of memory under a 3 GB limit; the bound is on memory, not on any
+/// result.
+pub const MAX_TOTAL_SAMPLES: usize = 10_000_000;
+
 /// Two orthonormal vectors spanning the plane of `normal` (unit): for
 /// world +z exactly x and y, so that a horizontal circle starts on its −x
 /// side. `u` is world x (or y, for a normal close to x) made orthogonal
@@ -163,6 +171,19 @@ pub fn circle(circle: &Circle, options: &Options) -> Result<Vec<TimeSeries>> {
             name: "circle duration".into(),
             message: format!(
                 "needs 0 < shortest <= longest <= {MAX_DURATION_S} seconds, got {shortest:?} and {longest:?}"
+            ),
+        });
+    }
+    // Each repetition has at most floor(longest × rate) + 1 samples; both
+    // factors are capped above, so the product cannot overflow.
+    let most = options.repetitions * ((longest * TRACKER_RATE).floor() as usize + 1);
+    if most > MAX_TOTAL_SAMPLES {
+        return Err(Error::InvalidValue {
+            name: "circle repetitions × duration".into(),
+            message: format!(
+                "{} repetitions of up to {longest} s make up to {most} samples at {TRACKER_RATE} Hz; \
+                 at most {MAX_TOTAL_SAMPLES} in all are supported: fewer or shorter repetitions",
+                options.repetitions
             ),
         });
     }
@@ -442,6 +463,31 @@ mod tests {
             };
             let e = circle(&bad, &OPTIONS).unwrap_err();
             assert!(e.to_string().contains(wanted), "{e}");
+        }
+    }
+
+    #[test]
+    fn circle_refuses_more_samples_in_all_than_the_cap_before_allocating() {
+        // 93 one-hour repetitions are 93 × 108,001 samples, just over the
+        // cap; 1000 of them (each cap alone admits that) once ran out of
+        // memory: 3.5 GB.
+        for repetitions in [93, MAX_REPETITIONS] {
+            let long = Circle {
+                duration_s: [MAX_DURATION_S, MAX_DURATION_S],
+                ..CIRCLE
+            };
+            let options = Options {
+                repetitions,
+                ..OPTIONS
+            };
+            let e = circle(&long, &options).unwrap_err();
+            let most = repetitions * 108_001;
+            assert!(
+                matches!(e, Error::InvalidValue { .. })
+                    && e.to_string().contains(&format!("up to {most} samples"))
+                    && e.to_string().contains("at most 10000000"),
+                "{e}"
+            );
         }
     }
 
