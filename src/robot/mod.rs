@@ -59,10 +59,15 @@ pub enum RobotSource<'a> {
 /// link's origin.
 ///
 /// # Errors
-/// [`Error::Io`], [`Error::MalformedUrdf`], [`Error::UnknownLink`],
-/// [`Error::NoPath`], [`Error::ZeroAxis`], [`Error::UnsupportedJoint`];
-/// [`Error::InvalidValue`] for a joint or chain its constructor refuses
-/// (see [`Joint::new`], [`Chain::new`]) or a non-finite `tool`.
+/// [`Error::Io`](crate::Error::Io),
+/// [`Error::MalformedUrdf`](crate::Error::MalformedUrdf),
+/// [`Error::UnknownLink`](crate::Error::UnknownLink),
+/// [`Error::NoPath`](crate::Error::NoPath),
+/// [`Error::ZeroAxis`](crate::Error::ZeroAxis),
+/// [`Error::UnsupportedJoint`](crate::Error::UnsupportedJoint);
+/// [`Error::InvalidValue`](crate::Error::InvalidValue) for a joint or chain
+/// its constructor refuses (see [`Joint::new`], [`Chain::new`]) or a
+/// non-finite `tool`.
 pub fn load(
     source: &RobotSource<'_>,
     base: Option<&str>,
