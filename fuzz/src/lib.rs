@@ -16,6 +16,7 @@ use cgda::primitives::Library;
 use cgda::robot::{self, Chain, ik, kinematics};
 use cgda::scene::Scene;
 use cgda::series::{self, Column, ReadOptions, TimeSeries};
+use cgda::sweep::Record;
 use cgda::task::{Solution, Task};
 
 /// The embedded paint scene, built once per call (cheap).
@@ -301,10 +302,24 @@ pub fn sweep(data: &[u8]) {
         );
     }
     for (i, line) in text.lines().enumerate() {
-        if let Ok(record) = cgda::sweep::Record::parse(line, "fuzz.csv", i + 1) {
-            let back = cgda::sweep::Record::parse(record.line().trim_end(), "again.csv", 1)
+        if let Ok(record) = Record::parse(line, "fuzz.csv", i + 1) {
+            let back = Record::parse(record.line().trim_end(), "again.csv", 1)
                 .expect("a row reads back what it writes");
-            assert_eq!(back, record, "results row round trip");
+            // `seconds` is written to the microsecond, so a row read from
+            // the input may differ from it there; what is written reads
+            // back as itself.
+            assert_eq!(
+                Record {
+                    seconds: 0.0,
+                    ..back.clone()
+                },
+                Record {
+                    seconds: 0.0,
+                    ..record.clone()
+                },
+                "results row round trip"
+            );
+            assert_eq!(back.line(), record.line(), "a written row is stable");
         }
     }
 }
