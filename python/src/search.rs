@@ -201,6 +201,7 @@ pub(crate) fn search<'py>(
             engines::search_named(engine, &problem, &options, &Silent, &AtomicBool::new(false))?;
         let seconds = started.elapsed().as_secs_f64();
         let (run, achieved) = task::replay(scene_ref, &motions, &outcome)?;
+        let default_rate = task::default_rate(&motions);
         let corridor = task::corridor_errors(
             scene_ref,
             &reference,
@@ -209,10 +210,23 @@ pub(crate) fn search<'py>(
             &outcome,
             motions.steps,
         );
-        Ok((points, outcome, seconds, run, achieved, corridor))
+        Ok((
+            points,
+            outcome,
+            seconds,
+            run,
+            achieved,
+            corridor,
+            default_rate,
+        ))
     };
     let (result, threads) = py.detach(|| on_pool(threads, run))?;
-    let (points, outcome, seconds, run, achieved, corridor) = result.map_err(error)?;
+    let (points, outcome, seconds, run, achieved, corridor, default_rate) =
+        result.map_err(error)?;
+    // The paper's search: time in the search is not in the bindings yet
+    // (`cgda search --timing off`); points are judged on time after timing
+    // within one output sample, as the command line judges them.
+    let late_tolerance = 1.0 / rate.unwrap_or(default_rate);
     let cut_short = outcome.steps.iter().filter(|s| s.time_limited).count();
     let stats = Stats::of(&outcome.work, seconds, threads);
     let parameters = serde_json::json!({
@@ -232,6 +246,8 @@ pub(crate) fn search<'py>(
         "candidates": options.candidates,
         "width": options.width,
         "deterministic": cut_short == 0,
+        "timing": "off",
+        "late_tolerance_s": late_tolerance,
     });
     let duration = run
         .as_ref()
@@ -242,6 +258,7 @@ pub(crate) fn search<'py>(
     }
     let timed = py.detach(|| time(&scene, lib, task_ref, &solution, timing))?;
     timed.record(&scene, &mut solution);
+    solution.judge_on_time(late_tolerance);
     from_json(py, &solution.to_json())
 }
 

@@ -146,8 +146,9 @@ def comparable(solution):
 @pytest.mark.parametrize("engine", cgda.ENGINES)
 def test_search_and_retime_match_the_cli(cli, paint_files, engine):
     tmp_path, _ = paint_files
+    # The bindings run the paper's search (no time in it yet).
     cli("search", "--task", TASK, "--library", "library.json", "--reference", "paint.csv",
-        "--engine", engine, "-o", "solution.json", "--joints", "joints.csv",
+        "--engine", engine, "--timing", "off", "-o", "solution.json", "--joints", "joints.csv",
         "--features", "features.csv", "-q")
     library = cgda.Library.load(str(tmp_path / "library.json"))
     reference = read_series(tmp_path / "paint.csv")

@@ -65,6 +65,28 @@ fn pipeline_dir() -> tempfile::TempDir {
     dir
 }
 
+/// [`pipeline_dir`] with `sol.json`, the paint task searched on its
+/// library and reference.
+fn solution_dir() -> tempfile::TempDir {
+    let dir = pipeline_dir();
+    let o = cgda(
+        &[
+            "search",
+            "--task",
+            "teo-paint",
+            "--library",
+            "lib.json",
+            "--reference",
+            "paint.csv",
+            "-o",
+            "sol.json",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    dir
+}
+
 mod audit;
 mod body;
 mod demo;

@@ -160,23 +160,8 @@ fn files_under(dir: &std::path::Path) -> Vec<String> {
 #[test]
 fn ctrl_c_at_any_moment_leaves_all_or_nothing_and_no_temporary() {
     use std::time::Duration;
-    let dir = super::pipeline_dir();
+    let dir = super::solution_dir();
     let d = dir.path();
-    let o = cgda(
-        &[
-            "search",
-            "--task",
-            "teo-paint",
-            "--library",
-            "lib.json",
-            "--reference",
-            "paint.csv",
-            "-o",
-            "sol.json",
-        ],
-        d,
-    );
-    assert!(o.status.success(), "{}", super::stderr(&o));
     let before = files_under(d);
     let solution = ["--solution", "sol.json", "--library", "lib.json"];
     let commands: [(&str, Vec<&str>); 5] = [
@@ -349,23 +334,8 @@ fn an_output_may_not_be_a_file_an_input_names() {
 /// once exit 0: one row, and a `sec` outside int32).
 #[test]
 fn export_refuses_a_rate_of_one_row_and_a_tolerance_outside_int32() {
-    let dir = super::pipeline_dir();
+    let dir = super::solution_dir();
     let d = dir.path();
-    let o = cgda(
-        &[
-            "search",
-            "--task",
-            "teo-paint",
-            "--library",
-            "lib.json",
-            "--reference",
-            "paint.csv",
-            "-o",
-            "sol.json",
-        ],
-        d,
-    );
-    assert!(o.status.success(), "{}", super::stderr(&o));
     let solution = [
         "--solution",
         "sol.json",
