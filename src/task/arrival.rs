@@ -87,7 +87,7 @@
 //! changelog.
 
 use crate::execute::Motions;
-use crate::timing::{Limits, STEPS_PER_SEGMENT};
+use crate::timing::{Limits, STEPS_PER_SEGMENT, end_slope, interior_slope};
 
 /// What the bounds subtract from every `|q'|` and `|q''|` for rounding
 /// (rad per sample, rad per sample²): see the module docs.
@@ -169,28 +169,6 @@ impl Shape {
 fn range(secant: f64) -> [f64; 2] {
     let far = 3.0 * secant;
     [far.min(0.0), far.max(0.0)]
-}
-
-/// Fritsch–Carlson's interior slope on a uniform grid, as the timing
-/// stage computes it.
-fn interior_slope(before: f64, after: f64) -> f64 {
-    if before * after <= 0.0 {
-        0.0
-    } else {
-        2.0 / (1.0 / before + 1.0 / after)
-    }
-}
-
-/// The timing stage's end slope at the path's start.
-fn end_slope(first: f64, second: f64) -> f64 {
-    let m = (3.0 * first - second) / 2.0;
-    if m * first <= 0.0 {
-        0.0
-    } else if first * second <= 0.0 && m.abs() > 3.0 * first.abs() {
-        3.0 * first
-    } else {
-        m
-    }
 }
 
 /// Whether the slope between secants `before` and `after` is 0.0 in the

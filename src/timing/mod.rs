@@ -75,6 +75,8 @@ mod tests;
 
 pub use fastest::fastest;
 pub use path::{Jet, Path};
+// The search's arrival bound uses the very slopes the timing stage does.
+pub(crate) use path::{end_slope, interior_slope};
 pub use scaling::STEPS_PER_SEGMENT;
 
 use scaling::Grid;

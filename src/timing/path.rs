@@ -150,7 +150,7 @@ impl Path {
 
 /// The harmonic mean of the neighbouring secants, or 0 at an extremum:
 /// Fritsch–Carlson's slope on a uniform grid (SciPy's `PchipInterpolator`).
-fn interior_slope(before: f64, after: f64) -> f64 {
+pub(crate) fn interior_slope(before: f64, after: f64) -> f64 {
     if before * after <= 0.0 {
         0.0
     } else {
@@ -160,7 +160,7 @@ fn interior_slope(before: f64, after: f64) -> f64 {
 
 /// The one-sided three-point slope at an end, limited to keep the shape
 /// (SciPy's `PchipInterpolator` end condition).
-fn end_slope(first: f64, second: f64) -> f64 {
+pub(crate) fn end_slope(first: f64, second: f64) -> f64 {
     let m = (3.0 * first - second) / 2.0;
     if m * first <= 0.0 {
         0.0
