@@ -52,15 +52,28 @@ pub(crate) fn search_limits(
     task: Option<&Task>,
     args: &TimingArgs,
 ) -> Result<cgda::timing::Limits> {
+    let flags = args.spec();
+    let specs = checked_specs(scene, task, args, &flags)?;
+    Ok(limits::resolve(&scene.chain, scene.preset, &specs, library)?.limits)
+}
+
+/// The limit specifications in precedence order, the flags' (`flags`,
+/// from `args`) first, once the flags and the task's `[limits]` are
+/// checked: what [`time`] and [`search_limits`] both resolve.
+fn checked_specs<'a>(
+    scene: &'a Scene,
+    task: Option<&'a Task>,
+    args: &TimingArgs,
+    flags: &'a LimitSpec,
+) -> Result<Vec<(String, &'a LimitSpec)>> {
     check_flags(args)?;
     if let Some(t) = task {
         t.limits
             .check(&scene.chain, &format!("{}: [limits]", t.source))?;
     }
-    let flags = args.spec();
-    let mut specs = vec![("the command line".to_owned(), &flags)];
+    let mut specs = vec![("the command line".to_owned(), flags)];
     specs.extend(limit_specs(task, scene));
-    Ok(limits::resolve(&scene.chain, scene.preset, &specs, library)?.limits)
+    Ok(specs)
 }
 
 /// Refuses a speed or acceleration flag that is not a positive number.
@@ -89,14 +102,8 @@ pub(crate) fn time(
     solution: &Solution,
     args: &TimingArgs,
 ) -> Result<TimedSolution> {
-    check_flags(args)?;
-    if let Some(t) = task {
-        t.limits
-            .check(&scene.chain, &format!("{}: [limits]", t.source))?;
-    }
     let flags = args.spec();
-    let mut specs = vec![("the command line".to_owned(), &flags)];
-    specs.extend(limit_specs(task, scene));
+    let specs = checked_specs(scene, task, args, &flags)?;
     let (speeds, _) = limits::library_peaks(library);
     for e in limits::speeding(&scene.chain, library.joints(), &speeds) {
         eprintln!(
