@@ -19,7 +19,7 @@ distros=(
 control_files=(action/FollowJointTrajectory.action msg/JointTolerance.msg msg/JointComponentTolerance.msg)
 declare -A common_files=(
   [trajectory_msgs]="msg/JointTrajectory.msg msg/JointTrajectoryPoint.msg msg/MultiDOFJointTrajectory.msg msg/MultiDOFJointTrajectoryPoint.msg"
-  [std_msgs]="msg/Header.msg"
+  [std_msgs]="msg/Header.msg msg/Float64.msg"
   [sensor_msgs]="msg/JointState.msg"
   [geometry_msgs]="msg/Point.msg msg/PointStamped.msg msg/Quaternion.msg msg/Transform.msg msg/Twist.msg msg/Vector3.msg"
 )
