@@ -29,8 +29,8 @@ pub(crate) fn pages(demo: &Demo) -> Vec<(String, String)> {
                 .collect();
             let options = replay::Options {
                 title: format!(
-                    "{}: the best run replayed ({} primitives, d = {}, {}/{} points met)",
-                    data.task.label, best.primitives, best.depth, best.met, best.points
+                    "{}: the best run replayed (τ = {} s, {} primitives, d = {}, {}/{} points met)",
+                    data.task.label, best.tau, best.primitives, best.depth, best.met, best.points
                 ),
                 fps: FPS,
             };

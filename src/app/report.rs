@@ -444,8 +444,9 @@ fn timing_section(demo: &Demo) -> String {
         let t = best.timed.summary(&data.scene);
         let _ = write!(
             text,
-            " {}: the best run ({} primitives, d = {}, {}/{} met) lasts {:.2} s on its own clock and {:.2} s timed at {} Hz, for a {:.2} s reference; peak speed {:.1} % and acceleration {:.1} % of the limits (acceleration: {}); {} of {} points late{}; the re-measured features {}.",
+            " {}: the best run (τ = {} s, {} primitives, d = {}, {}/{} met) lasts {:.2} s on its own clock and {:.2} s timed at {} Hz, for a {:.2} s reference; peak speed {:.1} % and acceleration {:.1} % of the limits (acceleration: {}); {} of {} points late{}; the re-measured features {}.",
             capitalized(&data.task.label),
+            best.tau,
             best.primitives,
             best.depth,
             best.met,

@@ -30,8 +30,17 @@ pub(crate) enum Format {
     Csv,
     /// An MCAP file for Foxglove: joint states, tool point, features,
     /// painted cells, targets (JSON messages, so not a bag `ros2 bag play`
-    /// replays).
+    /// replays; see ros2-bag).
     Mcap,
+    /// A ROS 2 bag (MCAP with ros2msg schemas and CDR messages):
+    /// /joint_states, /joint_trajectory, /tool_point, /features/<column>,
+    /// for `ros2 bag play`.
+    #[value(name = "ros2-bag")]
+    Ros2Bag,
+    /// A yarpdatadumper folder (-o names it): data.log with the joint
+    /// positions in degrees and info.log naming --port, for
+    /// `yarpdataplayer`.
+    Yarp,
 }
 
 /// Which ROS 2 message.
@@ -78,6 +87,10 @@ pub(crate) struct ExportArgs {
     /// seconds.
     #[arg(long, value_name = "S", default_value_t = 0.5)]
     goal_time_tolerance: f64,
+    /// yarp: the port info.log names, which yarpdataplayer opens and
+    /// writes the rows to [default: TEO's right arm's state port].
+    #[arg(long, default_value = export::yarp::TEO_RIGHT_ARM_STATE)]
+    port: String,
 }
 
 pub(crate) fn run(args: &ExportArgs) -> Result<()> {
@@ -104,6 +117,7 @@ pub(crate) fn run(args: &ExportArgs) -> Result<()> {
         scene,
         solution,
         timed,
+        ..
     } = args.input.load(&[("-o", Some(&args.output))])?;
     let names: Vec<String> = scene.chain.joint_names().map(String::from).collect();
     let options = ros2::Options {
@@ -126,10 +140,20 @@ pub(crate) fn run(args: &ExportArgs) -> Result<()> {
         Format::Mcap => {
             export::mcap::to_mcap(&scene, &timed, &PointTarget::from_solution(&solution))?
         }
+        Format::Ros2Bag => export::ros2bag::to_bag(&scene, &timed)?,
+        Format::Yarp => Vec::new(),
     };
     let size = bytes.len();
     let mut outputs = Batch::new();
-    outputs.file(&args.output, bytes);
+    if args.to == Format::Yarp {
+        let dump = export::yarp::to_dump(&timed, &args.port);
+        outputs
+            .dir(&args.output)
+            .file(args.output.join("data.log"), dump.data)
+            .file(args.output.join("info.log"), dump.info);
+    } else {
+        outputs.file(&args.output, bytes);
+    }
     super::commit(outputs)?;
     println!("{}", summary_line(&scene, &timed));
     let file = args.output.display();
@@ -168,6 +192,18 @@ pub(crate) fn run(args: &ExportArgs) -> Result<()> {
                 ""
             },
             timed.timed.rate_hz()
+        ),
+        Format::Ros2Bag => println!(
+            "{file}: {size} bytes; /joint_states, /tool_point, /features/* at {} Hz, /joint_trajectory once. To drive a controller:\n  \
+             ros2 bag play {file} --topics /joint_trajectory --remap /joint_trajectory:=/{}/joint_trajectory",
+            timed.timed.rate_hz(),
+            args.controller
+        ),
+        Format::Yarp => println!(
+            "{file}/data.log: {} rows at {} Hz, degrees, on {}. To replay it:\n  yarpdataplayer, File > Open the folder holding {file}",
+            timed.timed.len(),
+            timed.timed.rate_hz(),
+            args.port
         ),
     }
     Ok(())

@@ -42,9 +42,14 @@ pub(crate) fn run(args: &ReplayArgs) -> Result<()> {
         scene,
         solution,
         timed,
+        tau_s,
     } = args.input.load(&[("-o", Some(&args.output))])?;
     let options = replay::Options {
-        title: format!("{}: {} replayed", scene.name, args.input.solution.display()),
+        title: format!(
+            "{}: {} replayed (τ = {tau_s} s)",
+            scene.name,
+            args.input.solution.display()
+        ),
         fps: args.fps,
     };
     let html = replay::to_html(

@@ -189,6 +189,8 @@ pub(crate) struct Loaded {
     pub(crate) scene: Scene,
     pub(crate) solution: Solution,
     pub(crate) timed: TimedSolution,
+    /// The library's τ, seconds (for titles).
+    pub(crate) tau_s: f64,
 }
 
 /// `cgda retime`'s arguments (the help text is on the subcommand).
@@ -276,6 +278,7 @@ impl SolutionArgs {
             scene,
             solution,
             timed,
+            tau_s: library.tau_s(),
         })
     }
 }

@@ -18,13 +18,14 @@
 //!
 //! A scene with several paint features has `/paint/cells/0`, `/1`, …
 //! The JointState and PointStamped messages have the ROS 2 messages'
-//! field names (`header.stamp.sec`, `nanosec`, `frame_id`), so tools that
-//! know those schemas by name read them as such.
+//! field names (`header.frame_id`, `name`, `position`, `point.x`…), but
+//! every time is Foxglove's JSON time, `{"sec", "nsec"}` (its
+//! `foxglove.Timestamp`; a JSON Schema property titled `time`), which
+//! Foxglove recognises as a time, rather than ROS 2's `nanosec`.
 //!
-//! It is not a ROS 2 bag that `ros2 bag play` replays: that needs CDR
-//! messages with `ros2msg` schemas, which would need a CDR encoder and
-//! the full message definitions; JSON is what Foxglove reads without
-//! either.
+//! It is not a ROS 2 bag that `ros2 bag play` replays: that is
+//! [`super::ros2bag`], with CDR messages and `ros2msg` schemas. This
+//! file is what any JSON reader decodes without a message definition.
 //!
 //! **Clock.** Log and publish times are the trajectory's own clock,
 //! starting at 0 (the Unix epoch): row `r` is logged at `r / rate` exactly
@@ -35,6 +36,8 @@
 //! - MCAP format specification, <https://mcap.dev/spec> (records, the
 //!   `json` message encoding and `jsonschema` schema encoding in the
 //!   well-known encodings appendix).
+//! - Foxglove, message schemas: `Timestamp` (`sec`, `nsec`) and the JSON
+//!   Schemas of its `foxglove.*` types (`"title": "time"`).
 //! - ROS 2 `common_interfaces`: `sensor_msgs/msg/JointState.msg`,
 //!   `geometry_msgs/msg/PointStamped.msg`, `std_msgs/msg/Header.msg`.
 
@@ -54,11 +57,16 @@ use crate::task::TimedSolution;
 /// CDR), so empty, as the specification asks for custom data.
 const PROFILE: &str = "";
 
-/// `builtin_interfaces/Time`'s schema.
+/// Foxglove's JSON time (its `foxglove.Timestamp` schemas' `timestamp`):
+/// an object titled `time` of `sec` and `nsec`.
 fn time_schema() -> Value {
     json!({
         "type": "object",
-        "properties": {"sec": {"type": "integer"}, "nanosec": {"type": "integer"}}
+        "title": "time",
+        "properties": {
+            "sec": {"type": "integer", "minimum": 0},
+            "nsec": {"type": "integer", "minimum": 0, "maximum": 999_999_999}
+        }
     })
 }
 
@@ -77,8 +85,8 @@ fn numbers() -> Value {
 }
 
 fn stamp(row: usize, rate: f64) -> Value {
-    let (sec, nanosec) = row_time(row, rate);
-    json!({"sec": sec, "nanosec": nanosec})
+    let (sec, nsec) = row_time(row, rate);
+    json!({"sec": sec, "nsec": nsec})
 }
 
 fn encode(what: &str, e: &::mcap::McapError) -> Error {

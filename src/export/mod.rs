@@ -9,8 +9,13 @@
 //! - [`ros2`]: a `trajectory_msgs/msg/JointTrajectory`, or the
 //!   `control_msgs/action/FollowJointTrajectory` goal that carries it, as
 //!   YAML (what `ros2 action send_goal` and `ros2 topic pub` read) or JSON.
+//! - [`ros2bag`]: a ROS 2 bag (MCAP, `ros2msg` schemas, CDR messages
+//!   from [`cdr`]) of the joint states, the tool point, the features and
+//!   the trajectory, for `ros2 bag play`.
 //! - [`mcap`]: an MCAP file with the joint states, the tool point, the
 //!   features and the targets, as JSON messages with JSON schemas.
+//! - [`yarp`]: a `yarpdatadumper` folder of the joint positions in
+//!   degrees, for `yarpdataplayer`.
 //! - [`replay`]: a self-contained HTML page animating the arm, the wall and
 //!   the hand's trail.
 //!
@@ -26,15 +31,20 @@
 //! initial configuration, observed like any sample), and records when each
 //! wall cell was first painted, so a writer can show any frame's cells.
 
+pub mod cdr;
 pub mod mcap;
 pub mod replay;
 pub mod ros2;
+pub mod ros2bag;
 #[cfg(test)]
 mod rosidl;
 #[cfg(test)]
 mod tests;
 #[cfg(test)]
 mod tests_ros2;
+#[cfg(test)]
+mod tests_ros2bag;
+pub mod yarp;
 
 use crate::robot::kinematics;
 use crate::scene::{AnyFeature, FeatureState, Scene};

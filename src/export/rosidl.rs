@@ -108,7 +108,8 @@ pub enum Base {
     Bool,
     /// An integer type's inclusive range.
     Integer(i128, i128),
-    Float,
+    /// A float of so many bits (32 or 64).
+    Float(u32),
     /// A string, with its bound if any.
     Str(Option<usize>),
     /// A message, `pkg/Name`.
@@ -157,7 +158,8 @@ fn base(ty: &str, package: &str) -> Result<Base, String> {
         "uint32" => int(32, false),
         "int64" => int(64, true),
         "uint64" => int(64, false),
-        "float32" | "float64" => Base::Float,
+        "float32" => Base::Float(32),
+        "float64" => Base::Float(64),
         "string" | "wstring" => Base::Str(None),
         _ => {
             if let Some(bound) = ty
@@ -370,7 +372,7 @@ impl Registry {
     fn scalar(&self, value: &Value, base: &Base, path: &mut String) -> Result<(), String> {
         let ok = match (base, value) {
             (Base::Message(ty), v) => return self.message(v, ty, path),
-            (Base::Bool, Value::Bool(_)) | (Base::Float, Value::Real(_)) => true,
+            (Base::Bool, Value::Bool(_)) | (Base::Float(_), Value::Real(_)) => true,
             (Base::Integer(lo, hi), Value::Int(i)) => {
                 if !(lo..=hi).contains(&i) {
                     return Err(format!("{path}: {i} is outside [{lo}, {hi}]"));
@@ -420,3 +422,146 @@ pub fn distro(distro: &str) -> Registry {
 
 /// The distros vendored.
 pub const DISTROS: [&str; 3] = ["humble", "jazzy", "rolling"];
+
+/// A little-endian CDR message being read by [`Registry::decode_cdr`].
+struct Cdr<'a> {
+    bytes: &'a [u8],
+    at: usize,
+}
+
+impl Cdr<'_> {
+    fn take(&mut self, size: usize, path: &str) -> Result<&[u8], String> {
+        // Aligned to the size, counted from after the 4-byte header.
+        let pad = (size - (self.at - 4) % size) % size;
+        if let Some(p) = self.bytes.get(self.at..self.at + pad)
+            && p.iter().any(|b| *b != 0)
+        {
+            return Err(format!("{path}: padding at byte {} is not zero", self.at));
+        }
+        let start = self.at + pad;
+        let end = start + size;
+        let slice = self
+            .bytes
+            .get(start..end)
+            .ok_or_else(|| format!("{path}: the message ends at byte {}", self.bytes.len()))?;
+        self.at = end;
+        Ok(slice)
+    }
+
+    fn u32(&mut self, path: &str) -> Result<usize, String> {
+        let b = self.take(4, path)?;
+        Ok(u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize)
+    }
+}
+
+/// An integer type's size in bytes, from its range.
+fn integer_size(lo: i128, hi: i128) -> usize {
+    let bits = (hi + 1).ilog2() + u32::from(lo < 0);
+    (bits / 8) as usize
+}
+
+impl Registry {
+    /// Decodes `bytes` as a CDR message (the encapsulation header
+    /// `00 01 00 00`, little-endian) of type `ty`, field by field as the
+    /// definitions lay them out; every byte must be read.
+    pub fn decode_cdr(&self, bytes: &[u8], ty: &str) -> Result<Value, String> {
+        if bytes.get(..4) != Some(&[0, 1, 0, 0][..]) {
+            return Err(format!("not a CDR_LE header: {:?}", bytes.get(..4)));
+        }
+        let mut cdr = Cdr { bytes, at: 4 };
+        let mut path = String::new();
+        let value = self.read_message(&mut cdr, ty, &mut path)?;
+        if cdr.at != bytes.len() {
+            return Err(format!(
+                "{ty}: {} bytes left after the message",
+                bytes.len() - cdr.at
+            ));
+        }
+        Ok(value)
+    }
+
+    fn read_message(&self, cdr: &mut Cdr, ty: &str, path: &mut String) -> Result<Value, String> {
+        let fields = self
+            .messages
+            .get(ty)
+            .ok_or_else(|| format!("{path}: no definition of {ty}"))?;
+        let mut entries = Vec::new();
+        for field in fields {
+            let len = path.len();
+            let _ = write!(path, ".{}", field.name);
+            let value = match field.array {
+                Array::Scalar => self.read_scalar(cdr, &field.base, path)?,
+                Array::Fixed(n) => Value::List(
+                    (0..n)
+                        .map(|_| self.read_scalar(cdr, &field.base, path))
+                        .collect::<Result<_, _>>()?,
+                ),
+                Array::Unbounded | Array::Bounded(_) => {
+                    let n = cdr.u32(path)?;
+                    if let Array::Bounded(bound) = field.array
+                        && n > bound
+                    {
+                        return Err(format!("{path}: {n} items, more than {bound}"));
+                    }
+                    Value::List(
+                        (0..n)
+                            .map(|_| self.read_scalar(cdr, &field.base, path))
+                            .collect::<Result<_, _>>()?,
+                    )
+                }
+            };
+            path.truncate(len);
+            entries.push((field.name.clone(), value));
+        }
+        Ok(Value::Map(entries))
+    }
+
+    fn read_scalar(&self, cdr: &mut Cdr, base: &Base, path: &mut String) -> Result<Value, String> {
+        Ok(match base {
+            Base::Message(ty) => return self.read_message(cdr, ty, path),
+            Base::Bool => Value::Bool(cdr.take(1, path)?[0] != 0),
+            Base::Integer(lo, hi) => {
+                let size = integer_size(*lo, *hi);
+                let b = cdr.take(size, path)?;
+                let mut raw = [0u8; 16];
+                raw[..size].copy_from_slice(b);
+                if *lo < 0 && b[size - 1] & 0x80 != 0 {
+                    raw[size..].fill(0xff);
+                }
+                Value::Int(i128::from_le_bytes(raw))
+            }
+            Base::Float(32) => {
+                let b = cdr.take(4, path)?;
+                Value::Real(f64::from(f32::from_le_bytes([b[0], b[1], b[2], b[3]])))
+            }
+            Base::Float(_) => {
+                let b = cdr.take(8, path)?;
+                let mut raw = [0u8; 8];
+                raw.copy_from_slice(b);
+                Value::Real(f64::from_le_bytes(raw))
+            }
+            Base::Str(_) => {
+                let n = cdr.u32(path)?;
+                if n == 0 {
+                    return Err(format!(
+                        "{path}: a string's length counts its NUL, so is ≥ 1"
+                    ));
+                }
+                let start = cdr.at;
+                let b = cdr
+                    .bytes
+                    .get(start..start + n)
+                    .ok_or_else(|| format!("{path}: the string runs past the message"))?;
+                if b[n - 1] != 0 || b[..n - 1].contains(&0) {
+                    return Err(format!(
+                        "{path}: the string's length does not end it at its one NUL"
+                    ));
+                }
+                cdr.at += n;
+                Value::Str(
+                    String::from_utf8(b[..n - 1].to_vec()).map_err(|e| format!("{path}: {e}"))?,
+                )
+            }
+        })
+    }
+}

@@ -246,6 +246,20 @@ fn the_mcap_file_reads_back_with_its_channels_schemas_and_counts() {
         let schema = c.schema.as_ref().unwrap();
         let parsed: serde_json::Value = serde_json::from_slice(&schema.data).unwrap();
         assert_eq!(parsed["type"], "object", "{}", c.topic);
+        // Every time is Foxglove's JSON time, as its foxglove.* schemas
+        // write it: an object titled "time" of sec and nsec.
+        let stamp = match c.topic.as_str() {
+            "/joint_states" | "/tool_point" => {
+                &parsed["properties"]["header"]["properties"]["stamp"]
+            }
+            "/features" | "/paint/cells" => &parsed["properties"]["timestamp"],
+            _ => &serde_json::Value::Null,
+        };
+        if !stamp.is_null() {
+            assert_eq!(stamp["title"], "time", "{}", c.topic);
+            let keys: Vec<&String> = stamp["properties"].as_object().unwrap().keys().collect();
+            assert_eq!(keys, ["nsec", "sec"], "{}", c.topic);
+        }
         channels.insert(
             c.topic.clone(),
             (
@@ -290,9 +304,10 @@ fn the_mcap_file_reads_back_with_its_channels_schemas_and_counts() {
                 .map(|v| v.as_f64().unwrap())
                 .collect();
             assert_eq!(position, timed.timed.position(r));
+            // Foxglove's JSON time.
             assert_eq!(
-                value["header"]["stamp"]["nanosec"],
-                (m.log_time % 1_000_000_000)
+                value["header"]["stamp"],
+                serde_json::json!({"sec": m.log_time / 1_000_000_000, "nsec": m.log_time % 1_000_000_000})
             );
         }
         assert!(m.log_time >= last_log, "messages in time order");

@@ -179,7 +179,7 @@ fn the_grammar_reads_arrays_bounds_constants_and_defaults() {
         shape,
         [
             ("s", &rosidl::Base::Str(Some(8)), rosidl::Array::Scalar),
-            ("f", &rosidl::Base::Float, rosidl::Array::Fixed(3)),
+            ("f", &rosidl::Base::Float(64), rosidl::Array::Fixed(3)),
             (
                 "b",
                 &rosidl::Base::Integer(0, 255),
@@ -245,7 +245,8 @@ fn the_readme_sample_goal_fills_the_message() {
 }
 
 /// The JSON MCAP's `/joint_states` and `/tool_point` messages carry the
-/// ROS 2 messages' names, so they must fill them too.
+/// ROS 2 messages' names, so they must fill them too, but for the time,
+/// which is Foxglove's `{sec, nsec}` (renamed to ROS 2's `nanosec` here).
 #[test]
 fn the_mcap_joint_states_and_tool_points_fill_their_ros_messages() {
     let (scene, timed, targets) = timed_in("teo-paint");
@@ -259,7 +260,13 @@ fn the_mcap_joint_states_and_tool_points_fill_their_ros_messages() {
             "/tool_point" => "geometry_msgs/PointStamped",
             _ => continue,
         };
-        let v = Value::from_json(&serde_json::from_slice(&m.data).unwrap());
+        let mut json: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+        let stamp = json["header"]["stamp"].as_object_mut().unwrap();
+        let keys: Vec<&String> = stamp.keys().collect();
+        assert_eq!(keys, ["nsec", "sec"]);
+        let nsec = stamp.remove("nsec").unwrap();
+        stamp.insert("nanosec".into(), nsec);
+        let v = Value::from_json(&json);
         r.check(&v, ty).unwrap_or_else(|e| panic!("{ty}: {e}"));
         checked += 1;
     }

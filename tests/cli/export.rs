@@ -71,7 +71,7 @@ fn matches_joints_csv(trajectory: &Yaml, header: &[String], rows: &[Vec<f64>], e
 }
 
 #[test]
-fn export_writes_the_timed_trajectory_for_ros2_csv_and_mcap() {
+fn export_writes_the_timed_trajectory_for_ros2_csv_mcap_bag_and_yarp() {
     let dir = pipeline_dir();
     let d = dir.path();
     let o = cgda(
@@ -214,6 +214,73 @@ fn export_writes_the_timed_trajectory_for_ros2_csv_and_mcap() {
         "the solution paints, so the check compares cells"
     );
     assert!((painted_at_end as f64 * 6.25 - last_pct).abs() < 1e-9);
+
+    // The ROS 2 bag: CDR on ros2msg schemas, a message per row per topic
+    // and the trajectory once (the library's tests decode every message;
+    // .ci/run reads it with rosbags).
+    let o = export("ros2-bag", "run_bag.mcap", &[]);
+    assert!(
+        stdout(&o).contains("ros2 bag play run_bag.mcap --topics /joint_trajectory --remap /joint_trajectory:=/joint_trajectory_controller/joint_trajectory"),
+        "{}",
+        stdout(&o)
+    );
+    let bytes = std::fs::read(d.join("run_bag.mcap")).unwrap();
+    let mut counts: BTreeMap<String, usize> = BTreeMap::new();
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        assert_eq!(m.channel.message_encoding, "cdr");
+        assert_eq!(m.channel.schema.as_ref().unwrap().encoding, "ros2msg");
+        *counts.entry(m.channel.topic.clone()).or_default() += 1;
+    }
+    let expected: BTreeMap<String, usize> = [
+        ("/features/painted_pct", rows.len()),
+        ("/joint_states", rows.len()),
+        ("/joint_trajectory", 1),
+        ("/tool_point", rows.len()),
+    ]
+    .into_iter()
+    .map(|(t, n)| (t.to_owned(), n))
+    .collect();
+    assert_eq!(counts, expected);
+
+    // YARP: a dumper folder that `cgda primitives` reads back, degrees.
+    let o = export("yarp", "arm", &[]);
+    assert!(
+        stdout(&o).contains("/teo/rightArm/state:o"),
+        "{}",
+        stdout(&o)
+    );
+    let info = std::fs::read_to_string(d.join("arm/info.log")).unwrap();
+    assert!(info.starts_with("Type: Bottle;\nStamp: tx;\n"), "{info}");
+    let log = std::fs::read_to_string(d.join("arm/data.log")).unwrap();
+    let dof = (header.len() - 1) / 3;
+    assert_eq!(log.lines().count(), rows.len());
+    for (line, row) in log.lines().zip(&rows) {
+        let v: Vec<f64> = line.split(' ').map(|f| f.parse().unwrap()).collect();
+        assert!((v[1] - row[0]).abs() <= 0.5e-6, "{line}");
+        for (deg, rad) in v[2..].iter().zip(&row[1..=dof]) {
+            assert!((deg.to_radians() - rad).abs() <= 1e-14, "{line}");
+        }
+    }
+    let names = header[1..=dof].join(",");
+    let o = cgda(
+        &[
+            "primitives",
+            "arm/data.log",
+            "--names",
+            &names,
+            "--degrees",
+            "--tau",
+            "0.5",
+            "--count",
+            "3",
+            "-o",
+            "from_yarp.json",
+        ],
+        d,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("at 50 Hz"), "{}", stdout(&o));
 }
 
 #[test]
