@@ -280,7 +280,13 @@ fn export_writes_the_timed_trajectory_for_ros2_csv_mcap_bag_and_yarp() {
         d,
     );
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stdout(&o).contains("at 50 Hz"), "{}", stdout(&o));
+    // Read at the file's 50 Hz: as many whole 0.5 s segments as rows give.
+    let segments = (rows.len() - 1) / 25;
+    assert!(
+        stdout(&o).starts_with(&format!("{segments} segments of 0.5 s")),
+        "{}",
+        stdout(&o)
+    );
 }
 
 #[test]
