@@ -7,9 +7,10 @@
 //!   `pkg/msg/Type`; every channel has the message encoding `cdr` and the
 //!   metadata `offered_qos_profiles` (empty: the player's default QoS).
 //! - A schema's data is the type's `.msg` text followed by each message
-//!   type it uses, depth first in field order, each as a line of 80 `=`,
-//!   a line `MSG: pkg/Type` and that type's text: how rosbag2 stores
-//!   definitions. The texts are the vendored jazzy definitions
+//!   type it uses (depth first, a type's dependencies in name order, each
+//!   once), each as an empty line, a line of 80 `=`, a line
+//!   `MSG: pkg/Type` and that type's text: how rosbag2 stores
+//!   definitions ([`schema_text`]). The texts are the vendored jazzy definitions
 //!   (`tests/fixtures/ros2/jazzy`, with their licences; humble's and
 //!   rolling's differ from them only in comments).
 //! - Messages are little-endian CDR ([`super::cdr`]).
@@ -42,8 +43,8 @@
 //!
 //! ## References
 //! - rosbag2 `rosbag2_storage_mcap` (the profile, schema and channel
-//!   layout) and its `message_definition_cache` (the concatenated
-//!   definitions).
+//!   layout) and `rosbag2_cpp`'s `LocalMessageDefinitionSource` (the
+//!   concatenated definitions: `get_full_text`, `delimiter`).
 //! - MCAP specification, well-known profiles appendix: `ros2`.
 
 use std::collections::BTreeMap;
@@ -100,8 +101,10 @@ pub const DEFINITIONS: [(&str, &str); 9] = [
     ),
 ];
 
-/// The bag's message types and the types each uses, depth first in
-/// field order (the tests check these lists against the definitions).
+/// The bag's message types and the types each uses, in the order
+/// rosbag2 appends them: depth first, each type's own dependencies in
+/// name order (a `std::set`), each type once (the tests derive these
+/// lists from the definitions).
 pub const TYPES: [(&str, &[&str]); 4] = [
     (
         "sensor_msgs/JointState",
@@ -110,9 +113,9 @@ pub const TYPES: [(&str, &[&str]); 4] = [
     (
         "geometry_msgs/PointStamped",
         &[
+            "geometry_msgs/Point",
             "std_msgs/Header",
             "builtin_interfaces/Time",
-            "geometry_msgs/Point",
         ],
     ),
     ("std_msgs/Float64", &[]),
@@ -141,25 +144,23 @@ pub fn schema_name(ty: &str) -> String {
     ty.replacen('/', "/msg/", 1)
 }
 
-/// The schema data of `ty`: its definition and those of the types it
-/// uses, the way rosbag2 concatenates them.
+/// The schema data of `ty`: its `.msg` text, then for each type it uses
+/// an empty line, a line of 80 `=`, `MSG: pkg/Type` and that type's text,
+/// byte for byte as rosbag2's `LocalMessageDefinitionSource` writes it.
 #[must_use]
 pub fn schema_text(ty: &str) -> String {
     let uses = TYPES
         .iter()
         .find(|(name, _)| *name == ty)
         .map_or(&[][..], |(_, uses)| uses);
-    let mut out = String::new();
-    let mut add = |text: &str| {
-        out.push_str(text);
-        if !text.ends_with('\n') {
-            out.push('\n');
-        }
-    };
-    add(text(ty));
+    let mut out = text(ty).to_owned();
     for used in uses {
-        add(&format!("{}\nMSG: {used}", "=".repeat(80)));
-        add(text(used));
+        out.push('\n');
+        out.push_str(&"=".repeat(80));
+        out.push_str("\nMSG: ");
+        out.push_str(used);
+        out.push('\n');
+        out.push_str(text(used));
     }
     out
 }

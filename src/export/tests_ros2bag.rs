@@ -8,12 +8,18 @@ use super::rosidl::{self, Base, DISTROS, Registry, Value};
 use super::tests::timed_in;
 use super::*;
 
-/// The message types `ty` uses, depth first in field order, each once.
+/// The message types `ty` uses as rosbag2 walks them: depth first, a
+/// type's own dependencies as a sorted set, each type once.
 fn uses(registry: &Registry, ty: &str, out: &mut Vec<String>) {
-    for field in &registry.messages[ty] {
-        if let Base::Message(m) = &field.base
-            && !out.contains(m)
-        {
+    let direct: std::collections::BTreeSet<&String> = registry.messages[ty]
+        .iter()
+        .filter_map(|f| match &f.base {
+            Base::Message(m) => Some(m),
+            _ => None,
+        })
+        .collect();
+    for m in direct {
+        if !out.contains(m) {
             out.push(m.clone());
             uses(registry, m, out);
         }
@@ -35,7 +41,7 @@ fn every_schema_is_its_definition_and_those_it_uses_as_rosbag2_concatenates_them
         let (pkg, name) = ty.split_once('/').unwrap();
         std::fs::read_to_string(root.join(pkg).join("msg").join(format!("{name}.msg"))).unwrap()
     };
-    let separator = format!("{}\n", "=".repeat(80));
+    let separator = format!("\n{}\n", "=".repeat(80));
     for (ty, listed) in ros2bag::TYPES {
         let text = ros2bag::schema_text(ty);
         let blocks: Vec<&str> = text.split(&separator).collect();
