@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Reads an MCAP file written by `cgda export --to mcap` with the Python
+"""Reads an MCAP file written by `cgda export --to mcap` (the JSON one; the
+ROS 2 bag of `--to ros2-bag` is checked by tools/check_ros2_bag.py) with the Python
 `mcap` package (an independent reader) and prints its channels, schemas
 and message counts, then checks that every message decodes as JSON and
 that the log times never decrease per channel.

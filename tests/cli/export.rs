@@ -252,6 +252,12 @@ fn export_writes_the_timed_trajectory_for_ros2_csv_mcap_bag_and_yarp() {
     );
     let info = std::fs::read_to_string(d.join("arm/info.log")).unwrap();
     assert!(info.starts_with("Type: Bottle;\nStamp: tx;\n"), "{info}");
+    export("yarp", "arm2", &["--port", "/cgda/rightArm/state:o"]);
+    let info2 = std::fs::read_to_string(d.join("arm2/info.log")).unwrap();
+    assert!(
+        info2.ends_with("] /cgda/rightArm/state:o [connected]\n"),
+        "{info2}"
+    );
     let log = std::fs::read_to_string(d.join("arm/data.log")).unwrap();
     let dof = (header.len() - 1) / 3;
     assert_eq!(log.lines().count(), rows.len());
