@@ -190,6 +190,24 @@ pub fn feature_topic(column: &str) -> String {
     format!("/features/{token}")
 }
 
+/// The feature topics of `columns`, in order: [`feature_topic`], with
+/// `_2`, `_3`… after a name an earlier column already took.
+#[must_use]
+pub fn feature_topics(columns: &[String]) -> Vec<String> {
+    let mut topics: Vec<String> = Vec::with_capacity(columns.len());
+    for column in columns {
+        let base = feature_topic(column);
+        let mut topic = base.clone();
+        let mut n = 1;
+        while topics.contains(&topic) {
+            n += 1;
+            topic = format!("{base}_{n}");
+        }
+        topics.push(topic);
+    }
+    topics
+}
+
 fn encode(what: &str, e: &::mcap::McapError) -> Error {
     Error::Encode {
         what: what.to_owned(),
@@ -281,8 +299,8 @@ pub fn to_bag(scene: &Scene, timed: &TimedSolution) -> Result<Vec<u8>> {
     let mut states = bag.channel("/joint_states", "sensor_msgs/JointState")?;
     let mut tool = bag.channel("/tool_point", "geometry_msgs/PointStamped")?;
     let mut features = Vec::new();
-    for column in scene.columns() {
-        features.push(bag.channel(&feature_topic(column), "std_msgs/Float64")?);
+    for topic in feature_topics(scene.columns()) {
+        features.push(bag.channel(&topic, "std_msgs/Float64")?);
     }
 
     let mut w = cdr::Writer::new();

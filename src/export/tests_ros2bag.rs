@@ -175,10 +175,9 @@ fn every_bag_message_decodes_against_every_distro_as_the_timed_trajectory() {
                         }
                     }
                     feature => {
-                        let column = scene
-                            .columns()
+                        let column = ros2bag::feature_topics(scene.columns())
                             .iter()
-                            .position(|c| ros2bag::feature_topic(c) == feature)
+                            .position(|c| c == feature)
                             .unwrap_or_else(|| panic!("{feature}"));
                         assert_eq!(
                             v.get("data"),
@@ -234,4 +233,9 @@ fn feature_topics_are_ros_names() {
     assert_eq!(ros2bag::feature_topic("painted %"), "/features/painted_");
     assert_eq!(ros2bag::feature_topic("3d"), "/features/c3d");
     assert_eq!(ros2bag::feature_topic("a--b"), "/features/a_b");
+    let columns = ["a b", "a_b", "x_mm"].map(String::from);
+    assert_eq!(
+        ros2bag::feature_topics(&columns),
+        ["/features/a_b", "/features/a_b_2", "/features/x_mm"]
+    );
 }
