@@ -8,7 +8,8 @@ use clap::{Args, ValueEnum};
 
 use cgda::export::{self, PointTarget, ros2};
 use cgda::output::Batch;
-use cgda::scene::AnyFeature;
+use cgda::scene::{AnyFeature, Scene};
+use cgda::task::TimedSolution;
 
 use super::retime::{Loaded, SolutionArgs, summary_line};
 
@@ -156,6 +157,12 @@ pub(crate) fn run(args: &ExportArgs) -> Result<()> {
     }
     super::commit(outputs)?;
     println!("{}", summary_line(&scene, &timed));
+    say_how_to_use(args, &scene, &timed, size);
+    Ok(())
+}
+
+/// What was written, and the command that uses it.
+fn say_how_to_use(args: &ExportArgs, scene: &Scene, timed: &TimedSolution, size: usize) {
     let file = args.output.display();
     match args.to {
         Format::Ros2Yaml | Format::Ros2Json => {
@@ -193,12 +200,19 @@ pub(crate) fn run(args: &ExportArgs) -> Result<()> {
             },
             timed.timed.rate_hz()
         ),
-        Format::Ros2Bag => println!(
-            "{file}: {size} bytes; /joint_states, /tool_point, /features/* at {} Hz, /joint_trajectory once. To drive a controller:\n  \
+        Format::Ros2Bag => {
+            if args.output.extension().is_none_or(|e| e != "mcap") {
+                eprintln!(
+                    "warning: {file} does not end in .mcap: rosbag2 and rosbags choose a bare bag's storage by that extension"
+                );
+            }
+            println!(
+                "{file}: {size} bytes; /joint_states, /tool_point, /features/* at {} Hz, /joint_trajectory once. To drive a controller:\n  \
              ros2 bag play {file} --topics /joint_trajectory --remap /joint_trajectory:=/{}/joint_trajectory",
-            timed.timed.rate_hz(),
-            args.controller
-        ),
+                timed.timed.rate_hz(),
+                args.controller
+            );
+        }
         Format::Yarp => println!(
             "{file}/data.log: {} rows at {} Hz, degrees, on {}. To replay it:\n  yarpdataplayer, File > Open the folder holding {file}",
             timed.timed.len(),
@@ -206,5 +220,4 @@ pub(crate) fn run(args: &ExportArgs) -> Result<()> {
             args.port
         ),
     }
-    Ok(())
 }
