@@ -79,7 +79,10 @@ pub(crate) struct RunResult {
     pub primitives: usize,
     /// Depth d.
     pub depth: usize,
-    /// Points met.
+    /// Whether time was in the search (`cgda search`'s default); the
+    /// grid runs the paper's search, time ignored.
+    pub timing: bool,
+    /// Points met (with time in the search: accepted on time).
     pub met: usize,
     /// Points in all.
     pub points: usize,
@@ -125,21 +128,28 @@ pub(crate) struct Demo {
     pub seconds: f64,
 }
 
-fn search_run(index: usize, data: &Instance, library: &Library, depth: usize) -> Result<RunResult> {
+fn search_run(
+    index: usize,
+    data: &Instance,
+    library: &Library,
+    depth: usize,
+    timing: bool,
+) -> Result<RunResult> {
     let options = search::Options {
         depth,
         ..data.task.search_options()
     };
     let started = Instant::now();
-    // The paper's search, time ignored, as the demo has always run it (its
-    // grid's run time and results); the "on time" column says what timing
-    // made of each run's points. `cgda search` puts time in the search.
+    // The grid runs the paper's search, time ignored, as the demo has
+    // always run it (its run time and results); the "on time" column says
+    // what timing made of each run's points. Each task's own setting runs
+    // again with time in the search, `cgda search`'s default.
     let (motions, outcome) = data.search_timed(
         library,
         "demo library",
         Incremental::NAME,
         &options,
-        false,
+        timing,
         &Silent,
         &AtomicBool::new(false),
     )?;
@@ -181,6 +191,7 @@ fn search_run(index: usize, data: &Instance, library: &Library, depth: usize) ->
         xi: library.xi_rad(),
         primitives: library.len(),
         depth,
+        timing,
         met: outcome.steps.iter().filter(|s| s.met).count(),
         points: outcome.steps.len(),
         max_cost: costs.iter().copied().fold(f64::NAN, f64::max),
@@ -293,26 +304,33 @@ pub(crate) fn run(quick: bool, progress: &mut dyn FnMut(&str)) -> Result<Demo> {
     let mut runs = Vec::new();
     let mut report = |r: RunResult, runs: &mut Vec<RunResult>| {
         progress(&format!(
-            "4/4 search {}: τ = {} s, {} primitives, d = {}: {} of {} points met in {:.3} s",
-            tasks[r.task].task.label, r.tau, r.primitives, r.depth, r.met, r.points, r.seconds
+            "4/4 search {}: τ = {} s, {} primitives, d = {}{}: {} of {} points met{} in {:.3} s",
+            tasks[r.task].task.label,
+            r.tau,
+            r.primitives,
+            r.depth,
+            if r.timing { ", time in the search" } else { "" },
+            r.met,
+            r.points,
+            if r.timing { " on time" } else { "" },
+            r.seconds
         ));
         runs.push(r);
     };
     for (i, data) in tasks.iter().enumerate() {
         for library in &libraries {
             for &d in grid.depths {
-                report(search_run(i, data, library, d)?, &mut runs);
+                report(search_run(i, data, library, d, false)?, &mut runs);
             }
         }
     }
-    // Each task's own setting, where the grid lacks it.
+    // Each task's own setting, where the grid lacks it, and then with
+    // time in the search (`cgda search`'s default).
     for (i, data) in tasks.iter().enumerate() {
         let p = data.task.primitives;
         let depth = data.task.search.depth;
         // The grid's libraries are the paper's: no derived primitives.
-        if !(p.reversible || p.hold) && grid.contains(p.tau_s, p.count, depth) {
-            continue;
-        }
+        let in_grid = !(p.reversible || p.hold) && grid.contains(p.tau_s, p.count, depth);
         let library = if let Some(l) = find_library(&libraries, p.tau_s, p.count) {
             l.clone()
         } else {
@@ -320,7 +338,11 @@ pub(crate) fn run(quick: bool, progress: &mut dyn FnMut(&str)) -> Result<Demo> {
             let xi = primitives::xi_for_count(&s, p.count)?.xi;
             primitives::library(&s, xi, "simulated guided trajectory")?
         };
-        report(search_run(i, data, &p.derive(library), depth)?, &mut runs);
+        let library = p.derive(library);
+        if !in_grid {
+            report(search_run(i, data, &library, depth, false)?, &mut runs);
+        }
+        report(search_run(i, data, &library, depth, true)?, &mut runs);
     }
     let robustness = super::robustness::run(quick)?;
     progress(&format!(
@@ -349,14 +371,30 @@ impl Demo {
         self.runs.iter().filter(move |r| r.task == task)
     }
 
-    /// The best run of a task: most points met, then lowest mean cost, then
-    /// fewest nodes.
+    /// The best run of a task's paper's search (time ignored): most
+    /// points met, then lowest mean cost, then fewest nodes.
     pub(crate) fn best(&self, task: usize) -> Option<&RunResult> {
-        self.runs_of(task).max_by(|a, b| {
+        self.runs_of(task).filter(|r| !r.timing).max_by(|a, b| {
             a.met
                 .cmp(&b.met)
                 .then(b.mean_cost.total_cmp(&a.mean_cost))
                 .then(b.nodes.cmp(&a.nodes))
+        })
+    }
+
+    /// A task's run at its own setting with time in the search.
+    pub(crate) fn timed_run(&self, task: usize) -> Option<&RunResult> {
+        self.runs_of(task).find(|r| r.timing)
+    }
+
+    /// A task's run at its own setting, time ignored.
+    pub(crate) fn own_setting(&self, task: usize) -> Option<&RunResult> {
+        let timed = self.timed_run(task)?;
+        self.runs_of(task).find(|r| {
+            !r.timing
+                && same_tau(r.tau, timed.tau)
+                && r.primitives == timed.primitives
+                && r.depth == timed.depth
         })
     }
 

@@ -18,14 +18,18 @@ pub(crate) fn task(demo: &Demo, index: usize) -> Result<Figure> {
     let depth = demo.grid.deepest();
     let chosen: Vec<&RunResult> = demo
         .runs_of(index)
-        .filter(|r| same_tau(r.tau, tau) && r.depth == depth && r.execution.is_some())
+        .filter(|r| same_tau(r.tau, tau) && (r.depth == depth || r.timing) && r.execution.is_some())
         .collect();
     let labels: Vec<String> = chosen
         .iter()
         .map(|r| {
             format!(
-                "{} primitives, d = {}: {}/{} met",
-                r.primitives, r.depth, r.met, r.points
+                "{} primitives, d = {}{}: {}/{} met on time",
+                r.primitives,
+                r.depth,
+                if r.timing { ", time in" } else { "" },
+                super::report::met_on_time(r),
+                r.points
             )
         })
         .collect();

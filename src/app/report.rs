@@ -15,7 +15,7 @@ use super::demo::{Demo, RunResult};
 use super::figures as choose;
 
 /// Columns of `results.csv`.
-pub(crate) const COLUMNS: [&str; 19] = [
+pub(crate) const COLUMNS: [&str; 20] = [
     "task",
     "tau_s",
     "xi_rad",
@@ -35,11 +35,12 @@ pub(crate) const COLUMNS: [&str; 19] = [
     "remeasure_differences",
     "worst_corridor_mm",
     "points_met_on_time",
+    "time_in_search",
 ];
 
 /// Points of `r` met and, timed, no later than one output sample after
 /// their time.
-fn met_on_time(r: &RunResult) -> usize {
+pub(crate) fn met_on_time(r: &RunResult) -> usize {
     let tolerance = (1.0 + 1e-9) / r.timed.timed.rate_hz();
     r.timed
         .points
@@ -71,7 +72,7 @@ pub(crate) fn results_csv(demo: &Demo) -> String {
         let t = r.timed.summary(&demo.tasks[r.task].scene);
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             demo.tasks[r.task].task.label,
             r.tau,
             r.xi,
@@ -90,7 +91,8 @@ pub(crate) fn results_csv(demo: &Demo) -> String {
             t.peak_acceleration_ratio,
             t.remeasure_differences,
             super::corridor::worst(r).map_or_else(String::new, |c| c.to_string()),
-            met_on_time(r)
+            met_on_time(r),
+            r.timing
         );
     }
     out
@@ -100,19 +102,22 @@ pub(crate) fn results_csv(demo: &Demo) -> String {
 pub(crate) fn results_table(demo: &Demo) -> String {
     let runs: &[RunResult] = &demo.runs;
     let mut out = String::from(
-        "| task  | τ (s) | ξ (rad) | primitives | d | met     | max cost   | mean cost  | nodes     | seconds | timed (s) | late | on time |\n\
-         |-------|-------|---------|------------|---|---------|------------|------------|-----------|---------|-----------|------|---------|\n",
+        "| task  | time    | τ (s) | ξ (rad) | primitives | d | on time | met     | max cost   | mean cost  | nodes     | seconds | timed (s) | late |\n\
+         |-------|---------|-------|---------|------------|---|---------|---------|------------|------------|-----------|---------|-----------|------|\n",
     );
     for r in runs {
         let t = r.timed.summary(&demo.tasks[r.task].scene);
         let _ = writeln!(
             out,
-            "| {:<5} | {:>5} | {:>7.3} | {:>10} | {} | {:>3}/{:<3} | {:>7.2} {:<2} | {:>7.2} {:<2} | {:>9} | {:>7.3} | {:>9.2} | {:>4} | {:>3}/{:<3} |",
+            "| {:<5} | {:<7} | {:>5} | {:>7.3} | {:>10} | {} | {:>3}/{:<3} | {:>3}/{:<3} | {:>7.2} {:<2} | {:>7.2} {:<2} | {:>9} | {:>7.3} | {:>9.2} | {:>4} |",
             demo.tasks[r.task].task.label,
+            if r.timing { "in" } else { "ignored" },
             r.tau,
             r.xi,
             r.primitives,
             r.depth,
+            met_on_time(r),
+            r.points,
             r.met,
             r.points,
             r.max_cost,
@@ -123,8 +128,6 @@ pub(crate) fn results_table(demo: &Demo) -> String {
             r.seconds,
             t.duration_s,
             t.late_points,
-            met_on_time(r),
-            r.points
         );
     }
     out
@@ -473,6 +476,29 @@ fn timing_section(demo: &Demo) -> String {
             }
         );
     }
+    for (i, data) in demo.tasks.iter().enumerate() {
+        let (Some(on), Some(off)) = (demo.timed_run(i), demo.own_setting(i)) else {
+            continue;
+        };
+        let _ = write!(
+            text,
+            " {} at its own setting ({} primitives, d = {}): {}/{} points met on time with time in the search (`cgda search`'s default), against {}/{} with time ignored (the paper's search, {}/{} met late or not){}.",
+            capitalized(&data.task.label),
+            on.primitives,
+            on.depth,
+            met_on_time(on),
+            on.points,
+            met_on_time(off),
+            off.points,
+            off.met,
+            off.points,
+            if met_on_time(on) == on.points {
+                ""
+            } else {
+                "; README, \"On the reference's clock\", measures what bounds it"
+            }
+        );
+    }
     text
 }
 
@@ -536,10 +562,12 @@ pub(crate) fn write(demo: &Demo, dir: &Path) -> Result<Vec<PathBuf>> {
     );
     for c in [
         "task",
+        "time",
         "τ (s)",
         "ξ (rad)",
         "primitives",
         "d",
+        "on time",
         "met",
         "points",
         "max cost",
@@ -553,12 +581,14 @@ pub(crate) fn write(demo: &Demo, dir: &Path) -> Result<Vec<PathBuf>> {
     for r in &demo.runs {
         let _ = writeln!(
             html,
-            "<tr><td>{}</td><td>{}</td><td>{:.3}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.2} {u}</td><td>{:.2} {u}</td><td>{}</td><td>{:.3}</td></tr>",
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{:.3}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.2} {u}</td><td>{:.2} {u}</td><td>{}</td><td>{:.3}</td></tr>",
             demo.tasks[r.task].task.label,
+            if r.timing { "in" } else { "ignored" },
             r.tau,
             r.xi,
             r.primitives,
             r.depth,
+            met_on_time(r),
             r.met,
             r.points,
             r.max_cost,

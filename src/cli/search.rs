@@ -134,6 +134,14 @@ pub(crate) struct SearchArgs {
     /// [default: the task's, or one sample of the timed output].
     #[arg(long, value_name = "S")]
     late_tolerance: Option<f64>,
+    /// With time in the search, the depth of a point's search follows its
+    /// time budget: `on` ranks a sequence whose earliest arrival is past
+    /// t_k plus --late-tolerance after every one that is not, so a point
+    /// that cannot be met on time takes the closest sequence still on time
+    /// rather than one met late, and prunes those subtrees [default: the
+    /// task's, or off].
+    #[arg(long = "time-budget", value_name = "on|off", value_parser = ["on", "off"])]
+    time_budget: Option<String>,
     /// Exit with status 1 unless every point is met.
     #[arg(long)]
     require_all: bool,
@@ -240,6 +248,7 @@ struct Settings {
     corridor: Option<f64>,
     timing: bool,
     late_tolerance: Option<f64>,
+    time_budget: bool,
 }
 
 impl Settings {
@@ -273,6 +282,10 @@ impl Settings {
             late_tolerance: args
                 .late_tolerance
                 .or(search.and_then(|s| s.late_tolerance_s)),
+            time_budget: args
+                .time_budget
+                .as_deref()
+                .map_or(search.is_some_and(|s| s.time_budget), |t| t == "on"),
         })
     }
 }
@@ -351,7 +364,9 @@ pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
         .unwrap_or_else(|| cgda::task::default_rate(&motions));
     if settings.timing {
         let limits = search_limits(&scene, &library, settings.task.as_ref(), &args.timing)?;
-        problem = problem.with_timing(&limits, rate, settings.late_tolerance)?;
+        problem = problem
+            .with_timing(&limits, rate, settings.late_tolerance)?
+            .with_time_budget(settings.time_budget);
     }
     let tolerance = problem.clock().map_or_else(
         || settings.late_tolerance.unwrap_or(1.0 / rate),
@@ -390,6 +405,7 @@ pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
         "deterministic": cut_short == 0,
         "timing": if settings.timing { "on" } else { "off" },
         "late_tolerance_s": tolerance,
+        "time_budget": settings.timing && settings.time_budget,
     });
     // Only where one was asked for: the paper's runs have no corridor.
     if let Some(limit) = settings.corridor {

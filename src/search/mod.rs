@@ -172,14 +172,15 @@ pub trait Problem: Sync {
         let _ = (state, target);
         true
     }
-    /// How a node that costs `cost` < `epsilon` but is refused
-    /// ([`is_acceptable`](Problem::is_acceptable)) ranks as a fallback
-    /// candidate for `target`: the lowest rank is the fallback (ties: the
-    /// shallower, then the lexicographically smaller). It must be in
-    /// `[0, epsilon)`; a node at or above ε ranks by its cost. Any such
-    /// rank keeps the exact pruning exact: a subtree is skipped only when
-    /// its cost bound is at least ε, where no node ranks below ε. By
-    /// default its cost: the paper's fallback, the lowest cost seen.
+    /// How a node that is not accepted ranks as a fallback candidate for
+    /// `target`: the lowest rank is the fallback (ties: the shallower, then
+    /// the lexicographically smaller). A node that costs `cost` < `epsilon`
+    /// but is refused ([`is_acceptable`](Problem::is_acceptable)) may rank
+    /// anywhere in `[0, epsilon)`; any other rank must be at least `cost`,
+    /// and [`lower_bound`](Problem::lower_bound) bounds the ranks from
+    /// below, so the exact pruning stays exact (a subtree is skipped only
+    /// when its bound is at least ε and the lowest rank seen). By default
+    /// its cost: the paper's fallback, the lowest cost seen.
     fn fallback_rank(&self, state: &Self::State, target: usize, cost: f64, epsilon: f64) -> f64 {
         let _ = (state, target, epsilon);
         cost
@@ -194,7 +195,9 @@ pub trait Problem: Sync {
     /// A lower bound on the cost, for target `target`, of every state that
     /// `remaining` (≥ 1) more actions lead to from `state`, for the exact
     /// pruning of [`Options::prune`]. It must never exceed the cost of any
-    /// such state, or the search may miss a node. By default 0: no bound,
+    /// such state the problem may accept, nor the fallback rank
+    /// ([`fallback_rank`](Problem::fallback_rank)) of any, or the search
+    /// may miss a node. By default 0: no bound,
     /// nothing is pruned.
     fn lower_bound(
         &self,

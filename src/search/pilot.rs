@@ -343,12 +343,10 @@ impl<P: Problem> Collect<'_, '_, P> {
             return self.accepted.len() >= self.m;
         }
         if self.accepted.is_empty() {
-            if under {
-                candidate.rank =
-                    point
-                        .problem
-                        .fallback_rank(&state, point.target, cost, point.options.epsilon);
-            }
+            candidate.rank =
+                point
+                    .problem
+                    .fallback_rank(&state, point.target, cost, point.options.epsilon);
             let rank = candidate.rank;
             let at = self.lowest.partition_point(|w| w.rank <= rank);
             if at < self.m {

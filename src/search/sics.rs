@@ -191,11 +191,7 @@ impl<'a, 'p, P: Problem> Context<'a, 'p, P> {
             walk.accepted = Some(best);
             return true;
         }
-        let rank = if under {
-            problem.fallback_rank(state, target, cost, epsilon)
-        } else {
-            cost
-        };
+        let rank = problem.fallback_rank(state, target, cost, epsilon);
         if walk.best.is_none_or(|b| rank < b.rank) {
             walk.best = Some(Best {
                 cost,

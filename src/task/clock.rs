@@ -32,6 +32,24 @@
 //! stricter), and a point that cannot be met on time keeps the paper's
 //! fallback, the lowest cost seen, late or not. Its lateness then carries
 //! over: the next point's bounds start from its arrival.
+//!
+//! ## The time budget
+//! Beyond that, and off by default ([`SceneProblem::with_time_budget`],
+//! `[search] time_budget` in a task): the depth of a point's search follows
+//! its time budget. A node whose lower bound `L` is past `t_k` plus the
+//! tolerance, and so every node below it (`L` only grows), is *over the
+//! budget*: it ranks as a fallback after every node within the budget
+//! (its rank plus [`OVER_BUDGET`]), and the search's exact pruning skips
+//! its subtree as soon as a node within the budget is the fallback (its
+//! lower bound is at least [`OVER_BUDGET`]). So a point that cannot be met
+//! on time takes the lowest-cost sequence that can still arrive by `t_k`
+//! rather than one under ε that arrives late, and its lateness does not
+//! carry over to the next point; only when every sequence is over the
+//! budget does the least late one (under ε first) stay the fallback.
+//! Acceptance is unchanged: the budget changes the fallback, and the
+//! nodes walked.
+//!
+//! [`SceneProblem::with_time_budget`]: super::SceneProblem::with_time_budget
 
 use crate::execute::Motions;
 use crate::search::MAX_DEPTH;
@@ -44,6 +62,13 @@ use super::arrival::Arrivals;
 /// excess it measured (about 1 % at most, `timing::STEPS_PER_SEGMENT`'s
 /// docs); 3 % covers that with room.
 pub const CHECK_SHARE: f64 = 0.97;
+
+/// What the time budget adds to the fallback rank of a node over it
+/// (the module docs, "The time budget"): above any cost a task's features
+/// give (mm, %, weighted degrees), so that every node within the budget
+/// ranks first, and small enough that the ranks it is added to stay apart
+/// (to about 10⁻⁷).
+pub const OVER_BUDGET: f64 = 1e9;
 
 /// No primitive (the path's start).
 const NONE: u16 = u16::MAX;
@@ -96,6 +121,8 @@ pub struct Clock {
     limits: Limits,
     rate_hz: f64,
     tolerance_s: f64,
+    /// The time budget (the module docs, "The time budget").
+    budget: bool,
 }
 
 impl Clock {
@@ -105,7 +132,63 @@ impl Clock {
             limits,
             rate_hz,
             tolerance_s,
+            budget: false,
         }
+    }
+
+    /// The same clock with the time budget on or off (the module docs,
+    /// "The time budget").
+    pub(super) fn with_budget(self, budget: bool) -> Self {
+        Self { budget, ..self }
+    }
+
+    /// Whether the time budget is on.
+    #[must_use]
+    pub fn budget(&self) -> bool {
+        self.budget
+    }
+
+    /// The latest arrival point `target` tolerates, seconds.
+    fn latest(&self, target: usize, times: &[f64]) -> f64 {
+        times[target] + self.tolerance_s * (1.0 + 1e-9)
+    }
+
+    /// With the time budget, [`OVER_BUDGET`] for a node whose lower bound
+    /// `lower` is past point `target`'s latest arrival (it and every node
+    /// below it are over the budget), else 0: what the budget adds to a
+    /// lower bound on the rank of the nodes below.
+    fn budget_floor(&self, lower: f64, target: usize, times: &[f64]) -> f64 {
+        if self.budget && lower > self.latest(target, times) {
+            OVER_BUDGET
+        } else {
+            0.0
+        }
+    }
+
+    /// The budget's floor (see [`Self::budget_floor`]) for the node `time`
+    /// and every node below it.
+    pub(super) fn floor(&self, time: &Time, target: usize, times: &[f64]) -> f64 {
+        self.budget_floor(time.lower, target, times)
+    }
+
+    /// The budget's floor for the node `action` leads to from `time`, and
+    /// every node below it: without executing the action.
+    pub(super) fn floor_after(
+        &self,
+        time: &Time,
+        action: usize,
+        target: usize,
+        times: &[f64],
+    ) -> f64 {
+        if !self.budget {
+            return 0.0;
+        }
+        let previous = (time.last != NONE).then_some(usize::from(time.last));
+        self.budget_floor(
+            time.lower + self.arrivals.of(previous, action),
+            target,
+            times,
+        )
     }
 
     /// The lateness tolerated, seconds.
@@ -201,7 +284,7 @@ impl Clock {
         target: usize,
         times: &[f64],
     ) -> bool {
-        let latest = times[target] + self.tolerance_s * (1.0 + 1e-9);
+        let latest = self.latest(target, times);
         time.lower <= latest && self.upper(motions, time, q, target, times) <= latest
     }
 

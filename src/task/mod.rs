@@ -22,6 +22,7 @@
 //! # corridor_mm = 40.0     # optional: refuse paths farther than this from the reference
 //! # timing = false         # optional: the paper's search, time ignored (default true)
 //! # late_tolerance_s = 0.08 # optional: lateness tolerated (default one output sample)
+//! # time_budget = true     # optional: the depth follows the time budget (default false)
 //!
 //! [primitives]
 //! tau_s = 0.5
@@ -160,6 +161,13 @@ pub struct SearchSettings {
     /// for one sample of the timing stage's output.
     #[serde(default)]
     pub late_tolerance_s: Option<f64>,
+    /// Beyond the paper, with time in the search: the depth of a point's
+    /// search follows its time budget ([`SceneProblem::with_time_budget`]):
+    /// a point that cannot be met on time takes the lowest-cost sequence
+    /// that can still arrive by t_k, not one under ε that arrives late.
+    /// Default false (README, "On the reference's clock").
+    #[serde(default)]
+    pub time_budget: bool,
 }
 
 /// Time is in the search unless a task says otherwise.

@@ -19,7 +19,7 @@
 
 use super::arrival::Arrivals;
 use super::bound::Bounds;
-use super::clock::{Clock, MAX_TIMED_PRIMITIVES, Time};
+use super::clock::{Clock, MAX_TIMED_PRIMITIVES, OVER_BUDGET, Time};
 use super::corridor::Corridor;
 use crate::error::{Error, Field, Result};
 use crate::execute::{Execution, Motions, Scratch, advance, execute, step};
@@ -267,6 +267,34 @@ impl<'a> SceneProblem<'a> {
         Ok(self)
     }
 
+    /// The same problem with the time budget on or off (the `clock`
+    /// module's docs, "The time budget", `src/task/clock.rs`): with time in
+    /// the search, a node whose lower bound on its arrival is past its
+    /// point's t_k plus the tolerance ranks as a fallback after every node
+    /// that is not, and its subtree is pruned once one of those is the
+    /// fallback. Without time in the search ([`with_timing`]) it changes
+    /// nothing.
+    ///
+    /// [`with_timing`]: SceneProblem::with_timing
+    #[must_use]
+    pub fn with_time_budget(mut self, budget: bool) -> Self {
+        self.clock = self.clock.map(|c| c.with_budget(budget));
+        self
+    }
+
+    /// The time budget's floor on the rank of `node` and the nodes below
+    /// it, with `action` applied first when given (0 without a budget).
+    #[inline]
+    fn budget_floor(&self, node: &Node, action: Option<usize>, target: usize) -> f64 {
+        match (&self.clock, action) {
+            (Some(c), None) if c.budget() => c.floor(&node.time, target, &self.points.times),
+            (Some(c), Some(a)) if c.budget() => {
+                c.floor_after(&node.time, a, target, &self.points.times)
+            }
+            _ => 0.0,
+        }
+    }
+
     /// Time in the search, if it was asked for ([`with_timing`]).
     ///
     /// [`with_timing`]: SceneProblem::with_timing
@@ -498,22 +526,34 @@ impl Problem for SceneProblem<'_> {
     /// With time in the search, a node under ε refused for time ranks by
     /// how late the check from above says it is (the least late first,
     /// all before any node at or above ε): the `clock` module's docs. A
-    /// node refused for the corridor ranks by its cost.
+    /// node refused for the corridor ranks by its cost. With the time
+    /// budget, a node over it (its lower bound past t_k plus the tolerance,
+    /// or under ε and refused for time) ranks after every node within it,
+    /// at [`OVER_BUDGET`] plus that rank.
     fn fallback_rank(&self, state: &Node, target: usize, cost: f64, epsilon: f64) -> f64 {
-        match &self.clock {
-            Some(clock) if !state.outside => {
-                let late = (clock.upper(
-                    self.motions,
-                    &state.time,
-                    &state.scene.q,
-                    target,
-                    &self.points.times,
-                ) - self.points.times[target])
-                    .max(0.0);
-                // In [0, ε), increasing with the lateness.
-                epsilon * (late / (1.0 + late))
-            }
-            _ => cost,
+        let Some(clock) = &self.clock else {
+            return cost;
+        };
+        if cost >= epsilon {
+            return self.budget_floor(state, None, target) + cost;
+        }
+        if state.outside {
+            return self.budget_floor(state, None, target) + cost;
+        }
+        let late = (clock.upper(
+            self.motions,
+            &state.time,
+            &state.scene.q,
+            target,
+            &self.points.times,
+        ) - self.points.times[target])
+            .max(0.0);
+        // In [0, ε), increasing with the lateness.
+        let rank = epsilon * (late / (1.0 + late));
+        if clock.budget() {
+            OVER_BUDGET + rank
+        } else {
+            rank
         }
     }
 
@@ -532,13 +572,14 @@ impl Problem for SceneProblem<'_> {
         scratch: &mut Self::Scratch,
     ) -> f64 {
         self.scene.measure(&state.scene, &mut scratch.1);
-        self.bounds.lower_bound(
+        let bound = self.bounds.lower_bound(
             &state.scene,
             &scratch.1,
             &self.points.values[target],
             None,
             remaining,
-        )
+        );
+        with_floor(bound, self.budget_floor(state, None, target))
     }
 
     /// As [`lower_bound`](Problem::lower_bound), with the primitive's last
@@ -562,13 +603,14 @@ impl Problem for SceneProblem<'_> {
         }
         let end = self.bounds.tool_point(&q);
         self.scene.measure(&state.scene, &mut scratch.1);
-        self.bounds.lower_bound(
+        let bound = self.bounds.lower_bound(
             &state.scene,
             &scratch.1,
             &self.points.values[target],
             Some((action, end)),
             remaining,
-        )
+        );
+        with_floor(bound, self.budget_floor(state, Some(action), target))
     }
 
     /// As [`action_lower_bound`](Problem::action_lower_bound) for every
@@ -593,7 +635,21 @@ impl Problem for SceneProblem<'_> {
             remaining,
             out,
         );
+        if self.clock.as_ref().is_some_and(Clock::budget) {
+            for (action, bound) in out.iter_mut().enumerate() {
+                let floor = self.budget_floor(state, Some(action), target);
+                *bound = with_floor(*bound, floor);
+            }
+        }
     }
+}
+
+/// A lower bound on the fallback ranks below a node, from `bound` on
+/// their costs and the time budget's `floor` (0, or [`OVER_BUDGET`] when
+/// they are all over the budget: they then rank at [`OVER_BUDGET`] or
+/// above).
+fn with_floor(bound: f64, floor: f64) -> f64 {
+    bound.max(floor)
 }
 
 /// Executes a search's sequence: the trajectories (`None` for an empty

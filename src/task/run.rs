@@ -71,11 +71,13 @@ impl Instance {
         if timing {
             let specs = limit_specs(Some(&self.task), &self.scene);
             let resolved = limits::resolve(&self.scene.chain, self.scene.preset, &specs, library)?;
-            problem = problem.with_timing(
-                &resolved.limits,
-                default_rate(&motions),
-                self.task.search.late_tolerance_s,
-            )?;
+            problem = problem
+                .with_timing(
+                    &resolved.limits,
+                    default_rate(&motions),
+                    self.task.search.late_tolerance_s,
+                )?
+                .with_time_budget(self.task.search.time_budget);
         }
         let outcome = search::search_named(engine, &problem, options, observer, stop)?;
         Ok((motions, outcome))

@@ -134,6 +134,71 @@ fn accepted_on_time_is_on_time_when_timed_and_the_bound_is_below_over_seeds() {
     assert!(ratios[0] >= 1.0 - 1e-9);
 }
 
+/// The same over guided seeds 1-40 (the sweeps' population), both tasks:
+/// the bound is never later than the timed arrival, and every point
+/// accepted on time is on time. Prints the looseness, per point (timed
+/// arrival over the bound) and per stretch (the time from the previous
+/// point's timed arrival, or t_{k-1} where that is later, to this one's,
+/// over the bound's own stretch): README, "On the reference's clock".
+/// Minutes of CPU: `cargo test --release --lib bound_over_seeds_1_to_40 --
+/// --ignored --nocapture`.
+#[test]
+#[ignore = "a population: minutes of CPU"]
+fn bound_over_seeds_1_to_40() {
+    for name in ["teo-paint", "teo-clean"] {
+        let t = instance(name);
+        let (mut ratios, mut stretches) = (Vec::new(), Vec::new());
+        let (mut accepted, mut points) = (0, 0);
+        for seed in 1..=40 {
+            let lib = seeded(&t, seed);
+            let tolerance = 1.0 / default_rate(&Motions::bind(&t.scene, &lib, "l").unwrap());
+            let timed = timed_points(&t, &lib, "incremental");
+            let (mut before_bound, mut before_arrival) = (0.0_f64, 0.0_f64);
+            for (k, &(earliest, arrival, late, met)) in timed.iter().enumerate() {
+                points += 1;
+                assert!(
+                    earliest <= arrival + 1e-9,
+                    "{name} seed {seed} point {}: bound {earliest} s after the timed arrival {arrival} s",
+                    k + 1
+                );
+                if earliest > 0.0 {
+                    ratios.push(arrival / earliest);
+                }
+                let start = if k == 0 { 0.0 } else { t.points.times[k - 1] };
+                let (from_bound, from_arrival) =
+                    (before_bound.max(start), before_arrival.max(start));
+                if earliest - from_bound > 1e-6 {
+                    stretches.push((arrival - from_arrival) / (earliest - from_bound));
+                }
+                (before_bound, before_arrival) = (earliest, arrival);
+                if met {
+                    accepted += 1;
+                    assert!(
+                        late <= tolerance * (1.0 + 1e-9),
+                        "{name} seed {seed} point {}: accepted on time, timed {late} s late",
+                        k + 1
+                    );
+                }
+            }
+        }
+        for v in [&mut ratios, &mut stretches] {
+            v.sort_by(f64::total_cmp);
+        }
+        eprintln!(
+            "{name}: {accepted} of {points} points accepted on time, all on time; timed arrival / bound: median {:.3}, min {:.3}, max {:.3}; per stretch ({}): median {:.3}, quartiles {:.3}-{:.3}, min {:.3}",
+            ratios[ratios.len() / 2],
+            ratios[0],
+            ratios[ratios.len() - 1],
+            stretches.len(),
+            stretches[stretches.len() / 2],
+            stretches[stretches.len() / 4],
+            stretches[3 * stretches.len() / 4],
+            stretches[0],
+        );
+        assert!(ratios[0] >= 1.0 - 1e-9);
+    }
+}
+
 /// The lower bound of one primitive against the timing stage's fastest
 /// crossing of it alone from rest (from the path's start), over every
 /// primitive of a seed's library: never above.

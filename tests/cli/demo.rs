@@ -45,7 +45,7 @@ fn quick_demo_writes_the_report_and_meets_both_tasks() {
         lines.next().unwrap(),
         "task,tau_s,xi_rad,primitives,depth,points_met,points,max_cost,mean_cost,cost_unit,nodes,seconds,\
          timed_s,late_points,peak_velocity_ratio,peak_acceleration_ratio,remeasure_differences,\
-         worst_corridor_mm,points_met_on_time"
+         worst_corridor_mm,points_met_on_time,time_in_search"
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     let all_met = |task: &str| rows.iter().any(|r| r[0] == task && r[5] == r[6]);
@@ -65,7 +65,25 @@ fn quick_demo_writes_the_report_and_meets_both_tasks() {
             _ => assert!(r[17].is_empty(), "{r:?}"),
         }
     }
+    // Both modes: each task's own setting also runs with time in the
+    // search, whose met points are all on time, and the report says so.
+    for task in ["clean", "paint"] {
+        let timed: Vec<_> = rows
+            .iter()
+            .filter(|r| r[0] == task && r[19] == "true")
+            .collect();
+        assert_eq!(
+            timed.len(),
+            1,
+            "{task}: one run with time in the search:\n{csv}"
+        );
+        assert_eq!(
+            timed[0][5], timed[0][18],
+            "{task}: met is met on time:\n{csv}"
+        );
+    }
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(md.contains("points met on time with time in the search"));
     assert!(md.contains("## Between points") && md.contains("corridor (mm)"));
     assert!(html.contains("<h2>Between points</h2>"));
     // Every run's timed trajectory keeps to the limits, measured by finite
