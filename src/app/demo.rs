@@ -250,6 +250,28 @@ fn warn_far_references(tasks: &[Instance], progress: &mut dyn FnMut(&str)) -> Re
     Ok(())
 }
 
+/// A task's own library (its τ, count and derived primitives), and
+/// whether the grid already searched it at the task's depth.
+fn own_library(
+    data: &Instance,
+    grid: Grid,
+    libraries: &[Library],
+    guided: &Guided,
+) -> Result<(Library, bool)> {
+    let p = data.task.primitives;
+    // The grid's libraries are the paper's: no derived primitives.
+    let in_grid =
+        !(p.reversible || p.hold) && grid.contains(p.tau_s, p.count, data.task.search.depth);
+    let library = if let Some(l) = find_library(libraries, p.tau_s, p.count) {
+        l.clone()
+    } else {
+        let s = primitives::segment(guided, p.tau_s)?;
+        let xi = primitives::xi_for_count(&s, p.count)?.xi;
+        primitives::library(&s, xi, "simulated guided trajectory")?
+    };
+    Ok((p.derive(library), in_grid))
+}
+
 pub(crate) fn run(quick: bool, progress: &mut dyn FnMut(&str)) -> Result<Demo> {
     let started = Instant::now();
     let grid = if quick { QUICK } else { FULL };
@@ -327,18 +349,8 @@ pub(crate) fn run(quick: bool, progress: &mut dyn FnMut(&str)) -> Result<Demo> {
     // Each task's own setting, where the grid lacks it, and then with
     // time in the search (`cgda search`'s default).
     for (i, data) in tasks.iter().enumerate() {
-        let p = data.task.primitives;
+        let (library, in_grid) = own_library(data, grid, &libraries, &guided)?;
         let depth = data.task.search.depth;
-        // The grid's libraries are the paper's: no derived primitives.
-        let in_grid = !(p.reversible || p.hold) && grid.contains(p.tau_s, p.count, depth);
-        let library = if let Some(l) = find_library(&libraries, p.tau_s, p.count) {
-            l.clone()
-        } else {
-            let s = primitives::segment(&guided, p.tau_s)?;
-            let xi = primitives::xi_for_count(&s, p.count)?.xi;
-            primitives::library(&s, xi, "simulated guided trajectory")?
-        };
-        let library = p.derive(library);
         if !in_grid {
             report(search_run(i, data, &library, depth, false)?, &mut runs);
         }

@@ -93,7 +93,8 @@ pub(crate) fn section(demo: &super::demo::Demo) -> String {
         .enumerate()
         .filter_map(|(i, t)| {
             let run = demo.runs_of(i).find(|run| {
-                super::demo::same_tau(run.tau, t.task.primitives.tau_s)
+                !run.timing
+                    && super::demo::same_tau(run.tau, t.task.primitives.tau_s)
                     && run.primitives == t.task.primitives.count
                     && run.depth == t.task.search.depth
             })?;
@@ -131,7 +132,7 @@ fn text(r: &Robustness, own: &[String]) -> String {
             .map_or(s.task.as_str(), |(_, l)| l.as_str());
         let _ = write!(
             text,
-            " {label} ({} primitives, d = {}), {}: every point met on {} of {n} seeds ({:.0} %), median {:.0} nodes and {:.3} s per run (at most {:.3} s).",
+            " {label} ({} primitives, d = {}), {}: every point met on time (time in the search) on {} of {n} seeds ({:.0} %), median {:.0} nodes and {:.3} s per run (at most {:.3} s).",
             s.count.unwrap_or_default(),
             s.depth,
             s.engine,

@@ -506,8 +506,8 @@ fn result_figure(
     let achieved: Vec<Vec<f64>> = timed.points.iter().map(|p| p.remeasured.clone()).collect();
     let arrivals: Vec<f64> = timed.points.iter().map(|p| p.arrival_s).collect();
     let label = format!(
-        "achieved, timed ({} of {} met)",
-        solution.met,
+        "achieved, timed ({} of {} met on time)",
+        solution.met_on_time.unwrap_or(solution.met),
         solution.points.len()
     );
     let runs = [figures::Run {

@@ -281,3 +281,65 @@ fn timing_off_regression_is_the_paper_search_on_the_default_seed() {
         assert_eq!(off.steps.iter().filter(|s| s.met).count(), 14);
     }
 }
+
+/// The time budget keeps the pruning exact: with it, the incremental
+/// engine (which prunes subtrees over the budget) makes the naive engine's
+/// choices (which walks every node), on both tasks (seed 1, 20
+/// primitives, d = 2, so that naive stays quick). Every point it leaves
+/// unmet takes a fallback whose lower bound is within the budget, and the
+/// budget changes some choice (the test is not vacuous).
+#[test]
+fn the_time_budget_prunes_exactly_and_keeps_the_fallback_within_it() {
+    let mut changed = false;
+    for name in ["teo-paint", "teo-clean"] {
+        let mut t = instance(name);
+        t.task.primitives.count = 20;
+        let lib = seeded(&t, 1);
+        let options = crate::search::Options {
+            depth: 2,
+            ..t.task.search_options()
+        };
+        let stop = AtomicBool::new(false);
+        let run = |t: &Instance, engine: &str| {
+            t.search_timed(&lib, "guided", engine, &options, true, &Silent, &stop)
+                .unwrap()
+        };
+        let (_, without) = run(&t, "incremental");
+        t.task.search.time_budget = true;
+        let (motions, with) = run(&t, "incremental");
+        let (_, naive) = run(&t, "naive");
+        let ids = |o: &Outcome| -> Vec<Vec<usize>> {
+            o.steps.iter().map(|s| s.actions.clone()).collect()
+        };
+        assert_eq!(ids(&with), ids(&naive), "{name}");
+        changed |= ids(&with) != ids(&without);
+        let specs = limit_specs(Some(&t.task), &t.scene);
+        let resolved = limits::resolve(&t.scene.chain, t.scene.preset, &specs, &lib).unwrap();
+        let problem = SceneProblem::new(&t.scene, &motions, &t.points)
+            .with_timing(&resolved.limits, default_rate(&motions), None)
+            .unwrap();
+        let clock = problem.clock().unwrap();
+        let lengths: Vec<usize> = with.steps.iter().map(|s| s.actions.len()).collect();
+        let earliest = clock.earliest(&lengths, &t.points.times, &with.sequence);
+        // Depth 1 from where the point starts: is any node within budget?
+        for (k, step) in with.steps.iter().enumerate() {
+            let latest = t.points.times[k] + clock.tolerance_s() * (1.0 + 1e-9);
+            let mut shortest = lengths.clone();
+            shortest[k] = 1;
+            let reachable = (0..motions.len()).any(|p| {
+                let mut sequence = with.sequence[..lengths[..k].iter().sum()].to_vec();
+                sequence.push(p);
+                clock.earliest(&shortest[..=k], &t.points.times, &sequence)[k] <= latest
+            });
+            if !step.met && reachable {
+                assert!(
+                    earliest[k] <= latest,
+                    "{name} point {}: fallback over the budget ({} s > {latest} s)",
+                    k + 1,
+                    earliest[k]
+                );
+            }
+        }
+    }
+    assert!(changed, "the budget changed no choice");
+}
