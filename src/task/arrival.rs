@@ -83,8 +83,9 @@
 //! joint reversing exactly at a sample, to slow down before a reversal,
 //! and to shed an entry speed: the timing stage may take longer than the
 //! bound there. The bound's looseness over a population is measured in the
-//! tests (`bound_is_below_timing_over_seeds`) and reported in the
-//! changelog.
+//! tests (`accepted_on_time_is_on_time_when_timed_and_the_bound_is_below_over_seeds`
+//! over guided seeds 1-4; the ignored `bound_over_seeds_1_to_40` over
+//! seeds 1-40) and reported in the README ("On the reference's clock").
 
 use crate::execute::Motions;
 use crate::timing::{Limits, STEPS_PER_SEGMENT, end_slope, interior_slope};
