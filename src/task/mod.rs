@@ -85,7 +85,7 @@ mod solution;
 mod timed;
 
 pub use arrival::Arrivals;
-pub use clock::{CHECK_SHARE, Clock, MAX_TIMED_PRIMITIVES};
+pub use clock::{CHECK_SHARE, Clock, MAX_TIMED_PRIMITIVES, OVER_BUDGET};
 pub use corridor::{Corridor, corridor_errors};
 pub use problem::check_points;
 pub use problem::{MAX_POINTS, Node, ScenePoints, SceneProblem, points_from_reference, replay};
