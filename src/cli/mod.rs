@@ -71,8 +71,10 @@ pub(crate) fn check_outputs(
 
 /// Refuses an output that is a file read through the loaded inputs
 /// rather than named on the command line: the task file (a solution's
-/// recorded task too), the scene file the task names, and the URDF the
-/// scene names. Call once the scene is loaded, before any other work.
+/// recorded task too), the scene file the task names, the URDF the scene
+/// names and the meshes the URDF's `<collision>` elements name
+/// ([`cgda::scene::Scene::inputs`]). Call once the scene is loaded, before
+/// any other work.
 pub(crate) fn check_read_through(
     outputs: &[(&str, Option<&Path>)],
     task: Option<&cgda::task::Task>,

@@ -224,8 +224,9 @@ impl Scene {
     }
 
     /// Every file the scene was read from: the scene file itself (when
-    /// loaded from one) and the robot's URDF. A command must not write
-    /// over any of them.
+    /// loaded from one), the robot's URDF and the meshes its
+    /// `<collision>` elements name (where the body is fitted to them). A
+    /// command must not write over any of them.
     #[must_use]
     pub fn inputs(&self) -> &[PathBuf] {
         &self.inputs
@@ -289,13 +290,20 @@ impl Scene {
                 solids.extend(p.solid(format!("paint wall features[{i}]")));
             }
         }
+        let mut inputs: Vec<PathBuf> = file
+            .robot
+            .model
+            .as_deref()
+            .map(|m| model_path(m, dir))
+            .into_iter()
+            .collect();
         let body = robot_body(
             (&file.robot, &file.collision),
             &chain,
             preset,
-            source_name,
-            dir,
+            (source_name, dir),
             solids,
+            &mut inputs,
         )?;
         let widths = features.iter().map(|f| f.columns().len()).collect();
         let column_names = features.iter().flat_map(AnyFeature::columns).collect();
@@ -312,13 +320,7 @@ impl Scene {
             reach,
             limits: file.limits,
             body,
-            inputs: file
-                .robot
-                .model
-                .as_deref()
-                .map(|m| model_path(m, dir))
-                .into_iter()
-                .collect(),
+            inputs,
         })
     }
 
@@ -549,14 +551,15 @@ fn load_robot(
 
 /// The body the `[collision]` table asks for: the robot's own capsules (a
 /// preset's body, or fitted to a URDF's `<collision>` geometry), else the
-/// scene's radii, saying why in [`Body::source`].
+/// scene's radii, saying why in [`Body::source`]. The mesh files read are
+/// added to `inputs`.
 fn robot_body(
     (robot, spec): (&RobotSection, &CollisionSpec),
     chain: &Chain,
     preset: Option<&'static Preset>,
-    source_name: &str,
-    dir: Option<&Path>,
+    (source_name, dir): (&str, Option<&Path>),
     solids: Vec<Obstacle>,
+    inputs: &mut Vec<PathBuf>,
 ) -> Result<Body> {
     use crate::robot::collision::{self, FitOptions, PackagePath};
     let bad = |message: String| Error::InvalidValue {
@@ -570,7 +573,7 @@ fn robot_body(
         (p.capsules(chain)?, format!("preset `{}`'s body", p.name))
     } else if let Some(model) = &robot.model {
         let path = dir.map_or_else(|| Path::new(model).to_path_buf(), |d| d.join(model));
-        let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+        let text = crate::input::read_text(&path)?;
         let packages = PackagePath(
             robot
                 .packages
@@ -586,6 +589,13 @@ fn robot_body(
             path.parent(),
             &packages,
         )?;
+        for element in links.iter().flat_map(|l| &l.elements) {
+            if let collision::Geometry::Mesh { path, .. } = &element.geometry
+                && !inputs.contains(path)
+            {
+                inputs.push(path.clone());
+            }
+        }
         let fits = collision::fit::fit(&links, &FitOptions::default());
         (
             fits.into_iter().flat_map(|f| f.capsules).collect(),
