@@ -70,6 +70,50 @@ pub const MAX_DURATION_S: f64 = 3600.0;
 /// result.
 pub const MAX_TOTAL_SAMPLES: usize = 10_000_000;
 
+/// Which of [`circle_size`]'s caps a circle's demonstrations exceed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum CircleSize {
+    /// Their durations: not 0 < shortest ≤ longest ≤ [`MAX_DURATION_S`].
+    Duration,
+    /// Their samples over all repetitions: over [`MAX_TOTAL_SAMPLES`].
+    Samples,
+}
+
+/// Whether `repetitions` circles of `[shortest, longest]` seconds are
+/// within the caps, checked before anything is allocated; if not, which
+/// cap and what to do (the caller names the file and field).
+pub(crate) fn circle_size(
+    repetitions: usize,
+    [shortest, longest]: [f64; 2],
+) -> std::result::Result<(), (CircleSize, String)> {
+    if !(shortest.is_finite()
+        && longest.is_finite()
+        && shortest > 0.0
+        && longest >= shortest
+        && longest <= MAX_DURATION_S)
+    {
+        return Err((
+            CircleSize::Duration,
+            format!(
+                "needs 0 < shortest <= longest <= {MAX_DURATION_S} seconds, got {shortest:?} and {longest:?}"
+            ),
+        ));
+    }
+    // Each repetition has at most floor(longest × rate) + 1 samples; the
+    // second factor is capped above, so the product saturates at worst.
+    let most = repetitions.saturating_mul((longest * TRACKER_RATE).floor() as usize + 1);
+    if most > MAX_TOTAL_SAMPLES {
+        return Err((
+            CircleSize::Samples,
+            format!(
+                "{repetitions} repetitions of up to {longest} s make up to {most} samples at {TRACKER_RATE} Hz; \
+                 at most {MAX_TOTAL_SAMPLES} in all are supported: fewer or shorter repetitions"
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Two orthonormal vectors spanning the plane of `normal` (unit): for
 /// world +z exactly x and y, so that a horizontal circle starts on its −x
 /// side. `u` is world x (or y, for a normal close to x) made orthogonal
@@ -161,30 +205,14 @@ pub fn circle(circle: &Circle, options: &Options) -> Result<Vec<TimeSeries>> {
         });
     }
     let [shortest, longest] = circle.duration_s;
-    if !(shortest.is_finite()
-        && longest.is_finite()
-        && shortest > 0.0
-        && longest >= shortest
-        && longest <= MAX_DURATION_S)
-    {
+    if let Err((size, message)) = circle_size(options.repetitions, circle.duration_s) {
         return Err(Error::InvalidValue {
-            name: "circle duration".into(),
-            message: format!(
-                "needs 0 < shortest <= longest <= {MAX_DURATION_S} seconds, got {shortest:?} and {longest:?}"
-            ),
-        });
-    }
-    // Each repetition has at most floor(longest × rate) + 1 samples; both
-    // factors are capped above, so the product cannot overflow.
-    let most = options.repetitions * ((longest * TRACKER_RATE).floor() as usize + 1);
-    if most > MAX_TOTAL_SAMPLES {
-        return Err(Error::InvalidValue {
-            name: "circle repetitions × duration".into(),
-            message: format!(
-                "{} repetitions of up to {longest} s make up to {most} samples at {TRACKER_RATE} Hz; \
-                 at most {MAX_TOTAL_SAMPLES} in all are supported: fewer or shorter repetitions",
-                options.repetitions
-            ),
+            name: match size {
+                CircleSize::Duration => "circle duration",
+                CircleSize::Samples => "circle repetitions × duration",
+            }
+            .into(),
+            message,
         });
     }
     let n = circle.normal.map(|c| c / norm);

@@ -696,9 +696,19 @@ fn check_sizes_and_numbers(file: &TaskFile, source_name: &str) -> Result<()> {
         noise_mm,
         center,
         radius,
+        duration_s,
         ..
     } = file.demonstrations
     {
+        if let Err((size, message)) = synthetic::circle_size(repetitions, duration_s) {
+            return Err(bad(
+                match size {
+                    synthetic::CircleSize::Duration => "[demonstrations] duration_s",
+                    synthetic::CircleSize::Samples => "[demonstrations] repetitions × duration_s",
+                },
+                message,
+            ));
+        }
         check_finite(source_name, "[demonstrations] center", &center)?;
         for (field, v) in [("radius", radius), ("noise_mm", noise_mm)] {
             if !(v.is_finite() && v >= 0.0) {
