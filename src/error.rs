@@ -598,6 +598,19 @@ pub enum Error {
         /// Where the expectation came from.
         reference: String,
     },
+
+    // Issue 33: one writer per sweep output.
+    /// Another process is writing this sweep's results (it holds their
+    /// lock).
+    #[error(
+        "{path}: another sweep is writing it (it holds the lock {lock}); wait for that sweep to end, or write to another file"
+    )]
+    OutputLocked {
+        /// The results file.
+        path: PathBuf,
+        /// Its lock file.
+        lock: PathBuf,
+    },
 }
 
 /// A user parameter of the library, as named in [`Error::InvalidParameter`].

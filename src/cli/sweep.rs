@@ -8,7 +8,6 @@ use anyhow::{Context, Result};
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 
-use cgda::output::write_atomic;
 use cgda::sweep::{self, Grid, Record, Shard, results};
 
 use super::check_outputs;
@@ -104,13 +103,27 @@ pub(crate) fn run(args: &SweepArgs) -> Result<bool> {
         &[("the grid", Some(grid_path))],
     )?;
     let grid = Grid::load(grid_path)?;
+    // Every file the grid reads, before any run: no output may be one.
+    let read: Vec<(&str, Option<&Path>)> = grid
+        .inputs()
+        .into_iter()
+        .map(|p| ("a file the grid reads", Some(p)))
+        .collect();
+    check_outputs(
+        &[("-o", Some(output)), ("--plot", args.plot.as_deref())],
+        &read,
+    )?;
+    for path in std::iter::once(output.as_path()).chain(args.plot.as_deref()) {
+        check_folder(path)?;
+    }
     let shard = args.shard.unwrap_or(Shard::ALL);
     let threads = args.threads.unwrap_or_else(rayon::current_num_threads);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .context("starting the worker threads")?;
-    let in_shard = grid.runs().iter().filter(|r| shard.contains(r.id)).count();
+    // The ids i < n with i mod count = index, counted without listing them.
+    let in_shard = (grid.run_count() + shard.count - 1 - shard.index) / shard.count;
     let bar = if args.quiet || !std::io::stderr().is_terminal() {
         ProgressBar::hidden()
     } else {
@@ -121,6 +134,14 @@ pub(crate) fn run(args: &SweepArgs) -> Result<bool> {
             .expect("valid template"),
     );
     let stop = interrupt_flag();
+    if stop.load(std::sync::atomic::Ordering::Relaxed) {
+        // Ctrl-C while the grid was read: nothing was run or written.
+        eprintln!(
+            "interrupted before any run; {} was not changed",
+            output.display()
+        );
+        return Ok(true);
+    }
     let started = Instant::now();
     let met = std::sync::atomic::AtomicUsize::new(0);
     let done = pool.install(|| {
@@ -150,7 +171,7 @@ pub(crate) fn run(args: &SweepArgs) -> Result<bool> {
         return Ok(true);
     }
     if let Some(path) = &args.plot {
-        write_atomic(path, &plot(&done.records, &grid_name(grid_path))?)?;
+        super::write_file(path, plot(&done.records, &grid_name(grid_path))?)?;
     }
     print_summary(&done.records);
     println!(
@@ -162,6 +183,29 @@ pub(crate) fn run(args: &SweepArgs) -> Result<bool> {
         output.display()
     );
     Ok(false)
+}
+
+/// Refuses, before any run, an output whose folder does not exist (it
+/// would fail only once the runs are done, or at the first row).
+fn check_folder(path: &Path) -> Result<()> {
+    let folder = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    if folder.is_dir() {
+        return Ok(());
+    }
+    Err(cgda::Error::Io {
+        path: path.to_owned(),
+        source: std::io::Error::new(
+            std::io::ErrorKind::NotFound,
+            format!(
+                "its folder {} does not exist; create it first",
+                folder.display()
+            ),
+        ),
+    }
+    .into())
 }
 
 fn shard_text(shard: Shard) -> String {

@@ -161,7 +161,9 @@ fn plain_cell(text: &str) -> bool {
 
 impl Grid {
     /// Reads a grid file; task files and guided files it names are
-    /// relative to its directory.
+    /// relative to its directory. Every file it reads is read here, the
+    /// scenes the tasks name and their URDFs and meshes too, for the
+    /// fingerprint.
     ///
     /// # Errors
     /// [`Error::Io`] if it cannot be read; otherwise as [`Grid::parse`].
@@ -241,7 +243,14 @@ fn sources(
     bad: Complaint<'_>,
     resolve: &dyn Fn(&str) -> PathBuf,
 ) -> Result<Vec<Source>> {
-    distinct(&g.seeds.0, ToString::to_string, &bad.at("[guided] seeds"))?;
+    // Sorted copies, not a set of strings: a million seeds check at once.
+    let mut sorted = g.seeds.0.clone();
+    sorted.sort_unstable();
+    if let Some(&[seed, _]) = sorted.windows(2).find(|w| w[0] == w[1]) {
+        return Err(bad.at("[guided] seeds")(format!(
+            "{seed} is listed twice; list each value once"
+        )));
+    }
     distinct(&g.files, Clone::clone, &bad.at("[guided] files"))?;
     let mut sources = Vec::new();
     for f in &g.files {
@@ -396,11 +405,19 @@ fn tasks(
             )));
         }
         distinct(&depths, ToString::to_string, &bad)?;
+        // The files read through the task, by content (the fingerprint).
+        let scene = task.load_scene()?;
+        let files = scene
+            .inputs()
+            .iter()
+            .map(|p| Ok((p.clone(), super::fnv1a(&crate::input::read_bytes(p)?))))
+            .collect::<Result<Vec<_>>>()?;
         tasks.push(GridTask {
             spec: t.task.clone(),
             task,
             depths,
             digest: super::fnv1a(text.as_bytes()),
+            files,
         });
     }
     Ok(tasks)

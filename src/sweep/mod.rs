@@ -58,16 +58,28 @@
 //! the machine and the thread count: `applied` (actions applied, work in
 //! parallel past the accepted node included) and `seconds` (the search's
 //! wall time). The `grid` column holds the grid's fingerprint: a hash
-//! of its runs, of the task files' text and of the guided files' bytes, so
-//! rows of different grids are never mixed. The `runs` column holds the
-//! grid's number of runs, so a merge can tell which are missing.
+//! of its runs and of the bytes of every file it reads (the task files,
+//! the scene files they name, the scenes' URDFs and meshes, the guided
+//! files), so rows of different grids, or of one grid over edited files,
+//! are never mixed. The `runs` column holds the grid's number of runs, so
+//! a merge can tell which are missing.
+//!
+//! A run whose search tree is over the node budget is recorded, with
+//! nothing met and the reason in its `failed` cell, and the sweep goes on;
+//! any other error of a run is bad input and ends the sweep, naming the
+//! run.
 //!
 //! ## Resuming, shards and merging
 //! Rows are appended to the output as runs finish, each written whole and
 //! flushed; a run whose row is already there (same id, same inputs) is
 //! skipped, so a sweep stopped by Ctrl-C, a kill or a lost machine goes on
 //! where it stopped when run again. A kill can leave a partial last line:
-//! it is dropped (and said so) before resuming. When every run of the
+//! it is dropped (and said so) before the first new row is written. One
+//! sweep at a time writes an output: it holds a lock on it
+//! (`.NAME.lock` beside it, removed when the sweep ends), and a second
+//! sweep on the same output is refused ([`Error::OutputLocked`]) before it
+//! reads or changes anything. A sweep refused for any reason before its
+//! first row leaves the output as it was. When every run of the
 //! sweep is in the file, it is rewritten in run order (atomically), so the
 //! finished file does not depend on which run finished first.
 //!
@@ -85,8 +97,18 @@
 //! independent. Runs go in parallel over the rayon pool the caller
 //! installs, and each search's own parallelism nests inside it; with one
 //! thread, `seconds` is a run's time on one core.
+//!
+//! ## Memory and stopping
+//! Libraries are built in batches of [`LIBRARY_BATCH`] (the runs ordered
+//! by the library they use), each batch's runs searched, and the batch's
+//! libraries dropped before the next: memory is bounded whatever the
+//! number of seeds, and a stop request is seen before each library is
+//! built and by every search, so within one library's build or one search
+//! step. The batch size is fixed, not the thread count's, so the first
+//! error is the same with any number of threads.
 
 mod grid;
+mod lock;
 pub mod results;
 mod timeliness;
 
@@ -112,6 +134,10 @@ use crate::task::{Instance, Task};
 /// The most runs a grid may have: refuses a typo like `seeds = "1..4000000"`
 /// before anything is built.
 pub const MAX_RUNS: usize = 1_000_000;
+
+/// The most libraries held at once (see the module docs): 256 of a few
+/// hundred kilobytes each at most, enough to keep 256 threads busy.
+pub const LIBRARY_BATCH: usize = 256;
 
 /// A sweep: the lists whose product is its runs (see the module docs).
 #[derive(Debug, Clone)]
@@ -148,6 +174,11 @@ pub struct GridTask {
     pub depths: Vec<usize>,
     /// FNV-1a of the task file's text, for the fingerprint.
     pub digest: u64,
+    /// The files read through the task, with FNV-1a of each one's bytes,
+    /// for the fingerprint and the outputs' checks: its scene file, the
+    /// scene's URDF and meshes ([`crate::scene::Scene::inputs`]; none for
+    /// an embedded scene of a preset).
+    pub files: Vec<(PathBuf, u64)>,
 }
 
 impl GridTask {
@@ -178,6 +209,7 @@ impl GridTask {
             },
             task,
             digest: fnv1a(text.as_bytes()),
+            files: Vec::new(),
         })
     }
 }
@@ -335,9 +367,33 @@ impl Shard {
 /// FNV-1a, 64 bits: a hash that is the same on every machine and version.
 #[must_use]
 pub fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
-    })
+    let mut h = Fnv::default();
+    h.bytes(bytes);
+    h.0
+}
+
+/// [`fnv1a`] fed piece by piece: the hash of the pieces joined.
+struct Fnv(u64);
+
+impl Default for Fnv {
+    fn default() -> Self {
+        Self(0xcbf2_9ce4_8422_2325)
+    }
+}
+
+impl Fnv {
+    fn bytes(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0 ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+}
+
+impl std::fmt::Write for Fnv {
+    fn write_str(&mut self, s: &str) -> std::fmt::Result {
+        self.bytes(s.as_bytes());
+        Ok(())
+    }
 }
 
 impl Grid {
@@ -359,6 +415,13 @@ impl Grid {
     #[must_use]
     pub fn runs(&self) -> Vec<Run> {
         let mut runs = Vec::with_capacity(self.run_count());
+        self.each_run(|run| runs.push(run));
+        runs
+    }
+
+    /// Calls `f` with every run, in the grid's order, holding none.
+    fn each_run(&self, mut f: impl FnMut(Run)) {
+        let mut id = 0;
         for (task, t) in self.tasks.iter().enumerate() {
             for source in 0..self.sources.len() {
                 for tau in 0..self.taus.len() {
@@ -366,8 +429,8 @@ impl Grid {
                         for library in 0..self.library.len() {
                             for engine in 0..self.engines.len() {
                                 for &depth in &t.depths {
-                                    runs.push(Run {
-                                        id: runs.len(),
+                                    f(Run {
+                                        id,
                                         task,
                                         source,
                                         tau,
@@ -376,6 +439,7 @@ impl Grid {
                                         engine,
                                         depth,
                                     });
+                                    id += 1;
                                 }
                             }
                         }
@@ -383,32 +447,95 @@ impl Grid {
                 }
             }
         }
-        runs
     }
 
     /// The grid's fingerprint: 16 hex digits of FNV-1a over its runs'
-    /// inputs, its node budget, the task files' text and the guided
-    /// files' bytes.
+    /// inputs, its node budget, and the bytes of every file it reads: the
+    /// task files' text, the files read through each task (its scene, the
+    /// scene's URDF and meshes: by content, not by path, so that a moved
+    /// folder keeps its results) and the guided files. Hashed as it goes:
+    /// a grid of a million runs costs no text of them.
     #[must_use]
     pub fn fingerprint(&self) -> String {
         use std::fmt::Write as _;
-        let mut text = format!("cgda sweep grid {FORMAT}\nmax_nodes {}\n", self.max_nodes);
+        let mut h = Fnv::default();
+        let _ = write!(
+            h,
+            "cgda sweep grid {FORMAT}\nmax_nodes {}\n",
+            self.max_nodes
+        );
         if let Some(timing) = self.timing {
-            let _ = writeln!(text, "timing {timing}");
+            let _ = writeln!(h, "timing {timing}");
         }
         for t in &self.tasks {
-            let _ = writeln!(text, "task {} {:016x}", t.spec, t.digest);
+            let _ = writeln!(h, "task {} {:016x}", t.spec, t.digest);
+            for (_, digest) in &t.files {
+                let _ = writeln!(h, "reads {digest:016x}");
+            }
         }
         for s in &self.sources {
             if let Source::File { name, digest, .. } = s {
-                let _ = writeln!(text, "file {name} {digest:016x}");
+                let _ = writeln!(h, "file {name} {digest:016x}");
             }
         }
-        for run in self.runs() {
-            text.push_str(&self.input_cells(&run).join(","));
-            text.push('\n');
+        // Each run's line is `input_cells` joined by commas: its cells
+        // made once per value, not once per run.
+        let join = |cells: Vec<String>| cells.join(",");
+        let sources: Vec<String> = self
+            .sources
+            .iter()
+            .map(|s| match s {
+                Source::Seed(seed) => format!("simulate,{seed}"),
+                Source::File { name, .. } => format!("{name},"),
+            })
+            .collect();
+        let sizes: Vec<String> = self
+            .selections
+            .iter()
+            .map(|s| match s {
+                Selection::Count(n) => format!("{n},"),
+                Selection::Xi(x) => format!(",{x}"),
+            })
+            .collect();
+        let options: Vec<String> = self.library.iter().map(|l| join(l.cells())).collect();
+        self.each_run(|run| {
+            let _ = writeln!(
+                h,
+                "{},{},{},{},{},{},{}",
+                self.tasks[run.task].spec,
+                sources[run.source],
+                self.taus[run.tau],
+                sizes[run.selection],
+                options[run.library],
+                self.engines[run.engine],
+                run.depth
+            );
+        });
+        format!("{:016x}", h.0)
+    }
+
+    /// Every file the grid reads, apart from the grid file itself: the
+    /// task files and the files read through them, and the guided files,
+    /// each once. No output of a sweep may be one of them.
+    #[must_use]
+    pub fn inputs(&self) -> Vec<&Path> {
+        let mut paths: Vec<&Path> = Vec::new();
+        let tasks = self.tasks.iter().flat_map(|t| {
+            let embedded = crate::task::EMBEDDED.iter().any(|(n, _)| *n == t.spec);
+            let file = (!embedded).then(|| Path::new(&t.task.source));
+            file.into_iter()
+                .chain(t.files.iter().map(|(p, _)| p.as_path()))
+        });
+        let guided = self.sources.iter().filter_map(|s| match s {
+            Source::File { path, .. } => Some(path.as_path()),
+            Source::Seed(_) => None,
+        });
+        for p in tasks.chain(guided) {
+            if !paths.contains(&p) {
+                paths.push(p);
+            }
         }
-        format!("{:016x}", fnv1a(text.as_bytes()))
+        paths
     }
 
     /// The input cells of a run, after `run`, `grid` and `runs`: task,
@@ -462,8 +589,10 @@ pub struct Done {
 /// the runs in flight stop and the rows written stay.
 ///
 /// # Errors
+/// [`Error::OutputLocked`] while another sweep writes `output`;
 /// [`Error::GridMismatch`] if `output` holds rows of another grid; the
 /// errors of reading it; as [`search_runs`]; [`Error::Io`] for the output.
+/// Before the first row, an error leaves `output` as it was.
 ///
 /// # Panics
 /// Never: the lock is only held to write a row.
@@ -474,17 +603,19 @@ pub fn run(
     stop: &AtomicBool,
     progress: &(dyn Fn(&Record, usize, usize) + Sync),
 ) -> Result<Done> {
+    // Held until the end: one writer per output.
+    let _lock = lock::Lock::take(output)?;
     let fingerprint = grid.fingerprint();
     let mut notes = Vec::new();
     let existing = results::resume(output, &fingerprint, &mut notes)?;
-    let all = grid.runs();
-    let runs: Vec<Run> = all
-        .iter()
-        .filter(|r| shard.contains(r.id))
-        .copied()
-        .collect();
+    // Every run, only to check the rows already there.
+    let all = if existing.records.is_empty() {
+        Vec::new()
+    } else {
+        grid.runs()
+    };
     let mut done: BTreeMap<usize, Record> = BTreeMap::new();
-    for record in existing {
+    for record in existing.records {
         // The fingerprint matched; the inputs are checked all the same.
         let expected = all.get(record.run).map(|r| grid.input_cells(r));
         if expected.as_ref() != Some(&record.input_cells()) {
@@ -496,27 +627,32 @@ pub fn run(
                     record.input_cells().join(",")
                 ),
                 expected: expected.map_or_else(
-                    || format!("at most {} runs", all.len()),
+                    || format!("at most {} runs", grid.run_count()),
                     |e| format!("{} for this grid", e.join(",")),
                 ),
             });
         }
         done.insert(record.run, record);
     }
-    let pending: Vec<Run> = runs
-        .iter()
-        .filter(|r| !done.contains_key(&r.id))
-        .copied()
-        .collect();
-    let skipped = runs.len() - pending.len();
+    drop(all);
+    let (mut pending, mut shard_runs) = (Vec::new(), 0);
+    grid.each_run(|r| {
+        if shard.contains(r.id) {
+            shard_runs += 1;
+            if !done.contains_key(&r.id) {
+                pending.push(r);
+            }
+        }
+    });
+    let skipped = shard_runs - pending.len();
     // Opened at the first row: a grid that fails before any run leaves
-    // no file.
+    // no file, and the file as it was.
     let appender: Mutex<Option<results::Appender>> = Mutex::new(None);
     let finished = AtomicUsize::new(0);
-    let searched = search_runs(grid, &pending, stop, &|record| {
+    let searched = search_with(grid, &fingerprint, &pending, stop, &|record| {
         let mut file = appender.lock().expect("not poisoned");
         if file.is_none() {
-            *file = Some(results::Appender::open(output)?);
+            *file = Some(results::Appender::open(output, existing.keep)?);
         }
         file.as_mut().expect("opened above").append(record)?;
         drop(file);
@@ -537,7 +673,7 @@ pub fn run(
         records,
         ran,
         skipped,
-        shard_runs: runs.len(),
+        shard_runs,
         interrupted: searched.interrupted,
         notes,
     })
@@ -550,7 +686,8 @@ pub struct Searched {
     pub records: Vec<Record>,
     /// Whether a stop request cut the runs short.
     pub interrupted: bool,
-    /// Things the user should know (libraries smaller than asked).
+    /// Things the user should know (libraries smaller than asked, runs
+    /// over the node budget).
     pub notes: Vec<String>,
 }
 
@@ -558,10 +695,12 @@ pub struct Searched {
 type LibraryKey = (usize, usize, usize, usize, usize);
 
 /// Searches `runs` of `grid` in parallel, without any file: builds the
-/// task instances and the libraries they need (each once), runs each
-/// search and hands each row to `sink` as it finishes (in any order).
-/// Set `stop` to end early: the runs in flight stop, and the result holds
-/// the rows of the runs that finished.
+/// task instances, then the libraries the runs need in batches of
+/// [`LIBRARY_BATCH`] (each once, see the module docs), runs each search
+/// and hands each row to `sink` as it finishes (in any order). A run over
+/// the node budget is a row with its reason ([`Record::failed`]). Set
+/// `stop` to end early: the runs in flight stop, no library is built
+/// after it, and the result holds the rows of the runs that finished.
 ///
 /// # Errors
 /// The errors of building a task instance, a guided trajectory or a
@@ -576,8 +715,17 @@ pub fn search_runs(
     stop: &AtomicBool,
     sink: &(dyn Fn(&Record) -> Result<()> + Sync),
 ) -> Result<Searched> {
-    let fingerprint = grid.fingerprint();
-    let total = grid.run_count();
+    search_with(grid, &grid.fingerprint(), runs, stop, sink)
+}
+
+/// [`search_runs`] with the grid's fingerprint computed once.
+fn search_with(
+    grid: &Grid,
+    fingerprint: &str,
+    runs: &[Run],
+    stop: &AtomicBool,
+    sink: &(dyn Fn(&Record) -> Result<()> + Sync),
+) -> Result<Searched> {
     let mut notes = Vec::new();
     // The tasks' instances and robot groups (same chain and guided motion:
     // one library serves them all).
@@ -604,75 +752,76 @@ pub fn search_runs(
         })
         .collect();
     let key = |r: &Run| (group[r.task], r.source, r.tau, r.selection, r.library);
-    let mut keys: Vec<LibraryKey> = runs.iter().map(key).collect();
-    keys.sort_unstable();
-    keys.dedup();
-    // Collected whole, then the first error in order: the same error
-    // whatever the thread count.
-    let built: Vec<Result<(LibraryKey, Library)>> = keys
-        .par_iter()
-        .map(|&k| {
-            let (g, source, tau, selection, options) = k;
-            let instance = instances[g].as_ref().expect("a run's task has an instance");
-            build_library(grid, instance, source, tau, selection, options).map(|l| (k, l))
-        })
-        .collect();
-    let libraries: BTreeMap<LibraryKey, Library> = built.into_iter().collect::<Result<_>>()?;
-    notes.extend(short_note(grid, &libraries));
-    let outcomes: Vec<Result<Option<Record>>> = runs
-        .par_iter()
-        .map(|run| {
-            let task = &grid.tasks[run.task].task;
-            let instance = instances[run.task].as_ref().expect("built above");
-            let library = &libraries[&key(run)];
-            let options = search::Options {
-                depth: run.depth,
-                max_nodes: grid.max_nodes,
-                ..task.search_options()
-            };
-            let started = Instant::now();
-            let searched = instance.search_timed(
-                library,
-                library.source(),
-                &grid.engines[run.engine],
-                &options,
-                grid.timing.unwrap_or(task.search.timing),
-                &Silent,
-                stop,
-            );
-            let seconds = started.elapsed().as_secs_f64();
-            let searched = searched.and_then(|(motions, outcome)| {
-                let timed = Timeliness::of(instance, library, &motions, &outcome)?;
-                Ok((outcome, timed))
-            });
-            let (outcome, timed) = match searched {
-                Ok(found) => found,
-                Err(Error::Interrupted { .. }) => return Ok(None),
-                Err(e) => {
-                    return Err(Error::InvalidValue {
-                        name: format!(
-                            "{}: run {} ({})",
-                            grid.name,
-                            run.id,
-                            grid.input_cells(run).join(",")
-                        ),
-                        message: e.to_string(),
-                    });
-                }
-            };
-            let record = Record::of(grid, &fingerprint, total, run, library, &outcome, seconds)
-                .with_timeliness(&timed);
-            sink(&record)?;
-            Ok(Some(record))
-        })
-        .collect();
+    // The runs by library, so that each batch holds whole libraries' runs.
+    let mut order: Vec<&Run> = runs.iter().collect();
+    order.sort_by_key(|r| (key(r), r.id));
+    let context = Context {
+        grid,
+        fingerprint,
+        instances: &instances,
+        stop,
+    };
     let mut records = Vec::new();
     let mut interrupted = false;
-    for r in outcomes {
-        match r? {
-            Some(record) => records.push(record),
-            None => interrupted = true,
+    let (mut libraries_built, mut short, mut over_budget) = (0, 0, 0);
+    let mut rest = &order[..];
+    while !rest.is_empty() && !interrupted {
+        if stop.load(Ordering::Relaxed) {
+            interrupted = true;
+            break;
         }
+        // The runs of the next batch of libraries.
+        let mut keys: Vec<LibraryKey> = Vec::new();
+        let mut end = 0;
+        while end < rest.len() {
+            let k = key(rest[end]);
+            if keys.last() != Some(&k) {
+                if keys.len() == LIBRARY_BATCH {
+                    break;
+                }
+                keys.push(k);
+            }
+            end += 1;
+        }
+        let (batch, later) = rest.split_at(end);
+        rest = later;
+        let Some(libraries) = build_batch(grid, &instances, &keys, stop)? else {
+            interrupted = true;
+            break;
+        };
+        libraries_built += libraries.len();
+        short += short_count(grid, &libraries);
+        let outcomes: Vec<Result<Option<Record>>> = batch
+            .par_iter()
+            .map(|run| {
+                let record = context.run(run, &libraries[&key(run)])?;
+                if let Some(record) = &record {
+                    sink(record)?;
+                }
+                Ok(record)
+            })
+            .collect();
+        for r in outcomes {
+            match r? {
+                Some(record) => {
+                    over_budget += usize::from(record.failed.is_some());
+                    records.push(record);
+                }
+                None => interrupted = true,
+            }
+        }
+    }
+    records.sort_by_key(|r| r.run);
+    if short > 0 {
+        notes.push(format!(
+            "{short} of {libraries_built} libraries have fewer primitives than asked (no ξ keeps exactly that many; the nearest count below is used): see the library_primitives column"
+        ));
+    }
+    if over_budget > 0 {
+        notes.push(format!(
+            "{over_budget} runs have a search tree over the node budget of {}: recorded as failed, nothing met (see the failed column)",
+            grid.max_nodes
+        ));
     }
     Ok(Searched {
         records,
@@ -681,18 +830,134 @@ pub fn search_runs(
     })
 }
 
-/// A note on the libraries that have fewer primitives than asked, if any.
-fn short_note(grid: &Grid, libraries: &BTreeMap<LibraryKey, Library>) -> Option<String> {
-    let short = libraries
+/// The libraries of `keys`, in parallel; `None` when a stop request came
+/// before one was built.
+fn build_batch(
+    grid: &Grid,
+    instances: &[Option<Instance>],
+    keys: &[LibraryKey],
+    stop: &AtomicBool,
+) -> Result<Option<BTreeMap<LibraryKey, Library>>> {
+    // Collected whole, then the first error in order: the same error
+    // whatever the thread count.
+    let built: Vec<Result<Option<(LibraryKey, Library)>>> = keys
+        .par_iter()
+        .map(|&k| {
+            if stop.load(Ordering::Relaxed) {
+                return Ok(None);
+            }
+            let (g, source, tau, selection, options) = k;
+            let instance = instances[g].as_ref().expect("a run's task has an instance");
+            build_library(grid, instance, source, tau, selection, options).map(|l| Some((k, l)))
+        })
+        .collect();
+    let mut libraries = BTreeMap::new();
+    for b in built {
+        match b? {
+            Some((k, l)) => {
+                libraries.insert(k, l);
+            }
+            None => return Ok(None),
+        }
+    }
+    Ok(Some(libraries))
+}
+
+/// What every run of [`search_runs`] shares.
+struct Context<'a> {
+    grid: &'a Grid,
+    fingerprint: &'a str,
+    instances: &'a [Option<Instance>],
+    stop: &'a AtomicBool,
+}
+
+impl Context<'_> {
+    /// Searches one run with its library: its row, or `None` when a stop
+    /// request cut it short.
+    fn run(&self, run: &Run, library: &Library) -> Result<Option<Record>> {
+        let grid = self.grid;
+        let total = grid.run_count();
+        let task = &grid.tasks[run.task].task;
+        let instance = self.instances[run.task].as_ref().expect("built above");
+        let options = search::Options {
+            depth: run.depth,
+            max_nodes: grid.max_nodes,
+            ..task.search_options()
+        };
+        let started = Instant::now();
+        let searched = instance.search_timed(
+            library,
+            library.source(),
+            &grid.engines[run.engine],
+            &options,
+            grid.timing.unwrap_or(task.search.timing),
+            &Silent,
+            self.stop,
+        );
+        let seconds = started.elapsed().as_secs_f64();
+        let searched = searched.and_then(|(motions, outcome)| {
+            let timed = Timeliness::of(instance, library, &motions, &outcome)?;
+            Ok((outcome, timed))
+        });
+        let (outcome, timed) = match searched {
+            Ok(found) => found,
+            Err(Error::Interrupted { .. }) => return Ok(None),
+            Err(Error::BudgetExceeded {
+                nodes,
+                primitives,
+                depth,
+                max_nodes,
+                ..
+            }) => {
+                // Its estimate of seconds depends on the machine: not in
+                // the row.
+                let reason = format!(
+                    "search tree of {nodes} nodes per point ({primitives} primitives to depth {depth}) over the node budget of {max_nodes}"
+                );
+                let points = instance.points.times.len();
+                let record = Record::failed(
+                    grid,
+                    self.fingerprint,
+                    (total, run),
+                    library,
+                    points,
+                    &reason,
+                );
+                return Ok(Some(Record { seconds, ..record }));
+            }
+            Err(e) => {
+                return Err(Error::InvalidValue {
+                    name: format!(
+                        "{}: run {} ({})",
+                        grid.name,
+                        run.id,
+                        grid.input_cells(run).join(",")
+                    ),
+                    message: e.to_string(),
+                });
+            }
+        };
+        Ok(Some(
+            Record::of(
+                grid,
+                self.fingerprint,
+                total,
+                run,
+                library,
+                &outcome,
+                seconds,
+            )
+            .with_timeliness(&timed),
+        ))
+    }
+}
+
+/// How many of `libraries` have fewer primitives than asked.
+fn short_count(grid: &Grid, libraries: &BTreeMap<LibraryKey, Library>) -> usize {
+    libraries
         .iter()
         .filter(|((.., s, _), l)| matches!(grid.selections[*s], Selection::Count(n) if l.len() < n))
-        .count();
-    (short > 0).then(|| {
-        format!(
-            "{short} of {} libraries have fewer primitives than asked (no ξ keeps exactly that many; the nearest count below is used): see the library_primitives column",
-            libraries.len()
-        )
-    })
+        .count()
 }
 
 /// The guided trajectory of a source for `instance`'s robot.

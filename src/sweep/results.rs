@@ -12,7 +12,9 @@
 //! if no sequence was feasible), then what timing its path said
 //! ([`super::Timeliness`]): `met_on_time` (points met and on time within
 //! the task's late tolerance), `late_points`, `max_lateness_s` and
-//! `all_met_on_time`; and last the [`MACHINE_COLUMNS`], which
+//! `all_met_on_time`; `failed`, empty for a run that searched and else why
+//! it could not (a tree over the node budget: the run is recorded, nothing
+//! met, and the sweep goes on); and last the [`MACHINE_COLUMNS`], which
 //! depend on the machine and the thread count: `applied` (actions applied,
 //! [`crate::search::Work::applied`], which counts the work done in
 //! parallel past the accepted node) and `seconds`, the search's wall
@@ -35,7 +37,7 @@ const LEADING: [&str; 9] = [
     "run", "grid", "runs", "task", "source", "seed", "tau_s", "count", "xi_rad",
 ];
 /// The columns after them.
-const TRAILING: [&str; 15] = [
+const TRAILING: [&str; 16] = [
     "engine",
     "depth",
     "points",
@@ -49,6 +51,7 @@ const TRAILING: [&str; 15] = [
     "late_points",
     "max_lateness_s",
     "all_met_on_time",
+    "failed",
     "applied",
     "seconds",
 ];
@@ -123,8 +126,16 @@ pub struct Record {
     pub max_lateness_s: f64,
     /// Whether every point was met on time.
     pub all_met_on_time: bool,
+    /// Why the run could not search (`None` for one that did): a CSV cell
+    /// without commas, quotes or line breaks.
+    pub failed: Option<String>,
     /// The search's wall time, seconds.
     pub seconds: f64,
+}
+
+/// `text` as a CSV cell: commas, quotes and line breaks made spaces.
+fn cell(text: &str) -> String {
+    text.replace([',', '"', '\n', '\r'], " ")
 }
 
 fn optional<T: ToString>(v: Option<T>) -> String {
@@ -178,7 +189,32 @@ impl Record {
             late_points: 0,
             max_lateness_s: 0.0,
             all_met_on_time: false,
+            failed: None,
             seconds,
+        }
+    }
+
+    /// The row of `run` of `grid` that could not search for `reason`: its
+    /// `points` targets, none met.
+    #[must_use]
+    pub fn failed(
+        grid: &Grid,
+        fingerprint: &str,
+        (runs, run): (usize, &Run),
+        library: &Library,
+        points: usize,
+        reason: &str,
+    ) -> Self {
+        let nothing = Outcome {
+            steps: Vec::new(),
+            sequence: Vec::new(),
+            work: crate::search::Work::default(),
+        };
+        Self {
+            points,
+            all_met: false,
+            failed: Some(cell(reason)),
+            ..Self::of(grid, fingerprint, runs, run, library, &nothing, 0.0)
         }
     }
 
@@ -188,7 +224,7 @@ impl Record {
         self.met_on_time = t.met_on_time;
         self.late_points = t.late_points;
         self.max_lateness_s = t.max_lateness_s;
-        self.all_met_on_time = t.met_on_time == self.points;
+        self.all_met_on_time = t.met_on_time == self.points && self.failed.is_none();
         self
     }
 
@@ -231,6 +267,7 @@ impl Record {
             self.late_points.to_string(),
             self.max_lateness_s.to_string(),
             self.all_met_on_time.to_string(),
+            optional(self.failed.as_deref().map(cell)),
             self.applied.to_string(),
             format!("{:.6}", self.seconds),
         ]);
@@ -330,8 +367,9 @@ impl Record {
             late_points: whole(o + 10)? as usize,
             max_lateness_s: number(o + 11)?,
             all_met_on_time: flag(o + 12)?,
-            applied: whole(o + 13)?,
-            seconds: number(o + 14)?,
+            failed: (!maybe(o + 13)).then(|| cells[o + 13].to_owned()),
+            applied: whole(o + 14)?,
+            seconds: number(o + 15)?,
         })
     }
 
@@ -402,36 +440,33 @@ fn parse(text: &str, source_name: &str) -> Result<(Vec<Record>, Option<usize>)> 
     Ok((records, partial))
 }
 
+/// What [`resume`] found in an output.
+pub(super) struct Resumed {
+    /// Its rows, each run once, in run order.
+    pub records: Vec<Record>,
+    /// The length of its whole rows, where a partial last row follows
+    /// them: the appender cuts the file there before its first row.
+    pub keep: Option<u64>,
+}
+
 /// The rows already in `output` for the grid of `fingerprint`, for
-/// resuming; drops a partial last row from the file (noting it).
+/// resuming, and where a partial last row starts (noted). Reads only:
+/// a sweep refused here, or before its first row, changes nothing.
 ///
 /// # Errors
 /// As [`read`]; [`Error::GridMismatch`] for rows of another grid;
 /// [`Error::ConflictingRows`] for a run written twice with different
 /// results.
-pub(super) fn resume(
-    output: &Path,
-    fingerprint: &str,
-    notes: &mut Vec<String>,
-) -> Result<Vec<Record>> {
+pub(super) fn resume(output: &Path, fingerprint: &str, notes: &mut Vec<String>) -> Result<Resumed> {
     if !output.exists() {
-        return Ok(Vec::new());
+        return Ok(Resumed {
+            records: Vec::new(),
+            keep: None,
+        });
     }
-    let (records, partial) = read(output)?;
-    if let Some(line) = partial {
-        let text = crate::input::read_bytes(output)?;
-        let keep = text.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
-        let file = OpenOptions::new()
-            .write(true)
-            .open(output)
-            .map_err(|e| Error::io(output, e))?;
-        file.set_len(keep as u64)
-            .map_err(|e| Error::io(output, e))?;
-        notes.push(format!(
-            "{}: dropped line {line}, a row cut short (a run killed while writing it); that run runs again",
-            output.display()
-        ));
-    }
+    let text = crate::input::read_text(output)?;
+    let (records, partial) = parse(&text, &output.display().to_string())?;
+    let keep = partial.map(|_| text.rfind('\n').map_or(0, |i| i + 1) as u64);
     if let Some(other) = records.iter().find(|r| r.grid != fingerprint) {
         return Err(Error::GridMismatch {
             path: output.to_owned(),
@@ -454,7 +489,16 @@ pub(super) fn resume(
             seen.insert(r.run, r);
         }
     }
-    Ok(seen.into_values().collect())
+    if let Some(line) = partial {
+        notes.push(format!(
+            "{}: dropped line {line}, a row cut short (a run killed while writing it); that run runs again",
+            output.display()
+        ));
+    }
+    Ok(Resumed {
+        records: seen.into_values().collect(),
+        keep,
+    })
 }
 
 /// Appends rows to a results file, each whole and flushed.
@@ -464,13 +508,17 @@ pub(super) struct Appender {
 }
 
 impl Appender {
-    /// Opens `path` for appending, writing the header if it is empty.
-    pub(super) fn open(path: &Path) -> Result<Self> {
+    /// Opens `path` for appending, first cutting it to `keep` bytes (a
+    /// partial last row dropped), and writes the header if it is empty.
+    pub(super) fn open(path: &Path, keep: Option<u64>) -> Result<Self> {
         let mut file = OpenOptions::new()
             .create(true)
             .append(true)
             .open(path)
             .map_err(|e| Error::io(path, e))?;
+        if let Some(keep) = keep {
+            file.set_len(keep).map_err(|e| Error::io(path, e))?;
+        }
         let empty = file.metadata().map_err(|e| Error::io(path, e))?.len() == 0;
         if empty {
             let mut h = header();

@@ -84,6 +84,56 @@ fn the_fingerprint_follows_the_runs_not_the_spelling() {
 }
 
 #[test]
+fn the_streamed_fingerprint_is_the_hash_of_the_runs_text() {
+    // Built as the text it hashes, as before it was streamed: results
+    // written then still resume.
+    use std::fmt::Write as _;
+    let grid = parse(GOOD).unwrap();
+    let mut text = format!("cgda sweep grid {FORMAT}\nmax_nodes {}\n", grid.max_nodes);
+    for t in &grid.tasks {
+        let _ = writeln!(text, "task {} {:016x}", t.spec, t.digest);
+    }
+    for run in grid.runs() {
+        text.push_str(&grid.input_cells(&run).join(","));
+        text.push('\n');
+    }
+    assert_eq!(
+        grid.fingerprint(),
+        format!("{:016x}", fnv1a(text.as_bytes()))
+    );
+}
+
+#[test]
+fn the_fingerprint_covers_the_scene_a_task_names_and_the_inputs_list_every_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let paint = include_str!("../../tasks/teo-paint.toml");
+    std::fs::write(
+        d.join("t.toml"),
+        paint.replace("scene = \"teo-paint\"", "scene = \"s.toml\""),
+    )
+    .unwrap();
+    let scene = include_str!("../../scenes/teo-paint.toml");
+    std::fs::write(d.join("s.toml"), scene).unwrap();
+    std::fs::write(d.join("g.csv"), "t,a\n0,1\n").unwrap();
+    let text = GOOD
+        .replace("seeds = \"1..3\"", "files = [\"g.csv\"]")
+        .replace("task = \"teo-clean\"", "task = \"t.toml\"");
+    std::fs::write(d.join("grid.toml"), text).unwrap();
+    let grid = Grid::load(&d.join("grid.toml")).unwrap();
+    assert_eq!(
+        grid.inputs(),
+        [d.join("t.toml"), d.join("s.toml"), d.join("g.csv")]
+    );
+    let fp = grid.fingerprint();
+    std::fs::write(d.join("s.toml"), format!("{scene}# edited\n")).unwrap();
+    let edited = Grid::load(&d.join("grid.toml")).unwrap().fingerprint();
+    assert_ne!(edited, fp, "the scene's bytes changed");
+    std::fs::write(d.join("s.toml"), scene).unwrap();
+    assert_eq!(Grid::load(&d.join("grid.toml")).unwrap().fingerprint(), fp);
+}
+
+#[test]
 fn seeds_lists_ranges_files_and_xi() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("g.csv"), "t,a\n0,1\n").unwrap();
@@ -280,6 +330,7 @@ mod files {
             late_points: 12,
             max_lateness_s: 1.25,
             all_met_on_time: false,
+            failed: None,
             seconds: 0.25,
         }
     }
@@ -304,11 +355,21 @@ mod files {
             "{line}"
         );
         assert!(
-            line.ends_with(",,3,12,1.25,false,2345,0.250000\n"),
+            line.ends_with(",,3,12,1.25,false,,2345,0.250000\n"),
             "{line}"
         );
         let back = Record::parse(line.trim_end(), "r.csv", 2).unwrap();
         assert_eq!(back, r);
+        assert_eq!(back.line(), line);
+        // A failed run's reason reads back, a comma in it made a space.
+        r.failed = Some("over the budget, d = 9".into());
+        let line = r.line();
+        assert!(
+            line.ends_with(",false,over the budget  d = 9,2345,0.250000\n"),
+            "{line}"
+        );
+        let back = Record::parse(line.trim_end(), "r.csv", 2).unwrap();
+        assert_eq!(back.failed.as_deref(), Some("over the budget  d = 9"));
         assert_eq!(back.line(), line);
         assert_eq!(
             results::header().split(',').count(),
@@ -324,7 +385,7 @@ mod files {
             .to_string();
         assert_eq!(e, "r.csv: line 7, column `nodes`: `many` is not a number");
         let e = Record::parse("1,2,3", "r.csv", 2).unwrap_err().to_string();
-        assert!(e.contains("line 2: 3 fields, expected 26"), "{e}");
+        assert!(e.contains("line 2: 3 fields, expected 27"), "{e}");
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("x.csv");
         std::fs::write(&path, "t,x\n0,1\n").unwrap();
@@ -344,15 +405,18 @@ mod files {
         let cut = &whole[..whole.len() - 9];
         std::fs::write(&path, cut).unwrap();
         let mut notes = Vec::new();
-        let rows = results::resume(&path, "ab", &mut notes).unwrap();
-        assert_eq!(rows, [record(0, "ab", 3)]);
+        let resumed = results::resume(&path, "ab", &mut notes).unwrap();
+        assert_eq!(resumed.records, [record(0, "ab", 3)]);
         assert_eq!(notes.len(), 1);
         assert!(
             notes[0].contains("dropped line 3, a row cut short"),
             "{}",
             notes[0]
         );
-        // The file now ends after the last whole row.
+        // Reading changed nothing; the appender cuts the row before its
+        // first row, so the file then ends after the last whole row.
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), cut);
+        drop(results::Appender::open(&path, resumed.keep).unwrap());
         let text = std::fs::read_to_string(&path).unwrap();
         assert_eq!(text, results::to_csv(&[record(0, "ab", 3)]));
     }
@@ -361,7 +425,9 @@ mod files {
     fn resuming_refuses_rows_of_another_grid() {
         let dir = tempfile::tempdir().unwrap();
         let path = write(dir.path(), "r.csv", &[record(0, "ab", 3)]);
-        let e = results::resume(&path, "cd", &mut Vec::new()).unwrap_err();
+        let Err(e) = results::resume(&path, "cd", &mut Vec::new()) else {
+            panic!("rows of grid ab resumed as grid cd");
+        };
         assert!(matches!(e, Error::GridMismatch { .. }), "{e}");
         assert!(
             e.to_string()

@@ -228,3 +228,249 @@ fn bad_sweep_input_says_what_and_where() {
         "a grid failing before any run leaves no file"
     );
 }
+
+/// A folder with a task file naming its own scene file (the paint task and
+/// scene), a guided file, and a grid of two runs (the file, and seed 1)
+/// over them: files a sweep reads through its grid.
+fn grid_with_files() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let paint = include_str!("../../tasks/teo-paint.toml");
+    std::fs::write(
+        d.join("t.toml"),
+        paint.replace("scene = \"teo-paint\"", "scene = \"s.toml\""),
+    )
+    .unwrap();
+    std::fs::write(
+        d.join("s.toml"),
+        include_str!("../../scenes/teo-paint.toml"),
+    )
+    .unwrap();
+    let o = cgda(&["guide", "simulate", "-o", "guided.csv"], d);
+    assert!(o.status.success(), "{}", stderr(&o));
+    std::fs::write(
+        d.join("g.toml"),
+        "format = 1\n[guided]\nfiles = [\"guided.csv\"]\nseeds = [1]\n\
+         [primitives]\ntau_s = [0.5]\ncounts = [6]\n\
+         [search]\nengines = [\"incremental\"]\n\
+         [[tasks]]\ntask = \"t.toml\"\ndepths = [2]\n",
+    )
+    .unwrap();
+    dir
+}
+
+/// Every file of `dir` and its bytes.
+fn snapshot(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut files: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.is_file())
+        .map(|p| {
+            let bytes = std::fs::read(&p).unwrap();
+            (p.file_name().unwrap().to_string_lossy().into_owned(), bytes)
+        })
+        .collect();
+    files.sort();
+    files
+}
+
+#[test]
+fn no_output_of_a_sweep_may_be_a_file_its_grid_reads_nor_in_a_missing_folder() {
+    // `--plot task.toml` once overwrote the grid's task after every run,
+    // and `--plot nodir/p.svg` failed only after all the runs.
+    let dir = grid_with_files();
+    let d = dir.path();
+    let before = snapshot(d);
+    for (flag, victim) in [
+        ("--plot", "t.toml"),
+        ("--plot", "s.toml"),
+        ("--plot", "guided.csv"),
+        ("-o", "s.toml"),
+        ("-o", "./t.toml"),
+    ] {
+        let mut args = vec!["sweep", "g.toml"];
+        if flag == "--plot" {
+            args.extend(["-o", "r.csv"]);
+        }
+        args.extend([flag, victim]);
+        let o = cgda(&args, d);
+        assert_bad_input(
+            &o,
+            &[victim.trim_start_matches("./"), "a file the grid reads"],
+            &d.join("r.csv"),
+        );
+        assert_eq!(snapshot(d), before, "{args:?} changed a file");
+    }
+    for (flag, path) in [("--plot", "nodir/p.svg"), ("-o", "nodir/r.csv")] {
+        let mut args = vec!["sweep", "g.toml", flag, path];
+        if flag == "--plot" {
+            args.extend(["-o", "r.csv"]);
+        }
+        let o = cgda(&args, d);
+        assert_bad_input(
+            &o,
+            &[path, "its folder nodir does not exist"],
+            &d.join("r.csv"),
+        );
+        assert_eq!(snapshot(d), before, "{args:?} changed a file");
+    }
+}
+
+#[test]
+fn a_sweep_is_keyed_by_its_scenes_bytes_and_a_refused_rerun_changes_nothing() {
+    // Editing the scene and rerunning once gave "2 already in the file,
+    // skipped"; a refused rerun once cut the file's partial last row.
+    let dir = grid_with_files();
+    let d = dir.path();
+    sweep_ok(&["sweep", "g.toml", "-o", "r.csv"], d);
+    let whole = std::fs::read_to_string(d.join("r.csv")).unwrap();
+    assert_eq!(whole.lines().count(), 3, "{whole}");
+    // The last row cut short, as by a kill.
+    let cut = &whole[..whole.len() - 30];
+    std::fs::write(d.join("r.csv"), cut).unwrap();
+    let scene = std::fs::read_to_string(d.join("s.toml")).unwrap();
+    std::fs::write(d.join("s.toml"), format!("{scene}# edited\n")).unwrap();
+    let o = cgda(&["sweep", "g.toml", "-o", "r.csv"], d);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("r.csv: holds rows of grid")
+            && stderr(&o).contains("written for another grid"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(
+        std::fs::read_to_string(d.join("r.csv")).unwrap(),
+        cut,
+        "the refused sweep changed its output"
+    );
+    // The scene as it was: the sweep resumes, runs the cut row again and
+    // gives the file one run writes.
+    std::fs::write(d.join("s.toml"), scene).unwrap();
+    let out = sweep_ok(&["sweep", "g.toml", "-o", "r.csv"], d);
+    assert!(
+        out.contains("1 runs in") && out.contains("(1 already"),
+        "{out}"
+    );
+    assert_eq!(untimed(&d.join("r.csv")), {
+        std::fs::write(d.join("whole.csv"), &whole).unwrap();
+        untimed(&d.join("whole.csv"))
+    });
+    assert!(!d.join(".r.csv.lock").exists(), "the lock is removed");
+}
+
+#[test]
+fn a_run_over_the_node_budget_is_recorded_as_failed_and_the_sweep_goes_on() {
+    // Once the whole sweep aborted, and could never finish.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // 6 primitives to depth 2: 42 nodes a point; 12: 156, over 100.
+    let grid = GRID
+        .replace("\"1..3\"", "[1]")
+        .replace("[search]", "[search]\nmax_nodes = 100")
+        .replace("[6, 8]", "[6, 12]");
+    std::fs::write(d.join("grid.toml"), grid).unwrap();
+    let o = cgda(&["sweep", "grid.toml", "-o", "r.csv"], d);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o)
+            .contains("2 runs have a search tree over the node budget of 100: recorded as failed"),
+        "{}",
+        stderr(&o)
+    );
+    let text = std::fs::read_to_string(d.join("r.csv")).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let failed = header.iter().position(|c| *c == "failed").unwrap();
+    let count = header.iter().position(|c| *c == "count").unwrap();
+    let all_met = header.iter().position(|c| *c == "all_met").unwrap();
+    let rows: Vec<Vec<&str>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 4);
+    for row in &rows {
+        if row[count] == "12" {
+            assert_eq!(
+                row[failed],
+                "search tree of 156 nodes per point (12 primitives to depth 2) over the node budget of 100"
+            );
+            assert_eq!(row[all_met], "false");
+        } else {
+            assert_eq!(row[failed], "", "{row:?}");
+        }
+    }
+}
+
+/// Sends SIGINT to `child` and waits for it, at most `limit` (then kills
+/// it and fails): a liveness bound, not a timing.
+#[cfg(unix)]
+fn interrupt_and_wait(
+    child: &mut std::process::Child,
+    limit: std::time::Duration,
+) -> std::process::ExitStatus {
+    let _ = std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status();
+    let start = std::time::Instant::now();
+    loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            return status;
+        }
+        if start.elapsed() > limit {
+            let _ = child.kill();
+            panic!("still running {limit:?} after SIGINT");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+}
+
+#[cfg(unix)]
+#[test]
+fn a_second_sweep_on_one_output_is_refused_and_a_million_seeds_stop_on_ctrl_c() {
+    // Two sweeps on one -o both reported success, the second's rows lost;
+    // 999,999 seeds built every library first and ignored SIGINT.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let grid = GRID
+        .replace("\"1..3\"", "\"1..999999\"")
+        .replace("[6, 8]", "[6]")
+        .replace("[[tasks]]\ntask = \"teo-clean\"\ndepths = [2]\n", "");
+    std::fs::write(d.join("grid.toml"), grid).unwrap();
+    let mut first = std::process::Command::new(env!("CARGO_BIN_EXE_cgda"))
+        .args(["sweep", "grid.toml", "-o", "r.csv", "--threads", "1"])
+        .current_dir(d)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Until it holds the lock: it is reading the grid's million runs or
+    // building the first libraries.
+    let start = std::time::Instant::now();
+    while !d.join(".r.csv.lock").exists() {
+        assert!(
+            start.elapsed() < std::time::Duration::from_mins(2),
+            "no lock after 2 minutes"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    let o = cgda(&["sweep", "grid.toml", "-o", "r.csv"], d);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("r.csv: another sweep is writing it (it holds the lock")
+            && stderr(&o).contains(".r.csv.lock"),
+        "{}",
+        stderr(&o)
+    );
+    let status = interrupt_and_wait(&mut first, std::time::Duration::from_secs(30));
+    assert_eq!(status.code(), Some(130));
+    let mut message = String::new();
+    std::io::Read::read_to_string(first.stderr.as_mut().unwrap(), &mut message).unwrap();
+    assert!(
+        message.contains("of the 999999 runs are in r.csv"),
+        "{message}"
+    );
+    if let Ok(text) = std::fs::read_to_string(d.join("r.csv")) {
+        assert!(text.ends_with('\n'), "only whole rows");
+    }
+    assert!(!d.join(".r.csv.lock").exists(), "the lock is removed");
+}
