@@ -87,6 +87,7 @@ fn solution_dir() -> tempfile::TempDir {
     dir
 }
 
+mod aliases;
 mod audit;
 mod body;
 mod demo;

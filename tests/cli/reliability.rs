@@ -359,3 +359,177 @@ fn export_refuses_a_rate_of_one_row_and_a_tolerance_outside_int32() {
         assert_bad_input(&o, &[says], &d.join("out"));
     }
 }
+
+/// A two-joint arm whose upper link's collision is a mesh (`arm.obj`), and
+/// a scene of it (`arm.toml`), in `dir`.
+pub(super) fn arm_with_a_mesh(dir: &std::path::Path) {
+    let limit = "<limit lower=\"-3\" upper=\"3\" effort=\"1\" velocity=\"1\"/>";
+    let urdf = format!(
+        "<robot name=\"arm\">\n\
+         <link name=\"base\"/>\n\
+         <link name=\"upper\"><collision><geometry><mesh filename=\"arm.obj\"/></geometry></collision></link>\n\
+         <link name=\"tip\"/>\n\
+         <joint name=\"j1\" type=\"revolute\"><parent link=\"base\"/><child link=\"upper\"/>\
+         <axis xyz=\"0 0 1\"/>{limit}</joint>\n\
+         <joint name=\"j2\" type=\"revolute\"><parent link=\"upper\"/><child link=\"tip\"/>\
+         <origin xyz=\"0.3 0 0\"/><axis xyz=\"0 0 1\"/>{limit}</joint>\n\
+         </robot>\n"
+    );
+    std::fs::write(dir.join("arm.urdf"), urdf).unwrap();
+    std::fs::write(
+        dir.join("arm.obj"),
+        "v 0 0 0\nv 0.3 0 0\nv 0 0.05 0\nv 0 0 0.05\nf 1 2 3\nf 1 2 4\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("arm.toml"),
+        "format = 1\n[robot]\nmodel = \"arm.urdf\"\ntip = \"tip\"\n[[features]]\nkind = \"position\"\n",
+    )
+    .unwrap();
+}
+
+/// The meshes a scene's URDF names are read (the body is fitted to them):
+/// inputs too, so no output may overwrite them.
+#[test]
+fn an_output_may_not_be_a_mesh_the_scenes_urdf_names() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    arm_with_a_mesh(d);
+    let fine = cgda(&["scene", "check", "arm.toml"], d);
+    assert!(fine.status.success(), "{}", super::stderr(&fine));
+    assert!(
+        super::stdout(&fine).contains("1 capsules fitted to arm.urdf's <collision> geometry"),
+        "the body comes from the mesh: {}",
+        super::stdout(&fine)
+    );
+    let mesh = std::fs::read(d.join("arm.obj")).unwrap();
+    let o = cgda(&["scene", "show", "arm.toml", "-o", "arm.obj"], d);
+    assert_eq!(o.status.code(), Some(2), "{}", super::stderr(&o));
+    assert!(
+        super::stderr(&o).contains("arm.obj (") && super::stderr(&o).contains("an input"),
+        "{}",
+        super::stderr(&o)
+    );
+    assert_eq!(std::fs::read(d.join("arm.obj")).unwrap(), mesh);
+}
+
+#[test]
+fn a_task_of_too_many_samples_is_refused_naming_the_task_file() {
+    // 1000 one-hour repetitions: each within its own cap, 108 M samples in
+    // all; the message once said "circle repetitions × duration".
+    let dir = tempfile::tempdir().unwrap();
+    let text = include_str!("../../tasks/teo-clean.toml")
+        .replace(
+            "radius = 0.15",
+            "radius = 0.15\nduration_s = [3000.0, 3600.0]",
+        )
+        .replacen("repetitions = ", "repetitions = 1000 #", 1);
+    assert!(text.contains("repetitions = 1000 #"), "{text}");
+    std::fs::write(dir.path().join("t.toml"), text).unwrap();
+    for args in [
+        vec!["demos", "task", "t.toml", "-o", "demos"],
+        vec!["guide", "simulate", "--task", "t.toml", "-o", "demos"],
+    ] {
+        let o = cgda(&args, dir.path());
+        assert_bad_input(
+            &o,
+            &[
+                "t.toml: [demonstrations] repetitions × duration_s",
+                "1000 repetitions of up to 3600 s",
+                "at most 10000000 in all",
+            ],
+            &dir.path().join("demos"),
+        );
+    }
+}
+
+/// A results file holds only whole rows, each run once: every line ends
+/// with its line break and has the header's cells.
+fn whole_rows(text: &str) -> Result<usize, String> {
+    if text.is_empty() {
+        return Ok(0);
+    }
+    if !text.ends_with('\n') {
+        return Err("a partial last row".into());
+    }
+    let mut lines = text.lines();
+    let header = lines.next().unwrap_or_default();
+    let width = header.split(',').count();
+    let mut runs = std::collections::BTreeSet::new();
+    for line in lines {
+        if line.split(',').count() != width {
+            return Err(format!("a ragged row: {line}"));
+        }
+        if !runs.insert(line.split(',').next().unwrap_or_default().to_owned()) {
+            return Err(format!("a run twice: {line}"));
+        }
+    }
+    Ok(runs.len())
+}
+
+/// Ctrl-C at 24 moments spread over a sweep's run, each resuming the
+/// last: exit 130 (or 0 once done), never a temporary or a lock left, the
+/// output untouched or holding only whole rows; resumed to the end, the
+/// file one uninterrupted run writes.
+#[cfg(unix)]
+#[test]
+fn ctrl_c_at_any_moment_of_a_sweep_leaves_whole_rows_and_no_temporary() {
+    use std::time::Duration;
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::write(
+        d.join("grid.toml"),
+        "format = 1\n[guided]\nseeds = \"1..4\"\n[primitives]\ntau_s = [0.5]\ncounts = [6, 8]\n\
+         [search]\nengines = [\"incremental\"]\n[[tasks]]\ntask = \"teo-paint\"\ndepths = [2]\n\
+         [[tasks]]\ntask = \"teo-clean\"\ndepths = [2]\n",
+    )
+    .unwrap();
+    let args = ["sweep", "grid.toml", "-o", "r.csv", "--threads", "1"];
+    let start = std::time::Instant::now();
+    let o = cgda(&args, d);
+    let span = start.elapsed();
+    assert!(o.status.success(), "{}", super::stderr(&o));
+    let untimed = |text: &str| -> Vec<String> {
+        text.lines()
+            .map(|l| l.rsplitn(3, ',').nth(2).unwrap_or_default().to_owned())
+            .collect()
+    };
+    let single = untimed(&std::fs::read_to_string(d.join("r.csv")).unwrap());
+    std::fs::remove_file(d.join("r.csv")).unwrap();
+    // The moments: a fixed pseudo-random draw over the run's span.
+    let mut state = 0x2545_f491_4f6c_dd1d_u64;
+    let mut outcomes = [0usize; 3]; // 130, 0, killed before the handler
+    for _ in 0..24 {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        let delay = span.mul_f64((state % 1000) as f64 / 1000.0) + Duration::from_micros(200);
+        let before = std::fs::read(d.join("r.csv")).ok();
+        let code = interrupted(&args, d, delay);
+        let now = files_under(d);
+        assert!(
+            now.iter().all(|f| f == "grid.toml" || f == "r.csv"),
+            "after {delay:?}: {now:?}"
+        );
+        let after = std::fs::read(d.join("r.csv")).ok();
+        if after != before {
+            let text = String::from_utf8(after.unwrap_or_default()).unwrap();
+            whole_rows(&text).unwrap_or_else(|e| panic!("after {delay:?}: {e}"));
+        }
+        match code {
+            Some(130) => outcomes[0] += 1,
+            Some(0) => {
+                outcomes[1] += 1;
+                std::fs::remove_file(d.join("r.csv")).unwrap();
+            }
+            None => outcomes[2] += 1,
+            other => panic!("after {delay:?}: exit {other:?}"),
+        }
+    }
+    println!("sweep: exits 130, exits 0, killed before the handler: {outcomes:?}");
+    assert!(outcomes[0] >= 1, "{outcomes:?}");
+    let o = cgda(&args, d);
+    assert!(o.status.success(), "{}", super::stderr(&o));
+    let resumed = untimed(&std::fs::read_to_string(d.join("r.csv")).unwrap());
+    assert_eq!(resumed, single, "resumed = one run");
+}
