@@ -134,7 +134,7 @@ pub struct Record {
 }
 
 /// `text` as a CSV cell: commas, quotes and line breaks made spaces.
-fn cell(text: &str) -> String {
+pub(super) fn cell(text: &str) -> String {
     text.replace([',', '"', '\n', '\r'], " ")
 }
 
@@ -267,7 +267,7 @@ impl Record {
             self.late_points.to_string(),
             self.max_lateness_s.to_string(),
             self.all_met_on_time.to_string(),
-            optional(self.failed.as_deref().map(cell)),
+            optional(self.failed.as_deref()),
             self.applied.to_string(),
             format!("{:.6}", self.seconds),
         ]);

@@ -361,15 +361,16 @@ mod files {
         let back = Record::parse(line.trim_end(), "r.csv", 2).unwrap();
         assert_eq!(back, r);
         assert_eq!(back.line(), line);
-        // A failed run's reason reads back, a comma in it made a space.
-        r.failed = Some("over the budget, d = 9".into());
+        // A failed run's reason reads back; a comma in it is made a space
+        // when the row is made.
+        r.failed = Some(results::cell("over the budget, d = \"9\""));
         let line = r.line();
         assert!(
-            line.ends_with(",false,over the budget  d = 9,2345,0.250000\n"),
+            line.ends_with(",false,over the budget  d =  9 ,2345,0.250000\n"),
             "{line}"
         );
         let back = Record::parse(line.trim_end(), "r.csv", 2).unwrap();
-        assert_eq!(back.failed.as_deref(), Some("over the budget  d = 9"));
+        assert_eq!(back, r);
         assert_eq!(back.line(), line);
         assert_eq!(
             results::header().split(',').count(),
