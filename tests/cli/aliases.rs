@@ -220,9 +220,10 @@ fn restore(dir: &Path, pristine: &BTreeMap<PathBuf, Vec<u8>>) {
 
 proptest! {
     // Each case runs the binary once (up to a second for a search or a
-    // sweep): a few dozen keep the suite quick.
+    // sweep): a few dozen keep the suite quick; PROPTEST_CASES asks for
+    // more.
     #![proptest_config(ProptestConfig {
-        cases: 32,
+        cases: std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(32),
         failure_persistence: None,
         ..ProptestConfig::default()
     })]
