@@ -583,20 +583,51 @@ pub enum Error {
     /// A column states another unit of the same quantity than the one
     /// expected (`x_m` where `x_mm` is wanted): converting on read fixes it.
     #[error(
-        "{source_name}: column `{found}` is in {} where {reference} has `{expected}` ({unit}); convert it on read to {unit} (the column becomes `{expected}`, its values scaled)",
-        crate::series::unit(.found).map_or("another unit", |(_, u)| u)
+        "{source_name}: column `{found}` is in {found_unit} where {reference} has `{expected}` ({unit}); convert it on read to {unit} (the column becomes `{expected}`, its values scaled)"
     )]
     UnitMismatch {
         /// The file that differs.
         source_name: String,
         /// Its column (its name's suffix states its unit).
         found: String,
+        /// The unit its name's suffix states.
+        found_unit: &'static str,
         /// The column expected.
         expected: String,
         /// The unit expected, to convert to.
         unit: &'static str,
         /// Where the expectation came from.
         reference: String,
+    },
+
+    // Issue 30: one search pipeline, and solutions that re-open their inputs.
+    /// A file a solution records reads differently now than when it was
+    /// searched.
+    #[error(
+        "the {what} {name} changed since the solution was written (digest {recorded}, now {now}); search again, or name the {what} to use instead"
+    )]
+    InputChanged {
+        /// What the input is (`task`, `scene`, `library`).
+        what: String,
+        /// Its path, or its embedded name.
+        name: String,
+        /// The digest the solution records.
+        recorded: String,
+        /// The digest of what is read now.
+        now: String,
+    },
+    /// A reference without the scene's feature columns: often a YARP log
+    /// generalized without naming its columns (`v0`, `v1`, …).
+    #[error(
+        "{source_name}: the reference's columns {found} are not the scene's features {expected}; a YARP log's columns are v0, v1, … until they are named where it is generalized"
+    )]
+    ReferenceColumns {
+        /// The reference.
+        source_name: String,
+        /// Its columns.
+        found: String,
+        /// The scene's feature columns.
+        expected: String,
     },
 }
 
@@ -666,6 +697,13 @@ pub enum Field {
     Window,
     /// The lateness a search with time in it tolerates at a point.
     LateTolerance,
+    // Issue 30: the run's request, every value checked where it is resolved.
+    /// The candidates a look-ahead engine tries per point.
+    Candidates,
+    /// The partial solutions a beam engine keeps.
+    Width,
+    /// The scene a run is in.
+    Scene,
 }
 
 impl Field {
@@ -700,6 +738,9 @@ impl Field {
         Self::Corridor,
         Self::Window,
         Self::LateTolerance,
+        Self::Candidates,
+        Self::Width,
+        Self::Scene,
     ];
 }
 
@@ -735,6 +776,9 @@ impl std::fmt::Display for Field {
             Self::Corridor => "corridor",
             Self::Window => "DTW window",
             Self::LateTolerance => "late tolerance",
+            Self::Candidates => "candidates per point",
+            Self::Width => "beam width",
+            Self::Scene => "scene",
         })
     }
 }

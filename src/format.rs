@@ -74,9 +74,38 @@ pub trait VersionedFile: Sized {
     /// format version, a missing or mistyped field, or a value that fails
     /// validation (the message names the field).
     fn from_json(text: &str, source_name: &str) -> Result<Self> {
+        if let Some(older) = older_format::<Self>(text) {
+            if let Some(read) = Self::from_older(older, text, source_name) {
+                return read;
+            }
+        }
         let body = parse::<Self>(text, source_name)?;
         Self::from_body(body, source_name)
     }
+
+    /// Reads a file of an older `format` version, for a type that still
+    /// reads one; `None` (the default) for a version it does not read,
+    /// which [`from_json`](Self::from_json) then refuses by its number.
+    ///
+    /// # Errors
+    /// As [`from_json`](Self::from_json).
+    fn from_older(_format: u32, _text: &str, _source_name: &str) -> Option<Result<Self>> {
+        None
+    }
+}
+
+/// The `format` of `text` when it is a JSON object whose version is below
+/// `T`'s (`None` otherwise, and for text that is not JSON: [`parse`] says
+/// what is wrong with it).
+fn older_format<T: VersionedFile>(text: &str) -> Option<u32> {
+    #[derive(serde::Deserialize)]
+    struct Version {
+        format: u32,
+    }
+    serde_json::from_str::<Version>(text)
+        .ok()
+        .map(|v| v.format)
+        .filter(|f| *f < T::FORMAT)
 }
 
 /// The body of the versioned file `T`: checks `T`'s format version first,

@@ -11,6 +11,7 @@ pub mod generalize;
 pub mod guide;
 pub mod input;
 pub mod output;
+pub mod pipeline;
 pub mod plot;
 pub mod primitives;
 pub mod profile;
@@ -25,4 +26,14 @@ pub mod synthetic;
 pub mod task;
 pub mod timing;
 
-pub use error::{Error, Result};
+pub use error::{Error, Field, Result};
+
+// The facade: what a run needs, by the stage it belongs to. The modules
+// above hold the rest.
+pub use format::VersionedFile;
+pub use pipeline::{Input, Opened, Request, Resolved, Run, TimingRequest};
+pub use primitives::Library;
+pub use scene::Scene;
+pub use search::{Observer, Silent};
+pub use series::TimeSeries;
+pub use task::{Instance, Parameters, Solution, Task, TimedSolution};

@@ -24,9 +24,10 @@ use std::time::Instant;
 use cgda::error::{Error, Result};
 use cgda::execute::Execution;
 use cgda::guide::{Guided, SimulateOptions, simulate};
+use cgda::pipeline::{Input, Request, Setting};
 use cgda::primitives::{self, Library, Segments};
-use cgda::search::{self, Incremental, Silent, Strategy};
-use cgda::task::{self, Instance, PointPath, Task, TimedSolution};
+use cgda::search::{Incremental, Silent, Strategy};
+use cgda::task::{Instance, Task, TimedSolution};
 
 /// The libraries and depths every task is searched with.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -126,69 +127,43 @@ pub(crate) struct Demo {
 }
 
 fn search_run(index: usize, data: &Instance, library: &Library, depth: usize) -> Result<RunResult> {
-    let options = search::Options {
-        depth,
-        ..data.task.search_options()
-    };
-    let started = Instant::now();
     // The paper's search, time ignored, as the demo has always run it (its
     // grid's run time and results); the "on time" column says what timing
     // made of each run's points. `cgda search` puts time in the search.
-    let (motions, outcome) = data.search_timed(
-        library,
-        "demo library",
-        Incremental::NAME,
-        &options,
-        false,
+    let request = Request {
+        depth: Some(depth),
+        engine: Some(Incremental::NAME.to_owned()),
+        timing: Some(false),
+        ..Request::default()
+    };
+    let run = request.resolve(Setting::of_instance(data))?.run(
+        &Input::of_library(library.clone(), "demo library"),
+        &Input::of_series(data.reference.clone(), "the task's reference"),
         &Silent,
         &AtomicBool::new(false),
     )?;
-    let seconds = started.elapsed().as_secs_f64();
-    let (execution, achieved) = task::replay(&data.scene, &motions, &outcome)?;
-    let points: Vec<PointPath<'_>> = outcome
-        .steps
+    let s = &run.solution;
+    let per_point = s
+        .points
         .iter()
-        .zip(&data.points.times)
-        .zip(&achieved)
-        .map(|((step, &time_s), achieved)| PointPath {
-            primitives: &step.actions,
-            time_s,
-            achieved,
-        })
+        .map(|p| (p.met, p.cost, p.corridor_mm))
         .collect();
-    let specs = task::limit_specs(Some(&data.task), &data.scene);
-    let timed = task::time_path(&data.scene, library, &points, &specs, None)?;
-    let corridor = task::corridor_errors(
-        &data.scene,
-        &data.reference,
-        &data.points,
-        execution.as_ref(),
-        &outcome,
-        motions.steps,
-    );
-    let per_point = outcome
-        .steps
-        .iter()
-        .zip(corridor)
-        .map(|(s, c)| (s.met, s.cost, c))
-        .collect();
-    // Over the points where something was feasible, as `Solution` does: an
-    // obstacle can leave a point with none.
-    let costs: Vec<f64> = outcome.steps.iter().filter_map(|s| s.cost).collect();
     Ok(RunResult {
         task: index,
         tau: library.tau_s(),
         xi: library.xi_rad(),
         primitives: library.len(),
         depth,
-        met: outcome.steps.iter().filter(|s| s.met).count(),
-        points: outcome.steps.len(),
-        max_cost: costs.iter().copied().fold(f64::NAN, f64::max),
-        mean_cost: costs.iter().sum::<f64>() / costs.len() as f64,
-        nodes: outcome.steps.iter().map(|s| s.nodes).sum(),
-        seconds,
-        execution,
-        timed,
+        met: s.met,
+        points: s.points.len(),
+        // Over the points where something was feasible, as `Solution`
+        // does: an obstacle can leave a point with none.
+        max_cost: s.max_cost.unwrap_or(f64::NAN),
+        mean_cost: s.mean_cost.unwrap_or(f64::NAN),
+        nodes: s.points.iter().map(|p| p.nodes).sum(),
+        seconds: s.stats.seconds,
+        execution: run.plain,
+        timed: run.timed,
         per_point,
     })
 }

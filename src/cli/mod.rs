@@ -12,6 +12,7 @@ pub(crate) mod retime;
 pub(crate) mod robot;
 pub(crate) mod scene;
 pub(crate) mod search;
+pub(crate) mod search_view;
 pub(crate) mod sweep;
 
 use std::path::Path;
@@ -133,6 +134,9 @@ pub(crate) fn flag(field: Field) -> &'static str {
         Field::Corridor => "--corridor",
         Field::Window => "--window",
         Field::LateTolerance => "--late-tolerance",
+        Field::Candidates => "--candidates",
+        Field::Width => "--width",
+        Field::Scene => "--scene",
         // `Field` is non-exhaustive; a new field needs its flag above (the
         // test below fails until then).
         _ => "an option",
@@ -147,6 +151,12 @@ pub(crate) fn describe(error: &Error) -> String {
             format!("{error} (--depth sets the depth, --max-nodes the budget)")
         }
         Error::EmptyInterval { .. } => format!("{error} (--interval sets it)"),
+        Error::InputChanged { .. } => {
+            format!("{error} (--task, --scene and --library name the files to use)")
+        }
+        Error::ReferenceColumns { expected, .. } => format!(
+            "{error}: rerun `cgda generalize` with `--names {expected}` (or give the reference's CSV with those columns)"
+        ),
         Error::UnitMismatch { unit, .. } => format!("{error}: pass --units {unit}"),
         Error::BeyondLimits { .. } => format!(
             "{error} (--degrees reads a log in degrees; --allow-out-of-limits accepts the values with a warning)"

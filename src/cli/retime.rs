@@ -7,12 +7,13 @@ use clap::Args;
 
 use cgda::figures;
 use cgda::output::Batch;
+use cgda::pipeline::{self, Input, Setting, TimingRequest};
 use cgda::primitives::Library;
 use cgda::scene::Scene;
-use cgda::task::{Solution, Task, TimedSolution, limit_specs, time_solution};
-use cgda::timing::limits::{self, LimitSpec, PerJoint};
+use cgda::task::{Solution, TimedSolution};
+use cgda::timing::limits;
 
-use super::scene::{load_json, load_library};
+use super::scene::load_json;
 use super::{check_outputs, scene_file, task_file};
 
 /// How the found path is timed: the output clock and the limits.
@@ -35,75 +36,20 @@ pub(crate) struct TimingArgs {
 }
 
 impl TimingArgs {
-    /// The flags as a `[limits]` section.
-    fn spec(&self) -> LimitSpec {
-        LimitSpec {
-            velocity_deg_s: self.velocity.map(PerJoint::All),
-            acceleration_deg_s2: self.acceleration.map(PerJoint::All),
+    /// The flags as the run's timing request.
+    pub(crate) fn request(&self) -> TimingRequest {
+        TimingRequest {
+            given_by: "the command line",
+            rate_hz: self.rate,
+            acceleration_deg_s2: self.acceleration,
+            velocity_deg_s: self.velocity,
         }
     }
 }
 
-/// The limits [`time`] times a path under, for the same flags, task and
-/// scene: what time in the search bounds its arrivals with.
-pub(crate) fn search_limits(
-    scene: &Scene,
-    library: &Library,
-    task: Option<&Task>,
-    args: &TimingArgs,
-) -> Result<cgda::timing::Limits> {
-    let flags = args.spec();
-    let specs = checked_specs(scene, task, args, &flags)?;
-    Ok(limits::resolve(&scene.chain, scene.preset, &specs, library)?.limits)
-}
-
-/// The limit specifications in precedence order, the flags' (`flags`,
-/// from `args`) first, once the flags and the task's `[limits]` are
-/// checked: what [`time`] and [`search_limits`] both resolve.
-fn checked_specs<'a>(
-    scene: &'a Scene,
-    task: Option<&'a Task>,
-    args: &TimingArgs,
-    flags: &'a LimitSpec,
-) -> Result<Vec<(String, &'a LimitSpec)>> {
-    check_flags(args)?;
-    if let Some(t) = task {
-        t.limits
-            .check(&scene.chain, &format!("{}: [limits]", t.source))?;
-    }
-    let mut specs = vec![("the command line".to_owned(), flags)];
-    specs.extend(limit_specs(task, scene));
-    Ok(specs)
-}
-
-/// Refuses a speed or acceleration flag that is not a positive number.
-fn check_flags(args: &TimingArgs) -> Result<()> {
-    for (flag, value) in [
-        ("--acceleration", args.acceleration),
-        ("--velocity", args.velocity),
-    ] {
-        if let Some(v) = value.filter(|v| !(v.is_finite() && *v > 0.0)) {
-            anyhow::bail!(
-                "{flag}: {v} is not a limit; give a positive number of degrees per second"
-            );
-        }
-    }
-    Ok(())
-}
-
-/// Times `solution`'s path (see [`time_solution`]) under the flags, the
-/// task's and the scene's limits, warning on stderr about library joints
-/// faster than their speed limits.
-pub(crate) fn time(
-    scene: &Scene,
-    library: &Library,
-    library_name: &str,
-    task: Option<&Task>,
-    solution: &Solution,
-    args: &TimingArgs,
-) -> Result<TimedSolution> {
-    let flags = args.spec();
-    let specs = checked_specs(scene, task, args, &flags)?;
+/// Warns on stderr about library joints faster than their speed limits
+/// (the timed trajectory keeps to the limits).
+pub(crate) fn speeding_warnings(scene: &Scene, library: &Library, library_name: &str) {
     let (speeds, _) = limits::library_peaks(library);
     for e in limits::speeding(&scene.chain, library.joints(), &speeds) {
         eprintln!(
@@ -114,16 +60,29 @@ pub(crate) fn time(
             e.limit.to_degrees()
         );
     }
-    time_solution(scene, library, solution, &specs, args.rate).map_err(|e| match e {
+}
+
+/// Times `solution`'s path (see [`pipeline::time`]) under the flags, the
+/// task's and the scene's limits, warning on stderr about library joints
+/// faster than their speed limits.
+fn time(
+    setting: Setting<'_>,
+    library: &Input<Library>,
+    solution: &Solution,
+    args: &TimingArgs,
+) -> Result<TimedSolution> {
+    let (scene, name) = (setting.scene, &library.source.name);
+    speeding_warnings(scene, &library.value, name);
+    pipeline::time(setting, &library.value, solution, &args.request()).map_err(|e| match e {
         // The solution's ids, not a --sequence flag: say so.
         cgda::Error::InvalidParameter {
             field: cgda::error::Field::Sequence,
             message,
         } => anyhow::anyhow!(
-            "the solution's sequence does not fit {library_name}: {message}; give the library it was searched with"
+            "the solution's sequence does not fit {name}: {message}; give the library it was searched with"
         ),
         cgda::Error::Infeasible { .. } => anyhow::Error::from(e).context(format!(
-            "the solution's sequence in scene {} with {library_name} (the scene or library it was searched with?)",
+            "the solution's sequence in scene {} with {name} (the scene or library it was searched with?)",
             scene.name
         )),
         e => e.into(),
@@ -177,9 +136,10 @@ pub(crate) struct SolutionArgs {
     /// or the solution's].
     #[arg(long)]
     pub(crate) scene: Option<String>,
-    /// The primitive library the solution was searched with.
+    /// The primitive library the solution was searched with [default:
+    /// the file it records, refused if it changed since].
     #[arg(long)]
-    pub(crate) library: PathBuf,
+    pub(crate) library: Option<PathBuf>,
     #[command(flatten)]
     pub(crate) timing: TimingArgs,
 }
@@ -212,68 +172,35 @@ pub(crate) fn load_solution(path: &Path) -> Result<Solution> {
     load_json(path)
 }
 
-/// The scene of a solution: the flag's, the task's or the one it records.
-fn solution_scene(given: Option<&str>, task: Option<&Task>, solution: &Solution) -> Result<String> {
-    if let Some(s) = given {
-        return Ok(s.to_owned());
-    }
-    if let Some(t) = task {
-        return Ok(t.scene.clone());
-    }
-    solution
-        .parameters
-        .get("scene")
-        .and_then(|s| s.as_str())
-        .map(str::to_owned)
-        .context("the solution does not record its scene; give --scene or --task")
-}
-
 impl SolutionArgs {
-    /// Loads the solution, its task and scene and the library, refusing
-    /// first any of `outputs` that is one of them, and times the solution.
+    /// Loads the solution, re-opens its task, scene and library (the
+    /// flags', else the ones it records, refused if they changed),
+    /// refusing first any of `outputs` that is one of them, and times the
+    /// solution.
     pub(crate) fn load(&self, outputs: &[(&str, Option<&Path>)]) -> Result<Loaded> {
         let solution = load_solution(&self.solution)?;
-        let task = self.task.as_deref().map(Task::load).transpose()?;
-        let recorded_task = solution
-            .parameters
-            .get("task")
-            .and_then(|t| t.as_str())
-            .filter(|_| self.task.is_none() && self.scene.is_none());
-        let task = match (task, recorded_task) {
-            (Some(t), _) => Some(t),
-            (None, Some(name)) => Some(Task::load(name).with_context(|| {
-                format!("loading the task the solution records, {name} (give --scene to skip it)")
-            })?),
-            (None, None) => None,
-        };
-        let scene_spec = solution_scene(self.scene.as_deref(), task.as_ref(), &solution)?;
+        let opened = pipeline::reopen(&solution, self.task.as_deref(), self.scene.as_deref())
+            .context("re-opening the task and scene the solution was searched in (--task or --scene name others)")?;
+        let library = pipeline::reopen_library(&solution, self.library.as_deref())?;
+        let library_path = library
+            .source
+            .path
+            .clone()
+            .unwrap_or_else(|| self.library.clone().unwrap_or_default());
         check_outputs(
             outputs,
             &[
                 ("--solution", Some(&self.solution)),
                 ("--task", self.task.as_deref().and_then(task_file)),
-                ("the scene", scene_file(&scene_spec)),
-                ("--library", Some(&self.library)),
+                ("the scene", scene_file(&opened.scene_spec)),
+                ("--library", Some(&library_path)),
             ],
         )?;
-        let scene = match &task {
-            Some(t) if self.scene.is_none() => t.load_scene()?,
-            _ => Scene::load(&scene_spec)?,
-        };
         // The task the solution records, its scene and the scene's URDF.
-        super::check_read_through(outputs, task.as_ref(), &scene)?;
-        let library = load_library(&self.library)?;
-        let name = self.library.display().to_string();
-        let timed = time(
-            &scene,
-            &library,
-            &name,
-            task.as_ref(),
-            &solution,
-            &self.timing,
-        )?;
+        super::check_read_through(outputs, opened.task.as_ref(), &opened.scene)?;
+        let timed = time(opened.setting(), &library, &solution, &self.timing)?;
         Ok(Loaded {
-            scene,
+            scene: opened.scene,
             solution,
             timed,
         })

@@ -330,7 +330,7 @@ pub(crate) fn run(args: &ExecuteArgs) -> Result<()> {
         outputs.file(path, run.joints.to_csv());
     }
     if let Some(path) = &args.plot {
-        let figure = super::search::features_figure(&scene, &run.features)?;
+        let figure = super::search_view::features_figure(&scene, &run.features)?;
         outputs.file(path, figure.to_svg()?);
     }
     super::commit(outputs)?;

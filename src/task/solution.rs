@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::ScenePoints;
+use super::{Parameters, ScenePoints};
 use crate::error::Result;
 use crate::format::{self, VersionedFile, check_finite, check_number};
 use crate::search::{Outcome, Work};
@@ -99,8 +99,8 @@ impl Stats {
 /// `format` field, see [`VersionedFile`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Solution {
-    /// Every parameter and input name.
-    pub parameters: serde_json::Value,
+    /// The resolved request and what was read.
+    pub parameters: Parameters,
     /// One entry per point.
     pub points: Vec<PointResult>,
     /// The full primitive sequence.
@@ -179,7 +179,7 @@ impl Solution {
     /// point's primitives.
     #[must_use]
     pub fn new(
-        parameters: serde_json::Value,
+        parameters: Parameters,
         points: &ScenePoints,
         outcome: &Outcome,
         achieved: Vec<Vec<f64>>,
@@ -255,7 +255,9 @@ impl Solution {
 }
 
 impl VersionedFile for Solution {
-    const FORMAT: u32 = 1;
+    /// 2: typed parameters with the inputs' digests (format 1's were
+    /// untyped JSON).
+    const FORMAT: u32 = 2;
     const WHAT: &'static str = "search solution";
     type Body = Self;
 
@@ -263,11 +265,31 @@ impl VersionedFile for Solution {
         self
     }
 
+    /// Format 1: the same fields, its parameters read by
+    /// [`Parameters::from_format_1`].
+    fn from_older(format: u32, text: &str, source_name: &str) -> Option<Result<Self>> {
+        (format == 1).then(|| {
+            let mut value: serde_json::Value = serde_json::from_str(text).map_err(|e| {
+                format::invalid(
+                    source_name,
+                    format!("not JSON ({e}); expected a search solution"),
+                )
+            })?;
+            let parameters = Parameters::from_format_1(&value["parameters"], source_name)?;
+            value["parameters"] = serde_json::to_value(&parameters).expect("plain data");
+            let solution: Self = serde_json::from_value(value).map_err(|e| {
+                format::invalid(source_name, format!("not a valid search solution: {e}"))
+            })?;
+            Self::from_body(solution, source_name)
+        })
+    }
+
     /// Checks that the points are numbered 1..K, that each point's depth
     /// counts its primitives and the sequence is theirs in order, that
     /// `met` counts the points met, and that every number is finite.
     fn from_body(solution: Self, source_name: &str) -> Result<Self> {
         let bad = |message: String| format::invalid(source_name, message);
+        solution.parameters.check(source_name)?;
         let mut sequence = Vec::new();
         for (i, p) in solution.points.iter().enumerate() {
             let field = |name: &str| format!("points[{i}].{name}");
@@ -348,6 +370,17 @@ mod tests {
     use crate::error::Error;
     use serde_json::{Value, json};
 
+    /// A format 2 solution's parameters (no inputs recorded).
+    fn parameters() -> Value {
+        json!({
+            "task": "teo-paint", "scene": "teo-paint", "library": "lib.json",
+            "reference": "ref.csv", "epsilon": 0.1, "depth": 2, "points": 2, "snap": true,
+            "engine": "incremental", "threads": 1, "max_nodes": 50_000_000,
+            "time_limit_s": null, "prune": true, "candidates": 10, "width": 8,
+            "deterministic": true, "timing": "off", "late_tolerance_s": 0.02,
+        })
+    }
+
     /// A two-point solution file: primitives 3 then 1, 4; one point met.
     fn file() -> Value {
         let point = |index: usize, primitives: &[usize], met: bool| {
@@ -358,8 +391,8 @@ mod tests {
             })
         };
         json!({
-            "format": 1,
-            "parameters": {"epsilon": 0.1},
+            "format": 2,
+            "parameters": parameters(),
             "points": [point(1, &[3], true), point(2, &[1, 4], false)],
             "sequence": [3, 1, 4], "duration_s": 1.5, "met": 1,
             "max_cost": 0.05, "mean_cost": 0.05,
@@ -377,11 +410,36 @@ mod tests {
         let solution = Solution::from_json(&text, "sol.json").unwrap();
         let written = solution.to_json();
         assert!(
-            written.starts_with("{\n  \"format\": 1,\n  \"parameters\""),
+            written.starts_with("{\n  \"format\": 2,\n  \"parameters\""),
             "{written}"
         );
         assert_eq!(serde_json::from_str::<Value>(&written).unwrap(), file());
         assert_eq!(solution.sequence, [3, 1, 4]);
+    }
+
+    #[test]
+    fn a_format_1_solution_reads_with_its_parameters_typed() {
+        let mut old = file();
+        old["format"] = json!(1);
+        // Format 1's parameters were untyped: any of them may be missing.
+        old["parameters"] = json!({"epsilon": 0.1, "task": "teo-paint", "threads": 2});
+        let solution = Solution::from_json(&old.to_string(), "old.json").unwrap();
+        let p = &solution.parameters;
+        assert_eq!((p.epsilon, p.threads), (0.1, 2));
+        assert_eq!(p.task.as_deref(), Some("teo-paint"));
+        assert_eq!(p.timing, super::super::Switch::Off);
+        assert!(p.inputs.is_none());
+        // It writes format 2, which reads back as itself.
+        let again = Solution::from_json(&solution.to_json(), "new.json").unwrap();
+        assert_eq!(again, solution);
+        // A format 1 parameter of the wrong type names the file.
+        old["parameters"] = json!({"epsilon": "small"});
+        let e = Solution::from_json(&old.to_string(), "old.json").unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("old.json: parameters are not valid"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -96,6 +96,7 @@ mod numeric_flags;
 mod obstacles;
 mod orientation;
 mod outputs;
+mod pipeline;
 mod recognize;
 mod reliability;
 mod robot;

@@ -93,7 +93,7 @@ fn scene_show_check_execute_and_search_write_what_they_promise() {
     let sol: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("sol.json")).unwrap())
             .unwrap();
-    assert_eq!(sol["format"], 1);
+    assert_eq!(sol["format"], 2);
     assert_eq!(sol["points"].as_array().unwrap().len(), 16);
     for key in [
         "index",
