@@ -17,6 +17,7 @@ Install from the repository with ``pip install ./python``.
 from ._cgda import (
     DEFAULT_ENGINE,
     ENGINES,
+    SEARCH_DEFAULTS,
     CgdaError,
     Library,
     Robot,
@@ -34,6 +35,7 @@ from ._cgda import (
 __all__ = [
     "DEFAULT_ENGINE",
     "ENGINES",
+    "SEARCH_DEFAULTS",
     "CgdaError",
     "Library",
     "Robot",

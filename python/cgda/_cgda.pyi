@@ -12,6 +12,8 @@ StrPath = Union[str, "PathLike[str]"]
 ENGINES: list[str]
 """The search engines, the default first: incremental, naive, pilot, beam."""
 DEFAULT_ENGINE: str
+SEARCH_DEFAULTS: dict[str, Any]
+"""The engine options' defaults: max_nodes, prune, candidates, width."""
 
 class CgdaError(Exception):
     """An error of the cgda library; ``str(e)`` is the library's message."""
@@ -164,7 +166,7 @@ def execute(
 ) -> ExecutionResult: ...
 def search(
     library: Library,
-    reference: SeriesLike,
+    reference: Union[SeriesLike, StrPath],
     task: Optional[str] = None,
     scene: Optional[str] = None,
     engine: str = "incremental",
@@ -179,9 +181,13 @@ def search(
     prune: bool = True,
     candidates: int = 10,
     width: int = 8,
+    corridor: Optional[float] = None,
+    timing: Optional[bool] = None,
+    late_tolerance: Optional[float] = None,
     rate: Optional[float] = None,
     acceleration: Optional[float] = None,
     velocity: Optional[float] = None,
+    output: Optional[StrPath] = None,
 ) -> dict[str, Any]:
     """The solution, as the dict `cgda search -o solution.json` writes."""
 def retime(

@@ -7,13 +7,46 @@ use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLike1, PyAr
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use cgda::error::Field;
 use cgda::series::TimeSeries;
 
 use crate::CgdaError;
 
-/// A library error as a `CgdaError` with its message.
+/// A library error as a `CgdaError` with its message; a parameter out of
+/// range is named by its keyword argument, as the command line names it by
+/// its flag.
 pub(crate) fn error(e: cgda::Error) -> PyErr {
-    CgdaError::new_err(e.to_string())
+    match &e {
+        cgda::Error::InvalidParameter { field, message } => match keyword(*field) {
+            Some(k) => CgdaError::new_err(format!("{k}: {message}")),
+            None => CgdaError::new_err(e.to_string()),
+        },
+        _ => CgdaError::new_err(e.to_string()),
+    }
+}
+
+/// The keyword argument that sets `field` in `cgda.search` and
+/// `cgda.retime`, if one does.
+fn keyword(field: Field) -> Option<&'static str> {
+    Some(match field {
+        Field::Epsilon => "epsilon",
+        Field::Depth => "depth",
+        Field::Points => "points",
+        Field::MaxNodes => "max_nodes",
+        Field::TimeLimit => "time_limit",
+        Field::Threads => "threads",
+        Field::Engine => "engine",
+        Field::Actions => "library",
+        Field::Rate => "rate",
+        Field::Acceleration => "acceleration",
+        Field::Velocity => "velocity",
+        Field::Corridor => "corridor",
+        Field::LateTolerance => "late_tolerance",
+        Field::Candidates => "candidates",
+        Field::Width => "width",
+        Field::Scene => "scene",
+        _ => return None,
+    })
 }
 
 /// A `CgdaError` with `message` (bad input caught at the boundary).

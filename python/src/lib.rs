@@ -15,7 +15,9 @@
 //! - searches and retiming run with the GIL released (`Python::detach`),
 //!   on rayon's pool (`threads` makes a pool of that size).
 
+mod args;
 mod convert;
+mod interrupt;
 mod pipeline;
 mod recognize;
 mod robot;
@@ -43,6 +45,13 @@ fn _cgda(m: &Bound<'_, PyModule>) -> PyResult<()> {
             .collect::<Vec<_>>(),
     )?;
     m.add("DEFAULT_ENGINE", cgda::search::DEFAULT_ENGINE)?;
+    let defaults = cgda::search::Options::default();
+    let search_defaults = pyo3::types::PyDict::new(py);
+    search_defaults.set_item("max_nodes", defaults.max_nodes)?;
+    search_defaults.set_item("prune", defaults.prune)?;
+    search_defaults.set_item("candidates", defaults.candidates)?;
+    search_defaults.set_item("width", defaults.width)?;
+    m.add("SEARCH_DEFAULTS", search_defaults)?;
     m.add_class::<robot::Robot>()?;
     m.add_class::<pipeline::Library>()?;
     m.add_function(wrap_pyfunction!(pipeline::generalize, m)?)?;

@@ -14,7 +14,6 @@ use cgda::execute::{Motions, execute as run_sequence};
 use cgda::format::VersionedFile;
 use cgda::guide::{self, Guided};
 use cgda::primitives::{self as prims, Library as Lib};
-use cgda::scene::Scene;
 use cgda::series::TimeSeries;
 use cgda::task::Task;
 
@@ -29,18 +28,6 @@ pub(crate) fn read_text(path: &Path, what: &str) -> PyResult<String> {
         .map_err(|e| invalid(format!("reading {what} {}: {e}", path.display())))
 }
 
-/// The scene of a run: `scene` (an embedded name or a scene TOML path)
-/// when given, else the task's; one of them is needed.
-pub(crate) fn load_scene(scene: Option<&str>, task: Option<&Task>) -> PyResult<Scene> {
-    match (scene, task) {
-        (Some(s), _) => Scene::load(s).map_err(error),
-        (None, Some(t)) => t.load_scene().map_err(error),
-        (None, None) => Err(invalid(
-            "no scene: give `scene` (teo-clean, teo-paint or a scene TOML path) or a `task`",
-        )),
-    }
-}
-
 /// A library of relative motor primitives (the `library.json` of `cgda
 /// primitives`): each primitive is τ seconds of joint offsets, its first
 /// row zero.
@@ -49,6 +36,37 @@ pub(crate) struct Library {
     pub(crate) library: Lib,
     /// How messages name it (a file name, or "library").
     pub(crate) name: String,
+    /// Where it came from and its digest, as a solution records it.
+    pub(crate) source: cgda::task::Source,
+}
+
+impl Library {
+    /// `library`, called `name`, read from `path` as `text` (none: made in
+    /// memory, its digest that of the file it would be).
+    fn new(library: Lib, name: String, path: Option<&Path>, text: Option<&str>) -> Self {
+        let made;
+        let text = match text {
+            Some(t) => t,
+            None => {
+                made = library.to_json();
+                &made
+            }
+        };
+        let source = cgda::task::Source::of(&name, path, text.as_bytes());
+        Self {
+            library,
+            name,
+            source,
+        }
+    }
+
+    /// The library as a run's input.
+    pub(crate) fn input(&self) -> cgda::pipeline::Input<Lib> {
+        cgda::pipeline::Input {
+            value: self.library.clone(),
+            source: self.source.clone(),
+        }
+    }
 }
 
 #[pymethods]
@@ -59,7 +77,7 @@ impl Library {
         let text = read_text(&path, "the library")?;
         let name = path.display().to_string();
         let library = Lib::from_json(&text, &name).map_err(error)?;
-        Ok(Self { library, name })
+        Ok(Self::new(library, name, Some(&path), Some(&text)))
     }
 
     /// A library from its JSON text, or from the dict `to_dict` returns.
@@ -70,10 +88,7 @@ impl Library {
             Err(_) => to_json(value)?,
         };
         let library = Lib::from_json(&text, "library").map_err(error)?;
-        Ok(Self {
-            library,
-            name: "library".into(),
-        })
+        Ok(Self::new(library, "library".into(), None, Some(&text)))
     }
 
     /// The library file's JSON text (what `cgda primitives -o` writes).
@@ -343,10 +358,7 @@ pub(crate) fn primitives(
     if hold {
         library = library.with_hold();
     }
-    Ok(Library {
-        library,
-        name: "library".into(),
-    })
+    Ok(Library::new(library, "library".into(), None, None))
 }
 
 /// Executes a sequence of primitive ids from the scene's initial
@@ -362,8 +374,10 @@ pub(crate) fn execute<'py>(
     scene: Option<&str>,
     task: Option<&str>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let task = task.map(Task::load).transpose().map_err(error)?;
-    let scene = load_scene(scene, task.as_ref())?;
+    // The task-to-scene route every run takes (`cgda::pipeline`).
+    let scene = cgda::pipeline::Opened::open(task, scene)
+        .map_err(error)?
+        .scene;
     let (lib, name) = (&library.library, library.name.as_str());
     let run = py
         .detach(|| {

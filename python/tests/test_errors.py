@@ -29,9 +29,9 @@ def test_unknown_task_and_scene(library, reference):
         cgda.demonstrations("no-such-task")
     with pytest.raises(cgda.CgdaError, match="no-such-scene"):
         cgda.execute(library, [0], scene="no-such-scene")
-    with pytest.raises(cgda.CgdaError, match="give `scene`"):
+    with pytest.raises(cgda.CgdaError, match="scene: none given"):
         cgda.execute(library, [0])
-    with pytest.raises(cgda.CgdaError, match="give `epsilon` or a `task`"):
+    with pytest.raises(cgda.CgdaError, match="epsilon: not given, and there is no task"):
         cgda.search(library, reference, scene="teo-paint")
 
 
@@ -47,8 +47,22 @@ def test_bad_search_settings(library, reference):
         cgda.search(library, reference, task="teo-paint", time_limit=-1.0)
     with pytest.raises(cgda.CgdaError, match="acceleration: -5"):
         cgda.search(library, reference, task="teo-paint", acceleration=-5.0)
-    with pytest.raises(cgda.CgdaError, match="candidates and width"):
+    with pytest.raises(cgda.CgdaError, match="width: 0; give 1 to 1000"):
         cgda.search(library, reference, task="teo-paint", width=0)
+    with pytest.raises(cgda.CgdaError, match="corridor: must be a positive number of mm"):
+        cgda.search(library, reference, task="teo-paint", corridor=-1.0)
+
+
+def test_conversion_errors_name_the_argument(library, reference):
+    # pyo3 would raise OverflowError and TypeError here.
+    with pytest.raises(cgda.CgdaError, match=r"depth: expected a whole number .* got -1 \(int\)"):
+        cgda.search(library, reference, task="teo-paint", depth=-1)
+    with pytest.raises(cgda.CgdaError, match=r"library: expected a cgda.Library .* got \{\} \(dict\)"):
+        cgda.search({}, reference, task="teo-paint")
+    with pytest.raises(cgda.CgdaError, match="epsilon: expected a number"):
+        cgda.search(library, reference, task="teo-paint", epsilon="small")
+    with pytest.raises(cgda.CgdaError, match="rate: expected a number"):
+        cgda.retime({}, library, rate=[1])
 
 
 def test_reference_without_the_scene_columns(library):

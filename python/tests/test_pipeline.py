@@ -131,7 +131,7 @@ def test_an_infeasible_sequence_raises_the_cli_message(cgda_bin, paint_files):
 # done in parallel (it depends on the thread count) and the
 # file names the CLI was given.
 VOLATILE_STATS = ("seconds", "nodes_per_second", "threads", "primitives_executed", "fk_samples")
-VOLATILE_PARAMETERS = ("library", "reference", "threads")
+VOLATILE_PARAMETERS = ("library", "reference", "threads", "inputs")
 
 
 def comparable(solution):
@@ -146,9 +146,9 @@ def comparable(solution):
 @pytest.mark.parametrize("engine", cgda.ENGINES)
 def test_search_and_retime_match_the_cli(cli, paint_files, engine):
     tmp_path, _ = paint_files
-    # The bindings run the paper's search (no time in it yet).
+    # The task's settings, time in the search included, both ways.
     cli("search", "--task", TASK, "--library", "library.json", "--reference", "paint.csv",
-        "--engine", engine, "--timing", "off", "-o", "solution.json", "--joints", "joints.csv",
+        "--engine", engine, "-o", "solution.json", "--joints", "joints.csv",
         "--features", "features.csv", "-q")
     library = cgda.Library.load(str(tmp_path / "library.json"))
     reference = read_series(tmp_path / "paint.csv")
@@ -197,3 +197,36 @@ def test_search_results_do_not_depend_on_threads(paint_files):
     one = cgda.search(library, reference, task=TASK, threads=1)
     two = cgda.search(library, reference, task=TASK, threads=2)
     assert comparable(one) == comparable(two)
+
+
+def less_timings(text):
+    """The solution file's text without its wall-clock lines."""
+    return "\n".join(
+        line for line in text.splitlines()
+        if not line.lstrip().startswith(('"seconds"', '"nodes_per_second"')))
+
+
+def test_the_cli_and_the_bindings_write_the_same_solution_with_a_corridor(cli, paint_files):
+    tmp_path, _ = paint_files
+    cli("demos", "clean", "-o", "clean")
+    cli("generalize", "clean/clean_0.csv", "clean/clean_1.csv", "-o", "clean.csv")
+    # The clean task with a corridor: the bindings once searched without it.
+    text = dict(cgda_task_texts())["teo-clean"]
+    text = text.replace("[search]\n", "[search]\ncorridor_mm = 60.0\n").replace("depth = 4", "depth = 2")
+    assert "depth = 2" in text
+    (tmp_path / "clean-corridor.toml").write_text(text)
+    task, library, reference = (str(tmp_path / f) for f in ("clean-corridor.toml", "library.json", "clean.csv"))
+    cli("search", "--task", task, "--library", library, "--reference", reference,
+        "--threads", "1", "-q", "-o", "cli.json")
+    solution = cgda.search(cgda.Library.load(library), reference, task=task, threads=1,
+                           output=str(tmp_path / "py.json"))
+    assert less_timings((tmp_path / "py.json").read_text()) == less_timings((tmp_path / "cli.json").read_text())
+    assert solution["parameters"]["corridor_mm"] == 60.0
+    assert all("corridor_mm" in p for p in solution["points"])
+    assert solution["parameters"]["inputs"]["task"]["path"] == task
+
+
+def cgda_task_texts():
+    """The embedded tasks' TOML, from the repository's tasks folder."""
+    from conftest import REPO
+    return [(p.stem, p.read_text()) for p in (REPO / "tasks").glob("*.toml")]
