@@ -19,7 +19,9 @@ pub(crate) struct GeneralizeArgs {
     #[arg(required = true)]
     pub(crate) demos: Vec<PathBuf>,
     /// Feature columns to use, by name or 0-based index (0 = first column
-    /// after time), comma-separated. Default: all.
+    /// after time), comma-separated. Names are matched after `--units`
+    /// converts them: `--units mm --columns x_mm` picks a file's `x_m`.
+    /// Default: all.
     #[arg(long)]
     pub(crate) columns: Option<String>,
     /// Names for the value columns of YARP logs, comma-separated.
@@ -36,6 +38,10 @@ pub(crate) struct GeneralizeArgs {
     /// features differ from the first (last) sample's by more than this
     /// threshold, the Euclidean norm over the feature columns, given with
     /// their unit (`2mm`, `0.5pct`). Prints the seconds dropped per file.
+    /// A step-shaped feature (a paint wall's percentage) is still between
+    /// its steps, so trimming drops the first and the last step whatever
+    /// the threshold, and the reference never asks for the whole wall:
+    /// trim such recordings by time instead (cut the files).
     #[arg(long, value_name = "THRESHOLD")]
     pub(crate) trim_idle: Option<String>,
     /// Temporal interval length, seconds of the mean duration.

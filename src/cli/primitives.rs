@@ -205,14 +205,17 @@ pub(crate) struct PrimitivesArgs {
     guided: PathBuf,
     #[command(flatten)]
     chain: ChainArgs,
-    /// Segment length τ, seconds.
-    #[arg(long, default_value_t = 0.5)]
-    tau: f64,
+    /// Segment length τ, seconds [default: the task's `[primitives]
+    /// tau_s`, or 0.5].
+    #[arg(long)]
+    tau: Option<f64>,
     /// Selection threshold ξ, radians.
-    #[arg(long, conflicts_with_all = ["count", "sweep"], required_unless_present_any = ["count", "sweep"])]
+    #[arg(long, conflicts_with_all = ["count", "sweep"])]
     xi: Option<f64>,
     /// Find the largest ξ that keeps exactly N primitives (or the nearest
-    /// count below, which is then reported).
+    /// count below, which is then reported) [default: the task's
+    /// `[primitives] count`; without a task, give --xi, --count or
+    /// --sweep].
     #[arg(long, conflicts_with = "sweep")]
     count: Option<usize>,
     /// Print (and with -o, write as CSV) the number of primitives for a
@@ -309,11 +312,32 @@ pub(crate) fn run(args: &PrimitivesArgs) -> Result<()> {
             e.limit.to_degrees()
         );
     }
-    let segments = primitives::segment(&guided, args.tau)?;
+    let from_task = resolved.task.as_ref().map(|t| t.primitives);
+    let tau = args.tau.or(from_task.map(|p| p.tau_s)).unwrap_or(0.5);
+    let segments = primitives::segment(&guided, tau).map_err(|e| match e {
+        // A rate measured from the file's times (a jittery log): say which
+        // resampling makes τ whole.
+        cgda::Error::InvalidParameter {
+            field: cgda::error::Field::Tau,
+            ..
+        } if args.rate.is_none() => {
+            let whole = (tau * guided.rate).round().max(1.0) / tau;
+            anyhow::anyhow!(
+                "{} (`--rate {}` resamples it to a rate that does)",
+                super::describe(&e),
+                (whole * 1e6).round() / 1e6
+            )
+        }
+        e => e.into(),
+    })?;
     if args.sweep {
         return sweep(args, &segments);
     }
-    let (xi, note) = match (args.xi, args.count) {
+    let count = args
+        .count
+        .or(from_task.map(|p| p.count))
+        .filter(|_| args.xi.is_none());
+    let (xi, note) = match (args.xi, count) {
         (Some(xi), _) => (xi, String::new()),
         (None, Some(n)) => {
             let choice = primitives::xi_for_count(&segments, n)?;
@@ -324,9 +348,12 @@ pub(crate) fn run(args: &PrimitivesArgs) -> Result<()> {
             };
             (choice.xi, note)
         }
-        (None, None) => bail!("give --xi, --count or --sweep"),
+        (None, None) => bail!("give --xi, --count, --sweep or a --task (its [primitives] count)"),
     };
     let mut library = primitives::library(&segments, xi, &guided.source)?;
+    if let Some(w) = hardly_moves(&library, &args.guided) {
+        eprintln!("warning: {w}");
+    }
     if args.derive.reversible {
         library = library.with_reversed();
     }
@@ -346,6 +373,25 @@ pub(crate) fn run(args: &PrimitivesArgs) -> Result<()> {
     super::commit(outputs)?;
     println!("{}{note} -> {}", summary(&library), output.display());
     Ok(())
+}
+
+/// The primitives' largest joint offset under a degree: a guided
+/// trajectory that hardly moves (a log in degrees read as radians the other
+/// way round, the wrong columns, or an arm that was not moved), said.
+fn hardly_moves(library: &Library, path: &std::path::Path) -> Option<String> {
+    let largest = library
+        .primitives()
+        .iter()
+        .flat_map(|p| p.samples.iter().flatten())
+        .fold(0.0_f64, |m, v| m.max(v.abs()));
+    (largest < 1f64.to_radians()).then(|| {
+        format!(
+            "{}: the primitives move at most {:.2}°: the guided trajectory hardly moves \
+             (the wrong columns, --degrees given for a log in radians, or an arm held still?)",
+            path.display(),
+            largest.to_degrees()
+        )
+    })
 }
 
 fn summary(library: &Library) -> String {

@@ -56,8 +56,8 @@ pub(crate) struct IkArgs {
     /// The tool point's target, metres, world frame, `x,y,z`.
     #[arg(long, value_parser = parse_xyz, allow_hyphen_values = true)]
     target: [f64; 3],
-    /// The tip frame's target orientation, a quaternion `w,x,y,z`
-    /// (normalized).
+    /// The tip frame's target orientation, a quaternion `x,y,z,w`
+    /// (normalized): the order `robot fk` writes (`qx,qy,qz,qw`).
     #[arg(long, value_parser = parse_quat, allow_hyphen_values = true, conflicts_with = "rpy_deg")]
     quat: Option<[f64; 4]>,
     /// The tip frame's target orientation as roll, pitch, yaw about the
@@ -240,13 +240,15 @@ fn parse_numbers(text: &str) -> Result<Vec<f64>, String> {
         .collect()
 }
 
+/// A quaternion given `x,y,z,w` (as `robot fk` writes it), normalized, as
+/// `w,x,y,z`.
 fn parse_quat(text: &str) -> Result<[f64; 4], String> {
     let values = parse_numbers(text)?;
     let norm = values.iter().map(|v| v * v).sum::<f64>().sqrt();
     match values.as_slice() {
-        [w, x, y, z] if norm.is_finite() && norm > 1e-9 => Ok([*w, *x, *y, *z].map(|v| v / norm)),
+        [x, y, z, w] if norm.is_finite() && norm > 1e-9 => Ok([*w, *x, *y, *z].map(|v| v / norm)),
         _ => Err(format!(
-            "expected a non-zero quaternion `w,x,y,z` of four finite numbers, got `{text}`"
+            "expected a non-zero quaternion `x,y,z,w` (the order `robot fk` writes) of four finite numbers, got `{text}`"
         )),
     }
 }

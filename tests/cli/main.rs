@@ -92,6 +92,7 @@ mod body;
 mod demo;
 mod embedded_tasks;
 mod export;
+mod friction;
 mod numeric_flags;
 mod obstacles;
 mod orientation;
