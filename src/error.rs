@@ -583,15 +583,14 @@ pub enum Error {
     /// A column states another unit of the same quantity than the one
     /// expected (`x_m` where `x_mm` is wanted): converting on read fixes it.
     #[error(
-        "{source_name}: column `{found}` is in {found_unit} where {reference} has `{expected}` ({unit}); convert it on read to {unit} (the column becomes `{expected}`, its values scaled)"
+        "{source_name}: column `{found}` is in {} where {reference} has `{expected}` ({unit}); convert it on read to {unit} (the column becomes `{expected}`, its values scaled)",
+        crate::series::unit(.found).map_or("another unit", |(_, u)| u)
     )]
     UnitMismatch {
         /// The file that differs.
         source_name: String,
         /// Its column (its name's suffix states its unit).
         found: String,
-        /// The unit its name's suffix states.
-        found_unit: &'static str,
         /// The column expected.
         expected: String,
         /// The unit expected, to convert to.

@@ -74,10 +74,10 @@ pub trait VersionedFile: Sized {
     /// format version, a missing or mistyped field, or a value that fails
     /// validation (the message names the field).
     fn from_json(text: &str, source_name: &str) -> Result<Self> {
-        if let Some(older) = older_format::<Self>(text) {
-            if let Some(read) = Self::from_older(older, text, source_name) {
-                return read;
-            }
+        if let Some(read) =
+            older_format::<Self>(text).and_then(|f| Self::from_older(f, text, source_name))
+        {
+            return read;
         }
         let body = parse::<Self>(text, source_name)?;
         Self::from_body(body, source_name)
@@ -89,6 +89,7 @@ pub trait VersionedFile: Sized {
     ///
     /// # Errors
     /// As [`from_json`](Self::from_json).
+    #[must_use]
     fn from_older(_format: u32, _text: &str, _source_name: &str) -> Option<Result<Self>> {
         None
     }

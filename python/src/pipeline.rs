@@ -32,6 +32,8 @@ pub(crate) fn read_text(path: &Path, what: &str) -> PyResult<String> {
 /// primitives`): each primitive is τ seconds of joint offsets, its first
 /// row zero.
 #[pyclass(frozen, module = "cgda")]
+// `library.library`: the bindings' class around the library's type.
+#[allow(clippy::struct_field_names)]
 pub(crate) struct Library {
     pub(crate) library: Lib,
     /// How messages name it (a file name, or "library").
@@ -44,14 +46,8 @@ impl Library {
     /// `library`, called `name`, read from `path` as `text` (none: made in
     /// memory, its digest that of the file it would be).
     fn new(library: Lib, name: String, path: Option<&Path>, text: Option<&str>) -> Self {
-        let made;
-        let text = match text {
-            Some(t) => t,
-            None => {
-                made = library.to_json();
-                &made
-            }
-        };
+        let made = text.is_none().then(|| library.to_json());
+        let text = text.or(made.as_deref()).unwrap_or_default();
         let source = cgda::task::Source::of(&name, path, text.as_bytes());
         Self {
             library,

@@ -314,22 +314,7 @@ pub(crate) fn run(args: &PrimitivesArgs) -> Result<()> {
     }
     let from_task = resolved.task.as_ref().map(|t| t.primitives);
     let tau = args.tau.or(from_task.map(|p| p.tau_s)).unwrap_or(0.5);
-    let segments = primitives::segment(&guided, tau).map_err(|e| match e {
-        // A rate measured from the file's times (a jittery log): say which
-        // resampling makes τ whole.
-        cgda::Error::InvalidParameter {
-            field: cgda::error::Field::Tau,
-            ..
-        } if args.rate.is_none() => {
-            let whole = (tau * guided.rate).round().max(1.0) / tau;
-            anyhow::anyhow!(
-                "{} (`--rate {}` resamples it to a rate that does)",
-                super::describe(&e),
-                (whole * 1e6).round() / 1e6
-            )
-        }
-        e => e.into(),
-    })?;
+    let segments = segment(&guided, tau, args.rate.is_none())?;
     if args.sweep {
         return sweep(args, &segments);
     }
@@ -373,6 +358,26 @@ pub(crate) fn run(args: &PrimitivesArgs) -> Result<()> {
     super::commit(outputs)?;
     println!("{}{note} -> {}", summary(&library), output.display());
     Ok(())
+}
+
+/// The guided trajectory cut at τ; a τ refused at a rate measured from
+/// the file's times (`measured`: a jittery log) names the `--rate` that
+/// makes it whole.
+fn segment(guided: &Guided, tau: f64, measured: bool) -> Result<primitives::Segments> {
+    primitives::segment(guided, tau).map_err(|e| match e {
+        cgda::Error::InvalidParameter {
+            field: cgda::error::Field::Tau,
+            ..
+        } if measured => {
+            let whole = (tau * guided.rate).round().max(1.0) / tau;
+            anyhow::anyhow!(
+                "{} (`--rate {}` resamples it to a rate that does)",
+                super::describe(&e),
+                (whole * 1e6).round() / 1e6
+            )
+        }
+        e => e.into(),
+    })
 }
 
 /// The primitives' largest joint offset under a degree: a guided

@@ -7,7 +7,7 @@
 //! once against its [`Setting`] (the task and the scene, loaded by
 //! [`Opened::open`]). Resolving is the only place where the overrides meet
 //! the task and where every value is checked; its errors name the field
-//! ([`Field`](crate::error::Field)), never a command-line flag. The
+//! ([`Field`]), never a command-line flag. The
 //! [`Resolved`] run then searches a library ([`Input`]) against a
 //! reference with an observer and a stop flag ([`Resolved::run`]): it cuts
 //! the reference into points, binds the library to the scene, builds the

@@ -70,18 +70,14 @@ pub fn reopen_library(solution: &Solution, given: Option<&Path>) -> Result<Input
     if let Some(path) = given {
         return Input::<Library>::read(path);
     }
-    let recorded = solution
-        .parameters
-        .inputs
-        .as_ref()
-        .map(|i| &i.library)
-        .filter(|l| l.path.is_some())
-        .ok_or_else(|| Error::InvalidParameter {
+    let recorded = solution.parameters.inputs.as_ref().map(|i| &i.library);
+    let Some((recorded, path)) = recorded.and_then(|l| l.path.as_deref().map(|p| (l, p))) else {
+        return Err(Error::InvalidParameter {
             field: Field::Actions,
             message: "the solution records no library file; name the library it was searched with"
                 .into(),
-        })?;
-    let path = recorded.path.as_deref().expect("filtered on a path");
+        });
+    };
     let library = Input::<Library>::read(path)?;
     recorded.same_as("library", &library.source)?;
     Ok(library)

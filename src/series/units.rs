@@ -172,10 +172,9 @@ pub(crate) fn column_mismatch(
     reference: &str,
 ) -> Error {
     match mismatch(found, expected) {
-        Some((column, found_unit, wanted, unit)) => Error::UnitMismatch {
+        Some((column, _, wanted, unit)) => Error::UnitMismatch {
             source_name: source_name.to_owned(),
             found: column,
-            found_unit,
             expected: wanted,
             unit,
             reference: reference.to_owned(),

@@ -1,5 +1,7 @@
 //! What a new user tripped over (issue 30), each as it behaves now.
 
+use std::fmt::Write as _;
+
 use super::{cgda, pipeline_dir, stderr, stdout};
 
 #[test]
@@ -88,7 +90,7 @@ fn a_tau_refused_at_a_measured_rate_names_the_rate_that_makes_it_whole() {
     for line in lines {
         let (t, rest) = line.split_once(',').unwrap();
         let t: f64 = t.parse().unwrap();
-        out.push_str(&format!("{},{rest}\n", t * 50.0 / 49.8));
+        writeln!(out, "{},{rest}", t * 50.0 / 49.8).unwrap();
     }
     std::fs::write(d.join("slow.csv"), out).unwrap();
     let o = cgda(
@@ -131,7 +133,10 @@ fn first_row(dir: &std::path::Path, file: &str) -> Vec<f64> {
 fn robot_ik_reads_a_quaternion_in_the_order_robot_fk_writes_it() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/ur5/ur5-paint-scene.toml");
+    let scene = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/ur5/ur5-paint-scene.toml"
+    );
     let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/ur5/ur5.urdf");
     let fk = |q: &str, out: &str| {
         let o = cgda(
