@@ -190,6 +190,19 @@ def search(
     output: Optional[StrPath] = None,
 ) -> dict[str, Any]:
     """The solution, as the dict `cgda search -o solution.json` writes."""
+def replay(
+    solution: Union[dict[str, Any], str],
+    library: Optional[Library] = None,
+    task: Optional[str] = None,
+    scene: Optional[str] = None,
+    fps: float = 25.0,
+    title: Optional[str] = None,
+    rate: Optional[float] = None,
+    acceleration: Optional[float] = None,
+    velocity: Optional[float] = None,
+    output: Optional[StrPath] = None,
+) -> str:
+    """The replay page's HTML, as `cgda replay -o` writes it."""
 def retime(
     solution: Union[dict[str, Any], str],
     library: Library,

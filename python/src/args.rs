@@ -55,6 +55,7 @@ arguments! {
     rate: Option<f64> = "a number of rows per second, or None for the library's";
     acceleration: Option<f64> = "a number of degrees per second², or None";
     velocity: Option<f64> = "a number of degrees per second, or None";
+    fps: f64 = "a number of frames per second";
 }
 
 /// The `library` argument: a `cgda.Library`.

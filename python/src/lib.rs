@@ -61,6 +61,7 @@ fn _cgda(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(pipeline::execute, m)?)?;
     m.add_function(wrap_pyfunction!(search::search, m)?)?;
     m.add_function(wrap_pyfunction!(search::retime, m)?)?;
+    m.add_function(wrap_pyfunction!(search::replay, m)?)?;
     m.add_function(wrap_pyfunction!(recognize::recognize, m)?)?;
     m.add_function(wrap_pyfunction!(recognize::leave_one_out, m)?)?;
     Ok(())

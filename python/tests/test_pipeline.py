@@ -230,3 +230,16 @@ def cgda_task_texts():
     """The embedded tasks' TOML, from the repository's tasks folder."""
     from conftest import REPO
     return [(p.stem, p.read_text()) for p in (REPO / "tasks").glob("*.toml")]
+
+
+def test_replay_is_the_cli_page_from_the_files_the_solution_records(cli, paint_files):
+    tmp_path, _ = paint_files
+    cli("search", "--task", TASK, "--library", "library.json", "--reference", "paint.csv",
+        "-o", "solution.json", "-q")
+    cli("replay", "--solution", "solution.json", "-o", "replay.html")
+    # No library given: the one the solution records, re-opened.
+    page = cgda.replay(read_json(tmp_path / "solution.json"), title=f"{TASK}: solution.json replayed",
+                       output=str(tmp_path / "py.html"))
+    assert page == (tmp_path / "replay.html").read_text() == (tmp_path / "py.html").read_text()
+    with pytest.raises(cgda.CgdaError, match="fps: 0"):
+        cgda.replay(read_json(tmp_path / "solution.json"), fps=0.0)
