@@ -234,6 +234,11 @@ pub(crate) struct PrimitivesArgs {
     /// Names for a YARP log's value columns (joint names), comma-separated.
     #[arg(long, value_delimiter = ',')]
     names: Option<Vec<String>>,
+    /// The joint columns to use, by name or 0-based index (0 = first column
+    /// after time), comma-separated: a log that records more than the
+    /// guided joints [default: all].
+    #[arg(long)]
+    columns: Option<String>,
     /// Warn about values beyond the joint limits instead of refusing.
     #[arg(long)]
     allow_out_of_limits: bool,
@@ -278,12 +283,15 @@ pub(crate) fn run(args: &PrimitivesArgs) -> Result<()> {
     )?;
     let resolved = args.chain.resolve()?;
     let chain = &resolved.chain;
-    let recorded = series::read(
+    let mut recorded = series::read(
         &args.guided,
         &series::ReadOptions {
             names: args.names.clone(),
         },
     )?;
+    if let Some(columns) = &args.columns {
+        recorded = recorded.select(&series::Column::parse_list(columns))?;
+    }
     let options = guide::ReadOptions {
         degrees: args.degrees,
         rate: args.rate,

@@ -177,3 +177,50 @@ fn robot_ik_reads_a_quaternion_in_the_order_robot_fk_writes_it() {
         .sum();
     assert!(dot.abs() > 1.0 - 1e-6, "{pose:?} vs {again:?}");
 }
+
+#[test]
+fn primitives_pick_the_joint_columns_of_a_log_that_records_more() {
+    let dir = pipeline_dir();
+    let d = dir.path();
+    // The guided trajectory with a column no joint has (a log's extra).
+    let text = std::fs::read_to_string(d.join("guided.csv")).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    let joints = header.split_once(',').unwrap().1.to_owned();
+    let mut out = format!("{header},current_a\n");
+    for line in lines {
+        writeln!(out, "{line},0.5").unwrap();
+    }
+    std::fs::write(d.join("more.csv"), out).unwrap();
+    let o = cgda(
+        &["primitives", "more.csv", "--count", "5", "-o", "m.json"],
+        d,
+    );
+    super::assert_bad_input(&o, &["current_a"], &d.join("m.json"));
+    let o = cgda(
+        &[
+            "primitives",
+            "more.csv",
+            "--columns",
+            &joints,
+            "--count",
+            "5",
+            "-o",
+            "m.json",
+        ],
+        d,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    // The same primitives as from the joints alone.
+    let o = cgda(
+        &["primitives", "guided.csv", "--count", "5", "-o", "g.json"],
+        d,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let primitives = |f: &str| {
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(d.join(f)).unwrap()).unwrap();
+        v["primitives"].clone()
+    };
+    assert_eq!(primitives("m.json"), primitives("g.json"));
+}
