@@ -110,3 +110,70 @@ fn a_source_says_when_its_file_changed() {
     // The digest is the published FNV-1a (draft-eastlake-fnv's vector).
     assert_eq!(crate::task::digest(b"a"), "fnv1a64:af63dc4c8601ec8c");
 }
+
+/// A solution of no points that records `opened`'s task and scene.
+fn recording(opened: &Opened) -> Solution {
+    let mut parameters = Parameters::from_format_1(&serde_json::json!({}), "test").unwrap();
+    parameters.inputs = Some(Inputs {
+        task: opened.task_source.clone(),
+        scene: opened.scene_source.clone(),
+        library: Source::of("library", None, b""),
+        reference: Source::of("reference", None, b""),
+    });
+    Solution {
+        parameters,
+        points: Vec::new(),
+        sequence: Vec::new(),
+        duration_s: 0.0,
+        met: 0,
+        max_cost: None,
+        mean_cost: None,
+        stats: crate::task::Stats {
+            nodes: 0,
+            primitives_executed: 0,
+            fk_samples: 0,
+            seconds: 0.0,
+            engine: "incremental".into(),
+            threads: 1,
+            nodes_per_second: 0.0,
+        },
+        timing: None,
+        met_on_time: None,
+        late_tolerance_s: None,
+    }
+}
+
+#[test]
+fn reopen_opens_the_recorded_task_file_and_refuses_it_changed() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("paint.toml");
+    let (_, text) = crate::task::EMBEDDED[1];
+    std::fs::write(&path, text).unwrap();
+    let spec = path.display().to_string();
+    let opened = Opened::open(Some(&spec), None).unwrap();
+    let solution = recording(&opened);
+    let again = reopen(&solution, None, None).unwrap();
+    assert_eq!(again.task, opened.task);
+    assert_eq!(again.scene_spec, opened.scene_spec);
+    // Overrides are used as they are.
+    let clean = reopen(&solution, None, Some("teo-clean")).unwrap();
+    assert!(clean.task.is_none() && clean.scene_spec == "teo-clean");
+    std::fs::write(&path, text.replace("epsilon = 0.1", "epsilon = 0.2")).unwrap();
+    let e = reopen(&solution, None, None).unwrap_err();
+    assert!(
+        matches!(&e, Error::InputChanged { what, .. } if what == "task"),
+        "{e}"
+    );
+    // A solution that records no library file cannot re-open one.
+    let e = reopen_library(&solution, None).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            Error::InvalidParameter {
+                field: Field::Actions,
+                ..
+            }
+        ),
+        "{e}"
+    );
+}
