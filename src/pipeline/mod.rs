@@ -420,11 +420,15 @@ impl Request {
             ));
         }
         let points = self.points.or(task.and_then(|s| s.points));
-        if let Some(k) = points.filter(|k| *k == 0 || *k > MAX_POINTS) {
-            return Err(bad(
-                Field::Points,
-                format!("must be between 1 and {MAX_POINTS}, got {k}"),
-            ));
+        match points {
+            Some(0) => return Err(bad(Field::Points, "must be at least 1".into())),
+            Some(k) if k > MAX_POINTS => {
+                return Err(bad(
+                    Field::Points,
+                    format!("{k} points; at most {MAX_POINTS} are supported"),
+                ));
+            }
+            _ => {}
         }
         let corridor_mm = self.corridor_mm.or(task.and_then(|s| s.corridor_mm));
         if let Some(c) = corridor_mm.filter(|c| !(c.is_finite() && *c > 0.0)) {
@@ -490,7 +494,7 @@ impl Request {
                     bad(
                         Field::TimeLimit,
                         format!(
-                            "{s:e} s is longer than any clock can count; leave it out for no limit"
+                            "{s:e} s is longer than any clock can count; leave the option out for no limit"
                         ),
                     )
                 })?)
