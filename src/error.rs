@@ -611,6 +611,35 @@ pub enum Error {
         /// Its lock file.
         lock: PathBuf,
     },
+    // Issue 30: one search pipeline, and solutions that re-open their inputs.
+    /// A file a solution records reads differently now than when it was
+    /// searched.
+    #[error(
+        "the {what} {name} changed since the solution was written (digest {recorded}, now {now}); search again, or name the {what} to use instead"
+    )]
+    InputChanged {
+        /// What the input is (`task`, `scene`, `library`).
+        what: String,
+        /// Its path, or its embedded name.
+        name: String,
+        /// The digest the solution records.
+        recorded: String,
+        /// The digest of what is read now.
+        now: String,
+    },
+    /// A reference without the scene's feature columns: often a YARP log
+    /// generalized without naming its columns (`v0`, `v1`, …).
+    #[error(
+        "{source_name}: the reference's columns {found} are not the scene's features {expected}; a YARP log's columns are v0, v1, … until they are named where it is generalized"
+    )]
+    ReferenceColumns {
+        /// The reference.
+        source_name: String,
+        /// Its columns.
+        found: String,
+        /// The scene's feature columns.
+        expected: String,
+    },
 }
 
 /// A user parameter of the library, as named in [`Error::InvalidParameter`].
@@ -679,6 +708,13 @@ pub enum Field {
     Window,
     /// The lateness a search with time in it tolerates at a point.
     LateTolerance,
+    // Issue 30: the run's request, every value checked where it is resolved.
+    /// The candidates a look-ahead engine tries per point.
+    Candidates,
+    /// The partial solutions a beam engine keeps.
+    Width,
+    /// The scene a run is in.
+    Scene,
 }
 
 impl Field {
@@ -713,6 +749,9 @@ impl Field {
         Self::Corridor,
         Self::Window,
         Self::LateTolerance,
+        Self::Candidates,
+        Self::Width,
+        Self::Scene,
     ];
 }
 
@@ -748,6 +787,9 @@ impl std::fmt::Display for Field {
             Self::Corridor => "corridor",
             Self::Window => "DTW window",
             Self::LateTolerance => "late tolerance",
+            Self::Candidates => "candidates per point",
+            Self::Width => "beam width",
+            Self::Scene => "scene",
         })
     }
 }

@@ -17,6 +17,7 @@ Install from the repository with ``pip install ./python``.
 from ._cgda import (
     DEFAULT_ENGINE,
     ENGINES,
+    SEARCH_DEFAULTS,
     CgdaError,
     Library,
     Robot,
@@ -26,6 +27,7 @@ from ._cgda import (
     leave_one_out,
     primitives,
     recognize,
+    replay,
     retime,
     search,
     simulate_guided,
@@ -34,6 +36,7 @@ from ._cgda import (
 __all__ = [
     "DEFAULT_ENGINE",
     "ENGINES",
+    "SEARCH_DEFAULTS",
     "CgdaError",
     "Library",
     "Robot",
@@ -43,6 +46,7 @@ __all__ = [
     "leave_one_out",
     "primitives",
     "recognize",
+    "replay",
     "retime",
     "search",
     "simulate_guided",
