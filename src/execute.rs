@@ -122,6 +122,9 @@ pub struct Motions {
     /// the first of them is attached to, with them at the scene's initial
     /// values ([`kinematics::tail_point`]).
     tail: Option<(usize, [f64; 3])>,
+    /// With `tail`, the body's points in that frame
+    /// ([`crate::scene::Body::tail_points`]).
+    body_tail: Vec<[f64; 3]>,
 }
 
 impl Motions {
@@ -227,6 +230,9 @@ impl Motions {
             most_reach,
             fixed,
             last_by_joint,
+            body_tail: tail.map_or_else(Vec::new, |(head, _)| {
+                scene.body.tail_points(head, &scene.initial)
+            }),
             tail,
         })
     }
@@ -614,7 +620,16 @@ pub fn advance(
 /// left that neither the tool points nor the joint origins computed
 /// settle.
 #[inline]
-fn first_hit(scene: &Scene, n: usize, scratch: &mut Scratch) -> Option<(usize, usize, usize)> {
+fn first_hit(
+    scene: &Scene,
+    motions: &Motions,
+    n: usize,
+    scratch: &mut Scratch,
+) -> Option<(usize, usize, usize)> {
+    let tail = motions
+        .tail
+        .filter(|_| scratch.start.known)
+        .map(|(head, _)| (head, &motions.body_tail[..]));
     scene.body.first_hit(
         n,
         &scratch.q,
@@ -624,6 +639,7 @@ fn first_hit(scene: &Scene, n: usize, scratch: &mut Scratch) -> Option<(usize, u
         &scratch.beyond,
         &mut scratch.active,
         &mut scratch.body,
+        tail,
     )
 }
 
@@ -697,7 +713,7 @@ fn every_sample<const RECORD: bool>(
         &mut scratch.y,
         &mut scratch.z,
     );
-    if let Some((k, part, obstacle)) = first_hit(scene, n, scratch) {
+    if let Some((k, part, obstacle)) = first_hit(scene, motions, n, scratch) {
         return Err(Infeasible {
             primitive: id,
             joint: 0,

@@ -74,6 +74,15 @@
 //! exact: the fast check says what checking every part against every
 //! obstacle with [`Shape::clearance`] says (a property test).
 //!
+//! A fitted capsule (the robot's own body) is checked through its
+//! *cover* ([`cover`]): a capsule about two of the joint-origin points (or
+//! the tool point) fixed in the same link that holds it. Every stage below
+//! runs on the cover, on points the check computes anyway; only where the
+//! cover might penetrate at some sample are the capsule's own ends
+//! computed (with the chain's unmoved last joints applied once,
+//! [`Body::tail_points`]) and tested from there: the same answer, bit for
+//! bit.
+//!
 //! ## Screening a primitive
 //! Most primitives run nowhere near an obstacle, so before its samples the
 //! kernel screens each pair once ([`Body::screen`]): with the parts' ends
@@ -121,7 +130,9 @@ use serde::Deserialize;
 
 use crate::robot::{Chain, JointKind, kinematics, lever};
 
+mod cover;
 mod links;
+mod scan;
 mod shape;
 
 pub use shape::Shape;
@@ -304,8 +315,16 @@ impl Obstacle {
 struct Pair {
     part: usize,
     obstacle: usize,
-    /// The part's radius less the margin.
+    /// The points the fast check tests: the part's ends, or its cover's.
+    ends: (usize, usize),
+    /// The radius it tests them with: the part's, or its cover's.
+    radius: f64,
+    /// That radius less the margin.
     c: f64,
+    /// For a covered part, its own radius less the margin: where the cover
+    /// might penetrate, the part's own ends are computed and tested with
+    /// it ([`Body::first_hit`]).
+    exact: Option<f64>,
     /// The obstacle's centre, and the squared distance from it beyond
     /// which the part's midpoint is too far to penetrate (∞: no test).
     centre: [f64; 3],
@@ -355,6 +374,9 @@ pub struct Part {
     pub radius: f64,
     /// Half its axis' length, metres (fixed: both ends move with one link).
     half_length: f64,
+    /// A capsule about two of the arm's points that holds it, which the
+    /// fast check tests first ([`cover`]).
+    cover: Option<cover::Cover>,
 }
 
 /// The arm as parts to check, and which (part, obstacle) pairs can touch:
@@ -402,17 +424,11 @@ impl Body {
         let margin = spec.margin.unwrap_or(DEFAULT_MARGIN);
         let link = spec.link_radius.unwrap_or(0.0);
         let hand = spec.hand_radius.unwrap_or(0.0);
-        for (field, v) in [
+        check_lengths(&[
             ("margin", margin),
             ("link_radius", link),
             ("hand_radius", hand),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(format!(
-                    "[collision] {field} = {v}: must be a finite, non-negative number of metres"
-                ));
-            }
-        }
+        ])?;
         let (points, names, reach, first) = arm_points(chain)?;
         let tool = points.len() - 1;
         let mut parts = vec![Part {
@@ -420,6 +436,7 @@ impl Body {
             ends: (tool, tool),
             radius: 0.0,
             half_length: 0.0,
+            cover: None,
         }];
         for i in 1..points.len() {
             parts.push(Part {
@@ -427,6 +444,7 @@ impl Body {
                 ends: (i - 1, i),
                 radius: if i == tool { hand } else { link },
                 half_length: 0.5 * (reach[i] - reach[i - 1]),
+                cover: None,
             });
         }
         Ok(Self::assemble(
@@ -447,14 +465,21 @@ impl Body {
     ) -> Self {
         let mut pairs = Vec::new();
         for (p, part) in parts.iter().enumerate() {
-            let ball = reach[part.ends.1].max(reach[part.ends.0]) + part.radius;
+            // What the fast check tests: the part, or its cover, which
+            // holds it.
+            let (ends, radius, half_length) = part
+                .cover
+                .as_ref()
+                .map_or((part.ends, part.radius, part.half_length), |c| {
+                    (c.ends, c.radius, c.half_length)
+                });
+            let ball = reach[ends.1].max(reach[ends.0]) + radius;
             // The segment's length is fixed (one joint offset, or a
             // capsule's axis in its link), so a sphere about its midpoint
             // holds it.
-            let half_length = part.half_length;
             for (o, obstacle) in obstacles.iter().enumerate() {
                 if !ball.is_finite() || obstacle.shape.clearance(anchor, anchor, ball) < -margin {
-                    let c = part.radius - margin;
+                    let c = radius - margin;
                     // Beyond this from the obstacle's centre, the part's
                     // sphere cannot penetrate it (c ≤ 0 only shrinks it).
                     let (centre, reject) = match obstacle.shape {
@@ -478,7 +503,10 @@ impl Body {
                     pairs.push(Pair {
                         part: p,
                         obstacle: o,
+                        ends,
+                        radius,
                         c,
+                        exact: part.cover.as_ref().map(|_| part.radius - margin),
                         centre,
                         reject2,
                         reject,
@@ -507,11 +535,11 @@ impl Body {
     /// The points the pairs need, and which tool-point pairs the last
     /// segment's imply.
     fn index(&mut self) {
-        let (parts, points, pairs) = (&self.parts, &self.points, &self.pairs);
+        let (points, pairs) = (&self.points, &self.pairs);
         let used = |wanted: fn(&Point) -> bool| {
             let mut used: Vec<usize> = pairs
                 .iter()
-                .flat_map(|pair| [parts[pair.part].ends.0, parts[pair.part].ends.1])
+                .flat_map(|pair| [pair.ends.0, pair.ends.1])
                 .filter(|&i| wanted(&points[i]))
                 .collect();
             used.sort_unstable();
@@ -534,7 +562,8 @@ impl Body {
                 }
                 pairs.iter().position(|other| {
                     other.obstacle == pair.obstacle
-                        && parts[other.part].ends.1 == tool
+                        && other.ends.1 == tool
+                        && other.exact.is_none()
                         && other.part != 0
                         && other.c >= pair.c
                 })
@@ -642,6 +671,10 @@ impl Body {
                     joints,
                     local: true,
                 } => {
+                    if self.computed.binary_search(&i).is_err() {
+                        // A covered capsule's end: no pair needs it here.
+                        continue;
+                    }
                     let j = *joints;
                     let (mut x, mut y, mut z) = ([0.0], [0.0], [0.0]);
                     kinematics::tool_points_with_trig(
@@ -673,12 +706,12 @@ impl Body {
                 // Decided by the last segment's pair ([`Body::screen`]).
                 continue;
             }
-            let (a, b) = self.parts[pair.part].ends;
+            let (a, b) = pair.ends;
             let m = [0, 1, 2].map(|j| 0.5 * (at[a][j] + at[b][j]) - pair.centre[j]);
             let shape = &self.obstacles[pair.obstacle].shape;
             let mut standing = Standing {
                 centre2: dot(m, m),
-                clearance: shape.clearance_bound(at[a], at[b], self.parts[pair.part].radius),
+                clearance: shape.clearance_bound(at[a], at[b], pair.radius),
                 clear: false,
             };
             standing.clear = !self.may_penetrate(pair, &standing, most[a].max(most[b]));
@@ -738,7 +771,7 @@ impl Body {
                 *flag = false;
                 continue;
             }
-            let (a, b) = self.parts[pair.part].ends;
+            let (a, b) = pair.ends;
             let d = reach[a].max(reach[b]);
             let keep = self.may_penetrate(pair, standing, d);
             *flag = keep;
@@ -774,7 +807,7 @@ impl Body {
             let pair = &self.pairs[p];
             if faces != 0
                 && active[p]
-                && self.parts[pair.part].ends.1 == end
+                && pair.ends.1 == end
                 && self.obstacles[pair.obstacle]
                     .shape
                     .always_beyond(faces, pair.c, at)
@@ -785,159 +818,6 @@ impl Body {
                 }
             }
         }
-    }
-
-    /// Writes into `buffer` the points the `active` pairs need, per sample
-    /// ([`Body::first_hit`]'s arguments), from the tip towards the base:
-    /// once a point is computed, the pairs of the links ending at it that
-    /// it settles ([`Body::settle`]) no longer need their near end.
-    #[allow(clippy::too_many_arguments)]
-    fn fill(
-        &self,
-        n: usize,
-        q: &[f64],
-        sin: &[f64],
-        cos: &[f64],
-        beyond: &[u8],
-        active: &mut [bool],
-        buffer: &mut [f64],
-    ) {
-        for &i in self.computed.iter().rev() {
-            let needed = self.pairs.iter().zip(&*active).any(|(pair, &on)| {
-                let ends = self.parts[pair.part].ends;
-                on && (ends.0 == i || ends.1 == i)
-            });
-            if !needed {
-                continue;
-            }
-            if let Point::Prefix { chain, joints, .. } = &self.points[i] {
-                let m = joints * n;
-                let (x, rest) = buffer[3 * n * i..3 * n * (i + 1)].split_at_mut(n);
-                let (y, z) = rest.split_at_mut(n);
-                kinematics::tool_points_with_trig(chain, &q[..m], &sin[..m], &cos[..m], x, y, z);
-                self.settle(i, [&*x, &*y, &*z], beyond, active);
-            }
-        }
-        for &i in &self.fixed {
-            if let Point::Fixed(p) = &self.points[i] {
-                for (c, v) in buffer[3 * n * i..3 * n * (i + 1)]
-                    .chunks_exact_mut(n)
-                    .zip(p)
-                {
-                    c.fill(*v);
-                }
-            }
-        }
-    }
-
-    /// The first of `n` samples (joint-major `q`, `sin`, `cos` as in
-    /// [`kinematics::tool_points_with_trig`], tool points `tool`) at which
-    /// a part penetrates an obstacle: (sample, part, obstacle), among the
-    /// pairs `active` marks ([`Body::screen`]; all of them, with `beyond`
-    /// all 0, for a full check), less those the tool points and the joint
-    /// origins computed settle ([`Body::settle`], which clears them in
-    /// `active`). `buffer` holds [`Body::buffer_len`] values. No
-    /// allocation.
-    #[allow(clippy::too_many_arguments)]
-    pub fn first_hit(
-        &self,
-        n: usize,
-        q: &[f64],
-        sin: &[f64],
-        cos: &[f64],
-        tool: [&[f64]; 3],
-        beyond: &[u8],
-        active: &mut [bool],
-        buffer: &mut [f64],
-    ) -> Option<(usize, usize, usize)> {
-        self.settle(self.tool(), tool, beyond, active);
-        if !active.iter().any(|a| *a) {
-            return None;
-        }
-        self.fill(n, q, sin, cos, beyond, active, buffer);
-        let active: &[bool] = active;
-        let buffer: &[f64] = buffer;
-        let coords = |i: usize| -> [&[f64]; 3] {
-            if matches!(self.points[i], Point::Tool) {
-                tool
-            } else {
-                let b = &buffer[3 * n * i..3 * n * (i + 1)];
-                [&b[..n], &b[n..2 * n], &b[2 * n..]]
-            }
-        };
-        // The answer is the least (sample, pair) hit, pairs in their order:
-        // the first sample hit, and at it the first pair, as a
-        // sample-by-sample walk finds them. Each pair is scanned up to the
-        // best so far: through its sample if the pair comes before the best
-        // one's, else before it.
-        let end = |best: Option<(usize, usize)>, p: usize| {
-            best.map_or(n, |(k, q)| if p < q { k + 1 } else { k })
-        };
-        let hits = |pair: &Pair, k: usize| {
-            let (a, b) = self.parts[pair.part].ends;
-            let [ax, ay, az] = coords(a);
-            let [bx, by, bz] = coords(b);
-            let (a, b) = ([ax[k], ay[k], az[k]], [bx[k], by[k], bz[k]]);
-            if pair.reject2.is_finite() {
-                let m = [0, 1, 2].map(|j| 0.5 * (a[j] + b[j]) - pair.centre[j]);
-                if dot(m, m) > pair.reject2 {
-                    return false;
-                }
-            }
-            self.obstacles[pair.obstacle].shape.penetrates(a, b, pair.c)
-        };
-        let mut best: Option<(usize, usize)> = None;
-        let mut clear = [false; CLEAR_CHUNK];
-        for (p, pair) in self.pairs.iter().enumerate() {
-            if !active[p] {
-                continue;
-            }
-            // A tool-point pair whose last segment's pair is active too is
-            // scanned with it: only where that pair's pre-pass does not
-            // clear a sample can the tool point penetrate.
-            let with = match self.implied_by[p] {
-                Some(h) if active[h] => Some(h),
-                Some(_) | None => None,
-            };
-            if self.implies[p].is_some_and(|t| active[t]) {
-                // Scanned with its tool-point pair, above.
-                continue;
-            }
-            let scan = with.unwrap_or(p);
-            let scanned = &self.pairs[scan];
-            let part = &self.parts[scanned.part];
-            let [ax, ay, az] = coords(part.ends.0);
-            let [bx, by, bz] = coords(part.ends.1);
-            let shape = &self.obstacles[scanned.obstacle].shape;
-            let own_end = end(best, scan);
-            let tool_end = with.map_or(0, |_| end(best, p));
-            let stop_at = own_end.max(tool_end);
-            let mut begin = 0;
-            'chunks: while begin < stop_at {
-                let stop = stop_at.min(begin + CLEAR_CHUNK);
-                let range = begin..stop;
-                let flags = &mut clear[..stop - begin];
-                clear_dispatch(
-                    shape,
-                    scanned.c,
-                    [&ax[range.clone()], &ay[range.clone()], &az[range.clone()]],
-                    [&bx[range.clone()], &by[range.clone()], &bz[range.clone()]],
-                    flags,
-                );
-                for (k, _) in range.zip(flags.iter()).filter(|(_, c)| !**c) {
-                    if k < tool_end && hits(pair, k) {
-                        best = Some((k, p));
-                        break 'chunks;
-                    }
-                    if k < own_end && hits(scanned, k) {
-                        best = Some((k, scan));
-                        break 'chunks;
-                    }
-                }
-                begin = stop;
-            }
-        }
-        best.map(|(k, p)| (k, self.pairs[p].part, self.pairs[p].obstacle))
     }
 
     /// Every part's ends at configuration `q`, by scalar kinematics (for
@@ -972,6 +852,19 @@ impl Body {
             })
             .collect()
     }
+}
+
+/// A message for the first `[collision]` length that is negative or not
+/// finite.
+fn check_lengths(fields: &[(&str, f64)]) -> Result<(), String> {
+    for &(field, v) in fields {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(format!(
+                "[collision] {field} = {v}: must be a finite, non-negative number of metres"
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The distinct points along the arm, base first, ending with the tool

@@ -11,7 +11,7 @@
 //! scene's `hand_radius`) stay parts, as in the radii model: a brush's tip
 //! may touch a wall, the hand holding it may not.
 
-use super::{Body, CollisionSpec, DEFAULT_MARGIN, Obstacle, Part, Point, arm_points, dot};
+use super::{Body, CollisionSpec, DEFAULT_MARGIN, Obstacle, Part, Point, arm_points, cover, dot};
 use crate::robot::collision::Capsule;
 use crate::robot::{Chain, JointKind, Transform};
 
@@ -33,13 +33,7 @@ impl Body {
     ) -> Result<Self, String> {
         let margin = spec.margin.unwrap_or(DEFAULT_MARGIN);
         let hand = spec.hand_radius.unwrap_or(0.0);
-        for (field, v) in [("margin", margin), ("hand_radius", hand)] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(format!(
-                    "[collision] {field} = {v}: must be a finite, non-negative number of metres"
-                ));
-            }
-        }
+        super::check_lengths(&[("margin", margin), ("hand_radius", hand)])?;
         let (mut points, names, mut reach, first) = arm_points(chain)?;
         let joints = chain.joints();
         let unbounded = joints.iter().any(|j| j.kind() == JointKind::Prismatic);
@@ -52,6 +46,7 @@ impl Body {
             ends: (usize::MAX, usize::MAX),
             radius: 0.0,
             half_length: 0.0,
+            cover: None,
         }];
         let mut extra = Vec::new();
         for (c, capsule) in capsules.iter().enumerate() {
@@ -111,12 +106,17 @@ impl Body {
                 ends,
                 radius: capsule.radius,
                 half_length: 0.5 * dot(d, d).sqrt(),
+                cover: None,
             });
         }
         points.push(tool_point);
         reach.push(tool_reach);
         let tool = points.len() - 1;
         parts[0].ends = (tool, tool);
+        let kept = capsules
+            .iter()
+            .filter(|c| (1..=joints.len()).contains(&c.joints));
+        cover::cover_all(chain, &points, &reach, &mut extra, kept);
         let offset = chain.tip_offset().rotate(chain.tool());
         if dot(offset, offset) > 0.0 {
             // The held object: from the last point before the tool point
@@ -127,6 +127,7 @@ impl Body {
                 ends: (tip, tool),
                 radius: hand,
                 half_length: 0.5 * (tool_reach - reach[tip]),
+                cover: None,
             });
         }
         parts.extend(extra);

@@ -486,9 +486,10 @@ mod kernel {
                     &beyond,
                     &mut active,
                     &mut buffer,
+                    None,
                 );
                 for p in 0..pairs {
-                    let far = body.parts[body.pairs[p].part].ends.1;
+                    let far = body.pairs[p].ends.1;
                     if before[p] && beyond[p] != 0 && far != body.tool() {
                         if active[p] {
                             left += 1;
