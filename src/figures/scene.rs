@@ -24,6 +24,7 @@ pub fn scene(scene: &Scene, state: &State, path: Option<&[[f64; 3]]>, title: &st
         .flat_map(|(f, s)| f.markers(s))
         .collect();
     let targets = scene.reach.clone();
+    let capsules = capsules(scene, q);
     let panels = VIEWS
         .iter()
         .map(|&(view, a, b)| {
@@ -65,6 +66,14 @@ pub fn scene(scene: &Scene, state: &State, path: Option<&[[f64; 3]]>, title: &st
                     color: 3,
                 });
             }
+            for (i, &(p, q, r)) in capsules.iter().enumerate() {
+                series.push(Series {
+                    label: (i == 0).then(|| "body (capsules)".into()),
+                    points: outline((p[a], p[b]), (q[a], q[b]), r),
+                    style: Style::Thin,
+                    color: 4,
+                });
+            }
             series.push(Series {
                 label: Some("arm".into()),
                 points: arm.iter().map(|p| (p[a], p[b])).collect(),
@@ -103,6 +112,44 @@ pub fn scene(scene: &Scene, state: &State, path: Option<&[[f64; 3]]>, title: &st
     figure
 }
 
+/// The body's capsules (the parts with a radius) at `q`: ends and radius.
+fn capsules(scene: &Scene, q: &[f64]) -> Vec<([f64; 3], [f64; 3], f64)> {
+    scene
+        .body
+        .part_ends(&scene.chain, q)
+        .into_iter()
+        .zip(&scene.body.parts)
+        .filter(|(_, part)| part.radius > 0.0)
+        .map(|((a, b), part)| (a, b, part.radius))
+        .collect()
+}
+
+/// The outline of a capsule's orthographic projection, ends `p`, `q`
+/// (projected) and radius `r`: two half circles joined by the tangents, a
+/// closed polyline.
+fn outline(p: (f64, f64), q: (f64, f64), r: f64) -> Vec<(f64, f64)> {
+    const STEPS: u32 = 16;
+    let (dx, dy) = (q.0 - p.0, q.1 - p.1);
+    // The axis' direction in the view; any for an end-on view.
+    let angle = if dx == 0.0 && dy == 0.0 {
+        0.0
+    } else {
+        dy.atan2(dx)
+    };
+    let half = |c: (f64, f64), from: f64| {
+        (0..=STEPS).map(move |k| {
+            let t = from + std::f64::consts::PI * f64::from(k) / f64::from(STEPS);
+            (c.0 + r * t.cos(), c.1 + r * t.sin())
+        })
+    };
+    let quarter = std::f64::consts::FRAC_PI_2;
+    let mut points: Vec<(f64, f64)> = half(q, angle - quarter)
+        .chain(half(p, angle + quarter))
+        .collect();
+    points.push(points[0]);
+    points
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -119,11 +166,37 @@ mod tests {
             "side view",
             "wall cells",
             "arm",
+            "body (capsules)",
             "y (m)",
         ] {
             assert!(svg.contains(text), "{text} missing");
         }
         // The start paints nothing: no filled cell in either view.
         assert_eq!(svg.matches("<polygon").count(), 0, "no painted cell");
+    }
+
+    /// A capsule's outline lies at its radius from its projected axis,
+    /// and goes round it (both ends' far sides are on it).
+    #[test]
+    fn a_capsules_outline_is_its_radius_from_its_axis() {
+        let (p, q, r) = ((0.1, -0.2), (0.4, 0.2), 0.05);
+        let points = outline(p, q, r);
+        let (dx, dy) = (q.0 - p.0, q.1 - p.1);
+        let l2 = dx * dx + dy * dy;
+        for &(x, y) in &points {
+            let t = (((x - p.0) * dx + (y - p.1) * dy) / l2).clamp(0.0, 1.0);
+            let (ex, ey) = (x - p.0 - t * dx, y - p.1 - t * dy);
+            assert!(((ex * ex + ey * ey).sqrt() - r).abs() < 1e-12);
+        }
+        let l = l2.sqrt();
+        let beyond = |c: (f64, f64), s: f64| (c.0 + s * r * dx / l, c.1 + s * r * dy / l);
+        for far in [beyond(q, 1.0), beyond(p, -1.0)] {
+            assert!(
+                points
+                    .iter()
+                    .any(|&(x, y)| (x - far.0).hypot(y - far.1) < 1e-12)
+            );
+        }
+        assert_eq!(points.first(), points.last(), "closed");
     }
 }

@@ -75,7 +75,7 @@
 //! obstacle with [`Shape::clearance`] says (a property test).
 //!
 //! A fitted capsule (the robot's own body) is checked through its
-//! *cover* ([`cover`]): a capsule about two of the joint-origin points (or
+//! *cover* (in `obstacles::cover`): a capsule about two of the joint-origin points (or
 //! the tool point) fixed in the same link that holds it. Every stage below
 //! runs on the cover, on points the check computes anyway; only where the
 //! cover might penetrate at some sample are the capsule's own ends

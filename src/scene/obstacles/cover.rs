@@ -177,7 +177,7 @@ impl Body {
     /// Per point, where the chain's joints from `head` on, at `initial`'s
     /// values (one per chain joint), put it in the frame of the link
     /// joint `head` hangs from ([`kinematics::tail_point`]), for the
-    /// points that span them ([`Point::Prefix`] over more than `head`
+    /// points that span them (those computed over more than `head`
     /// joints); 0 for the others. [`Body::first_hit`] applies only the
     /// first `head` joints to those, per sample: the same bits while the
     /// others keep these values.

@@ -204,7 +204,7 @@ impl Body {
     /// pairs `active` marks ([`Body::screen`]; all of them, with `beyond`
     /// all 0, for a full check), less those the tool points and the joint
     /// origins computed settle ([`Body::settle`], which clears them in
-    /// `active`). A covered part ([`super::cover`]) has its own ends
+    /// `active`). A covered part (a fitted capsule) has its own ends
     /// computed only when its cover might penetrate at some sample, and is
     /// tested from there. `tail`: when the chain's last joints hold the
     /// values [`Body::tail_points`] was given, how many joints come before
