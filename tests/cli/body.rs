@@ -305,3 +305,54 @@ fn a_urdf_without_collision_geometry_falls_back_to_the_radii_with_a_warning() {
         stderr(&o)
     );
 }
+
+/// The preset's joint limits are the set models/teo-limits.toml names
+/// `drives` (TEO's motor drivers' configuration), to the 0.1° the file
+/// gives, and differ from teo-bullet-models' hard limits there.
+#[test]
+fn the_presets_joint_limits_are_teos_drives_limits() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/models/teo-limits.toml"
+    ))
+    .unwrap();
+    let file: toml::Table = text.parse().unwrap();
+    let set = |name: &str| -> Vec<(String, [f64; 2])> {
+        file[name]
+            .as_table()
+            .unwrap()
+            .iter()
+            .map(|(joint, v)| {
+                let v = v.as_array().unwrap();
+                (
+                    joint.clone(),
+                    [v[0].as_float().unwrap(), v[1].as_float().unwrap()],
+                )
+            })
+            .collect()
+    };
+    let chain = teo();
+    let (drives, bullet) = (set("drives"), set("bullet_hard"));
+    assert_eq!(drives.len(), chain.dof());
+    for joint in chain.joints() {
+        let find = |s: &[(String, [f64; 2])]| {
+            s.iter()
+                .find(|(n, _)| n == joint.name())
+                .map(|(_, v)| *v)
+                .unwrap()
+        };
+        let [lo, hi] = find(&drives);
+        let (l, u) = (joint.lower().to_degrees(), joint.upper().to_degrees());
+        assert!(
+            (l - lo).abs() < 0.05 && (u - hi).abs() < 0.05,
+            "{}: preset [{l}, {u}] deg, drives [{lo}, {hi}]",
+            joint.name()
+        );
+        let [blo, bhi] = find(&bullet);
+        assert!(
+            blo > lo && bhi < hi,
+            "{}: bullet's are tighter",
+            joint.name()
+        );
+    }
+}
