@@ -3,6 +3,7 @@
 #![cfg_attr(test, allow(clippy::float_cmp))]
 
 pub mod error;
+pub mod evolve;
 pub mod execute;
 pub mod export;
 pub mod figures;

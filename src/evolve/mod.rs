@@ -1,0 +1,2 @@
+//! Evolutionary execution (placeholder).
+pub mod cmaes;
