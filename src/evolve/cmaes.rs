@@ -171,7 +171,9 @@ impl Cmaes {
         if !(sigma.is_finite() && sigma > 0.0) || mean.iter().any(|v| !v.is_finite()) {
             return Err(Error::InvalidParameter {
                 field: Field::Engine,
-                message: format!("CMA-ES needs a finite mean and a positive step size, got σ = {sigma}"),
+                message: format!(
+                    "CMA-ES needs a finite mean and a positive step size, got σ = {sigma}"
+                ),
             });
         }
         Ok(Self {
@@ -295,7 +297,10 @@ impl Cmaes {
         let p = &self.params;
         assert_eq!(candidates.len(), values.len(), "one value per candidate");
         assert!(candidates.len() >= p.mu, "at least μ candidates");
-        assert!(candidates.iter().all(|x| x.len() == n), "candidates of dimension n");
+        assert!(
+            candidates.iter().all(|x| x.len() == n),
+            "candidates of dimension n"
+        );
         self.evaluations += values.len();
         let key = |v: f64| if v.is_nan() { f64::INFINITY } else { v };
         let mut order: Vec<usize> = (0..values.len()).collect();
@@ -317,7 +322,8 @@ impl Cmaes {
         let nf = n as f64;
         let generations = self.evaluations as f64 / p.lambda as f64;
         let squared = self.ps.norm_squared();
-        let hsig = squared / nf / (1.0 - (1.0 - p.cs).powf(2.0 * generations)) < 2.0 + 4.0 / (nf + 1.0);
+        let hsig =
+            squared / nf / (1.0 - (1.0 - p.cs).powf(2.0 * generations)) < 2.0 + 4.0 / (nf + 1.0);
         let h = if hsig { 1.0 } else { 0.0 };
         let ccn = (p.cc * (2.0 - p.cc) * p.mueff).sqrt() / self.sigma;
         self.pc = &self.pc * (1.0 - p.cc) + &y * (ccn * h);
@@ -334,7 +340,8 @@ impl Cmaes {
             for ((di, x), m) in d.iter_mut().zip(&candidates[i]).zip(old.iter()) {
                 *di = x - m;
             }
-            self.c.ger(w * p.cmu / (self.sigma * self.sigma), &d, &d, 1.0);
+            self.c
+                .ger(w * p.cmu / (self.sigma * self.sigma), &d, &d, 1.0);
         }
         let cn = p.cs / p.damps;
         self.sigma *= (cn * (squared / nf - 1.0) / 2.0).min(1.0).exp();

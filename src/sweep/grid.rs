@@ -322,16 +322,12 @@ fn selections(p: &PrimitivesKeys, bad: Complaint<'_>) -> Result<Vec<Selection>> 
     Ok(selections)
 }
 
-/// Every engine registered, each once.
+/// Every engine registered (the search's and the evolutionary ones), each
+/// once.
 fn check_engines(engines: &[String], bad: Complaint<'_>) -> Result<()> {
     let bad = bad.at("[search] engines");
-    let available = || {
-        search::ENGINES
-            .iter()
-            .map(|e| e.name)
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
+    let all = || search::ENGINES.iter().chain(crate::evolve::ENGINES);
+    let available = || all().map(|e| e.name).collect::<Vec<_>>().join(", ");
     if engines.is_empty() {
         return Err(bad(format!(
             "give at least one engine; available: {}",
@@ -340,7 +336,7 @@ fn check_engines(engines: &[String], bad: Complaint<'_>) -> Result<()> {
     }
     if let Some(e) = engines
         .iter()
-        .find(|e| !search::ENGINES.iter().any(|r| r.name == e.as_str()))
+        .find(|e| !all().any(|r| r.name == e.as_str()))
     {
         return Err(bad(format!("no engine `{e}`; available: {}", available())));
     }

@@ -631,18 +631,44 @@ pub fn search_runs(
                 ..task.search_options()
             };
             let started = Instant::now();
-            let searched = instance.search_timed(
-                library,
-                library.source(),
-                &grid.engines[run.engine],
-                &options,
-                grid.timing.unwrap_or(task.search.timing),
-                &Silent,
-                stop,
-            );
+            let engine = &grid.engines[run.engine];
+            // The evolutionary engines find a trajectory, a library of
+            // its segments run in order (crate::evolve).
+            let searched = if crate::evolve::is_engine(engine) {
+                evolve_run(grid, instance, library, run, &options, stop)
+            } else {
+                instance
+                    .search_timed(
+                        library,
+                        library.source(),
+                        engine,
+                        &options,
+                        grid.timing.unwrap_or(task.search.timing),
+                        &Silent,
+                        stop,
+                    )
+                    .map(|(motions, outcome)| (motions, outcome, None))
+            };
             let seconds = started.elapsed().as_secs_f64();
-            let searched = searched.and_then(|(motions, outcome)| {
-                let timed = Timeliness::of(instance, library, &motions, &outcome)?;
+            let searched = searched.and_then(|(motions, outcome, evolved)| {
+                let timed = match Timeliness::of(
+                    instance,
+                    evolved.as_ref().unwrap_or(library),
+                    &motions,
+                    &outcome,
+                ) {
+                    // An evolved trajectory's corners may be more than the
+                    // timing stage can time: no point of it is on time.
+                    Err(Error::InvalidParameter {
+                        field: crate::error::Field::Acceleration,
+                        ..
+                    }) if evolved.is_some() => Timeliness {
+                        met_on_time: 0,
+                        late_points: outcome.steps.len(),
+                        max_lateness_s: f64::INFINITY,
+                    },
+                    timed => timed?,
+                };
                 Ok((outcome, timed))
             });
             let (outcome, timed) = match searched {
@@ -679,6 +705,41 @@ pub fn search_runs(
         interrupted,
         notes,
     })
+}
+
+/// Runs evolutionary engine `run`'s in `instance` with `library`'s shape,
+/// its default budget ([`crate::evolve::default_budget`]) and seeded by
+/// the run's guided seed (a file source: the file's digest): the bound
+/// segments, the outcome, and the segments' library.
+fn evolve_run(
+    grid: &Grid,
+    instance: &Instance,
+    library: &Library,
+    run: &Run,
+    options: &search::Options,
+    stop: &AtomicBool,
+) -> Result<(crate::execute::Motions, search::Outcome, Option<Library>)> {
+    use crate::evolve;
+    let seed = match &grid.sources[run.source] {
+        Source::Seed(s) => *s,
+        Source::File { digest, .. } => *digest,
+    };
+    let settings = evolve::Settings::new(
+        seed,
+        evolve::default_budget(library.len(), options.depth, options.max_nodes),
+        options.epsilon,
+    );
+    let evolved = evolve::run(
+        &instance.scene,
+        &instance.points,
+        library,
+        &grid.engines[run.engine],
+        &settings,
+        stop,
+    )?;
+    let motions =
+        crate::execute::Motions::bind(&instance.scene, &evolved.library, evolved.library.source())?;
+    Ok((motions, evolved.outcome, Some(evolved.library)))
 }
 
 /// A note on the libraries that have fewer primitives than asked, if any.

@@ -40,7 +40,11 @@ fn tell_matches_purecma() {
         let mut es = Cmaes::new(&start, sigma0, None).expect("valid");
         let p = &case["params"];
         let mine = es.params().clone();
-        assert_eq!(mine.lambda as u64, p["lambda"].as_u64().expect("lambda"), "{name}");
+        assert_eq!(
+            mine.lambda as u64,
+            p["lambda"].as_u64().expect("lambda"),
+            "{name}"
+        );
         assert_eq!(mine.mu as u64, p["mu"].as_u64().expect("mu"), "{name}");
         for (a, b) in mine.weights.iter().zip(numbers(&p["weights"])) {
             close(&format!("{name} weight"), *a, b, 1e-12);
@@ -55,9 +59,19 @@ fn tell_matches_purecma() {
             ("chi_n", mine.chi_n),
             ("lazy_gap_evals", mine.lazy_gap_evals),
         ] {
-            close(&format!("{name} {field}"), value, p[field].as_f64().expect(field), 1e-12);
+            close(
+                &format!("{name} {field}"),
+                value,
+                p[field].as_f64().expect(field),
+                1e-12,
+            );
         }
-        for (g, gen_) in case["generations"].as_array().expect("generations").iter().enumerate() {
+        for (g, gen_) in case["generations"]
+            .as_array()
+            .expect("generations")
+            .iter()
+            .enumerate()
+        {
             let candidates: Vec<Vec<f64>> = gen_["candidates"]
                 .as_array()
                 .expect("candidates")
@@ -74,8 +88,16 @@ fn tell_matches_purecma() {
                 gen_["decomposed_at"].as_u64().expect("decomposed_at"),
                 "{at}: the lazy decomposition"
             );
-            assert_eq!(es.evaluations() as u64, gen_["evaluations"].as_u64().expect("evals"));
-            close(&format!("{at} σ"), es.sigma(), gen_["sigma"].as_f64().expect("sigma"), 1e-9);
+            assert_eq!(
+                es.evaluations() as u64,
+                gen_["evaluations"].as_u64().expect("evals")
+            );
+            close(
+                &format!("{at} σ"),
+                es.sigma(),
+                gen_["sigma"].as_f64().expect("sigma"),
+                1e-9,
+            );
             for (label, got, want) in [
                 ("mean", es.mean().to_vec(), numbers(&gen_["mean"])),
                 ("pc", es.pc().to_vec(), numbers(&gen_["pc"])),
@@ -85,7 +107,12 @@ fn tell_matches_purecma() {
                     close(&format!("{at} {label}[{i}]"), *a, *b, 1e-9);
                 }
             }
-            let c: Vec<Vec<f64>> = gen_["c"].as_array().expect("c").iter().map(numbers).collect();
+            let c: Vec<Vec<f64>> = gen_["c"]
+                .as_array()
+                .expect("c")
+                .iter()
+                .map(numbers)
+                .collect();
             // C's entries relative to its largest: off-diagonal entries
             // pass through zero.
             let largest = c.iter().flatten().fold(0.0_f64, |m, v| m.max(v.abs()));
@@ -141,7 +168,14 @@ fn rastrigin(x: &[f64]) -> f64 {
 
 /// Minimizes `f` from `start` for at most `budget` evaluations; the best
 /// value seen.
-fn minimize(f: fn(&[f64]) -> f64, start: &[f64], sigma: f64, lambda: Option<usize>, budget: usize, seed: u64) -> f64 {
+fn minimize(
+    f: fn(&[f64]) -> f64,
+    start: &[f64],
+    sigma: f64,
+    lambda: Option<usize>,
+    budget: usize,
+    seed: u64,
+) -> f64 {
     let mut es = Cmaes::new(start, sigma, lambda).expect("valid");
     let mut rng = Rng::new(seed);
     let mut xs = Vec::new();
@@ -162,7 +196,9 @@ fn no_worse_than_purecma(key: &str, met: usize, runs: usize) {
     let r = &doc["rates"][key];
     let theirs = r["met"].as_f64().expect("met") / r["runs"].as_f64().expect("runs");
     let ours = met as f64 / runs as f64;
-    let se = (theirs * (1.0 - theirs) * (1.0 / runs as f64 + 1.0 / r["runs"].as_f64().expect("runs"))).sqrt();
+    let se =
+        (theirs * (1.0 - theirs) * (1.0 / runs as f64 + 1.0 / r["runs"].as_f64().expect("runs")))
+            .sqrt();
     assert!(
         ours >= theirs - 3.5 * se,
         "{key}: {met}/{runs} = {ours:.3}, purecma {theirs:.3} (3.5 standard errors: {:.3})",
