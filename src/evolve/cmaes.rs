@@ -216,7 +216,7 @@ impl Cmaes {
         self.sigma
     }
 
-    /// The covariance matrix C (row i, column j at `i * n + j`; symmetric).
+    /// Entry (i, j) of the covariance matrix C (symmetric).
     #[must_use]
     pub fn covariance(&self, i: usize, j: usize) -> f64 {
         self.c[(i, j)]

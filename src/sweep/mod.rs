@@ -631,44 +631,10 @@ pub fn search_runs(
                 ..task.search_options()
             };
             let started = Instant::now();
-            let engine = &grid.engines[run.engine];
-            // The evolutionary engines find a trajectory, a library of
-            // its segments run in order (crate::evolve).
-            let searched = if crate::evolve::is_engine(engine) {
-                evolve_run(grid, instance, library, run, &options, stop)
-            } else {
-                instance
-                    .search_timed(
-                        library,
-                        library.source(),
-                        engine,
-                        &options,
-                        grid.timing.unwrap_or(task.search.timing),
-                        &Silent,
-                        stop,
-                    )
-                    .map(|(motions, outcome)| (motions, outcome, None))
-            };
+            let searched = search_one(grid, instance, library, run, &options, stop);
             let seconds = started.elapsed().as_secs_f64();
             let searched = searched.and_then(|(motions, outcome, evolved)| {
-                let timed = match Timeliness::of(
-                    instance,
-                    evolved.as_ref().unwrap_or(library),
-                    &motions,
-                    &outcome,
-                ) {
-                    // An evolved trajectory's corners may be more than the
-                    // timing stage can time: no point of it is on time.
-                    Err(Error::InvalidParameter {
-                        field: crate::error::Field::Acceleration,
-                        ..
-                    }) if evolved.is_some() => Timeliness {
-                        met_on_time: 0,
-                        late_points: outcome.steps.len(),
-                        max_lateness_s: f64::INFINITY,
-                    },
-                    timed => timed?,
-                };
+                let timed = timeliness(instance, library, &motions, &outcome, evolved.as_ref())?;
                 Ok((outcome, timed))
             });
             let (outcome, timed) = match searched {
@@ -707,6 +673,34 @@ pub fn search_runs(
     })
 }
 
+/// Runs `run`'s engine: a search, or an evolutionary engine (which finds
+/// a trajectory, a library of its segments run in order: crate::evolve).
+fn search_one(
+    grid: &Grid,
+    instance: &Instance,
+    library: &Library,
+    run: &Run,
+    options: &search::Options,
+    stop: &AtomicBool,
+) -> Result<(crate::execute::Motions, search::Outcome, Option<Library>)> {
+    let engine = &grid.engines[run.engine];
+    if crate::evolve::is_engine(engine) {
+        return evolve_run(grid, instance, library, run, options, stop);
+    }
+    let task = &grid.tasks[run.task].task;
+    instance
+        .search_timed(
+            library,
+            library.source(),
+            engine,
+            options,
+            grid.timing.unwrap_or(task.search.timing),
+            &Silent,
+            stop,
+        )
+        .map(|(motions, outcome)| (motions, outcome, None))
+}
+
 /// Runs evolutionary engine `run`'s in `instance` with `library`'s shape,
 /// its default budget ([`crate::evolve::default_budget`]) and seeded by
 /// the run's guided seed (a file source: the file's digest): the bound
@@ -740,6 +734,29 @@ fn evolve_run(
     let motions =
         crate::execute::Motions::bind(&instance.scene, &evolved.library, evolved.library.source())?;
     Ok((motions, evolved.outcome, Some(evolved.library)))
+}
+
+/// [`Timeliness::of`] the outcome, with the segments' library for an
+/// evolved one: an evolved trajectory's corners may be more than the
+/// timing stage can time, and then no point of it is on time.
+fn timeliness(
+    instance: &Instance,
+    library: &Library,
+    motions: &crate::execute::Motions,
+    outcome: &search::Outcome,
+    evolved: Option<&Library>,
+) -> Result<Timeliness> {
+    match Timeliness::of(instance, evolved.unwrap_or(library), motions, outcome) {
+        Err(Error::InvalidParameter {
+            field: crate::error::Field::Acceleration,
+            ..
+        }) if evolved.is_some() => Ok(Timeliness {
+            met_on_time: 0,
+            late_points: outcome.steps.len(),
+            max_lateness_s: f64::INFINITY,
+        }),
+        timed => timed,
+    }
 }
 
 /// A note on the libraries that have fewer primitives than asked, if any.
