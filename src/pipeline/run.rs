@@ -12,7 +12,8 @@ use crate::primitives::Library;
 use crate::search::{self, Observer, Outcome};
 use crate::series::TimeSeries;
 use crate::task::{
-    self, Clock, Inputs, Parameters, ScenePoints, SceneProblem, Solution, Stats, TimedSolution,
+    self, Clock, Inputs, Parameters, ScenePoints, SceneProblem, Solution, Stats, Switch,
+    TimedSolution,
 };
 use crate::timing::limits;
 
@@ -186,7 +187,7 @@ impl Resolved<'_> {
             deterministic: cut_short == 0,
             timing: self.timing.into(),
             late_tolerance_s: searched.tolerance_s,
-            time_budget: self.timing && self.time_budget,
+            time_budget: (self.timing && self.time_budget).then_some(Switch::On),
             corridor_mm: self.corridor_mm,
             rate_hz: self.timing_limits.rate_hz,
             acceleration_deg_s2: self.timing_limits.acceleration_deg_s2,

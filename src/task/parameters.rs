@@ -154,10 +154,10 @@ pub struct Parameters {
     pub timing: Switch,
     /// The late tolerance, seconds.
     pub late_tolerance_s: f64,
-    /// Whether the depth of a point's search followed its time budget
-    /// (written only when it did).
-    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
-    pub time_budget: bool,
+    /// `on` when the depth of a point's search followed its time budget
+    /// (written only then).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time_budget: Option<Switch>,
     /// The corridor, mm, when one was asked for.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub corridor_mm: Option<f64>,
@@ -235,7 +235,7 @@ impl Parameters {
             deterministic: old.deterministic.unwrap_or(true),
             timing: old.timing.unwrap_or(Switch::Off),
             late_tolerance_s: old.late_tolerance_s.unwrap_or(0.0),
-            time_budget: false,
+            time_budget: None,
             corridor_mm: old.corridor_mm,
             rate_hz: None,
             acceleration_deg_s2: None,
