@@ -1,7 +1,7 @@
 //! A mesh file's distinct vertices: binary or ASCII STL (`stl_io`), or
 //! Wavefront OBJ (`tobj`), by the file's extension.
 
-use std::io::BufReader;
+use std::io::Cursor;
 use std::path::Path;
 
 use crate::error::{Error, Result};
@@ -14,7 +14,10 @@ pub(super) type Mesh = (Vec<[f64; 3]>, Vec<[usize; 3]>);
 /// its triangles as indices into them.
 ///
 /// # Errors
-/// [`Error::Io`] if it cannot be opened; [`Error::BadMesh`] for an
+/// [`Error::Io`] if it cannot be read; [`Error::InputTooLarge`] past the
+/// input cap ([`crate::input`]: a mesh is an input like any other, and
+/// `/dev/zero` named as one must not be read until memory runs out);
+/// [`Error::BadMesh`] for an
 /// extension other than `.stl` or `.obj`, a file its reader refuses, no
 /// vertex, or a non-finite vertex.
 pub(super) fn vertices(path: &Path) -> Result<Mesh> {
@@ -26,8 +29,7 @@ pub(super) fn vertices(path: &Path) -> Result<Mesh> {
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
-    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
-    let mut reader = BufReader::new(file);
+    let mut reader = Cursor::new(crate::input::read_bytes(path)?);
     let mut points: Vec<[f32; 3]> = Vec::new();
     match ext.as_deref() {
         Some("stl") => {

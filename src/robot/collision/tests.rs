@@ -89,6 +89,17 @@ fn meshes_of_each_format_give_their_distinct_vertices() {
         mesh::vertices(&broken),
         Err(Error::BadMesh { .. })
     ));
+    // A mesh is read through the input cap: a link to /dev/zero named as
+    // a mesh is refused at the cap, not read until memory runs out.
+    #[cfg(unix)]
+    {
+        let zero = dir.path().join("zero.stl");
+        std::os::unix::fs::symlink("/dev/zero", &zero).unwrap();
+        assert!(matches!(
+            mesh::vertices(&zero),
+            Err(Error::InputTooLarge { .. })
+        ));
+    }
 }
 
 #[test]
