@@ -184,6 +184,7 @@ def search(
     corridor: Optional[float] = None,
     timing: Optional[bool] = None,
     late_tolerance: Optional[float] = None,
+    time_budget: Optional[bool] = None,
     rate: Optional[float] = None,
     acceleration: Optional[float] = None,
     velocity: Optional[float] = None,

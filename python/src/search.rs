@@ -52,15 +52,17 @@ fn reference_of(
 /// task's (an embedded name such as `teo-paint` or a task TOML path), its
 /// corridor and time in the search included; without a task, `scene`,
 /// `epsilon` and `depth` are needed. `engine` is one of `cgda.ENGINES`;
-/// `timing` puts time in the search (`late_tolerance` seconds); `rate`,
+/// `timing` puts time in the search (`late_tolerance` seconds;
+/// `time_budget` makes a point's depth follow its time budget, as `cgda
+/// search --time-budget` does); `rate`,
 /// `acceleration` (deg/s²) and `velocity` (deg/s) time the path as `cgda
 /// search --joints` does; `output` writes the solution file there, byte
 /// for byte what `cgda search -o` writes. The GIL is released; Ctrl-C
 /// raises `KeyboardInterrupt` within a second.
 #[pyfunction]
 #[pyo3(
-    signature = (library, reference, task=None, scene=None, engine=engines::DEFAULT_ENGINE, epsilon=None, depth=None, points=None, snap=None, names=None, threads=None, max_nodes=engines::Options::default().max_nodes, time_limit=None, prune=true, candidates=engines::Options::default().candidates, width=engines::Options::default().width, corridor=None, timing=None, late_tolerance=None, rate=None, acceleration=None, velocity=None, output=None),
-    text_signature = "(library, reference, task=None, scene=None, engine='incremental', epsilon=None, depth=None, points=None, snap=None, names=None, threads=None, max_nodes=50000000, time_limit=None, prune=True, candidates=10, width=8, corridor=None, timing=None, late_tolerance=None, rate=None, acceleration=None, velocity=None, output=None)"
+    signature = (library, reference, task=None, scene=None, engine=engines::DEFAULT_ENGINE, epsilon=None, depth=None, points=None, snap=None, names=None, threads=None, max_nodes=engines::Options::default().max_nodes, time_limit=None, prune=true, candidates=engines::Options::default().candidates, width=engines::Options::default().width, corridor=None, timing=None, late_tolerance=None, time_budget=None, rate=None, acceleration=None, velocity=None, output=None),
+    text_signature = "(library, reference, task=None, scene=None, engine='incremental', epsilon=None, depth=None, points=None, snap=None, names=None, threads=None, max_nodes=50000000, time_limit=None, prune=True, candidates=10, width=8, corridor=None, timing=None, late_tolerance=None, time_budget=None, rate=None, acceleration=None, velocity=None, output=None)"
 )]
 // The command's options, one keyword each.
 #[allow(clippy::too_many_arguments, clippy::fn_params_excessive_bools)]
@@ -85,6 +87,7 @@ pub(crate) fn search<'py>(
     #[pyo3(from_py_with = args::corridor)] corridor: Option<f64>,
     timing: Option<bool>,
     #[pyo3(from_py_with = args::late_tolerance)] late_tolerance: Option<f64>,
+    time_budget: Option<bool>,
     #[pyo3(from_py_with = args::rate)] rate: Option<f64>,
     #[pyo3(from_py_with = args::acceleration)] acceleration: Option<f64>,
     #[pyo3(from_py_with = args::velocity)] velocity: Option<f64>,
@@ -98,6 +101,7 @@ pub(crate) fn search<'py>(
         corridor_mm: corridor,
         timing,
         late_tolerance_s: late_tolerance,
+        time_budget,
         engine: Some(engine.to_owned()),
         options: engines::Options {
             max_nodes,
@@ -222,7 +226,13 @@ pub(crate) fn replay(
     })?
     .map_err(error)?;
     let options = replay::Options {
-        title: title.unwrap_or_else(|| format!("{}: solution replayed", opened.scene.name)),
+        title: title.unwrap_or_else(|| {
+            format!(
+                "{}: solution replayed (τ = {} s)",
+                opened.scene.name,
+                library.value.tau_s()
+            )
+        }),
         fps,
     };
     let targets = PointTarget::from_solution(&solution);

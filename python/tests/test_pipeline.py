@@ -238,7 +238,10 @@ def test_replay_is_the_cli_page_from_the_files_the_solution_records(cli, paint_f
         "-o", "solution.json", "-q")
     cli("replay", "--solution", "solution.json", "-o", "replay.html")
     # No library given: the one the solution records, re-opened.
-    page = cgda.replay(read_json(tmp_path / "solution.json"), title=f"{TASK}: solution.json replayed",
+    # The command's own title, which names the library's τ.
+    tau = read_json(tmp_path / "library.json")["tau_s"]
+    page = cgda.replay(read_json(tmp_path / "solution.json"),
+                       title=f"{TASK}: solution.json replayed (τ = {tau} s)",
                        output=str(tmp_path / "py.html"))
     assert page == (tmp_path / "replay.html").read_text() == (tmp_path / "py.html").read_text()
     with pytest.raises(cgda.CgdaError, match="fps: 0"):
