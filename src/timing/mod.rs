@@ -93,7 +93,15 @@ pub const PLANNING_MARGIN: f64 = 0.99;
 pub const SPEED_PLANNING_MARGIN: f64 = 0.999;
 
 /// Most verification rounds before the limits are declared unattainable.
-const MAX_ROUNDS: usize = 8;
+const MAX_ROUNDS: usize = 24;
+
+/// Rounds that lower an over-limit joint's planning limit by just its
+/// overshoot (and 0.1 %). Past them, each round lowers it by 1 % more
+/// than the last: where an arrival snapped to the output clock adds an
+/// overshoot that does not shrink with the limit, lowering by the
+/// overshoot alone never ends (a proptest case of ten primitives failed
+/// all eight rounds). Paths timed within these rounds are unchanged.
+const PLAIN_ROUNDS: usize = 8;
 
 /// Velocity and acceleration limits, per joint.
 #[derive(Debug, Clone, PartialEq)]
@@ -407,7 +415,8 @@ pub fn retime(path: &Path, limits: &Limits, waypoints: &[Waypoint], rate_hz: f64
     for v in &mut planning.velocity {
         *v *= SPEED_PLANNING_MARGIN;
     }
-    for _ in 0..MAX_ROUNDS {
+    for round in 0..MAX_ROUNDS {
+        let shrink = 0.999 * 0.99f64.powi(round.saturating_sub(PLAIN_ROUNDS - 1) as i32);
         let grid = Grid::new(path, &planning.velocity, &planning.acceleration, &stops);
         let timed = sample(path, &grid, waypoints, rate_hz)?;
         // Both the positions' differences and the written columns: the
@@ -422,11 +431,11 @@ pub fn retime(path: &Path, limits: &Limits, waypoints: &[Waypoint], rate_hz: f64
             let over_v = speed[j] / limits.velocity[j];
             let over_a = accel[j] / limits.acceleration[j];
             if over_v > 1.0 + 1e-9 {
-                planning.velocity[j] *= 0.999 / over_v;
+                planning.velocity[j] *= shrink / over_v;
                 within = false;
             }
             if over_a > 1.0 + 1e-9 {
-                planning.acceleration[j] *= 0.999 / over_a;
+                planning.acceleration[j] *= shrink / over_a;
                 within = false;
             }
         }
