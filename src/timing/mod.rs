@@ -415,8 +415,11 @@ pub fn retime(path: &Path, limits: &Limits, waypoints: &[Waypoint], rate_hz: f64
     for v in &mut planning.velocity {
         *v *= SPEED_PLANNING_MARGIN;
     }
+    let mut shrink = 0.999;
     for round in 0..MAX_ROUNDS {
-        let shrink = 0.999 * 0.99f64.powi(round.saturating_sub(PLAIN_ROUNDS - 1) as i32);
+        if round >= PLAIN_ROUNDS {
+            shrink *= 0.99;
+        }
         let grid = Grid::new(path, &planning.velocity, &planning.acceleration, &stops);
         let timed = sample(path, &grid, waypoints, rate_hz)?;
         // Both the positions' differences and the written columns: the
