@@ -4,7 +4,7 @@ use crate::error::Result;
 use crate::execute::Motions;
 use crate::primitives::Library;
 use crate::search::Outcome;
-use crate::task::{Instance, PointPath, default_rate, limit_specs, replay, time_path};
+use crate::task::{Instance, default_rate};
 
 /// What timing a run's path said of its points, against the task's late
 /// tolerance (default one output sample).
@@ -24,27 +24,14 @@ impl Timeliness {
     /// rate, as `cgda search` does.
     ///
     /// # Errors
-    /// As [`time_path`].
+    /// As [`Instance::time_outcome`].
     pub fn of(
         instance: &Instance,
         library: &Library,
         motions: &Motions,
         outcome: &Outcome,
     ) -> Result<Self> {
-        let (_, achieved) = replay(&instance.scene, motions, outcome)?;
-        let points: Vec<PointPath<'_>> = outcome
-            .steps
-            .iter()
-            .zip(&instance.points.times)
-            .zip(&achieved)
-            .map(|((s, &time_s), a)| PointPath {
-                primitives: &s.actions,
-                time_s,
-                achieved: a,
-            })
-            .collect();
-        let specs = limit_specs(Some(&instance.task), &instance.scene);
-        let timed = time_path(&instance.scene, library, &points, &specs, None)?;
+        let timed = instance.time_outcome(library, motions, outcome)?;
         let tolerance = instance
             .task
             .search

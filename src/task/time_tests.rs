@@ -2,7 +2,7 @@
 
 use std::sync::atomic::AtomicBool;
 
-use super::{Instance, PointPath, Task, default_rate, limit_specs, replay, time_path};
+use super::{Instance, Task, default_rate, limit_specs};
 use crate::execute::Motions;
 use crate::guide::{SimulateOptions, simulate};
 use crate::primitives::{Library, library, segment, xi_for_count};
@@ -70,20 +70,7 @@ fn time_outcome(
     motions: &Motions,
     out: &Outcome,
 ) -> super::TimedSolution {
-    let (_, achieved) = replay(&t.scene, motions, out).unwrap();
-    let points: Vec<PointPath<'_>> = out
-        .steps
-        .iter()
-        .zip(&t.points.times)
-        .zip(&achieved)
-        .map(|((s, &time_s), a)| PointPath {
-            primitives: &s.actions,
-            time_s,
-            achieved: a,
-        })
-        .collect();
-    let specs = limit_specs(Some(&t.task), &t.scene);
-    time_path(&t.scene, lib, &points, &specs, None).unwrap()
+    t.time_outcome(lib, motions, out).unwrap()
 }
 
 /// The guarantee, over guided seeds, both tasks, the default engine: every
