@@ -14,6 +14,13 @@
 //! file removed), and directories the batch created are removed. No
 //! temporary is left behind either way.
 //!
+//! A target that is not a regular file (a device such as `/dev/null`, a
+//! named pipe) is written through in place, after every renamed file:
+//! renaming over it would replace the device with a file (for `/dev/null`,
+//! run as root, breaking every later process that reads it). A symbolic
+//! link to a regular file is followed, so the link stays a link and the
+//! file it names is replaced.
+//!
 //! [`check_distinct`] refuses, before a run does any work, an output that
 //! is one of its inputs or another of its outputs: paths are compared by
 //! what they name (canonicalized where the file or its directory exists,
@@ -31,6 +38,13 @@ use crate::error::{Error, Result};
 /// # Errors
 /// [`Error::Io`] if the directory is missing or not writable.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let path = match Destination::of(path) {
+        Destination::Through => {
+            return write_through(path, bytes).map_err(|source| Error::io(path, source));
+        }
+        Destination::Rename(real) => real,
+    };
+    let path = path.as_path();
     let tmp = temp_path(path, "tmp");
     if let Err(source) = write_temp(&tmp, bytes).and_then(|()| fs::rename(&tmp, path)) {
         // Best effort: the temporary file is ours and must not linger.
@@ -72,9 +86,48 @@ pub struct Batch {
     files: Vec<(PathBuf, Vec<u8>)>,
 }
 
+/// How a target is written: a temporary renamed over `.0` (the target,
+/// or the regular file its symbolic link names), or through in place.
+#[derive(Debug, PartialEq)]
+enum Destination {
+    Rename(PathBuf),
+    Through,
+}
+
+impl Destination {
+    fn of(target: &Path) -> Self {
+        let Ok(link) = fs::symlink_metadata(target) else {
+            return Self::Rename(target.to_owned());
+        };
+        if link.is_file() || link.is_dir() {
+            // A directory is refused where it is met, with its own message.
+            return Self::Rename(target.to_owned());
+        }
+        if link.is_symlink()
+            && let Ok(real) = fs::canonicalize(target)
+            && fs::metadata(&real).is_ok_and(|m| m.is_file() || m.is_dir())
+        {
+            return Self::Rename(real);
+        }
+        Self::Through
+    }
+}
+
+/// Writes `bytes` into an existing device or pipe (or through a dangling
+/// link), as a shell redirection would.
+fn write_through(target: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let mut file = fs::OpenOptions::new()
+        .write(true)
+        .create(true)
+        .truncate(true)
+        .open(target)?;
+    file.write_all(bytes)?;
+    file.flush()
+}
+
 /// A target whose temporary is written, with its backup once it has one.
-struct Staged<'a> {
-    target: &'a Path,
+struct Staged {
+    target: PathBuf,
     tmp: PathBuf,
     backup: Option<PathBuf>,
 }
@@ -143,13 +196,21 @@ impl Batch {
         for dir in &self.dirs {
             create_dirs(dir, created).map_err(|source| Error::io(dir, source))?;
         }
-        let mut staged: Vec<Staged<'_>> = Vec::with_capacity(self.files.len());
-        for (target, bytes) in &self.files {
-            let tmp = temp_path(target, "tmp");
+        let mut staged: Vec<Staged> = Vec::with_capacity(self.files.len());
+        let mut through: Vec<(&Path, &[u8])> = Vec::new();
+        for (path, bytes) in &self.files {
+            let target = match Destination::of(path) {
+                Destination::Through => {
+                    through.push((path, bytes));
+                    continue;
+                }
+                Destination::Rename(real) => real,
+            };
+            let tmp = temp_path(&target, "tmp");
             let written = write_temp(&tmp, bytes).and_then(|()| {
                 // A directory cannot be replaced by a file: say so now, not
                 // after the renames began.
-                if fs::metadata(target).is_ok_and(|m| m.is_dir()) {
+                if fs::metadata(&target).is_ok_and(|m| m.is_dir()) {
                     Err(std::io::Error::new(
                         std::io::ErrorKind::IsADirectory,
                         "is a directory, not a file",
@@ -165,7 +226,7 @@ impl Batch {
             });
             if let Err(source) = written {
                 discard(&staged);
-                return Err(Error::io(target, source));
+                return Err(Error::io(path, source));
             }
         }
         if stop.load(Ordering::Relaxed) {
@@ -175,19 +236,27 @@ impl Batch {
             });
         }
         for i in 0..staged.len() {
-            match backup(staged[i].target) {
+            match backup(&staged[i].target) {
                 Ok(b) => staged[i].backup = b,
                 Err(source) => {
                     discard(&staged);
-                    return Err(Error::io(staged[i].target, source));
+                    return Err(Error::io(staged[i].target.clone(), source));
                 }
             }
         }
         for i in 0..staged.len() {
-            if let Err(source) = fs::rename(&staged[i].tmp, staged[i].target) {
+            if let Err(source) = fs::rename(&staged[i].tmp, &staged[i].target) {
                 roll_back(&staged[..i]);
                 discard(&staged[i..]);
-                return Err(Error::io(staged[i].target, source));
+                return Err(Error::io(staged[i].target.clone(), source));
+            }
+        }
+        // Devices and pipes last: what they were given cannot be taken
+        // back, but the renamed files can be.
+        for (target, bytes) in through {
+            if let Err(source) = write_through(target, bytes) {
+                roll_back(&staged);
+                return Err(Error::io(target, source));
             }
         }
         for s in &staged {
@@ -248,21 +317,21 @@ fn backup(target: &Path) -> std::io::Result<Option<PathBuf>> {
 
 /// Undoes renames already done: each old file back from its backup, each
 /// new one removed.
-fn roll_back(done: &[Staged<'_>]) {
+fn roll_back(done: &[Staged]) {
     for s in done {
         match &s.backup {
             Some(b) => {
-                let _ = fs::rename(b, s.target);
+                let _ = fs::rename(b, &s.target);
             }
             None => {
-                let _ = fs::remove_file(s.target);
+                let _ = fs::remove_file(&s.target);
             }
         }
     }
 }
 
 /// Removes the temporaries and backups of targets not renamed.
-fn discard(staged: &[Staged<'_>]) {
+fn discard(staged: &[Staged]) {
     for s in staged {
         let _ = fs::remove_file(&s.tmp);
         if let Some(b) = &s.backup {
@@ -445,13 +514,13 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let (a, b) = (dir.path().join("a.json"), dir.path().join("b.csv"));
         fs::write(&a, "old").unwrap();
-        let staged: Vec<Staged<'_>> = [&a, &b]
+        let staged: Vec<Staged> = [&a, &b]
             .into_iter()
             .map(|t| {
                 let tmp = temp_path(t, "tmp");
                 write_temp(&tmp, b"new").unwrap();
                 Staged {
-                    target: t,
+                    target: t.clone(),
                     tmp,
                     backup: backup(t).unwrap(),
                 }
@@ -459,7 +528,7 @@ mod tests {
             .collect();
         assert!(staged[0].backup.is_some() && staged[1].backup.is_none());
         for s in &staged {
-            fs::rename(&s.tmp, s.target).unwrap();
+            fs::rename(&s.tmp, &s.target).unwrap();
         }
         roll_back(&staged);
         assert_eq!(fs::read_to_string(&a).unwrap(), "old");
@@ -555,5 +624,70 @@ mod tests {
         let err = write_all_atomic(&[(&a, "1"), (&a, "2")]).unwrap_err();
         assert!(matches!(err, Error::OutputIsInput { .. }), "{err}");
         assert!(names(dir.path()).is_empty());
+    }
+
+    /// A named pipe in `dir` (by the system's `mkfifo`), and a reader
+    /// thread that returns what is written into it.
+    #[cfg(unix)]
+    fn fifo(dir: &Path, name: &str) -> (PathBuf, std::thread::JoinHandle<Vec<u8>>) {
+        let path = dir.join(name);
+        let made = std::process::Command::new("mkfifo").arg(&path).status();
+        assert!(made.is_ok_and(|s| s.success()), "mkfifo {}", path.display());
+        let reader = {
+            let path = path.clone();
+            std::thread::spawn(move || fs::read(path).unwrap())
+        };
+        (path, reader)
+    }
+
+    #[cfg(unix)]
+    fn is_fifo(path: &Path) -> bool {
+        use std::os::unix::fs::FileTypeExt;
+        fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_fifo())
+    }
+
+    /// Renaming over a device or pipe would replace it with a file (as
+    /// `-o /dev/null` once replaced a machine's `/dev/null`): it is written
+    /// through and stays what it was.
+    #[cfg(unix)]
+    #[test]
+    fn a_pipe_is_written_through_and_stays_a_pipe() {
+        let dir = tempfile::tempdir().unwrap();
+        let (pipe, reader) = fifo(dir.path(), "pipe");
+        write_atomic(&pipe, b"through").unwrap();
+        // Before joining: a pipe renamed away would leave its reader waiting.
+        assert!(is_fifo(&pipe));
+        assert_eq!(reader.join().unwrap(), b"through");
+        assert_eq!(names(dir.path()), ["pipe"], "no temporary beside it");
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_batch_renames_its_files_and_writes_its_pipe() {
+        let dir = tempfile::tempdir().unwrap();
+        let (pipe, reader) = fifo(dir.path(), "pipe");
+        let file = dir.path().join("a.csv");
+        write_all_atomic(&[(&pipe, "to the pipe"), (&file, "to the file")]).unwrap();
+        assert!(is_fifo(&pipe));
+        assert_eq!(reader.join().unwrap(), b"to the pipe");
+        assert_eq!(fs::read_to_string(&file).unwrap(), "to the file");
+        assert_eq!(names(dir.path()), ["a.csv", "pipe"]);
+    }
+
+    /// A link to a regular file stays a link; the file it names is the one
+    /// replaced (atomically, beside it).
+    #[cfg(unix)]
+    #[test]
+    fn a_link_to_a_file_stays_a_link() {
+        let dir = tempfile::tempdir().unwrap();
+        let real = dir.path().join("real.json");
+        let link = dir.path().join("link.json");
+        fs::write(&real, "old").unwrap();
+        std::os::unix::fs::symlink(&real, &link).unwrap();
+        write_atomic(&link, b"new").unwrap();
+        write_all_atomic(&[(&link, "newer")]).unwrap();
+        assert!(fs::symlink_metadata(&link).unwrap().is_symlink());
+        assert_eq!(fs::read_to_string(&real).unwrap(), "newer");
+        assert_eq!(names(dir.path()), ["link.json", "real.json"]);
     }
 }
