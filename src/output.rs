@@ -373,6 +373,10 @@ pub fn check_distinct(outputs: &[(&str, &Path)], inputs: &[(&str, &Path)]) -> Re
         .collect();
     let mut seen: Vec<(&str, &Path, Identity)> = Vec::with_capacity(outputs.len());
     for &(role, path) in outputs {
+        // Two outputs into `/dev/null` (or one device) lose nothing.
+        if Destination::of(path) == Destination::Through {
+            continue;
+        }
         let id = Identity::of(path);
         let clash = |others: &[(&str, &Path, Identity)], other_is_input| {
             others
@@ -672,6 +676,8 @@ mod tests {
         assert_eq!(reader.join().unwrap(), b"to the pipe");
         assert_eq!(fs::read_to_string(&file).unwrap(), "to the file");
         assert_eq!(names(dir.path()), ["a.csv", "pipe"]);
+        // One device named twice is no clash (`-o /dev/null --joints /dev/null`).
+        check_distinct(&[("a", &pipe), ("b", &pipe)], &[]).unwrap();
     }
 
     /// A link to a regular file stays a link; the file it names is the one
