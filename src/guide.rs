@@ -43,6 +43,10 @@ use crate::rng::Rng;
 use crate::robot::{Chain, JointKind, Preset};
 use crate::series::TimeSeries;
 
+mod cover;
+
+pub use cover::{COVER_JITTER_DEG, cover, target_configurations};
+
 /// A joint trajectory on a uniform time grid.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Guided {
@@ -517,9 +521,7 @@ pub fn simulate(chain: &Chain, options: &SimulateOptions) -> Result<Guided> {
 
     let n = crate::series::sample_count(options.duration, options.rate, Field::Duration)?;
     let mut rng = Rng::new(options.seed);
-    let d = names.len();
-    let mut samples = Vec::with_capacity(n * d);
-    let mut from: Vec<f64> = match &options.center {
+    let from: Vec<f64> = match &options.center {
         Some(c) => index
             .iter()
             .map(|&j| clamp_to_limits(chain, j, c[j]))
@@ -529,22 +531,46 @@ pub fn simulate(chain: &Chain, options: &SimulateOptions) -> Result<Guided> {
             .map(|(lo, hi)| f64::midpoint(*lo, *hi))
             .collect(),
     };
+    let samples = through_via_points(n, options.rate, from, &speed, &mut rng, |rng, to| {
+        for (v, (lo, hi)) in to.iter_mut().zip(&ranges) {
+            *v = rng.range(*lo, *hi);
+        }
+    });
+    Ok(Guided {
+        source: "simulated".into(),
+        joints: names,
+        rate: options.rate,
+        samples,
+    })
+}
+
+/// `n` samples at `rate` of a motion from `from` through the via-points
+/// that `next` writes (drawing from `rng`), one after another: rest-to-rest
+/// minimum-jerk segments, each long enough to keep every joint under its
+/// peak speed `speed` (minimum jerk peaks at 1.875 Δ/T), and at a person's
+/// irregular pace where longer (0.6–2.2 s, times 1–1.3). Both simulated
+/// guides move this way ([`simulate`] and [`cover`]).
+fn through_via_points(
+    n: usize,
+    rate: f64,
+    mut from: Vec<f64>,
+    speed: &[f64],
+    rng: &mut Rng,
+    mut next: impl FnMut(&mut Rng, &mut [f64]),
+) -> Vec<f64> {
+    let mut samples = Vec::with_capacity(n * from.len());
     let mut to = from.clone();
     let (mut start, mut length) = (0.0, 0.0);
     for i in 0..n {
-        let t = i as f64 / options.rate;
+        let t = i as f64 / rate;
         while t >= start + length {
             start += length;
             from.clone_from(&to);
-            for (v, (lo, hi)) in to.iter_mut().zip(&ranges) {
-                *v = rng.range(*lo, *hi);
-            }
-            // Minimum jerk peaks at 1.875 Δ/T: keep every joint under its
-            // speed limit, and vary the pace like a person would.
+            next(rng, &mut to);
             let needed = from
                 .iter()
                 .zip(&to)
-                .zip(&speed)
+                .zip(speed)
                 .map(|((a, b), v)| MINIMUM_JERK_PEAK_SPEED * (b - a).abs() / v)
                 .fold(0.0, f64::max);
             length = needed.max(rng.range(0.6, 2.2)) * rng.range(1.0, 1.3);
@@ -552,12 +578,7 @@ pub fn simulate(chain: &Chain, options: &SimulateOptions) -> Result<Guided> {
         let s = minimum_jerk(((t - start) / length).clamp(0.0, 1.0));
         samples.extend(from.iter().zip(&to).map(|(a, b)| a + (b - a) * s));
     }
-    Ok(Guided {
-        source: "simulated".into(),
-        joints: names,
-        rate: options.rate,
-        samples,
-    })
+    samples
 }
 
 fn clamp_to_limits(chain: &Chain, j: usize, v: f64) -> f64 {

@@ -87,6 +87,14 @@ pub(crate) struct SimulateArgs {
     /// Also draw the joints against time (SVG; the paper's Fig. 2).
     #[arg(long)]
     plot: Option<PathBuf>,
+    /// Beyond the paper: simulate a person who guides the arm through the
+    /// task's region instead of at random: via-points near the IK
+    /// configurations of the scene's targets (paint cells, `[[reach]]`
+    /// points), within 3° per joint, visited in an order drawn from the
+    /// seed, from the start pose; same speeds, limits and pace (needs
+    /// --task or --scene; the ranges and --center do not apply).
+    #[arg(long)]
+    cover: bool,
 }
 
 /// `JOINT=LO:HI` in degrees.
@@ -169,8 +177,16 @@ pub(crate) fn simulate(args: &SimulateArgs) -> Result<()> {
         )?;
     }
     let options = simulate_options(args, &resolved)?;
-    let guided = guide::simulate(&resolved.chain, &options)
-        .with_context(|| format!("simulating on {}", resolved.origin))?;
+    let guided = if args.cover {
+        let Some(scene) = &resolved.scene else {
+            bail!("--cover: the targets are a scene's; give --task or --scene");
+        };
+        let points: Vec<[f64; 3]> = scene.targets().iter().map(|t| t.point).collect();
+        guide::cover(&resolved.chain, &options, &scene.initial, &points)
+    } else {
+        guide::simulate(&resolved.chain, &options)
+    }
+    .with_context(|| format!("simulating on {}", resolved.origin))?;
     // Everything is computed: now write, all or nothing.
     let mut outputs = Batch::new();
     outputs.file(&args.output, guided.to_series()?.to_csv());

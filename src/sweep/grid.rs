@@ -32,6 +32,9 @@ struct GuidedKeys {
     seeds: Seeds,
     #[serde(default)]
     files: Vec<String>,
+    /// Issue 31: `guide simulate --cover` seeds, after `seeds`.
+    #[serde(default)]
+    cover_seeds: Seeds,
 }
 
 /// The library keys. A new library option is a field here (a list of
@@ -268,9 +271,17 @@ fn sources(
         });
     }
     sources.extend(g.seeds.0.iter().map(|&s| Source::Seed(s)));
+    let mut sorted = g.cover_seeds.0.clone();
+    sorted.sort_unstable();
+    if let Some(&[seed, _]) = sorted.windows(2).find(|w| w[0] == w[1]) {
+        return Err(bad.at("[guided] cover_seeds")(format!(
+            "{seed} is listed twice; list each value once"
+        )));
+    }
+    sources.extend(g.cover_seeds.0.iter().map(|&s| Source::Cover(s)));
     if sources.is_empty() {
         return Err(bad.at("[guided]")(
-            "no guided source: give `seeds` (a list or a range like \"1..40\") or `files`".into(),
+            "no guided source: give `seeds` (a list or a range like \"1..40\"), `cover_seeds` or `files`".into(),
         ));
     }
     Ok(sources)

@@ -10,6 +10,7 @@
 //! [guided]                  # the guided recordings the libraries come from
 //! seeds = "1..40"           # `guide simulate` seeds: a list [1, 2, 5] or an inclusive range
 //! files = ["guided.csv"]    # recorded guided trajectories, relative to this file
+//! cover_seeds = "1..40"     # `guide simulate --cover` seeds (the `source` column says `cover`)
 //!
 //! [primitives]
 //! tau_s = [0.5]             # segment lengths τ, s
@@ -39,7 +40,7 @@
 //!
 //! ## Runs and their order
 //! The runs are the cartesian product, nested in this order, outermost
-//! first: task (in the file's order), guided source (files, then seeds,
+//! first: task (in the file's order), guided source (files, seeds, then cover seeds,
 //! each in the file's order), τ, library size (counts, then ξ), library
 //! options, engine, depth (the task's list). A run's id is its index in
 //! that order, from 0; the same grid always gives the same ids.
@@ -219,6 +220,11 @@ impl GridTask {
 pub enum Source {
     /// `guide simulate` with this seed and the task's `[guide]` settings.
     Seed(u64),
+    /// `guide simulate --cover` (issue 31: covering guidance through the
+    /// configurations of the scene's targets) with this seed and the
+    /// task's `[guide]` settings; its library is the task's own, since the
+    /// targets are its scene's.
+    Cover(u64),
     /// A recorded guided trajectory.
     File {
         /// As the grid names it (the `source` column).
@@ -486,6 +492,7 @@ impl Grid {
             .iter()
             .map(|s| match s {
                 Source::Seed(seed) => format!("simulate,{seed}"),
+                Source::Cover(seed) => format!("cover,{seed}"),
                 Source::File { name, .. } => format!("{name},"),
             })
             .collect();
@@ -528,7 +535,7 @@ impl Grid {
         });
         let guided = self.sources.iter().filter_map(|s| match s {
             Source::File { path, .. } => Some(path.as_path()),
-            Source::Seed(_) => None,
+            Source::Seed(_) | Source::Cover(_) => None,
         });
         for p in tasks.chain(guided) {
             if !paths.contains(&p) {
@@ -544,6 +551,7 @@ impl Grid {
     fn input_cells(&self, run: &Run) -> Vec<String> {
         let (source, seed) = match &self.sources[run.source] {
             Source::Seed(s) => ("simulate".to_owned(), s.to_string()),
+            Source::Cover(s) => ("cover".to_owned(), s.to_string()),
             Source::File { name, .. } => (name.clone(), String::new()),
         };
         let (count, xi) = match self.selections[run.selection] {
@@ -751,7 +759,12 @@ fn search_with(
                 .unwrap_or(t)
         })
         .collect();
-    let key = |r: &Run| (group[r.task], r.source, r.tau, r.selection, r.library);
+    // A covering guide's library is its task's: the targets are its scene's.
+    let cover = |s: usize| matches!(grid.sources[s], Source::Cover(_));
+    let key = |r: &Run| {
+        let g = if cover(r.source) { r.task } else { group[r.task] };
+        (g, r.source, r.tau, r.selection, r.library)
+    };
     // The runs by library, so that each batch holds whole libraries' runs.
     let mut order: Vec<&Run> = runs.iter().collect();
     order.sort_by_key(|r| (key(r), r.id));
@@ -986,7 +999,7 @@ fn evolve_run(
 ) -> Result<(crate::execute::Motions, search::Outcome, Option<Library>)> {
     use crate::evolve;
     let seed = match &grid.sources[run.source] {
-        Source::Seed(s) => *s,
+        Source::Seed(s) | Source::Cover(s) => *s,
         Source::File { digest, .. } => *digest,
     };
     let settings = evolve::Settings::new(
@@ -1050,6 +1063,17 @@ fn guided(grid: &Grid, instance: &Instance, source: usize) -> Result<Guided> {
             guided.source = format!("simulated guided trajectory, seed {seed}");
             Ok(guided)
         }
+        Source::Cover(seed) => {
+            let scene = &instance.scene;
+            let options = guide::SimulateOptions {
+                seed: *seed,
+                ..instance.task.guide_options(scene)
+            };
+            let points: Vec<[f64; 3]> = scene.targets().iter().map(|t| t.point).collect();
+            let mut guided = guide::cover(&scene.chain, &options, &scene.initial, &points)?;
+            guided.source = format!("simulated covering guidance, seed {seed}");
+            Ok(guided)
+        }
         Source::File { path, .. } => {
             let recorded = series::read(path, &series::ReadOptions::default())?;
             let (guided, _) = Guided::from_series(
@@ -1083,6 +1107,7 @@ fn build_library(
     build().map_err(|e| {
         let source = match &grid.sources[source] {
             Source::Seed(s) => format!("seed {s}"),
+            Source::Cover(s) => format!("cover seed {s}"),
             Source::File { name, .. } => name.clone(),
         };
         let size = match grid.selections[selection] {

@@ -156,6 +156,7 @@ impl Record {
     ) -> Self {
         let (source, seed) = match &grid.sources[run.source] {
             Source::Seed(s) => ("simulate".to_owned(), Some(*s)),
+            Source::Cover(s) => ("cover".to_owned(), Some(*s)),
             Source::File { name, .. } => (name.clone(), None),
         };
         let (count, xi_rad) = match grid.selections[run.selection] {

@@ -552,3 +552,41 @@ mod files {
         assert!(table.contains("| teo-paint | incremental | 0.5 | 10 primitives | false | false | 3 | 1 / 3 | 22 / 48 | 1 / 3 | 1234 | 0.250 | 2.000 |"), "{table}");
     }
 }
+
+/// Issue 31: `cover_seeds` are sources after the seeds, named `cover` in
+/// the results, refused twice; their guided motion is the task's own
+/// (its scene's targets), so tasks that share a random guide's library do
+/// not share a covering one's.
+#[test]
+fn cover_seeds_are_sources_of_their_tasks_own() {
+    let text = GOOD.replace("seeds = \"1..3\"", "seeds = [2]\ncover_seeds = \"4..5\"");
+    let grid = parse(&text).unwrap();
+    assert_eq!(
+        grid.sources,
+        [Source::Seed(2), Source::Cover(4), Source::Cover(5)]
+    );
+    let runs = grid.runs();
+    let cover = runs.iter().find(|r| r.source == 1).unwrap();
+    assert!(
+        grid.input_cells(cover).join(",").starts_with("teo-paint,cover,4,"),
+        "{:?}",
+        grid.input_cells(cover)
+    );
+    let twice = GOOD.replace("seeds = \"1..3\"", "cover_seeds = [3, 3]");
+    assert!(
+        error(&twice).contains("[guided] cover_seeds: 3 is listed twice"),
+        "{}",
+        error(&twice)
+    );
+    let instances: Vec<Instance> = grid.tasks.iter().map(|t| t.task.instance().unwrap()).collect();
+    let (paint, clean) = (
+        guided(&grid, &instances[0], 1).unwrap(),
+        guided(&grid, &instances[1], 1).unwrap(),
+    );
+    assert_ne!(paint.samples, clean.samples, "each scene's own targets");
+    assert_eq!(paint.source, "simulated covering guidance, seed 4");
+    assert_ne!(
+        guided(&grid, &instances[0], 0).unwrap().samples,
+        paint.samples
+    );
+}
