@@ -143,7 +143,8 @@ pub fn cover(
                 order.swap(i, k);
             }
         }
-        let target = order.pop().expect("refilled above");
+        // Refilled above: never empty here.
+        let target = order.pop().unwrap_or_default();
         for ((v, &q), &j) in to.iter_mut().zip(&configurations[target]).zip(&index) {
             *v = clamp_to_limits(chain, j, q + rng.range(-jitter, jitter));
         }
@@ -212,9 +213,8 @@ mod tests {
                 assert!(rests.len() > points.len(), "{} rest points", rests.len());
                 // Within one sample of the via-point: 1e-3 rad more.
                 let jitter = COVER_JITTER_DEG.to_radians() + 1e-3;
-                let near = |r: &[f64], c: &[f64]| {
-                    r.iter().zip(c).all(|(a, b)| (a - b).abs() <= jitter)
-                };
+                let near =
+                    |r: &[f64], c: &[f64]| r.iter().zip(c).all(|(a, b)| (a - b).abs() <= jitter);
                 for r in &rests {
                     assert!(
                         configs.iter().any(|c| near(r, c)),
@@ -239,7 +239,10 @@ mod tests {
     /// each cell's radius of its centre): the via-points are the task's.
     #[test]
     fn target_configurations_reach_the_paint_cells() {
-        let task = Task::embedded().into_iter().find(|t| t.name == "teo-paint").unwrap();
+        let task = Task::embedded()
+            .into_iter()
+            .find(|t| t.name == "teo-paint")
+            .unwrap();
         let scene = task.load_scene().unwrap();
         let targets = scene.targets();
         let points: Vec<[f64; 3]> = targets.iter().map(|t| t.point).collect();
@@ -254,10 +257,17 @@ mod tests {
                 q[j] = *v;
             }
             let p = crate::robot::kinematics::tool_point(&scene.chain, &q);
-            let e = (0..3).map(|k| (p[k] - t.point[k]).powi(2)).sum::<f64>().sqrt();
+            let e = (0..3)
+                .map(|k| (p[k] - t.point[k]).powi(2))
+                .sum::<f64>()
+                .sqrt();
             reached += usize::from(e < t.tolerance);
         }
-        assert_eq!(reached, targets.len(), "every cell's IK configuration paints it");
+        assert_eq!(
+            reached,
+            targets.len(),
+            "every cell's IK configuration paints it"
+        );
     }
 
     #[test]

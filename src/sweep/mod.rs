@@ -759,12 +759,7 @@ fn search_with(
                 .unwrap_or(t)
         })
         .collect();
-    // A covering guide's library is its task's: the targets are its scene's.
-    let cover = |s: usize| matches!(grid.sources[s], Source::Cover(_));
-    let key = |r: &Run| {
-        let g = if cover(r.source) { r.task } else { group[r.task] };
-        (g, r.source, r.tau, r.selection, r.library)
-    };
+    let key = |r: &Run| library_key(grid, &group, r);
     // The runs by library, so that each batch holds whole libraries' runs.
     let mut order: Vec<&Run> = runs.iter().collect();
     order.sort_by_key(|r| (key(r), r.id));
@@ -841,6 +836,18 @@ fn search_with(
         interrupted,
         notes,
     })
+}
+
+/// `run`'s library: the task whose instance builds it (its robot group's
+/// first, or for a covering guide, issue 31, its own, since the targets
+/// are its scene's), then the library's inputs.
+fn library_key(grid: &Grid, group: &[usize], run: &Run) -> LibraryKey {
+    let task = if matches!(grid.sources[run.source], Source::Cover(_)) {
+        run.task
+    } else {
+        group[run.task]
+    };
+    (task, run.source, run.tau, run.selection, run.library)
 }
 
 /// The libraries of `keys`, in parallel; `None` when a stop request came

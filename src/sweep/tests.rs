@@ -568,7 +568,9 @@ fn cover_seeds_are_sources_of_their_tasks_own() {
     let runs = grid.runs();
     let cover = runs.iter().find(|r| r.source == 1).unwrap();
     assert!(
-        grid.input_cells(cover).join(",").starts_with("teo-paint,cover,4,"),
+        grid.input_cells(cover)
+            .join(",")
+            .starts_with("teo-paint,cover,4,"),
         "{:?}",
         grid.input_cells(cover)
     );
@@ -578,7 +580,11 @@ fn cover_seeds_are_sources_of_their_tasks_own() {
         "{}",
         error(&twice)
     );
-    let instances: Vec<Instance> = grid.tasks.iter().map(|t| t.task.instance().unwrap()).collect();
+    let instances: Vec<Instance> = grid
+        .tasks
+        .iter()
+        .map(|t| t.task.instance().unwrap())
+        .collect();
     let (paint, clean) = (
         guided(&grid, &instances[0], 1).unwrap(),
         guided(&grid, &instances[1], 1).unwrap(),
