@@ -640,6 +640,20 @@ pub enum Error {
         /// The scene's feature columns.
         expected: String,
     },
+    // Issue 31: several guided recordings, one library.
+    /// A guided recording that cannot share a library with the first one
+    /// given: other joints, or another rate.
+    #[error(
+        "{source_name}: {differs}; the recordings of one library move the same joints at the same rate"
+    )]
+    RecordingsDisagree {
+        /// The recording at fault.
+        source_name: String,
+        /// The first recording, which the others are held to.
+        first: String,
+        /// How it differs, and what to do (it names `first`).
+        differs: String,
+    },
 }
 
 /// A user parameter of the library, as named in [`Error::InvalidParameter`].

@@ -51,17 +51,7 @@ pub trait VersionedFile: Sized {
     /// Never for the crate's file types: they are plain data.
     #[must_use]
     fn to_json(&self) -> String {
-        #[derive(Serialize)]
-        struct Versioned<'a, B> {
-            format: u32,
-            #[serde(flatten)]
-            body: &'a B,
-        }
-        serde_json::to_string_pretty(&Versioned {
-            format: Self::FORMAT,
-            body: self.body(),
-        })
-        .expect("plain data serializes")
+        versioned_json(Self::FORMAT, self.body())
     }
 
     /// Parses and validates a file's text; `source_name` (usually the
@@ -93,6 +83,23 @@ pub trait VersionedFile: Sized {
     fn from_older(_format: u32, _text: &str, _source_name: &str) -> Option<Result<Self>> {
         None
     }
+}
+
+/// A versioned file's text: pretty JSON, `format` first, then `body`'s
+/// fields in order ([`VersionedFile::to_json`]; a type that writes an older
+/// version for a value it can hold calls it with that version).
+///
+/// # Panics
+/// Never for plain data.
+#[must_use]
+pub fn versioned_json<B: Serialize>(format: u32, body: &B) -> String {
+    #[derive(Serialize)]
+    struct Versioned<'a, B> {
+        format: u32,
+        #[serde(flatten)]
+        body: &'a B,
+    }
+    serde_json::to_string_pretty(&Versioned { format, body }).expect("plain data serializes")
 }
 
 /// The `format` of `text` when it is a JSON object whose version is below

@@ -36,10 +36,12 @@
 //!   approach", *Advanced Robotics* 29(5), 2015.
 
 mod library;
+mod merge;
 
 use rayon::prelude::*;
 
 pub use library::{Derivation, Library, LibraryParts, Primitive};
+pub use merge::segment_all;
 
 use crate::error::{Error, Field, Result};
 use crate::format::number;
@@ -63,10 +65,15 @@ pub struct Segments {
     pub tau: f64,
     /// Samples per segment, m = round(τ·rate) + 1.
     pub samples: usize,
-    /// Index of each segment's first sample in the guided trajectory.
+    /// Index of each segment's first sample in its guided trajectory.
     pub starts: Vec<usize>,
     /// Relative samples, `[segment][sample][joint]` flattened.
     pub data: Vec<f64>,
+    /// Issue 31: the guided trajectories cut, in order: one for
+    /// [`segment`], several for [`segment_all`].
+    pub recordings: Vec<String>,
+    /// Issue 31: each segment's trajectory, an index into `recordings`.
+    pub recording: Vec<usize>,
 }
 
 impl Segments {
@@ -191,8 +198,10 @@ pub fn segment(guided: &Guided, tau: f64) -> Result<Segments> {
         rate: guided.rate,
         tau,
         samples: step + 1,
+        recording: vec![0; starts.len()],
         starts,
         data,
+        recordings: vec![guided.source.clone()],
     })
 }
 
@@ -349,7 +358,9 @@ pub fn extract(guided: &Guided, tau: f64, xi: f64) -> Result<Library> {
     library(&segments, xi, &guided.source)
 }
 
-/// The library of the segments kept at ξ.
+/// The library of the segments kept at ξ. Segments of several
+/// recordings ([`segment_all`]) give a library that names them
+/// ([`Library::sources`]) and each primitive's.
 ///
 /// # Errors
 /// [`Error::InvalidParameter`] for a non-positive ξ.
@@ -369,13 +380,20 @@ pub fn library(segments: &Segments, xi: f64, source: &str) -> Result<Library> {
             range = Some(range.map_or((v, v), |(lo, hi)| (lo.min(v), hi.max(v))));
         }
     }
+    let several = segments.recordings.len() > 1;
+    // A segment's index in its own recording: its place among the
+    // segments of that recording.
+    let first: Vec<usize> = (0..segments.recordings.len())
+        .map(|r| segments.recording.iter().position(|&x| x == r).unwrap_or(0))
+        .collect();
     let primitives = kept
         .iter()
         .enumerate()
         .map(|(id, &s)| Primitive {
             id,
-            segment: s,
+            segment: s - first[segments.recording[s]],
             start_s: segments.starts[s] as f64 / segments.rate,
+            source: several.then_some(segments.recording[s]),
             samples: segments
                 .get(s)
                 .chunks_exact(d)
@@ -387,6 +405,11 @@ pub fn library(segments: &Segments, xi: f64, source: &str) -> Result<Library> {
     Library::new(
         LibraryParts {
             source: source.to_owned(),
+            sources: if several {
+                segments.recordings.clone()
+            } else {
+                Vec::new()
+            },
             tau_s: segments.tau,
             rate_hz: segments.rate,
             joints: segments.joints.clone(),
@@ -535,6 +558,8 @@ mod tests {
             samples: 2,
             starts: (0..points.len()).collect(),
             data,
+            recordings: vec!["toy".into()],
+            recording: vec![0; points.len()],
         }
     }
 
@@ -621,6 +646,8 @@ mod tests {
                     samples: m,
                     starts: (0..n).collect(),
                     data,
+                    recordings: vec!["random".into()],
+                    recording: vec![0; n],
                 }
             })
         })

@@ -21,6 +21,7 @@ pub fn library() -> Library {
         .collect();
     let parts = LibraryParts {
         source: "bench".into(),
+        sources: Vec::new(),
         tau_s: 0.5,
         rate_hz: 50.0,
         joints: cgda::robot::preset::TEO
@@ -38,6 +39,7 @@ pub fn library() -> Library {
                 id,
                 segment: id,
                 start_s: 0.0,
+                source: None,
                 samples,
                 derived: None,
             })

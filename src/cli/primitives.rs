@@ -215,10 +215,18 @@ pub(crate) fn simulate(args: &SimulateArgs) -> Result<()> {
 /// relative to its first sample; a segment is kept when its discrepancy J
 /// (sum over time-aligned samples of the joint-space distance, rad) to
 /// every primitive kept so far is at least ξ.
+///
+/// Several GUIDED files (a first recording and one guided again where the
+/// library fell short) make one library: each is read the same way, they
+/// must move the same joints at the same rate, and the selection runs once
+/// over all their segments, the files in the order given and each one's
+/// segments in time order, with one ξ. The library names the files and
+/// each primitive's (format 2).
 #[derive(Args)]
 pub(crate) struct PrimitivesArgs {
-    /// The guided joint trajectory.
-    guided: PathBuf,
+    /// The guided joint trajectory, or several.
+    #[arg(required = true, num_args = 1..)]
+    guided: Vec<PathBuf>,
     #[command(flatten)]
     chain: ChainArgs,
     /// Segment length τ, seconds [default: the task's `[primitives]
@@ -286,59 +294,50 @@ pub(crate) struct DeriveArgs {
 }
 
 pub(crate) fn run(args: &PrimitivesArgs) -> Result<()> {
+    let guided_inputs: Vec<(&str, Option<&std::path::Path>)> = args
+        .guided
+        .iter()
+        .map(|p| ("the guided trajectory", Some(p.as_path())))
+        .collect();
     check_outputs(
         &[
             ("-o", args.output.as_deref()),
             ("--plot", args.plot.as_deref()),
         ],
-        &[
-            &[("the guided trajectory", Some(args.guided.as_path()))][..],
-            &args.chain.inputs(),
-        ]
-        .concat(),
+        &[&guided_inputs[..], &args.chain.inputs()].concat(),
     )?;
     let resolved = args.chain.resolve()?;
-    let chain = &resolved.chain;
-    let mut recorded = series::read(
-        &args.guided,
-        &series::ReadOptions {
-            names: args.names.clone(),
-        },
-    )?;
-    if let Some(columns) = &args.columns {
-        recorded = recorded.select(&series::Column::parse_list(columns))?;
-    }
-    let options = guide::ReadOptions {
-        degrees: args.degrees,
-        rate: args.rate,
-        allow_out_of_limits: args.allow_out_of_limits,
-    };
-    let (guided, warnings) = Guided::from_series(&recorded, chain, options).with_context(|| {
-        format!(
-            "reading {} against {}",
-            args.guided.display(),
-            resolved.origin
-        )
-    })?;
-    for w in &warnings {
-        eprintln!("warning: {w}");
-    }
-    let dof = guided.joints.len();
-    let (mut speed, mut accel) = (vec![0.0; dof], vec![0.0; dof]);
-    cgda::timing::peaks(&guided.samples, dof, guided.rate, &mut speed, &mut accel);
-    for e in cgda::timing::limits::speeding(chain, &guided.joints, &speed) {
-        eprintln!(
-            "warning: {}: joint {} moves at {:.1} deg/s, above its limit of {:.1} deg/s; \
-             `search` keeps its timed trajectory to the limit",
-            args.guided.display(),
-            e.joint,
-            e.speed.to_degrees(),
-            e.limit.to_degrees()
-        );
-    }
+    let recordings: Vec<Guided> = args
+        .guided
+        .iter()
+        .map(|path| read_guided(args, &resolved, path))
+        .collect::<Result<_>>()?;
     let from_task = resolved.task.as_ref().map(|t| t.primitives);
     let tau = args.tau.or(from_task.map(|p| p.tau_s)).unwrap_or(0.5);
-    let segments = segment(&guided, tau, args.rate.is_none())?;
+    let segments = if let [guided] = &recordings[..] {
+        segment(guided, tau, args.rate.is_none())?
+    } else {
+        primitives::segment_all(&recordings, tau).map_err(|e| match &e {
+            cgda::Error::RecordingsDisagree { differs, .. } if differs.contains("sampled") => {
+                anyhow::anyhow!(
+                    "{} (`--rate HZ` resamples every file to that rate)",
+                    super::describe(&e)
+                )
+            }
+            _ => e.into(),
+        })?
+    };
+    let source = recordings
+        .iter()
+        .map(|g| g.source.as_str())
+        .collect::<Vec<_>>()
+        .join(" + ");
+    let named = args
+        .guided
+        .iter()
+        .map(|p| p.display().to_string())
+        .collect::<Vec<_>>()
+        .join(", ");
     if args.sweep {
         return sweep(args, &segments);
     }
@@ -359,8 +358,8 @@ pub(crate) fn run(args: &PrimitivesArgs) -> Result<()> {
         }
         (None, None) => bail!("give --xi, --count, --sweep or a --task (its [primitives] count)"),
     };
-    let mut library = primitives::library(&segments, xi, &guided.source)?;
-    if let Some(w) = hardly_moves(&library, &args.guided) {
+    let mut library = primitives::library(&segments, xi, &source)?;
+    if let Some(w) = hardly_moves(&library, &named) {
         eprintln!("warning: {w}");
     }
     if args.derive.reversible {
@@ -382,6 +381,50 @@ pub(crate) fn run(args: &PrimitivesArgs) -> Result<()> {
     super::commit(outputs)?;
     println!("{}{note} -> {}", summary(&library), output.display());
     Ok(())
+}
+
+/// A guided trajectory as the flags say to read it, checked against the
+/// chain, with its warnings (values beyond the limits when allowed, joints
+/// faster than their limits) printed.
+fn read_guided(
+    args: &PrimitivesArgs,
+    resolved: &Resolved,
+    path: &std::path::Path,
+) -> Result<Guided> {
+    let chain = &resolved.chain;
+    let mut recorded = series::read(
+        path,
+        &series::ReadOptions {
+            names: args.names.clone(),
+        },
+    )?;
+    if let Some(columns) = &args.columns {
+        recorded = recorded.select(&series::Column::parse_list(columns))?;
+    }
+    let options = guide::ReadOptions {
+        degrees: args.degrees,
+        rate: args.rate,
+        allow_out_of_limits: args.allow_out_of_limits,
+    };
+    let (guided, warnings) = Guided::from_series(&recorded, chain, options)
+        .with_context(|| format!("reading {} against {}", path.display(), resolved.origin))?;
+    for w in &warnings {
+        eprintln!("warning: {w}");
+    }
+    let dof = guided.joints.len();
+    let (mut speed, mut accel) = (vec![0.0; dof], vec![0.0; dof]);
+    cgda::timing::peaks(&guided.samples, dof, guided.rate, &mut speed, &mut accel);
+    for e in cgda::timing::limits::speeding(chain, &guided.joints, &speed) {
+        eprintln!(
+            "warning: {}: joint {} moves at {:.1} deg/s, above its limit of {:.1} deg/s; \
+             `search` keeps its timed trajectory to the limit",
+            path.display(),
+            e.joint,
+            e.speed.to_degrees(),
+            e.limit.to_degrees()
+        );
+    }
+    Ok(guided)
 }
 
 /// The guided trajectory cut at τ; a τ refused at a rate measured from
@@ -407,7 +450,7 @@ fn segment(guided: &Guided, tau: f64, measured: bool) -> Result<primitives::Segm
 /// The primitives' largest joint offset under a degree: a guided
 /// trajectory that hardly moves (a log in degrees read as radians the other
 /// way round, the wrong columns, or an arm that was not moved), said.
-fn hardly_moves(library: &Library, path: &std::path::Path) -> Option<String> {
+fn hardly_moves(library: &Library, path: &str) -> Option<String> {
     let largest = library
         .primitives()
         .iter()
@@ -417,7 +460,7 @@ fn hardly_moves(library: &Library, path: &std::path::Path) -> Option<String> {
         format!(
             "{}: the primitives move at most {:.2}°: the guided trajectory hardly moves \
              (the wrong columns, --degrees given for a log in radians, or an arm held still?)",
-            path.display(),
+            path,
             largest.to_degrees()
         )
     })

@@ -140,6 +140,7 @@ impl<'a> Space<'a> {
         let count = segments.len();
         let parts = LibraryParts {
             source: source.to_owned(),
+            sources: Vec::new(),
             tau_s: tau,
             rate_hz: self.library.rate_hz(),
             joints: self.library.joints().to_vec(),
@@ -153,6 +154,7 @@ impl<'a> Space<'a> {
                     id,
                     segment: id,
                     start_s: id as f64 * tau,
+                    source: None,
                     samples,
                     derived: None,
                 })

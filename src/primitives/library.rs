@@ -11,10 +11,15 @@ use crate::format::{self, VersionedFile, check_finite, check_number, check_posit
 pub struct Primitive {
     /// 0-based id: its index in the library.
     pub id: usize,
-    /// Index of its source segment.
+    /// Index of its source segment, in its recording.
     pub segment: usize,
-    /// Start time of the source segment in the guided trajectory, seconds.
+    /// Start time of the source segment in its recording, seconds.
     pub start_s: f64,
+    /// Issue 31: the recording it was cut from, an index into the
+    /// library's `sources`, in a library of several recordings (format 2);
+    /// absent in a library of one recording, and for a hold.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub source: Option<usize>,
     /// Relative joint offsets, one row per sample, radians; the first row
     /// is zero.
     pub samples: Vec<Vec<f64>>,
@@ -53,12 +58,64 @@ fn reversed(samples: &[Vec<f64>]) -> Vec<Vec<f64>> {
         .collect()
 }
 
+/// Issue 31: a library of several recordings names at least two, and
+/// every primitive but a hold names one of them (a reversed copy its
+/// original's); a library of one names none.
+fn check_sources(parts: &LibraryParts, source_name: &str) -> Result<()> {
+    let bad = |message: String| format::invalid(source_name, message);
+    let n = parts.sources.len();
+    if n == 1 {
+        return Err(bad(
+            "sources names one recording: a library of one recording has no `sources` (its `source` names it)".into(),
+        ));
+    }
+    for (i, p) in parts.primitives.iter().enumerate() {
+        let wanted = match p.derived {
+            Some(Derivation::Hold) => None,
+            Some(Derivation::Reversed { of }) => parts.primitives.get(of).and_then(|q| q.source),
+            None => p.source,
+        };
+        match p.source {
+            Some(s) if n == 0 => {
+                return Err(bad(format!(
+                    "primitives[{i}].source is {s}, but the library has no `sources`"
+                )));
+            }
+            Some(s) if s >= n => {
+                return Err(bad(format!(
+                    "primitives[{i}].source is {s}: `sources` has {n} recordings (0 to {})",
+                    n - 1
+                )));
+            }
+            None if n > 0 && !matches!(p.derived, Some(Derivation::Hold)) => {
+                return Err(bad(format!(
+                    "primitives[{i}] has no `source`: in a library of several recordings each primitive names its own"
+                )));
+            }
+            _ if p.source != wanted && n > 0 => {
+                return Err(bad(format!(
+                    "primitives[{i}].source is {:?}: a reversed copy's is its original's, a hold has none",
+                    p.source
+                )));
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
 /// The fields of a primitive library, unchecked: what [`Library::new`]
 /// checks, and what follows `format` in the library file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LibraryParts {
-    /// The guided trajectory it came from.
+    /// The guided trajectory it came from (for several, their names
+    /// joined by `+`).
     pub source: String,
+    /// Issue 31: the guided recordings it was cut from, in the order their
+    /// segments were selected, when there are several (format 2); empty
+    /// (and not written) for one.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sources: Vec<String>,
     /// Segment length τ, seconds.
     pub tau_s: f64,
     /// Sampling rate, Hz.
@@ -67,7 +124,7 @@ pub struct LibraryParts {
     pub joints: Vec<String>,
     /// Selection threshold ξ, radians.
     pub xi_rad: f64,
-    /// Number of segments considered.
+    /// Number of segments considered (of every recording).
     pub segments: usize,
     /// Smallest and largest J among the kept primitives' pairs (`null` for
     /// a single primitive).
@@ -90,7 +147,13 @@ pub struct Library {
 }
 
 impl VersionedFile for Library {
-    const FORMAT: u32 = 1;
+    /// 2 (issue 31): a library of several recordings, with `sources` and
+    /// each primitive's `source`. A library of one recording has neither
+    /// and is still written as format 1, byte for byte as before, so that
+    /// every earlier reader reads it; an earlier reader refuses a format 2
+    /// file by its number rather than take its segment indices and start
+    /// times for one recording's.
+    const FORMAT: u32 = 2;
     const WHAT: &'static str = "primitive library";
     type Body = LibraryParts;
 
@@ -100,6 +163,31 @@ impl VersionedFile for Library {
 
     fn from_body(body: LibraryParts, source_name: &str) -> Result<Self> {
         Self::new(body, source_name)
+    }
+
+    fn to_json(&self) -> String {
+        let format = if self.parts.sources.is_empty() {
+            1
+        } else {
+            Self::FORMAT
+        };
+        format::versioned_json(format, &self.parts)
+    }
+
+    /// Format 1: the same fields, without `sources` (refused if there).
+    fn from_older(format: u32, text: &str, source_name: &str) -> Option<Result<Self>> {
+        (format == 1).then(|| {
+            let parts: LibraryParts = serde_json::from_str(text).map_err(|e| {
+                format::invalid(source_name, format!("not a valid primitive library: {e}"))
+            })?;
+            if !parts.sources.is_empty() {
+                return Err(format::invalid(
+                    source_name,
+                    "sources: a format 1 library has one recording; a library of several is format 2".into(),
+                ));
+            }
+            Self::new(parts, source_name)
+        })
     }
 }
 
@@ -129,6 +217,7 @@ impl Library {
         if let Some((lo, hi)) = parts.kept_j_range {
             check_finite(source_name, "kept_j_range", &[lo, hi])?;
         }
+        check_sources(&parts, source_name)?;
         let Some(first) = parts.primitives.first() else {
             return Err(bad(
                 "primitives is empty: the library has no primitives".into()
@@ -207,6 +296,14 @@ impl Library {
         &self.parts.source
     }
 
+    /// The recordings it was cut from, when there are several (empty for
+    /// one: [`source`](Self::source) names it); a primitive's
+    /// [`Primitive::source`] indexes them.
+    #[must_use]
+    pub fn sources(&self) -> &[String] {
+        &self.parts.sources
+    }
+
     /// Segment length τ, seconds.
     #[must_use]
     pub fn tau_s(&self) -> f64 {
@@ -282,6 +379,7 @@ impl Library {
                 id: p.len() + k,
                 segment: q.segment,
                 start_s: q.start_s,
+                source: q.source,
                 samples: reversed(&q.samples),
                 derived: Some(Derivation::Reversed { of: q.id }),
             })
@@ -303,6 +401,7 @@ impl Library {
             id: p.len(),
             segment: p[0].segment,
             start_s: p[0].start_s,
+            source: None,
             samples: vec![vec![0.0; self.parts.joints.len()]; p[0].samples.len()],
             derived: Some(Derivation::Hold),
         };
@@ -422,7 +521,7 @@ mod tests {
                 |v| v["primitives"][0]["start_s"] = json!("soon"),
                 "not a valid primitive library: invalid type: string \"soon\", expected f64 at line",
             ),
-            (|v| v["format"] = json!(2), "primitive library format 2"),
+            (|v| v["format"] = json!(3), "primitive library format 3"),
         ];
         for (edit, needle) in cases {
             let text = edited(&json, edit);

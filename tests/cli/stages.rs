@@ -641,3 +641,122 @@ fn demos_take_the_circle_from_flags_and_generalize_names_the_units_to_pass() {
         "g.csv",
     ]);
 }
+
+/// Issue 31: `guide simulate --cover` beside the random guide, then one
+/// library over both recordings (format 2, each primitive's recording
+/// named); recordings of other joints or rates are refused naming the
+/// file, exit 2, nothing written.
+#[test]
+fn covering_guidance_and_one_library_over_two_recordings() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, text: &str| std::fs::write(dir.path().join(name), text).unwrap();
+    for (out, cover) in [("random.csv", false), ("cover.csv", true)] {
+        let mut args = vec![
+            "guide",
+            "simulate",
+            "--task",
+            "teo-paint",
+            "--seed",
+            "3",
+            "--duration",
+            "20",
+            "-o",
+            out,
+        ];
+        if cover {
+            args.push("--cover");
+        }
+        let o = cgda(&args, dir.path());
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    let read = |name: &str| std::fs::read_to_string(dir.path().join(name)).unwrap();
+    assert_ne!(read("random.csv"), read("cover.csv"));
+    let o = cgda(
+        &["guide", "simulate", "--cover", "-o", "none.csv"],
+        dir.path(),
+    );
+    assert_bad_input(
+        &o,
+        &["--cover", "--task or --scene"],
+        &dir.path().join("none.csv"),
+    );
+    let o = cgda(
+        &[
+            "primitives",
+            "random.csv",
+            "cover.csv",
+            "--count",
+            "20",
+            "--reversible",
+            "-o",
+            "lib.json",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("80 segments"), "{}", stdout(&o));
+    let lib: serde_json::Value = serde_json::from_str(&read("lib.json")).unwrap();
+    assert_eq!(lib["format"], 2);
+    assert_eq!(
+        lib["sources"],
+        serde_json::json!(["random.csv", "cover.csv"])
+    );
+    let sources: Vec<u64> = lib["primitives"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["source"].as_u64().unwrap())
+        .collect();
+    assert_eq!(sources.len(), 40);
+    assert!(sources.contains(&0) && sources.contains(&1), "{sources:?}");
+    // Another rate, other joints: refused by name.
+    let csv = read("cover.csv");
+    let mut slow = String::from(csv.lines().next().unwrap());
+    slow.push('\n');
+    for (i, line) in csv.lines().skip(1).step_by(2).enumerate() {
+        let rest = line.split_once(',').unwrap().1;
+        let _ = writeln!(
+            slow,
+            "{},{rest}",
+            f64::from(u32::try_from(i).unwrap()) * 0.04
+        );
+    }
+    write("slow.csv", &slow);
+    write(
+        "elbow.csv",
+        &csv.lines().fold(String::new(), |mut out, l| {
+            let cells: Vec<&str> = l.split(',').collect();
+            let _ = writeln!(out, "{},{}", cells[0], cells[4]);
+            out
+        }),
+    );
+    let out = dir.path().join("merged.json");
+    for (other, needles) in [
+        (
+            "slow.csv",
+            &[
+                "slow.csv: is sampled at 25 Hz",
+                "random.csv at 50 Hz",
+                "--rate",
+            ][..],
+        ),
+        (
+            "elbow.csv",
+            &["elbow.csv: moves the joints FrontalRightElbow"][..],
+        ),
+    ] {
+        let o = cgda(
+            &[
+                "primitives",
+                "random.csv",
+                other,
+                "--count",
+                "10",
+                "-o",
+                "merged.json",
+            ],
+            dir.path(),
+        );
+        assert_bad_input(&o, needles, &out);
+    }
+}
