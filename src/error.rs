@@ -715,6 +715,9 @@ pub enum Field {
     Width,
     /// The scene a run is in.
     Scene,
+    // Issue 31: what a library can reach before a search.
+    /// The bin a reach walk merges configurations in.
+    ReachBin,
 }
 
 impl Field {
@@ -752,6 +755,7 @@ impl Field {
         Self::Candidates,
         Self::Width,
         Self::Scene,
+        Self::ReachBin,
     ];
 }
 
@@ -790,6 +794,7 @@ impl std::fmt::Display for Field {
             Self::Candidates => "candidates per point",
             Self::Width => "beam width",
             Self::Scene => "scene",
+            Self::ReachBin => "reach bin",
         })
     }
 }

@@ -43,6 +43,9 @@ use crate::rng::Rng;
 use crate::robot::{Chain, JointKind, Preset};
 use crate::series::TimeSeries;
 
+mod advise;
+pub use advise::{Advice, Via, advise};
+
 /// A joint trajectory on a uniform time grid.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Guided {

@@ -16,6 +16,7 @@ pub mod pipeline;
 pub mod plot;
 pub mod primitives;
 pub mod profile;
+pub mod reach;
 pub mod recognize;
 pub mod rng;
 pub mod robot;

@@ -11,6 +11,7 @@ use clap::{Parser, Subcommand};
 use cli::demo::DemoArgs;
 use cli::export::ExportArgs;
 use cli::generalize::{DemosCommand, GeneralizeArgs};
+use cli::library::LibraryCommand;
 use cli::primitives::{GuideCommand, PrimitivesArgs};
 use cli::recognize::RecognizeArgs;
 use cli::replay::ReplayArgs;
@@ -87,6 +88,10 @@ enum Command {
     /// Draw or check a scene (robot, initial configuration, features).
     #[command(subcommand)]
     Scene(SceneCommand),
+    /// Check a primitive library against a task: which targets it can
+    /// reach within the search's budget.
+    #[command(subcommand)]
+    Library(LibraryCommand),
     /// Run a primitive sequence in a scene and measure its features.
     #[command(long_about = None)]
     Execute(ExecuteArgs),
@@ -263,6 +268,8 @@ fn run(cli: Cli) -> Result<ExitCode> {
         Command::Demos(DemosCommand::Clean(args)) => cli::generalize::demos("teo-clean", &args),
         Command::Demos(DemosCommand::Paint(args)) => cli::generalize::demos("teo-paint", &args),
         Command::Demos(DemosCommand::Task { task, args }) => cli::generalize::demos(&task, &args),
+        Command::Library(LibraryCommand::Check(args)) => cli::library::check(&args),
+        Command::Guide(GuideCommand::Advise(args)) => cli::library::advise(&args),
     };
     ran.map(|()| ExitCode::SUCCESS)
 }

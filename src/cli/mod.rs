@@ -5,6 +5,7 @@ pub(crate) mod collision;
 pub(crate) mod demo;
 pub(crate) mod export;
 pub(crate) mod generalize;
+pub(crate) mod library;
 pub(crate) mod primitives;
 pub(crate) mod recognize;
 pub(crate) mod replay;
@@ -139,6 +140,7 @@ pub(crate) fn flag(field: Field) -> &'static str {
         Field::Candidates => "--candidates",
         Field::Width => "--width",
         Field::Scene => "--scene",
+        Field::ReachBin => "--bin",
         // `Field` is non-exhaustive; a new field needs its flag above (the
         // test below fails until then).
         _ => "an option",

@@ -15,6 +15,8 @@ use super::check_outputs;
 use super::robot::{ChainArgs, Resolved};
 
 #[derive(Subcommand)]
+// Parsed once per process: the size of a variant does not matter.
+#[allow(clippy::large_enum_variant)]
 pub(crate) enum GuideCommand {
     /// Synthesize a guided joint trajectory: a stand-in for a person
     /// moving the arm at random while the encoders are recorded.
@@ -37,6 +39,10 @@ pub(crate) enum GuideCommand {
     ///
     /// Writes a CSV with `t` (s) and one column per moved joint (rad).
     Simulate(SimulateArgs),
+    /// Guide the arm to what a library cannot reach: a short guided
+    /// motion through configurations that reach the targets `cgda library
+    /// check` flags (see `cgda guide advise --help`).
+    Advise(super::library::AdviseArgs),
 }
 
 #[derive(Args)]

@@ -230,6 +230,9 @@ pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
     let reference = Input::<TimeSeries>::read(&args.reference, args.units.as_deref())?;
     let resolved = args.request().resolve(opened.setting())?;
     speeding_warnings(&opened.scene, &library.value, &library.source.name);
+    if !args.quiet {
+        reach_warnings(&resolved, &library, &reference.value)?;
+    }
     let progress = Progress::new(args.quiet);
     let outcome = resolved.run(&library, &reference, &progress, &super::interrupt_flag());
     progress.bar.finish_and_clear();
@@ -246,4 +249,34 @@ pub(crate) fn run(args: &SearchArgs) -> Result<bool> {
         );
     }
     Ok(args.require_all && solution.met < solution.points.len())
+}
+
+/// Warns (stderr) of the targets the library cannot reach within the
+/// search's budget (`cgda library check`), before searching.
+fn reach_warnings(
+    resolved: &cgda::Resolved<'_>,
+    library: &Input<cgda::primitives::Library>,
+    reference: &TimeSeries,
+) -> Result<()> {
+    let check = resolved.reach(
+        &library.value,
+        &library.source.name,
+        reference,
+        &cgda::reach::Options::default(),
+    )?;
+    let lines = super::library::unreachable_lines(&check);
+    if !lines.is_empty() {
+        eprintln!(
+            "warning: {} of {} targets are out of this library's reach within the search's budget (a walk of {} configurations, bins of {}°, stopped at {}; `cgda library check`):",
+            lines.len(),
+            check.targets.len(),
+            check.configurations,
+            check.bin_deg,
+            super::library::stopped(&check)
+        );
+        for line in lines {
+            eprintln!("  {line}");
+        }
+    }
+    Ok(())
 }

@@ -33,6 +33,7 @@ use crate::task::{Instance, MAX_POINTS, Task};
 use crate::timing::limits::{LimitSpec, PerJoint};
 
 mod instance;
+mod reach;
 mod reopen;
 mod run;
 #[cfg(test)]

@@ -61,23 +61,12 @@ impl Resolved<'_> {
             .unwrap_or_else(|| task::default_rate(motions))
     }
 
-    /// Cuts `reference` into points, binds `library` (named
-    /// `library_name` in messages) to the scene and runs the engine over
-    /// the scene problem, with the corridor and time when resolved so, on
-    /// a pool of the resolved threads.
+    /// The reference cut into the run's points (snapped when resolved
+    /// so), checked against the scene.
     ///
     /// # Errors
-    /// The points' ([`task::points_from_reference`],
-    /// [`task::check_points`]), the binding's, the corridor's, the limits'
-    /// and the engine's errors; [`Error::Interrupted`] once `stop` is set.
-    pub fn search(
-        &self,
-        library: &Library,
-        library_name: &str,
-        reference: &TimeSeries,
-        observer: &dyn Observer,
-        stop: &AtomicBool,
-    ) -> Result<Searched> {
+    /// [`task::points_from_reference`]'s and [`task::check_points`]'.
+    pub fn points_of(&self, reference: &TimeSeries) -> Result<ScenePoints> {
         let scene = self.setting.scene;
         let quanta = scene.quanta();
         let points = task::points_from_reference(
@@ -101,6 +90,28 @@ impl Resolved<'_> {
             e => e,
         })?;
         task::check_points(scene, &points, reference.source())?;
+        Ok(points)
+    }
+
+    /// Cuts `reference` into points, binds `library` (named
+    /// `library_name` in messages) to the scene and runs the engine over
+    /// the scene problem, with the corridor and time when resolved so, on
+    /// a pool of the resolved threads.
+    ///
+    /// # Errors
+    /// The points' ([`task::points_from_reference`],
+    /// [`task::check_points`]), the binding's, the corridor's, the limits'
+    /// and the engine's errors; [`Error::Interrupted`] once `stop` is set.
+    pub fn search(
+        &self,
+        library: &Library,
+        library_name: &str,
+        reference: &TimeSeries,
+        observer: &dyn Observer,
+        stop: &AtomicBool,
+    ) -> Result<Searched> {
+        let scene = self.setting.scene;
+        let points = self.points_of(reference)?;
         let motions = Motions::bind(scene, library, library_name)?;
         let rate = self.rate_hz(&motions);
         let mut problem = SceneProblem::new(scene, &motions, &points);
