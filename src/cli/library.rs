@@ -263,16 +263,18 @@ fn table(check: &Check, library: &str, missed: Option<&[bool]>) -> String {
 /// ones a search missed) into a short guided motion a person can perform.
 ///
 /// The motion starts at the task's start pose, goes to a configuration
-/// that reaches each target (IK, moving the library's joints),
-/// nearest first, and comes back: one rest-to-rest minimum-jerk leg per
-/// via-point, every joint under `guide simulate`'s speed caps (TEO: 27
+/// that reaches each target, nearest first, and comes back: for a target
+/// the walk reaches (one a search missed), where the walk's sequence
+/// reaches it (a cell: the first sample in its paint zone); for one it
+/// does not, IK's (moving the library's joints, 64 starts). One
+/// rest-to-rest minimum-jerk leg per via-point, every joint under `guide simulate`'s speed caps (TEO: 27
 /// deg/s), within the joint limits. It is written as a recording (CSV,
 /// `t` and the library's joints in rad, at the task's guiding rate) that
 /// `cgda primitives` cuts like any other, and as a figure (SVG) of its
 /// joints over time. Obstacles are not avoided: the samples inside one are
 /// counted, for the person to go round.
 ///
-/// Exit status 0, also when every target is reachable (nothing is written
+/// Exit status 0, also when no target needs guidance (nothing is written
 /// then); 2 for bad input.
 #[derive(Args)]
 pub(crate) struct AdviseArgs {
@@ -308,37 +310,7 @@ pub(crate) fn advise(args: &AdviseArgs) -> Result<()> {
     } = checked(&args.check)?;
     let scene = &opened.scene;
     let motions = Motions::bind(scene, &library.value, "--library")?;
-    let mut targets = Vec::new();
-    for (i, t) in check.targets.iter().enumerate() {
-        let miss = missed.as_ref().is_some_and(|m| m[i]);
-        if t.reachable() && !miss {
-            continue;
-        }
-        let Some(p) = t.position_m else {
-            eprintln!("warning: {}: no place to guide the arm to", t.name);
-            continue;
-        };
-        let (q, error, clear) = reach::configuration(scene, &motions.joints, p);
-        if !clear {
-            eprintln!(
-                "warning: {}: the configuration IK gives is in collision; guide the arm near it",
-                t.name
-            );
-        }
-        if error > 0.01 {
-            eprintln!(
-                "warning: {}: IK comes only within {:.1} mm of it",
-                t.name,
-                error * 1000.0
-            );
-        }
-        let why = if t.reachable() {
-            "missed"
-        } else {
-            "unreachable"
-        };
-        targets.push((format!("{} ({why})", t.name), q));
-    }
+    let targets = guidance_targets(scene, &motions, &check, missed.as_deref())?;
     if targets.is_empty() {
         println!(
             "every target is within {}'s reach and none was missed: nothing to guide",
@@ -385,4 +357,52 @@ pub(crate) fn advise(args: &AdviseArgs) -> Result<()> {
         plot.display()
     );
     Ok(())
+}
+
+/// The targets to guide the arm to, each with its configuration: those
+/// the walk did not reach (IK's) and those a solution missed (where the
+/// walk reaches them).
+fn guidance_targets(
+    scene: &Scene,
+    motions: &Motions,
+    check: &Check,
+    missed: Option<&[bool]>,
+) -> Result<Vec<(String, Vec<f64>)>> {
+    let mut targets = Vec::new();
+    for (i, t) in check.targets.iter().enumerate() {
+        let miss = missed.is_some_and(|m| m[i]);
+        if t.reachable() && !miss {
+            continue;
+        }
+        // Where the walk reached it, else where IK does.
+        if let Some(q) = reach::witness_configuration(scene, motions, t)? {
+            targets.push((format!("{} (missed; where the walk reaches it)", t.name), q));
+            continue;
+        }
+        let Some(p) = t.position_m else {
+            eprintln!("warning: {}: no place to guide the arm to", t.name);
+            continue;
+        };
+        let (q, error, clear) = reach::configuration(scene, &motions.joints, p);
+        if !clear {
+            eprintln!(
+                "warning: {}: the configuration IK gives is in collision; guide the arm near it",
+                t.name
+            );
+        }
+        if error > 0.01 {
+            eprintln!(
+                "warning: {}: IK comes only within {:.1} mm of it",
+                t.name,
+                error * 1000.0
+            );
+        }
+        let why = if t.reachable() {
+            "missed"
+        } else {
+            "unreachable"
+        };
+        targets.push((format!("{} ({why})", t.name), q));
+    }
+    Ok(targets)
 }

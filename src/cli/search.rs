@@ -131,7 +131,9 @@ pub(crate) struct SearchArgs {
     /// Exit with status 1 unless every point is met.
     #[arg(long)]
     require_all: bool,
-    /// No progress bar.
+    /// No progress bar, and no reach check before searching (without it,
+    /// the search first warns of targets the library cannot reach within
+    /// the budget: `cgda library check` with 10° bins).
     #[arg(long, short)]
     quiet: bool,
     /// The solution (JSON).
@@ -262,7 +264,7 @@ fn reach_warnings(
         &library.value,
         &library.source.name,
         reference,
-        &cgda::reach::Options::default(),
+        &cgda::reach::QUICK,
     )?;
     let lines = super::library::unreachable_lines(&check);
     if !lines.is_empty() {

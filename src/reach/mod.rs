@@ -59,6 +59,21 @@ pub const DEFAULT_BIN_DEG: f64 = 6.0;
 /// core at about a microsecond per primitive executed.
 pub const DEFAULT_MAX_CONFIGURATIONS: usize = 200_000;
 
+/// The walk `cgda search` warns with before searching: 10° bins and at
+/// most 50,000 configurations. On seed 1's paint library (20 primitives
+/// and their reversed copies) it holds 19,978 configurations against
+/// 146,754 at [`DEFAULT_BIN_DEG`], an eighth of the time, with the same
+/// verdicts; the README ("What a library can reach") compares the two over
+/// the 80 runs of `sweeps/library-check.toml`.
+pub const QUICK: Options = Options {
+    bin_deg: 10.0,
+    max_configurations: 50_000,
+};
+
+/// IK's starts for a target not reached ([`configuration`]): eight times
+/// the solver's default.
+pub const IK_STARTS: usize = 64;
+
 /// How finely and how far to walk.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Options {
@@ -521,13 +536,13 @@ pub fn configuration(scene: &Scene, joints: &[usize], p: [f64; 3]) -> (Vec<f64>,
     let free: Vec<bool> = (0..scene.chain.dof())
         .map(|j| joints.contains(&j))
         .collect();
-    let s = ik::solve(
-        &scene.chain,
-        p,
-        &scene.initial,
-        Some(&free),
-        &ik::Options::default(),
-    );
+    // More starts than the default's 8: a target a library misses is
+    // often in a corner of the workspace, far from the start.
+    let options = ik::Options {
+        starts: IK_STARTS,
+        ..ik::Options::default()
+    };
+    let s = ik::solve(&scene.chain, p, &scene.initial, Some(&free), &options);
     let clear = scene
         .body
         .clearances(&scene.chain, &s.q)
@@ -535,6 +550,41 @@ pub fn configuration(scene: &Scene, joints: &[usize], p: [f64; 3]) -> (Vec<f64>,
         .flatten()
         .all(|&c| c >= -scene.body.margin);
     (s.q, s.error, clear)
+}
+
+/// A configuration that reaches target `t` along its witness: for a cell,
+/// the first sample of the witness, executed from the start, whose tool
+/// point is in the cell's paint zone; for a point, the witness's last
+/// configuration. `None` for a target without a witness.
+///
+/// # Errors
+/// The execution's, for a witness of another library.
+pub fn witness_configuration(
+    scene: &Scene,
+    motions: &Motions,
+    t: &TargetReach,
+) -> Result<Option<Vec<f64>>> {
+    let Some(witness) = &t.witness else {
+        return Ok(None);
+    };
+    if witness.is_empty() {
+        return Ok(Some(scene.initial.clone()));
+    }
+    let run = crate::execute::execute(scene, motions, witness)?;
+    let last = run.joints.len() - 1;
+    let sample = match t.kind {
+        Kind::Cell { feature, cell } => {
+            let AnyFeature::Paint(paint) = &scene.features[feature] else {
+                return Ok(None);
+            };
+            run.path
+                .iter()
+                .position(|p| zone_distance(paint, cell, *p) == 0.0)
+                .unwrap_or(last)
+        }
+        Kind::Point { .. } => last,
+    };
+    Ok(Some(run.joints.row(sample).to_vec()))
 }
 
 /// The unit of the scene's feature columns when they share one (`mm`),

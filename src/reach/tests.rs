@@ -56,6 +56,13 @@ fn every_paint_cell_the_walk_reaches_is_painted_by_its_witness_run_from_the_star
             panic!("not a paint state")
         };
         assert!(cells.contains(cell), "{}: {witness:?}", t.name);
+        // Where the witness first enters the cell's zone.
+        let q = witness_configuration(scene, &motions, t).unwrap().unwrap();
+        let p = crate::robot::kinematics::tool_point(&scene.chain, &q);
+        let crate::scene::AnyFeature::Paint(paint) = &scene.features[feature] else {
+            panic!("not a paint feature")
+        };
+        assert!(zone_distance(paint, cell, p) < 1e-9, "{}", t.name);
     }
     for t in check.unreachable() {
         assert!(t.witness.is_none() && t.distance > 0.0, "{}", t.name);
