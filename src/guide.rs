@@ -46,6 +46,8 @@ use crate::series::TimeSeries;
 mod cover;
 
 pub use cover::{COVER_JITTER_DEG, cover, target_configurations};
+mod advise;
+pub use advise::{Advice, Via, advise};
 
 /// A joint trajectory on a uniform time grid.
 #[derive(Debug, Clone, PartialEq)]
