@@ -19,6 +19,15 @@
 //! so the outcome does not depend on the thread count or timing; only the
 //! work done past the accepted node (the actions applied) does.
 //!
+//! A point's depths walk the same short prefixes again (depth 3's units
+//! start from the prefixes that were depth 2's leaves): the states after
+//! the prefixes of one and two actions are kept from the depth that first
+//! applied them (`sics::Shallow`, at most `sics::SHALLOW_STATES` per
+//! point) and taken from there
+//! by the deeper depths. [`Problem::apply`] is a function of its state and
+//! action, so this changes the actions applied only, never a node, a cost
+//! or a bound.
+//!
 //! With [`Options::prune`](super::Options::prune), each inner node's state
 //! is offered to [`Problem::lower_bound`] before its subtree is walked (see
 //! the parent module). The best cost it is compared with is the best of
@@ -142,8 +151,7 @@ pub(super) fn walk<P: Problem>(
                 row[c[pos]]
             })
         {
-            walk.applied += 1;
-            match problem.apply(&stack[level], c[pos], scratch) {
+            match ctx.apply(&stack[level], &c[..=pos], scratch, &mut walk.applied) {
                 Some(s) if leaf => {
                     if ctx.visit(&s, &c[..depth], scratch, &mut walk) {
                         return walk;
@@ -250,7 +258,6 @@ fn unit<P: Problem>(
     prefix: &mut Prefix<P::State>,
     local: &mut Local<P>,
 ) -> Walk {
-    let problem = ctx.point.problem;
     let mut out = Walk::default();
     // A time limit or a stop is noticed within one unit.
     if ctx.point.expired() {
@@ -287,8 +294,7 @@ fn unit<P: Problem>(
             prefix.dead = Some(j);
             return out;
         }
-        out.applied += 1;
-        let Some(state) = problem.apply(before, head[j], scratch) else {
+        let Some(state) = ctx.apply(before, &head[..=j], scratch, &mut out.applied) else {
             if ctx.records(depth) {
                 out.infeasible.push(Seq::of(&head[..=j]));
             }

@@ -86,7 +86,8 @@
 //! - "Actions applied" ([`Work::applied`]) counts every call of
 //!   [`Problem::apply`]: all threads, work past the accepted node, the
 //!   naive engine's replays of P, and the appending of each point's chosen
-//!   actions. Each walk counts its own calls and the counts are summed, so
+//!   actions (not the short prefixes whose states a deeper depth takes
+//!   from a shallower one, see the incremental engine). Each walk counts its own calls and the counts are summed, so
 //!   nothing is shared between threads. With more than one thread, how
 //!   much work was done past the accepted node depends on timing, so this
 //!   count does too (with one thread it is a function of the inputs).

@@ -28,8 +28,11 @@
 //! candidate is the one SICS picks (the first acceptable), which is that
 //! rollout's own next step, so its rollout is the rest of the stored one and
 //! is not run again. The candidates' enumeration and the rollouts use the
-//! incremental engine's walk, its exact pruning included; rollouts run
-//! their points one after another, each point parallel inside.
+//! incremental engine's walk, its exact pruning and its kept short
+//! prefixes included (a deeper depth takes the states of the prefixes of
+//! one and two actions from the shallower one, instead of applying them
+//! again); rollouts run their points one after another, each point
+//! parallel inside.
 //!
 //! A rollout point's search is a function of the point and the state it
 //! starts from, and different candidates often lead to equal states:
@@ -85,7 +88,7 @@
 //!   repetition with application to the Steiner problem in graphs",
 //!   Networks 34(3), 1999.
 
-use super::sics::{self, Seq};
+use super::sics::{self, Seq, Shallow};
 use super::{Found, MAX_DEPTH, Observer, Point, Problem, Step, Strategy, incremental};
 use crate::error::Result;
 
@@ -306,6 +309,9 @@ struct Collect<'a, 'p, P: Problem> {
     c: [usize; MAX_DEPTH],
     /// Each level's action bounds, computed for all actions at once.
     bounds: Vec<f64>,
+    /// The short prefixes' states, kept from the depth that applied them
+    /// for the deeper ones (as the SICS walks keep them).
+    shallow: Shallow<P::State>,
 }
 
 impl<P: Problem> Collect<'_, '_, P> {
@@ -382,8 +388,18 @@ impl<P: Problem> Collect<'_, '_, P> {
                     continue;
                 }
             }
-            self.applied += 1;
-            let Some(next) = problem.apply(state, a, &mut self.scratch) else {
+            let prefix = &self.c[..=len];
+            let next = if let Some(kept) = self.shallow.get(prefix) {
+                Some(*kept)
+            } else {
+                self.applied += 1;
+                let next = problem.apply(state, a, &mut self.scratch);
+                if let Some(next) = next {
+                    self.shallow.keep(prefix, next);
+                }
+                next
+            };
+            let Some(next) = next else {
                 // An infeasible leaf is a node; an infeasible inner prefix
                 // is not (it was a node of a shallower depth).
                 self.nodes += u64::from(below == 0);
@@ -426,6 +442,7 @@ pub(super) fn candidates<P: Problem>(
         scratch: point.problem.scratch(),
         c: [0; MAX_DEPTH],
         bounds: vec![0.0; MAX_DEPTH * point.problem.actions()],
+        shallow: Shallow::new(point.problem.actions(), point.options.depth),
     };
     for depth in 1..=point.options.depth {
         point.observer().depth_started(depth);

@@ -6,8 +6,83 @@
 //! point's start; [`point`] runs it for depth 1, 2, …, d, stops at the
 //! first accepted node, and otherwise keeps the lowest-cost node seen.
 
+use std::sync::OnceLock;
+
 use super::{Found, MAX_DEPTH, Point, Problem, Step};
 use crate::error::Result;
+
+/// At most this many states of short prefixes are kept per point
+/// ([`Shallow`]): two levels of up to 63 actions (63 + 63² = 4032). A
+/// memory cap (a scene's state is a few hundred bytes: about a megabyte
+/// per point searched), not a tuned figure.
+pub(super) const SHALLOW_STATES: usize = 4096;
+
+/// The states after the point's short prefixes (lengths 1..=`longest`),
+/// kept from the depth that first applied them for the deeper depths,
+/// which walk the same prefixes again: a deeper depth takes a prefix's
+/// state from here instead of applying its actions again. [`Problem::apply`]
+/// is a function of the state and the action, so the state taken is the
+/// one the walk would have computed, bit for bit: only the actions applied
+/// ([`Walk::applied`]) change, never a node, a cost or a bound. Only
+/// feasible prefixes are kept (the infeasible ones are pruned by
+/// [`Context::is_pruned`]). Filled by whichever thread applies a prefix
+/// first: the states are the same whoever computes them.
+pub(super) struct Shallow<S> {
+    n: usize,
+    /// The longest prefix kept.
+    longest: usize,
+    /// `cells[offset[l] + lexicographic index]` for prefixes of length l.
+    offset: [usize; 3],
+    cells: Vec<OnceLock<S>>,
+}
+
+impl<S> Shallow<S> {
+    /// The store for a point of `n` actions searched to depth `depth`: the
+    /// prefixes shorter than `depth`, of at most two actions, as long as
+    /// they are at most [`SHALLOW_STATES`] in all.
+    pub(super) fn new(n: usize, depth: usize) -> Self {
+        let mut longest = 0;
+        let mut total = 0usize;
+        let mut offset = [0; 3];
+        let mut level = 1usize;
+        for l in 1..depth.min(3) {
+            level = level.saturating_mul(n);
+            if total.saturating_add(level) > SHALLOW_STATES {
+                break;
+            }
+            offset[l] = total;
+            total += level;
+            longest = l;
+        }
+        Self {
+            n,
+            longest,
+            offset,
+            cells: (0..total).map(|_| OnceLock::new()).collect(),
+        }
+    }
+
+    fn index(&self, prefix: &[usize]) -> Option<usize> {
+        let l = prefix.len();
+        if l == 0 || l > self.longest {
+            return None;
+        }
+        Some(self.offset[l] + prefix.iter().fold(0, |i, &a| i * self.n + a))
+    }
+
+    /// The kept state after `prefix`, if one is.
+    pub(super) fn get(&self, prefix: &[usize]) -> Option<&S> {
+        self.cells.get(self.index(prefix)?)?.get()
+    }
+
+    /// Keeps `state`, the state after `prefix` (if prefixes that long are
+    /// kept and none is yet).
+    pub(super) fn keep(&self, prefix: &[usize], state: S) {
+        if let Some(cell) = self.index(prefix).and_then(|i| self.cells.get(i)) {
+            let _ = cell.set(state);
+        }
+    }
+}
 
 /// A node's actions without allocation. Ordered as the sequences are
 /// (lexicographically, a prefix first): unused entries are 0, and a
@@ -102,6 +177,9 @@ pub(super) struct Context<'a, 'p, P: Problem> {
     pruned: &'a [Seq],
     /// The lowest rank seen at shallower depths, if any.
     earlier: Option<f64>,
+    /// The point's short prefixes' states, kept across its depths (none:
+    /// every prefix is applied).
+    shallow: Option<&'a Shallow<P::State>>,
 }
 
 impl<'a, 'p, P: Problem> Context<'a, 'p, P> {
@@ -112,7 +190,38 @@ impl<'a, 'p, P: Problem> Context<'a, 'p, P> {
             point,
             pruned,
             earlier,
+            shallow: None,
         }
+    }
+
+    /// The same, taking and keeping the short prefixes' states in
+    /// `shallow` (see [`Shallow`]).
+    pub(super) fn with_shallow(mut self, shallow: &'a Shallow<P::State>) -> Self {
+        self.shallow = Some(shallow);
+        self
+    }
+
+    /// The state after `prefix` (relative to P) from `before`, the state
+    /// after all of it but its last action: the kept one if there is one,
+    /// else [`Problem::apply`]'s, kept for the deeper depths and counted in
+    /// `applied`.
+    pub(super) fn apply(
+        &self,
+        before: &P::State,
+        prefix: &[usize],
+        scratch: &mut P::Scratch,
+        applied: &mut u64,
+    ) -> Option<P::State> {
+        if let Some(kept) = self.shallow.and_then(|s| s.get(prefix)) {
+            return Some(*kept);
+        }
+        *applied += 1;
+        let action = *prefix.last().expect("a prefix has an action");
+        let state = self.point.problem.apply(before, action, scratch)?;
+        if let Some(shallow) = self.shallow {
+            shallow.keep(prefix, state);
+        }
+        Some(state)
     }
 
     /// Whether `prefix` was found infeasible at a shallower depth. Only
@@ -242,9 +351,11 @@ pub(super) fn point<P: Problem>(
     let mut applied = 0;
     let mut accepted = None;
     let mut time_limited = false;
+    let shallow = Shallow::new(point.problem.actions(), point.options.depth);
     for depth in 1..=point.options.depth {
         point.observer().depth_started(depth);
-        let walk = level(&Context::new(point, &pruned, best.map(|b| b.rank)), depth);
+        let ctx = Context::new(point, &pruned, best.map(|b| b.rank)).with_shallow(&shallow);
+        let walk = level(&ctx, depth);
         if point.stopped() {
             return Err(point.interrupted(depth));
         }

@@ -864,6 +864,78 @@ proptest! {
     }
 }
 
+mod pilot_reference;
+
+proptest! {
+    #[test]
+    fn the_pilot_chooses_as_the_literal_pilot_method(
+        values in prop::collection::vec(halves(-6, 6), 1..6),
+        limit in halves(2, 12),
+        targets in prop::collection::vec(halves(-10, 10), 1..7),
+        epsilon in prop_oneof![Just(1e-9), 0.05f64..2.0],
+        depth in 1usize..=3,
+        m in 1usize..6,
+        prune in any::<bool>(),
+        threads in 1usize..4,
+    ) {
+        // The engine's pilot (kept rollout, kept searches of equal states,
+        // the incremental engine's walks with their kept prefix states and
+        // pruning) against the method written literally over the naive
+        // engine: the same steps, costs and met flags, bit for bit.
+        let p = Bounded(Sum { values, limit, targets });
+        let options = Options {
+            epsilon,
+            depth,
+            prune,
+            candidates: m,
+            ..Options::default()
+        };
+        let stop = AtomicBool::new(false);
+        let reference = search(&pilot_reference::ReferencePilot, &p.0, &options, &Silent, &stop).unwrap();
+        let pilot = in_pool(threads, || search(&Pilot, &p, &options, &Silent, &stop).unwrap());
+        prop_assert!(pilot.same_choices(&reference), "{:?}\n{:?}", pilot.steps, reference.steps);
+        let distinct = search(&Pilot, &Distinct(p.0.clone()), &options, &Silent, &stop).unwrap();
+        prop_assert!(distinct.same_choices(&reference));
+    }
+}
+
+#[test]
+fn deeper_depths_take_the_short_prefixes_states_from_the_shallower() {
+    // Two actions, a target out of reach, no bounds: every depth walks its
+    // whole tree. Depth 1 applies its 2 leaves; depth 2 takes its 2
+    // inner prefixes' states from depth 1 and applies its 4 leaves; depth
+    // 3 takes the 2 + 4 prefixes of one and two actions and applies its 8
+    // leaves. Without the kept states: 2 + (2 + 4) + (2 + 4 + 8).
+    let p = Sum {
+        values: vec![1.0, 2.0],
+        limit: 100.0,
+        targets: vec![1000.0],
+    };
+    let incremental = in_pool(1, || run(&p, 0.5, 3, &Incremental));
+    let naive = run(&p, 0.5, 3, &Naive);
+    assert_eq!(incremental, naive, "the same steps and nodes");
+    // The fallback's 3 actions are appended.
+    assert_eq!(incremental.work.applied, 2 + 4 + 8 + 3);
+    // 60 actions: the units of depth 3 are prefixes of two actions, whose
+    // states depth 2 left (60 + 60² is within the store's cap): one
+    // thread, the same nodes as the naive engine, and each depth applies
+    // its leaves only. With 70, 70 + 70² is over the cap: only the
+    // prefixes of one action are kept, and depth 3 applies its units'
+    // 70² prefixes of two again.
+    for (n, again) in [(60i32, 0u64), (70, 70 * 70)] {
+        let values: Vec<f64> = (0..n).map(|i| f64::from(i - n / 2) / 64.0).collect();
+        let p = Sum {
+            values,
+            limit: 1000.0,
+            targets: vec![1000.0],
+        };
+        let incremental = in_pool(1, || run(&p, 0.5, 3, &Incremental));
+        assert_eq!(incremental, run(&p, 0.5, 3, &Naive));
+        let n = u64::from(n.unsigned_abs());
+        assert_eq!(incremental.work.applied, n + n * n + again + n * n * n + 3);
+    }
+}
+
 /// [`Sum`] whose states remember their path: no two paths lead to equal
 /// states, so the pilot finds no search to reuse.
 struct Distinct(Sum);
@@ -910,8 +982,9 @@ fn the_pilot_reuses_the_search_of_a_state_it_reached_before() {
     assert_eq!(pilot, distinct, "the same steps and nodes");
     assert_eq!(pilot.work.nodes, distinct.work.nodes);
     // Point 2's search from 3, every action applied (no bounds): depth 1's
-    // two leaves, depth 2's two inner nodes and four leaves.
-    assert_eq!(distinct.work.applied - pilot.work.applied, 2 + 2 + 4);
+    // two leaves and depth 2's four (its two inner nodes' states are
+    // depth 1's, kept).
+    assert_eq!(distinct.work.applied - pilot.work.applied, 2 + 4);
 }
 
 /// The beam on `p` with `m` candidates and width `w`.
