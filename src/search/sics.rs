@@ -45,12 +45,12 @@ impl<S> Shallow<S> {
         let mut total = 0usize;
         let mut offset = [0; 3];
         let mut level = 1usize;
-        for l in 1..depth.min(3) {
+        for (l, start) in offset.iter_mut().enumerate().take(depth.min(3)).skip(1) {
             level = level.saturating_mul(n);
             if total.saturating_add(level) > SHALLOW_STATES {
                 break;
             }
-            offset[l] = total;
+            *start = total;
             total += level;
             longest = l;
         }
