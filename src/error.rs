@@ -640,6 +640,19 @@ pub enum Error {
         /// The scene's feature columns.
         expected: String,
     },
+    // Issue 28: selectable joint-limit sets.
+    /// A scene selects a joint-limit set its robot does not have.
+    #[error("{key} = \"{name}\": no such joint-limit set in {file}; the sets are {available}")]
+    UnknownLimitSet {
+        /// The file that lists the sets (a preset's, or the URDF).
+        file: String,
+        /// Where the set was asked for (`scene: [robot] limits`).
+        key: String,
+        /// The set asked for.
+        name: String,
+        /// The sets there are, comma-separated.
+        available: String,
+    },
 }
 
 /// A user parameter of the library, as named in [`Error::InvalidParameter`].

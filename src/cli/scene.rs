@@ -251,6 +251,7 @@ fn print_start(scene: &Scene) {
         eprintln!("{}", scene.body.source);
     }
     println!("start: the body is {}", scene.body.source);
+    println!("start: joint limits: {}", scene.limit_set);
     match start.clearances.first() {
         None => println!("start: the scene has no obstacles"),
         Some((part, obstacle, c)) => println!(

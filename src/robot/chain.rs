@@ -223,6 +223,29 @@ impl Chain {
         self.tool = tool;
         Ok(self)
     }
+    /// The chain with new limits on the joints `limits` gives them for
+    /// (`(lower, upper)` in the joint's units); the others keep theirs.
+    ///
+    /// # Errors
+    /// [`Error::InvalidValue`] naming the joint, for limits
+    /// [`Joint::new`] refuses.
+    pub fn with_limits(mut self, limits: impl Fn(&str) -> Option<(f64, f64)>) -> Result<Self> {
+        for joint in &mut self.joints {
+            if let Some((lower, upper)) = limits(joint.name()) {
+                *joint = Joint::new(
+                    joint.name(),
+                    joint.kind(),
+                    joint.axis(),
+                    *joint.origin(),
+                    lower,
+                    upper,
+                    joint.velocity(),
+                )?;
+            }
+        }
+        Ok(self)
+    }
+
     /// The first `k` joints, ending at the frame of joint `k - 1` (no tip
     /// offset, no tool): where that joint sits, for drawing the arm. A
     /// prefix of a valid chain is valid.

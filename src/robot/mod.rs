@@ -33,6 +33,7 @@ pub mod ik;
 mod joint;
 pub mod kinematics;
 pub mod lever;
+pub mod limit_sets;
 pub mod preset;
 mod urdf;
 

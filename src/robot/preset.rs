@@ -39,6 +39,10 @@ pub struct Preset {
     /// body file ([`super::collision::file`]) for the chain from `base` to
     /// `tip`; `None` where the preset has no geometry.
     pub body: Option<&'static str>,
+    /// The joint-limit sets a scene may select (`[robot] limits`): the
+    /// file's name and text ([`super::limit_sets`]), and the set the URDF's
+    /// limits are; `None` where the URDF's limits are the only ones.
+    pub limits: Option<(&'static str, &'static str, &'static str)>,
 }
 
 /// The right arm of the humanoid TEO, from its public `OpenRAVE` model (see
@@ -78,6 +82,13 @@ pub const TEO: Preset = Preset {
     // TEO's public meshes (roboticslab-uc3m/teo-bullet-models), fitted by
     // tools/teo_body.py; see models/teo-body.toml for the provenance.
     body: Some(include_str!("../../models/teo-body.toml")),
+    // TEO's drivers' limits (the URDF's, the default) and teo-bullet-models'
+    // hard limits, with their sources in the file.
+    limits: Some((
+        "models/teo-limits.toml",
+        include_str!("../../models/teo-limits.toml"),
+        "drives",
+    )),
 };
 
 /// Every embedded robot.

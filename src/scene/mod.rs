@@ -13,6 +13,8 @@
 //! tip = "right_wrist_frontal_link"
 //! tool = [0.0, 0.00892, -0.2672]
 //! packages = ["../share"]  # optional: folders for `package://` meshes
+//! limits = "drives"        # optional: a preset's joint-limit set (teo:
+//!                          # "drives", the default, or "bullet_hard")
 //! [initial_deg]            # or [initial_rad]; joints not named are 0
 //! FrontalRightElbow = -40.0
 //! [[features]]
@@ -151,6 +153,8 @@ pub struct Scene {
     pub body: Body,
     /// The files the scene was read from (see [`Scene::inputs`]).
     inputs: Vec<PathBuf>,
+    /// Where the chain's joint limits come from, in words.
+    pub limit_set: String,
 }
 
 #[derive(Deserialize)]
@@ -184,6 +188,9 @@ struct RobotSection {
     /// the scene file.
     #[serde(default)]
     packages: Vec<String>,
+    /// The joint-limit set (a preset's named sets, `robot::limit_sets`;
+    /// `"urdf"`: the URDF's own limits, the default for a URDF robot).
+    limits: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -250,6 +257,7 @@ impl Scene {
             )));
         }
         let (chain, preset) = load_robot(&file.robot, source_name, dir)?;
+        let (chain, limit_set) = select_limits(chain, preset, &file.robot, source_name)?;
         if chain.dof() > MAX_JOINTS {
             return Err(bad(format!(
                 "the chain has {} joints; at most {MAX_JOINTS} are supported",
@@ -321,6 +329,7 @@ impl Scene {
             limits: file.limits,
             body,
             inputs,
+            limit_set,
         })
     }
 
@@ -545,6 +554,43 @@ fn load_robot(
                     .collect::<Vec<_>>()
                     .join(", ")
             ),
+        }),
+    }
+}
+
+/// The chain with the joint-limit set `[robot] limits` names (a preset's
+/// default set is its URDF's limits; a URDF robot has only `"urdf"`), and
+/// that set's name and source in words.
+fn select_limits(
+    chain: Chain,
+    preset: Option<&'static Preset>,
+    r: &RobotSection,
+    source_name: &str,
+) -> Result<(Chain, String)> {
+    let key = format!("{source_name}: [robot] limits");
+    match (
+        preset.and_then(|p| p.limits.map(|l| (p, l))),
+        r.limits.as_deref(),
+    ) {
+        (Some((_, (file, _, default))), None) => {
+            Ok((chain, format!("`{default}` of {file} (the default)")))
+        }
+        (Some((p, (file, text, _))), Some(name)) => {
+            let sets = robot::limit_sets::LimitSets::parse(text, file)?;
+            let all = p.chain(None, None, None)?;
+            let all: Vec<&str> = all.joint_names().collect();
+            let chain = sets.apply(chain, name, (file, &key), &all)?;
+            Ok((chain, format!("`{name}` of {file}")))
+        }
+        (None, None | Some("urdf")) => Ok((chain, "the URDF's own".into())),
+        (None, Some(name)) => Err(Error::UnknownLimitSet {
+            file: r
+                .model
+                .clone()
+                .unwrap_or_else(|| format!("robot `{}`", chain.robot())),
+            key,
+            name: name.to_owned(),
+            available: "urdf (the URDF's own limits; only a preset has named sets)".into(),
         }),
     }
 }

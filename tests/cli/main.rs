@@ -94,6 +94,7 @@ mod demo;
 mod embedded_tasks;
 mod export;
 mod friction;
+mod limits;
 mod numeric_flags;
 mod obstacles;
 mod orientation;
