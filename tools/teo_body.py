@@ -11,6 +11,12 @@ Regenerates, from a fetched copy of roboticslab-uc3m/teo-bullet-models
   little-endian f32 triples as the STL files hold them) and manifest.toml
   (per mesh: file, cgda link, joints, offset into that link's frame), for
   the coverage and population tests; NOTICE gives the licence;
+- the fixed body (issue 28): every link of the bullet model that the right
+  arm's chain does not move (torso, head, legs, left arm), at the zero
+  pose of its joints, fitted the same way in cgda's base frame and
+  appended to models/teo-body.toml as capsules with `joints = 0`; their
+  vertices in tests/fixtures/teo-body/fixed.bin and fixed.toml (offsets
+  into cgda's base frame);
 - tests/fixtures/teo-body/frames.csv: the check of the frames, and
   clearances.csv: pybullet's closest distances of each arm link's convex
   hull to a box, the golden values the Rust test compares with.
@@ -96,6 +102,55 @@ def stl_vertices(path):
         dtype="<f4",
     ).reshape(-1, 3)
     return np.unique(tri, axis=0)
+
+
+def fixed_body(tree, body, link_index, checkout):
+    """The collision elements of every link the right arm's chain does not
+    move, at the zero pose: (link.mesh, offset of the mesh's frame in cgda's
+    base frame, mesh path under bullet/). The bullet model's joints carry
+    no rotation (checked), so a link's frame is the base's translated by
+    its joints' origins; pybullet's link frames must agree."""
+    parent = {}
+    for j in tree.getroot().iter("joint"):
+        if j.find("parent") is None:
+            continue  # transmission entries reuse the joint names
+        origin = j.find("origin")
+        if any(float(v) for v in origin.get("rpy", "0 0 0").split()):
+            sys.exit(f"joint {j.get('name')}: a rotated origin; extend this script")
+        xyz = np.array([float(v) for v in origin.get("xyz", "0 0 0").split()])
+        parent[j.find("child").get("link")] = (j.find("parent").get("link"), xyz)
+    def frame_of(link):
+        t = np.array(BULLET_BASE, dtype=float)
+        while link in parent:
+            link, xyz = parent[link][0], parent[link][1]
+            t = t + xyz
+        return t
+    arm = set(LINKS)
+    out = []
+    for link in tree.getroot().iter("link"):
+        name = link.get("name")
+        if name in arm:
+            continue
+        t = frame_of(name)
+        if name in link_index:
+            pb = np.array(p.getLinkState(body, link_index[name], computeForwardKinematics=True)[4])
+            if np.abs(pb - t).max() > 1e-6:
+                sys.exit(f"{name}: pybullet puts its frame at {pb}, not {t}")
+        for col in link.iter("collision"):
+            origin = col.find("origin")
+            xyz = np.array([float(v) for v in origin.get("xyz", "0 0 0").split()])
+            if any(float(v) for v in origin.get("rpy", "0 0 0").split()):
+                sys.exit(f"{name}: a rotated collision origin; extend this script")
+            mesh = col.find("geometry/mesh")
+            if mesh.get("scale") not in (None, "1 1 1"):
+                sys.exit(f"{name}: a scaled mesh; extend this script")
+            rel = mesh.get("filename").replace("package://", "")
+            # One cgda link per mesh: a link's meshes fitted apart (the
+            # torso's link holds the torso and both shoulder housings, which
+            # one set of capsules would hold loosely).
+            stem = os.path.splitext(os.path.basename(rel))[0]
+            out.append((f"{name}.{stem}", t + xyz, rel))
+    return out
 
 
 def main():
@@ -193,7 +248,46 @@ def main():
         f"radius = {float(line.split('=')[1]) + pad!r}\n" if line.startswith("radius = ") else line
         for line in open(out).readlines()
     )
-    files = sorted({"bullet/" + e[3] for e in elements}) + ["bullet/TEO.urdf"]
+    # The fixed body: the links the arm's chain does not move, at zero.
+    fixed_elements = fixed_body(tree, b, bl, args.checkout)
+    fixed_urdf = os.path.join(work, "teo-fixed.urdf")
+    links = sorted({e[0] for e in fixed_elements})
+    text = '<robot name="teo_fixed_body"><link name="world"/><link name="tip"/>'
+    text += (
+        '<joint name="dummy" type="revolute"><parent link="world"/><child link="tip"/>'
+        '<axis xyz="0 0 1"/><limit lower="-1" upper="1" velocity="1" effort="1"/></joint>'
+    )
+    for name in links:
+        cols = "".join(
+            f'<collision><origin xyz="{o[0]:.9f} {o[1]:.9f} {o[2]:.9f}" rpy="0 0 0"/>'
+            f'<geometry><mesh filename="package://{rel}"/></geometry></collision>'
+            for (n, o, rel) in fixed_elements
+            if n == name
+        )
+        text += f'<link name="{name}">{cols}</link>'
+        text += (
+            f'<joint name="fix_{name}" type="fixed"><parent link="world"/>'
+            f'<child link="{name}"/><origin xyz="0 0 0"/></joint>'
+        )
+    open(fixed_urdf, "w").write(text + "</robot>")
+    fixed_out = os.path.join(work, "fixed.toml")
+    subprocess.run(
+        [args.cgda, "robot", "collision", "--robot", fixed_urdf, "--base", "world",
+         "--tip", "tip", "--package-path", os.path.join(args.checkout, "bullet"),
+         "--write", fixed_out],
+        check=True,
+    )
+    fixed_text = open(fixed_out).read()
+    fixed_caps = fixed_text[fixed_text.index("[[capsules]]"):]
+    if "joints = 1" in fixed_caps:
+        sys.exit("the fixed body's fit has a capsule on the dummy joint")
+    body = body.rstrip("\n") + "\n\n" + (
+        "# The fixed body (joints = 0: in the base frame): the bullet model's\n"
+        "# links the right arm does not move, at the zero pose of their joints.\n"
+    ) + fixed_caps
+
+    files = sorted({"bullet/" + e[3] for e in elements} | {"bullet/" + e[2] for e in fixed_elements})
+    files += ["bullet/TEO.urdf"]
     header = (
         "# The `teo` preset's body: capsules holding every vertex of the right\n"
         "# arm's collision meshes in TEO's public model, roboticslab-uc3m/\n"
@@ -201,7 +295,8 @@ def main():
         "# with pybullet) and fitted by `cgda robot collision`. Regenerate with\n"
         "# tools/teo_body.py. Ends in the frame of each link after its joints, m.\n"
         f"# Radii include {pad * 1000:.2f} mm for the two models' frames' largest\n"
-        "# disagreement (tests/fixtures/teo-body/frames.csv).\n"
+        "# disagreement (tests/fixtures/teo-body/frames.csv). The capsules with\n"
+        "# joints = 0 are the fixed body, in the base frame (see below).\n"
     )
     source = (
         "[source]\n"
@@ -230,6 +325,20 @@ def main():
     open(os.path.join(fixtures, "vertices.bin"), "wb").write(bytes(blob))
     open(os.path.join(fixtures, "manifest.toml"), "w").write("\n".join(manifest))
     open(os.path.join(fixtures, "frames.csv"), "w").write("\n".join(rows) + "\n")
+    fixed_manifest = [
+        "# The fixed body's mesh vertices (fixed.bin, in this order), see NOTICE.\n"
+        "# offset: into cgda's base frame (the zero pose of every joint).\n"
+    ]
+    fixed_blob = bytearray()
+    for name, o, rel in fixed_elements:
+        v = stl_vertices(os.path.join(args.checkout, "bullet", rel))
+        fixed_blob += v.astype("<f4").tobytes()
+        fixed_manifest.append(
+            f'[[meshes]]\nfile = "bullet/{rel}"\nlink = "{name}"\n'
+            f"offset = [{o[0]:.9f}, {o[1]:.9f}, {o[2]:.9f}]\nvertices = {len(v)}\n"
+        )
+    open(os.path.join(fixtures, "fixed.bin"), "wb").write(bytes(fixed_blob))
+    open(os.path.join(fixtures, "fixed.toml"), "w").write("\n".join(fixed_manifest))
 
     # pybullet's closest distances between each arm link (its meshes'
     # convex hulls) and the clean table, at the first configurations.

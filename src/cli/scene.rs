@@ -259,6 +259,18 @@ fn print_start(scene: &Scene) {
             c * 1000.0
         ),
     }
+    if let Some((part, obstacle, c)) = start.clearances.iter().find(|c| {
+        scene
+            .body
+            .obstacles
+            .iter()
+            .any(|o| o.name == c.1 && cgda::scene::obstacles::self_collision::is_fixed_body(o))
+    }) {
+        println!(
+            "start: self clearance: the {part}, {:.1} mm from `{obstacle}` (pairs touching at the zero pose are not checked)",
+            c * 1000.0
+        );
+    }
     // Every part's nearest obstacle (the clearances come closest first).
     for part in &scene.body.parts {
         if let Some((_, obstacle, c)) = start.clearances.iter().find(|c| c.0 == part.name) {

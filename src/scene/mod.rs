@@ -40,6 +40,7 @@
 //! body = "robot"           # the robot's own collision geometry, fitted
 //!                          # (the default; "radii": link_radius' capsules)
 //! link_radius = 0.04       # the fallback for a robot without geometry
+//! self_collision = true    # the arm against the robot's fixed body (default)
 //! [[obstacles]]            # optional: half_space, box, capsule
 //! kind = "half_space"
 //! point = [0.0, 0.0, 0.0]
@@ -663,7 +664,13 @@ fn robot_body(
         );
         return Ok(body);
     }
+    // Issue 28: the fixed body (capsules no joint carries) as obstacles.
+    let mut solids = solids;
+    if spec.self_collision != Some(false) {
+        solids.extend(obstacles::self_collision::fixed_body(&capsules));
+    }
     let mut body = Body::with_capsules(chain, spec, solids, &capsules).map_err(bad)?;
+    body.spare(chain);
     body.source = format!(
         "{} capsules fitted to {origin}{}",
         moving.len(),

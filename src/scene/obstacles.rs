@@ -133,6 +133,7 @@ use crate::robot::{Chain, JointKind, kinematics, lever};
 mod cover;
 mod links;
 mod scan;
+pub mod self_collision;
 mod shape;
 
 pub use shape::Shape;
@@ -165,6 +166,9 @@ pub struct CollisionSpec {
     /// Which body is checked [default: the robot's own, where its
     /// description has collision geometry].
     pub body: Option<BodyModel>,
+    /// Whether the arm is checked against the robot's fixed body
+    /// ([`self_collision`]) [default: true].
+    pub self_collision: Option<bool>,
 }
 
 /// Which shapes stand for the arm ([`CollisionSpec::body`]).
@@ -409,6 +413,8 @@ pub struct Body {
     /// The most joints a [`Point::Prefix`] spans: how far
     /// [`Body::locate`] walks the chain.
     deepest: usize,
+    /// (part, obstacle) pairs never checked ([`self_collision`]).
+    spared: Vec<(usize, usize)>,
 }
 
 impl Body {
@@ -527,6 +533,7 @@ impl Body {
             implied_by: Vec::new(),
             implies: Vec::new(),
             deepest: 0,
+            spared: Vec::new(),
         };
         body.index();
         body
@@ -838,16 +845,25 @@ impl Body {
 
     /// Every part's clearance to every obstacle at `q`: `[part][obstacle]`,
     /// metres (negative: penetration depth). Checks every pair, skipping
-    /// none: the brute force the fast check must agree with.
+    /// none but the spared ones (∞, [`self_collision`]): the brute force
+    /// the fast check must agree with.
     #[must_use]
     pub fn clearances(&self, chain: &Chain, q: &[f64]) -> Vec<Vec<f64>> {
         self.part_ends(chain, q)
             .iter()
             .zip(&self.parts)
-            .map(|((a, b), part)| {
+            .enumerate()
+            .map(|(p, ((a, b), part))| {
                 self.obstacles
                     .iter()
-                    .map(|o| o.shape.clearance(*a, *b, part.radius))
+                    .enumerate()
+                    .map(|(o, obstacle)| {
+                        if self.is_spared(p, o) {
+                            f64::INFINITY
+                        } else {
+                            obstacle.shape.clearance(*a, *b, part.radius)
+                        }
+                    })
                     .collect()
             })
             .collect()

@@ -9,7 +9,8 @@ use super::{Scene, State};
 #[derive(Debug, Clone, PartialEq)]
 pub struct Start {
     /// Per (part, obstacle) pair: the names and the clearance, metres
-    /// (negative: how deep the part is in), every pair, closest first.
+    /// (negative: how deep the part is in), every pair but the spared ones
+    /// ([`super::obstacles::self_collision`]), closest first.
     pub clearances: Vec<(String, String, f64)>,
     /// Penetration allowed, metres.
     pub margin: f64,
@@ -39,6 +40,8 @@ impl Scene {
                     .zip(&body.obstacles)
                     .map(|(c, o)| (part.name.clone(), o.name.clone(), *c))
             })
+            // Spared pairs (the arm's first link against the fixed body).
+            .filter(|c| c.2.is_finite())
             .collect();
         clearances.sort_by(|a, b| a.2.total_cmp(&b.2));
         let seen = self.initial_state();

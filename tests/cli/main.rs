@@ -104,6 +104,7 @@ mod recognize;
 mod reliability;
 mod robot;
 mod search;
+mod self_collision;
 mod stages;
 mod sweep;
 mod timing;
