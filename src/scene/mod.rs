@@ -40,7 +40,7 @@
 //! body = "robot"           # the robot's own collision geometry, fitted
 //!                          # (the default; "radii": link_radius' capsules)
 //! link_radius = 0.04       # the fallback for a robot without geometry
-//! self_collision = true    # the arm against the robot's fixed body (default)
+//! self_collision = true    # the arm against the robot's fixed body (off by default)
 //! [[obstacles]]            # optional: half_space, box, capsule
 //! kind = "half_space"
 //! point = [0.0, 0.0, 0.0]
@@ -666,7 +666,7 @@ fn robot_body(
     }
     // Issue 28: the fixed body (capsules no joint carries) as obstacles.
     let mut solids = solids;
-    if spec.self_collision != Some(false) {
+    if spec.self_collision == Some(true) {
         solids.extend(obstacles::self_collision::fixed_body(&capsules));
     }
     let mut body = Body::with_capsules(chain, spec, solids, &capsules).map_err(bad)?;

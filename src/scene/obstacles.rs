@@ -167,7 +167,8 @@ pub struct CollisionSpec {
     /// description has collision geometry].
     pub body: Option<BodyModel>,
     /// Whether the arm is checked against the robot's fixed body
-    /// ([`self_collision`]) [default: true].
+    /// ([`self_collision`]) [default: false, until the reference results
+    /// are re-measured with it].
     pub self_collision: Option<bool>,
 }
 

@@ -7,6 +7,11 @@ use super::{cgda, stderr};
 use cgda::robot::{preset::TEO, teo};
 use cgda::scene::Scene;
 
+/// A scene with the fixed body checked (off by default).
+fn on(scene: &str) -> String {
+    scene.replacen("[collision]", "[collision]\nself_collision = true", 1)
+}
+
 const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/fixtures/teo-body");
 
 /// Each fixed mesh: its (cgda) link and its vertices in the base frame.
@@ -77,6 +82,8 @@ preset = "teo"
 SagittalRightShoulder = 20.0
 AxialRightShoulder = 57.0
 FrontalRightElbow = -99.0
+[collision]
+self_collision = true
 [[features]]
 kind = "position"
 "#;
@@ -103,8 +110,13 @@ fn a_pose_with_the_hand_in_the_torso_is_refused_and_the_reference_starts_are_not
         stderr(&o)
     );
     // The reference scenes' start poses: accepted.
-    for name in ["teo-clean", "teo-paint"] {
-        let scene = Scene::load(name).unwrap();
+    for (name, text) in [
+        ("clean.toml", cgda::scene::TEO_CLEAN),
+        ("paint.toml", cgda::scene::TEO_PAINT),
+    ] {
+        let text = on(text);
+        std::fs::write(dir.path().join(name), &text).unwrap();
+        let scene = Scene::parse(&text, name, None).unwrap();
         let start = scene.start();
         assert!(start.penetrating().next().is_none(), "{name}");
         // The fixed body is checked there: its capsules are obstacles.
@@ -129,7 +141,7 @@ fn a_pose_with_the_hand_in_the_torso_is_refused_and_the_reference_starts_are_not
 /// elbow.
 #[test]
 fn only_the_shoulder_links_are_spared_against_the_torso() {
-    let scene = Scene::load("teo-clean").unwrap();
+    let scene = Scene::parse(&on(cgda::scene::TEO_CLEAN), "clean.toml", None).unwrap();
     let body = &scene.body;
     let mut spared = Vec::new();
     for (p, part) in body.parts.iter().enumerate() {
