@@ -640,6 +640,14 @@ pub enum Error {
         /// The scene's feature columns.
         expected: String,
     },
+    /// No export format has this name.
+    #[error("no export format `{name}`; available: {available}")]
+    UnknownFormat {
+        /// The requested name.
+        name: String,
+        /// The registered formats' names, comma-separated.
+        available: String,
+    },
 }
 
 /// A user parameter of the library, as named in [`Error::InvalidParameter`].
@@ -715,6 +723,12 @@ pub enum Field {
     Width,
     /// The scene a run is in.
     Scene,
+    /// The rows an export keeps (every N-th).
+    Every,
+    /// An exported goal's position tolerance at the end.
+    GoalTolerance,
+    /// An exported goal's time tolerance at the end.
+    GoalTimeTolerance,
 }
 
 impl Field {
@@ -752,6 +766,9 @@ impl Field {
         Self::Candidates,
         Self::Width,
         Self::Scene,
+        Self::Every,
+        Self::GoalTolerance,
+        Self::GoalTimeTolerance,
     ];
 }
 
@@ -790,6 +807,9 @@ impl std::fmt::Display for Field {
             Self::Candidates => "candidates per point",
             Self::Width => "beam width",
             Self::Scene => "scene",
+            Self::Every => "rows kept",
+            Self::GoalTolerance => "goal tolerance",
+            Self::GoalTimeTolerance => "goal time tolerance",
         })
     }
 }

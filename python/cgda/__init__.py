@@ -4,7 +4,7 @@ The bindings of the cgda Rust library (the extension module ``cgda._cgda``,
 built with pyo3 and maturin): the robot and its kinematics, the
 generalization of demonstrations, guided motor primitives, the execution of
 a sequence in a scene, the search (SICS and the robust engines), the
-retiming of the found path, and the recognition of actions by DTW. Arrays
+retiming of the found path, its export (ROS 2, MCAP, YARP, CSV) and replay, and the recognition of actions by DTW. Arrays
 are numpy ``float64``, one row per sample; a *series* is a dict
 ``{"names": [...], "t": (n,), "values": (n, w)}`` (what the CLI writes as
 CSV); JSON files (solution, generalization, library)
@@ -17,12 +17,14 @@ Install from the repository with ``pip install ./python``.
 from ._cgda import (
     DEFAULT_ENGINE,
     ENGINES,
+    EXPORT_FORMATS,
     SEARCH_DEFAULTS,
     CgdaError,
     Library,
     Robot,
     demonstrations,
     execute,
+    export,
     generalize,
     leave_one_out,
     primitives,
@@ -36,12 +38,14 @@ from ._cgda import (
 __all__ = [
     "DEFAULT_ENGINE",
     "ENGINES",
+    "EXPORT_FORMATS",
     "SEARCH_DEFAULTS",
     "CgdaError",
     "Library",
     "Robot",
     "demonstrations",
     "execute",
+    "export",
     "generalize",
     "leave_one_out",
     "primitives",

@@ -12,6 +12,8 @@ StrPath = Union[str, "PathLike[str]"]
 ENGINES: list[str]
 """The search engines, the default first: incremental, naive, pilot, beam."""
 DEFAULT_ENGINE: str
+EXPORT_FORMATS: list[str]
+"""The export formats (`cgda export --to`): ros2-yaml, ros2-json, csv, mcap, ros2-bag, yarp."""
 SEARCH_DEFAULTS: dict[str, Any]
 """The engine options' defaults: max_nodes, prune, candidates, width."""
 
@@ -191,6 +193,25 @@ def search(
     output: Optional[StrPath] = None,
 ) -> dict[str, Any]:
     """The solution, as the dict `cgda search -o solution.json` writes."""
+def export(
+    solution: Union[dict[str, Any], str],
+    library: Optional[Library] = None,
+    to: str = "csv",
+    output: Optional[StrPath] = None,
+    task: Optional[str] = None,
+    scene: Optional[str] = None,
+    rate: Optional[float] = None,
+    acceleration: Optional[float] = None,
+    velocity: Optional[float] = None,
+    message: str = "goal",
+    every: int = 1,
+    frame_id: Optional[str] = None,
+    goal_tolerance: float = 1.0,
+    goal_time_tolerance: float = 0.5,
+    port: str = "/teo/rightArm/state:o",
+) -> Union[bytes, dict[str, bytes]]:
+    """The file `cgda export --to TO -o` writes (a folder format: each
+    file's name and bytes)."""
 def replay(
     solution: Union[dict[str, Any], str],
     library: Optional[Library] = None,

@@ -56,6 +56,9 @@ arguments! {
     acceleration: Option<f64> = "a number of degrees per second², or None";
     velocity: Option<f64> = "a number of degrees per second, or None";
     fps: f64 = "a number of frames per second";
+    every: usize = "a whole number of rows (1 keeps every row)";
+    goal_tolerance: f64 = "a number of degrees";
+    goal_time_tolerance: f64 = "a number of seconds";
 }
 
 /// The `library` argument: a `cgda.Library`.

@@ -45,6 +45,9 @@ fn keyword(field: Field) -> Option<&'static str> {
         Field::Candidates => "candidates",
         Field::Width => "width",
         Field::Scene => "scene",
+        Field::Every => "every",
+        Field::GoalTolerance => "goal_tolerance",
+        Field::GoalTimeTolerance => "goal_time_tolerance",
         _ => return None,
     })
 }

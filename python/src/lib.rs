@@ -2,7 +2,7 @@
 //! pure-Python package `cgda` re-exports.
 //!
 //! Every function wraps the library's API (`cgda::robot`, `generalize`,
-//! `primitives`, `execute`, `search`, `task`, `timing`, `recognize`); nothing here
+//! `primitives`, `execute`, `search`, `task`, `timing`, `recognize`, `export`); nothing here
 //! re-implements an algorithm. The conventions at the boundary:
 //!
 //! - arrays are numpy `float64`, one row per sample; a *series* (a CSV file
@@ -17,6 +17,7 @@
 
 mod args;
 mod convert;
+mod export;
 mod interrupt;
 mod pipeline;
 mod recognize;
@@ -45,6 +46,13 @@ fn _cgda(m: &Bound<'_, PyModule>) -> PyResult<()> {
             .collect::<Vec<_>>(),
     )?;
     m.add("DEFAULT_ENGINE", cgda::search::DEFAULT_ENGINE)?;
+    m.add(
+        "EXPORT_FORMATS",
+        cgda::export::FORMATS
+            .iter()
+            .map(|f| f.name)
+            .collect::<Vec<_>>(),
+    )?;
     let defaults = cgda::search::Options::default();
     let search_defaults = pyo3::types::PyDict::new(py);
     search_defaults.set_item("max_nodes", defaults.max_nodes)?;
@@ -61,7 +69,8 @@ fn _cgda(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(pipeline::execute, m)?)?;
     m.add_function(wrap_pyfunction!(search::search, m)?)?;
     m.add_function(wrap_pyfunction!(search::retime, m)?)?;
-    m.add_function(wrap_pyfunction!(search::replay, m)?)?;
+    m.add_function(wrap_pyfunction!(export::replay, m)?)?;
+    m.add_function(wrap_pyfunction!(export::export, m)?)?;
     m.add_function(wrap_pyfunction!(recognize::recognize, m)?)?;
     m.add_function(wrap_pyfunction!(recognize::leave_one_out, m)?)?;
     Ok(())

@@ -19,7 +19,11 @@ use crate::pipeline::Library;
 
 /// The timing arguments: `rate` (rows per second), `acceleration` (deg/s²),
 /// `velocity` (deg/s).
-fn timing(rate: Option<f64>, acceleration: Option<f64>, velocity: Option<f64>) -> TimingRequest {
+pub(crate) fn timing(
+    rate: Option<f64>,
+    acceleration: Option<f64>,
+    velocity: Option<f64>,
+) -> TimingRequest {
     TimingRequest {
         given_by: "the call's arguments",
         rate_hz: rate,
@@ -181,64 +185,4 @@ pub(crate) fn retime<'py>(
     let arrivals: Vec<f64> = timed.points.iter().map(|p| p.arrival_s).collect();
     d.set_item("arrivals", vector(py, &arrivals))?;
     Ok(d)
-}
-
-/// The animated replay page of a solution (`cgda replay`): its path timed
-/// under `rate`, `acceleration` and `velocity` as [`retime`] times it, in
-/// the task and scene it records (or `task`'s, `scene`'s), with the
-/// library it records (or `library`), at `fps` frames per second. Returns
-/// the page's HTML; `output` writes it there too.
-#[pyfunction]
-#[pyo3(signature = (solution, library=None, task=None, scene=None, fps=25.0, title=None, rate=None, acceleration=None, velocity=None, output=None))]
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn replay(
-    py: Python<'_>,
-    solution: &Bound<'_, PyAny>,
-    library: Option<&Bound<'_, PyAny>>,
-    task: Option<&str>,
-    scene: Option<&str>,
-    #[pyo3(from_py_with = args::fps)] fps: f64,
-    title: Option<String>,
-    #[pyo3(from_py_with = args::rate)] rate: Option<f64>,
-    #[pyo3(from_py_with = args::acceleration)] acceleration: Option<f64>,
-    #[pyo3(from_py_with = args::velocity)] velocity: Option<f64>,
-    output: Option<std::path::PathBuf>,
-) -> PyResult<String> {
-    use cgda::export::{PointTarget, replay};
-    if !(fps.is_finite() && fps > 0.0) {
-        return Err(crate::convert::invalid(format!(
-            "fps: {fps} is not a frame rate; give a positive number"
-        )));
-    }
-    let text = match solution.extract::<String>() {
-        Ok(t) => t,
-        Err(_) => to_json(solution)?,
-    };
-    let solution = Solution::from_json(&text, "solution").map_err(error)?;
-    let opened = pipeline::reopen(&solution, task, scene).map_err(error)?;
-    let library = match library {
-        Some(l) => args::library(l)?.input(),
-        None => pipeline::reopen_library(&solution, None).map_err(error)?,
-    };
-    let request = self::timing(rate, acceleration, velocity);
-    let timed = interruptible(py, |_| {
-        pipeline::time(opened.setting(), &library.value, &solution, &request)
-    })?
-    .map_err(error)?;
-    let options = replay::Options {
-        title: title.unwrap_or_else(|| {
-            format!(
-                "{}: solution replayed (τ = {} s)",
-                opened.scene.name,
-                library.value.tau_s()
-            )
-        }),
-        fps,
-    };
-    let targets = PointTarget::from_solution(&solution);
-    let html = replay::to_html(&opened.scene, &timed, &targets, &options);
-    if let Some(path) = output {
-        cgda::output::write_atomic(&path, html.as_bytes()).map_err(error)?;
-    }
-    Ok(html)
 }

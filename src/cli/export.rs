@@ -4,10 +4,10 @@
 use std::path::PathBuf;
 
 use anyhow::Result;
+use clap::builder::{PossibleValue, PossibleValuesParser};
 use clap::{Args, ValueEnum};
 
-use cgda::export::{self, PointTarget, ros2};
-use cgda::output::Batch;
+use cgda::export::{self, Trajectory, ros2};
 use cgda::scene::{AnyFeature, Scene};
 use cgda::task::TimedSolution;
 
@@ -17,31 +17,14 @@ use super::retime::{Loaded, SolutionArgs, summary_line};
 /// a goal given to `ros2 action send_goal` as `"$(cat FILE)"` must fit.
 const MAX_ARGUMENT: usize = 128 * 1024;
 
-/// The output formats.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub(crate) enum Format {
-    /// A ROS 2 message as YAML (what `ros2 action send_goal` and
-    /// `ros2 topic pub` read).
-    #[value(name = "ros2-yaml")]
-    Ros2Yaml,
-    /// The same message as JSON.
-    #[value(name = "ros2-json")]
-    Ros2Json,
-    /// The timed trajectory as CSV, as `cgda search --joints` writes it.
-    Csv,
-    /// An MCAP file for Foxglove: joint states, tool point, features,
-    /// painted cells, targets (JSON messages, so not a bag `ros2 bag play`
-    /// replays; see ros2-bag).
-    Mcap,
-    /// A ROS 2 bag (MCAP with ros2msg schemas and CDR messages):
-    /// /joint_states, /joint_trajectory, /tool_point, /features/<column>,
-    /// for `ros2 bag play`.
-    #[value(name = "ros2-bag")]
-    Ros2Bag,
-    /// A yarpdatadumper folder (-o names it): data.log with the joint
-    /// positions in degrees and info.log naming --port, for
-    /// `yarpdataplayer`.
-    Yarp,
+/// The registered formats ([`export::FORMATS`]), for `--to`: names and
+/// summaries.
+fn formats() -> PossibleValuesParser {
+    PossibleValuesParser::new(
+        export::FORMATS
+            .iter()
+            .map(|f| PossibleValue::new(f.name).help(f.summary)),
+    )
 }
 
 /// Which ROS 2 message.
@@ -60,9 +43,9 @@ pub(crate) struct ExportArgs {
     #[command(flatten)]
     input: SolutionArgs,
     /// The output format.
-    #[arg(long, value_enum)]
-    to: Format,
-    /// The output file.
+    #[arg(long, value_parser = formats())]
+    to: String,
+    /// The output file (the folder, for yarp).
     #[arg(short, long)]
     output: PathBuf,
     /// ros2-yaml/ros2-json: the goal of a FollowJointTrajectory action
@@ -72,7 +55,7 @@ pub(crate) struct ExportArgs {
     message: MessageKind,
     /// ros2-yaml/ros2-json: keep every N-th row of the timed trajectory as
     /// a point (and always the last); time_from_start stays exact.
-    #[arg(long, value_name = "N", default_value_t = 1)]
+    #[arg(long, value_name = "N", default_value_t = export::Options::default().every)]
     every: usize,
     /// ros2-yaml/ros2-json: the controller, for the command line printed.
     #[arg(long, default_value = "joint_trajectory_controller")]
@@ -82,80 +65,53 @@ pub(crate) struct ExportArgs {
     #[arg(long)]
     frame_id: Option<String>,
     /// The goal's position tolerance of every joint at the end, degrees.
-    #[arg(long, value_name = "DEG", default_value_t = 1.0)]
+    #[arg(long, value_name = "DEG", default_value_t = export::Options::default().goal_tolerance_deg)]
     goal_tolerance: f64,
     /// The goal's goal_time_tolerance: how late the end may be reached,
     /// seconds.
-    #[arg(long, value_name = "S", default_value_t = 0.5)]
+    #[arg(long, value_name = "S", default_value_t = export::Options::default().goal_time_tolerance_s)]
     goal_time_tolerance: f64,
     /// yarp: the port info.log names, which yarpdataplayer opens and
     /// writes the rows to [default: TEO's right arm's state port].
-    #[arg(long, default_value = export::yarp::TEO_RIGHT_ARM_STATE)]
+    #[arg(long, default_value_t = export::Options::default().port)]
     port: String,
 }
 
-pub(crate) fn run(args: &ExportArgs) -> Result<()> {
-    if args.every == 0 {
-        anyhow::bail!("--every: 0 keeps no point; give 1 to keep every row, or more");
-    }
-    for (flag, v) in [
-        ("--goal-tolerance", args.goal_tolerance),
-        ("--goal-time-tolerance", args.goal_time_tolerance),
-    ] {
-        if !(v.is_finite() && v >= 0.0) {
-            anyhow::bail!("{flag}: {v} is not a tolerance; give a number, 0 or more");
+impl ExportArgs {
+    /// The flags as the writers' options.
+    fn options(&self) -> export::Options {
+        export::Options {
+            message: match self.message {
+                MessageKind::Trajectory => ros2::Message::Trajectory,
+                MessageKind::Goal => ros2::Message::Goal,
+            },
+            every: self.every,
+            frame_id: self.frame_id.clone(),
+            goal_tolerance_deg: self.goal_tolerance,
+            goal_time_tolerance_s: self.goal_time_tolerance,
+            port: self.port.clone(),
         }
     }
-    // builtin_interfaces/Duration's `sec` is an int32.
-    if args.goal_time_tolerance > f64::from(i32::MAX) {
-        anyhow::bail!(
-            "--goal-time-tolerance: {} s does not fit a ROS 2 Duration, whose sec is an int32 (at most {} s)",
-            args.goal_time_tolerance,
-            i32::MAX
-        );
-    }
+}
+
+pub(crate) fn run(args: &ExportArgs) -> Result<()> {
+    let format = export::format(&args.to)?;
+    let options = args.options();
+    options.check()?;
     let Loaded {
         scene,
         solution,
         timed,
         ..
     } = args.input.load(&[("-o", Some(&args.output))])?;
-    let names: Vec<String> = scene.chain.joint_names().map(String::from).collect();
-    let options = ros2::Options {
-        frame_id: args
-            .frame_id
-            .clone()
-            .unwrap_or_else(|| scene.chain.base().to_owned()),
-        every: args.every,
-        goal_tolerance: args.goal_tolerance.to_radians(),
-        goal_time_tolerance_s: args.goal_time_tolerance,
+    let trajectory = Trajectory {
+        scene: &scene,
+        solution: &solution,
+        timed: &timed,
     };
-    let kind = match args.message {
-        MessageKind::Trajectory => ros2::Message::Trajectory,
-        MessageKind::Goal => ros2::Message::Goal,
-    };
-    let bytes = match args.to {
-        Format::Ros2Yaml => ros2::to_yaml(kind, &names, &timed, &options).into_bytes(),
-        Format::Ros2Json => ros2::to_json(kind, &names, &timed, &options).into_bytes(),
-        Format::Csv => timed.joints.to_csv().into_bytes(),
-        Format::Mcap => {
-            export::mcap::to_mcap(&scene, &timed, &PointTarget::from_solution(&solution))?
-        }
-        Format::Ros2Bag => export::ros2bag::to_bag(&scene, &timed)?,
-        Format::Yarp => Vec::new(),
-    };
-    let size = bytes.len();
-    let mut outputs = Batch::new();
-    if args.to == Format::Yarp {
-        let dump = export::yarp::to_dump(&timed, &args.port);
-        outputs
-            .dir(&args.output)
-            .file(args.output.join("data.log"), dump.data)
-            .file(args.output.join("info.log"), dump.info);
-    } else {
-        outputs.file(&args.output, bytes);
-    }
-    super::commit(outputs)?;
+    let written = format.export(&trajectory, &options)?;
+    let size = written.size();
+    super::commit(written.batch(&args.output))?;
     println!("{}", summary_line(&scene, &timed));
     say_how_to_use(args, &scene, &timed, size);
     Ok(())
@@ -164,8 +120,8 @@ pub(crate) fn run(args: &ExportArgs) -> Result<()> {
 /// What was written, and the command that uses it.
 fn say_how_to_use(args: &ExportArgs, scene: &Scene, timed: &TimedSolution, size: usize) {
     let file = args.output.display();
-    match args.to {
-        Format::Ros2Yaml | Format::Ros2Json => {
+    match args.to.as_str() {
+        "ros2-yaml" | "ros2-json" => {
             let points = ros2::rows(timed.timed.len(), args.every).len();
             println!("{file}: {points} points, {size} bytes. To run it:");
             match args.message {
@@ -186,8 +142,8 @@ fn say_how_to_use(args: &ExportArgs, scene: &Scene, timed: &TimedSolution, size:
                 );
             }
         }
-        Format::Csv => println!("{file}: {} rows, {size} bytes", timed.joints.len()),
-        Format::Mcap => println!(
+        "csv" => println!("{file}: {} rows, {size} bytes", timed.joints.len()),
+        "mcap" => println!(
             "{file}: {size} bytes; /joint_states, /tool_point, /features{} at {} Hz, /targets, /scene/targets",
             if scene
                 .features
@@ -200,7 +156,7 @@ fn say_how_to_use(args: &ExportArgs, scene: &Scene, timed: &TimedSolution, size:
             },
             timed.timed.rate_hz()
         ),
-        Format::Ros2Bag => {
+        "ros2-bag" => {
             if args.output.extension().is_none_or(|e| e != "mcap") {
                 eprintln!(
                     "warning: {file} does not end in .mcap: rosbag2 and rosbags choose a bare bag's storage by that extension"
@@ -213,11 +169,13 @@ fn say_how_to_use(args: &ExportArgs, scene: &Scene, timed: &TimedSolution, size:
                 args.controller
             );
         }
-        Format::Yarp => println!(
+        "yarp" => println!(
             "{file}/data.log: {} rows at {} Hz, degrees, on {}. To replay it:\n  yarpdataplayer, File > Open the folder holding {file}",
             timed.timed.len(),
             timed.timed.rate_hz(),
             args.port
         ),
+        // A format registered without its own words here.
+        _ => println!("{file}: {size} bytes"),
     }
 }

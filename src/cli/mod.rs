@@ -139,6 +139,9 @@ pub(crate) fn flag(field: Field) -> &'static str {
         Field::Candidates => "--candidates",
         Field::Width => "--width",
         Field::Scene => "--scene",
+        Field::Every => "--every",
+        Field::GoalTolerance => "--goal-tolerance",
+        Field::GoalTimeTolerance => "--goal-time-tolerance",
         // `Field` is non-exhaustive; a new field needs its flag above (the
         // test below fails until then).
         _ => "an option",

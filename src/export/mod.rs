@@ -1,5 +1,6 @@
 //! Writers over the timed trajectory: ROS 2 messages, MCAP files and an
-//! animated HTML replay.
+//! animated HTML replay; the export formats are registered once, in
+//! [`FORMATS`].
 //!
 //! Each writer takes a scene and a [`TimedSolution`] (the solution's path
 //! re-timed on the reference's clock by [`crate::timing`]) and formats it;
@@ -32,6 +33,7 @@
 //! wall cell was first painted, so a writer can show any frame's cells.
 
 pub mod cdr;
+mod formats;
 pub mod mcap;
 pub mod replay;
 pub mod ros2;
@@ -45,6 +47,8 @@ mod tests_ros2;
 #[cfg(test)]
 mod tests_ros2bag;
 pub mod yarp;
+
+pub use formats::{FORMATS, Format, Options, Trajectory, Written, format};
 
 use crate::robot::kinematics;
 use crate::scene::{AnyFeature, FeatureState, Scene};

@@ -374,3 +374,194 @@ fn replay_writes_a_page_and_says_what_it_shows_at_a_time() {
     );
     assert_bad_input(&export(&["--to", "bag"]), &["bag"], &d.join("bad.yaml"));
 }
+
+/// A little-endian CDR reader (XCDR1: each primitive aligned to its size
+/// from the end of the 4-byte header), for the bag's JointState.
+struct Cdr<'a> {
+    bytes: &'a [u8],
+    at: usize,
+}
+
+impl Cdr<'_> {
+    fn take(&mut self, size: usize) -> &[u8] {
+        self.at += (size - (self.at - 4) % size) % size;
+        self.at += size;
+        &self.bytes[self.at - size..self.at]
+    }
+    fn u32(&mut self) -> u32 {
+        u32::from_le_bytes(self.take(4).try_into().unwrap())
+    }
+    fn f64(&mut self) -> f64 {
+        f64::from_le_bytes(self.take(8).try_into().unwrap())
+    }
+    fn string(&mut self) {
+        let len = self.u32() as usize;
+        self.at += len;
+    }
+    fn f64s(&mut self) -> Vec<f64> {
+        let n = self.u32();
+        (0..n).map(|_| self.f64()).collect()
+    }
+}
+
+/// The joint positions a format's output holds, one row per time it
+/// states (seconds), read back with a reader of that format's own.
+fn positions_read_back(format: &str, path: &Path) -> Vec<(f64, Vec<f64>)> {
+    let text = || std::fs::read_to_string(path).unwrap();
+    let ros2 = |y: &Yaml| -> Vec<(f64, Vec<f64>)> {
+        field(&y["trajectory"], "points")
+            .as_vec()
+            .unwrap()
+            .iter()
+            .map(|p| {
+                let t = &p["time_from_start"];
+                let time = t["sec"].as_i64().unwrap() as f64
+                    + t["nanosec"].as_i64().unwrap() as f64 * 1e-9;
+                (time, reals(&p["positions"]))
+            })
+            .collect()
+    };
+    match format {
+        "csv" => {
+            let (header, rows) = read_csv(path);
+            let dof = (header.len() - 1) / 3;
+            rows.iter().map(|r| (r[0], r[1..=dof].to_vec())).collect()
+        }
+        "ros2-yaml" | "ros2-json" => ros2(&YamlLoader::load_from_str(&text()).unwrap()[0]),
+        "mcap" | "ros2-bag" => {
+            let bytes = std::fs::read(path).unwrap();
+            mcap::MessageStream::new(&bytes)
+                .unwrap()
+                .map(Result::unwrap)
+                .filter(|m| m.channel.topic == "/joint_states")
+                .map(|m| {
+                    let time = m.log_time as f64 * 1e-9;
+                    if format == "mcap" {
+                        let v: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+                        let p = v["position"].as_array().unwrap();
+                        (time, p.iter().map(|x| x.as_f64().unwrap()).collect())
+                    } else {
+                        let mut r = Cdr {
+                            bytes: &m.data,
+                            at: 4,
+                        };
+                        r.u32(); // stamp
+                        r.u32();
+                        r.string(); // frame_id
+                        for _ in 0..r.u32() {
+                            r.string();
+                        }
+                        (time, r.f64s())
+                    }
+                })
+                .collect()
+        }
+        "yarp" => std::fs::read_to_string(path.join("data.log"))
+            .unwrap()
+            .lines()
+            .map(|line| {
+                let v: Vec<f64> = line.split(' ').map(|f| f.parse().unwrap()).collect();
+                (v[1], v[2..].iter().map(|d| d.to_radians()).collect())
+            })
+            .collect(),
+        other => panic!("export format `{other}` has no reader in this test: add one"),
+    }
+}
+
+#[test]
+fn every_registered_format_round_trips_through_the_cli() {
+    let dir = pipeline_dir();
+    let d = dir.path();
+    let o = cgda(
+        &[
+            "search",
+            "--task",
+            "teo-paint",
+            "--library",
+            "lib.json",
+            "--reference",
+            "paint.csv",
+            "-o",
+            "sol.json",
+            "--joints",
+            "joints.csv",
+        ],
+        d,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = read_csv(&d.join("joints.csv"));
+    let dof = (header.len() - 1) / 3;
+    for format in cgda::export::FORMATS {
+        let output = format!("out-{}", format.name);
+        let o = cgda(
+            &[
+                "export",
+                "--solution",
+                "sol.json",
+                "--library",
+                "lib.json",
+                "--to",
+                format.name,
+                "-o",
+                &output,
+            ],
+            d,
+        );
+        assert!(o.status.success(), "{}: {}", format.name, stderr(&o));
+        assert_eq!(d.join(&output).is_dir(), format.folder, "{}", format.name);
+        let back = positions_read_back(format.name, &d.join(&output));
+        assert_eq!(back.len(), rows.len(), "{}", format.name);
+        // YARP's stamps are microseconds and its values degrees in %g's
+        // 17 digits; every other format keeps the rows to 1e-12.
+        let (dt, dq) = if format.name == "yarp" {
+            (0.5e-6, 1e-14)
+        } else {
+            (1e-9, 1e-12)
+        };
+        for ((t, q), row) in back.iter().zip(&rows) {
+            assert!(
+                (t - row[0]).abs() <= dt,
+                "{}: t {t} vs {}",
+                format.name,
+                row[0]
+            );
+            assert_eq!(q.len(), dof, "{}", format.name);
+            for (a, b) in q.iter().zip(&row[1..=dof]) {
+                assert!((a - b).abs() <= dq, "{} at {t} s: {a} vs {b}", format.name);
+            }
+        }
+    }
+}
+
+#[test]
+fn export_help_lists_exactly_the_registered_formats() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = cgda(&["export", "--help"], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let help = stdout(&o);
+    // clap lists the choices under `--to`, one `name: summary` a line,
+    // up to the next flag.
+    let listed: Vec<String> = help
+        .lines()
+        .skip_while(|l| l.trim() != "--to <TO>")
+        .skip(1)
+        .take_while(|l| {
+            let l = l.trim_start();
+            l.starts_with("- ") || !l.starts_with('-')
+        })
+        .filter_map(|l| l.trim().strip_prefix("- ")?.split(':').next())
+        .map(str::to_owned)
+        .collect();
+    let registered: Vec<&str> = cgda::export::FORMATS.iter().map(|f| f.name).collect();
+    assert_eq!(listed, registered, "{help}");
+    let words = |text: &str| text.split_whitespace().collect::<Vec<_>>().join(" ");
+    let help = words(&help);
+    for f in cgda::export::FORMATS {
+        let summary = words(f.summary);
+        assert!(
+            help.contains(&summary),
+            "{}'s summary not in: {help}",
+            f.name
+        );
+    }
+}
