@@ -615,10 +615,11 @@ pub enum Error {
     /// A file a solution records reads differently now than when it was
     /// searched.
     #[error(
-        "the {what} {name} changed since the solution was written (digest {recorded}, now {now}); search again, or name the {what} to use instead"
+        "the {what} {name} changed since the solution was written (digest {recorded}, now {now}); search again with it, or name the inputs to use instead"
     )]
     InputChanged {
-        /// What the input is (`task`, `scene`, `library`).
+        /// What the input is (`task`, `scene`, `library`, `scene's URDF`,
+        /// `scene's mesh`).
         what: String,
         /// Its path, or its embedded name.
         name: String,

@@ -177,6 +177,9 @@ pub struct Setting<'a> {
     pub task_source: Option<&'a Source>,
     /// What the scene file held, when read by [`Opened::open`].
     pub scene_source: Option<&'a Source>,
+    /// What the files the scene reads beside it held (its URDF and
+    /// meshes), when read by [`Opened::open`].
+    pub scene_files: &'a [Source],
 }
 
 impl<'a> Setting<'a> {
@@ -191,6 +194,7 @@ impl<'a> Setting<'a> {
             scene_spec: &instance.task.scene,
             task_source: None,
             scene_source: None,
+            scene_files: &[],
         }
     }
 }
@@ -210,6 +214,9 @@ pub struct Opened {
     pub task_source: Option<Source>,
     /// What the scene held.
     pub scene_source: Source,
+    /// What the files the scene reads beside it held: its URDF and meshes
+    /// ([`Inputs::scene_files`]).
+    pub scene_files: Vec<Source>,
 }
 
 /// Reads an embedded file by name or a file by path, with its source.
@@ -256,6 +263,7 @@ impl Opened {
             Some(t) if scene.is_none() => t.load_scene()?,
             _ => Scene::load(&scene_spec)?,
         };
+        let scene_files = Inputs::scene_files(&loaded, scene_source.path.as_deref())?;
         Ok(Self {
             task,
             scene: loaded,
@@ -263,6 +271,7 @@ impl Opened {
             scene_spec,
             task_source,
             scene_source,
+            scene_files,
         })
     }
 
@@ -276,6 +285,7 @@ impl Opened {
             scene_spec: &self.scene_spec,
             task_source: self.task_source.as_ref(),
             scene_source: Some(&self.scene_source),
+            scene_files: &self.scene_files,
         }
     }
 }

@@ -1,5 +1,6 @@
-//! Re-opening what a solution was searched with: its task, scene and
-//! library, as recorded, refused when a file's digest changed.
+//! Re-opening what a solution was searched with: its task, scene (with
+//! the URDF and meshes it reads) and library, as recorded, refused when a
+//! file's digest changed.
 
 use std::path::Path;
 
@@ -27,7 +28,8 @@ fn checked(
 /// The task and scene of `solution`'s search: `task` and `scene` when
 /// either is given (a scene alone: no task), else those it records. A
 /// solution that records its inputs' digests (format 2) re-opens the very
-/// files, by absolute path, and refuses one that changed; a format 1
+/// files, by absolute path, and refuses one that changed (the scene's URDF
+/// and meshes included, each named); a format 1
 /// solution re-opens its task and scene by name.
 ///
 /// # Errors
@@ -46,6 +48,7 @@ pub fn reopen(solution: &Solution, task: Option<&str>, scene: Option<&str>) -> R
             .map(|t| checked(t, "task", &crate::task::EMBEDDED))
             .transpose()?;
         let scene = checked(&inputs.scene, "scene", &crate::scene::EMBEDDED)?;
+        inputs.check_scene_files()?;
         return Opened::open(task.as_deref(), Some(&scene));
     }
     match (&p.task, p.scene.as_str()) {

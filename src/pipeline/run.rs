@@ -164,6 +164,7 @@ impl Resolved<'_> {
             scene: scene.clone(),
             library: library.source.clone(),
             reference: reference.source.clone(),
+            scene_files: s.scene_files.to_vec(),
         });
         let o = &self.options;
         Parameters {

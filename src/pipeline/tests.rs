@@ -119,6 +119,7 @@ fn recording(opened: &Opened) -> Solution {
         scene: opened.scene_source.clone(),
         library: Source::of("library", None, b""),
         reference: Source::of("reference", None, b""),
+        scene_files: opened.scene_files.clone(),
     });
     Solution {
         parameters,
@@ -175,5 +176,76 @@ fn reopen_opens_the_recorded_task_file_and_refuses_it_changed() {
             }
         ),
         "{e}"
+    );
+}
+
+#[test]
+fn reopen_refuses_a_changed_urdf_or_mesh_of_the_scene_naming_it() {
+    use crate::format::VersionedFile as _;
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let limit = r#"<limit lower="-3" upper="3" effort="1" velocity="1"/>"#;
+    let urdf = format!(
+        r#"<robot name="arm"><link name="base"/>
+<link name="upper"><collision><geometry><mesh filename="arm.obj"/></geometry></collision></link>
+<link name="tip"/>
+<joint name="j1" type="revolute"><parent link="base"/><child link="upper"/><axis xyz="0 0 1"/>{limit}</joint>
+<joint name="j2" type="revolute"><parent link="upper"/><child link="tip"/><origin xyz="0.3 0 0"/><axis xyz="0 0 1"/>{limit}</joint>
+</robot>
+"#
+    );
+    let mesh = "v 0 0 0\nv 0.3 0 0\nv 0 0.05 0\nv 0 0 0.05\nf 1 2 3\nf 1 2 4\n";
+    std::fs::write(d.join("arm.urdf"), &urdf).unwrap();
+    std::fs::write(d.join("arm.obj"), mesh).unwrap();
+    std::fs::write(
+        d.join("arm.toml"),
+        "format = 1\n[robot]\nmodel = \"arm.urdf\"\ntip = \"tip\"\n[[features]]\nkind = \"position\"\n",
+    )
+    .unwrap();
+    let spec = d.join("arm.toml").display().to_string();
+    let opened = Opened::open(None, Some(&spec)).unwrap();
+    // The URDF and the mesh it names, not the scene file (its own source).
+    let names: Vec<_> = opened
+        .scene_files
+        .iter()
+        .map(|s| s.path.as_ref().unwrap().file_name().unwrap().to_owned())
+        .collect();
+    assert_eq!(names, ["arm.urdf", "arm.obj"]);
+    let solution = recording(&opened);
+    let text = solution.to_json();
+    assert!(text.contains("scene_files"), "{text}");
+    reopen(&solution, None, None).unwrap();
+    let refused = |file: &str, what: &str| {
+        let e = reopen(&solution, None, None).unwrap_err();
+        match &e {
+            Error::InputChanged { what: w, name, .. } => {
+                assert_eq!(w, what, "{e}");
+                assert!(name.ends_with(file), "{e}");
+            }
+            _ => panic!("{e}"),
+        }
+        assert!(e.to_string().contains(&format!("the {what} ")), "{e}");
+    };
+    // One more vertex: the body fitted to it may differ.
+    std::fs::write(d.join("arm.obj"), format!("{mesh}v 0.3 0.05 0\n")).unwrap();
+    refused("arm.obj", "scene's mesh");
+    std::fs::write(d.join("arm.obj"), mesh).unwrap();
+    reopen(&solution, None, None).unwrap();
+    std::fs::write(d.join("arm.urdf"), urdf.replace("0.3 0 0", "0.4 0 0")).unwrap();
+    refused("arm.urdf", "scene's URDF");
+    // A file gone is named too.
+    std::fs::write(d.join("arm.urdf"), &urdf).unwrap();
+    std::fs::remove_file(d.join("arm.obj")).unwrap();
+    let e = reopen(&solution, None, None).unwrap_err();
+    assert!(
+        matches!(&e, Error::Io { path, .. } if path.ends_with("arm.obj")),
+        "{e}"
+    );
+    // An embedded scene's robot reads no file.
+    assert!(
+        Opened::open(None, Some("teo-paint"))
+            .unwrap()
+            .scene_files
+            .is_empty()
     );
 }

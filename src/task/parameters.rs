@@ -6,9 +6,11 @@
 //! ([`crate::pipeline::Request::resolve`]), and [`Inputs`]: for the task,
 //! the scene, the library and the reference, the name it was given by,
 //! the file's absolute path (none for an embedded or an in-memory one) and
-//! the FNV-1a digest of its bytes. `retime`, `export` and `replay` re-open
-//! exactly those files and refuse one whose digest changed
-//! ([`crate::Error::InputChanged`]).
+//! the FNV-1a digest of its bytes; and the files the scene reads beside
+//! its TOML (the robot's URDF and its collision meshes), each with its
+//! digest. `retime`, `export` and `replay` re-open exactly those files and
+//! refuse one whose digest changed ([`crate::Error::InputChanged`],
+//! naming the file).
 //!
 //! Format 1 solutions kept their parameters as untyped JSON without the
 //! inputs; [`Parameters::from_format_1`] reads them (missing values take
@@ -20,6 +22,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 use crate::format::check_number;
+use crate::scene::Scene;
 
 /// Where an input came from, and what it held.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
@@ -95,6 +98,58 @@ pub struct Inputs {
     pub library: Source,
     /// The reference feature trajectory.
     pub reference: Source,
+    /// The files the scene reads beside its own: the robot's URDF and the
+    /// meshes its `<collision>` elements name ([`Scene::inputs`]), by
+    /// absolute path (none for an embedded robot).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub scene_files: Vec<Source>,
+}
+
+impl Inputs {
+    /// The files `scene` reads beside the scene file `scene_file` (if it
+    /// came from one), each read again for its digest.
+    ///
+    /// # Errors
+    /// [`Error::Io`] naming a file that cannot be read.
+    pub fn scene_files(scene: &Scene, scene_file: Option<&Path>) -> Result<Vec<Source>> {
+        let absolute = |p: &Path| std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+        let own = scene_file.map(absolute);
+        scene
+            .inputs()
+            .iter()
+            .filter(|p| own.as_deref() != Some(absolute(p).as_path()))
+            .map(|p| {
+                let bytes = std::fs::read(p).map_err(|source| Error::Io {
+                    path: p.clone(),
+                    source,
+                })?;
+                Ok(Source::of(&p.display().to_string(), Some(p), &bytes))
+            })
+            .collect()
+    }
+
+    /// Checks that every file the scene read when the solution was
+    /// written ([`Inputs::scene_files`]) holds what it held then.
+    ///
+    /// # Errors
+    /// [`Error::InputChanged`] naming the first that changed (the scene's
+    /// URDF or one of its meshes); [`Error::Io`] naming one that cannot be
+    /// read any more.
+    pub fn check_scene_files(&self) -> Result<()> {
+        for file in &self.scene_files {
+            let Some(path) = &file.path else { continue };
+            let bytes = std::fs::read(path).map_err(|source| Error::Io {
+                path: path.clone(),
+                source,
+            })?;
+            let urdf = path
+                .extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case("urdf"));
+            let what = if urdf { "scene's URDF" } else { "scene's mesh" };
+            file.check(what, &bytes)?;
+        }
+        Ok(())
+    }
 }
 
 /// Whether time was in the search: `"on"` or `"off"` in the file.
