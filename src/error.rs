@@ -641,6 +641,9 @@ pub enum Error {
         /// The scene's feature columns.
         expected: String,
     },
+    /// Ctrl-C came while a path was being timed.
+    #[error("interrupted while timing the path; nothing was written")]
+    TimingInterrupted,
     /// No export format has this name.
     #[error("no export format `{name}`; available: {available}")]
     UnknownFormat {

@@ -218,7 +218,11 @@ fn main() -> ExitCode {
             let interrupted = e.chain().any(|c| {
                 matches!(
                     c.downcast_ref(),
-                    Some(cgda::Error::Interrupted { .. } | cgda::Error::WriteInterrupted { .. })
+                    Some(
+                        cgda::Error::Interrupted { .. }
+                            | cgda::Error::WriteInterrupted { .. }
+                            | cgda::Error::TimingInterrupted
+                    )
                 )
             });
             ExitCode::from(if interrupted { INTERRUPTED } else { BAD_INPUT })

@@ -38,8 +38,8 @@ fn timed_solution(
         Some(l) => args::library(l)?.input(),
         None => pipeline::reopen_library(&solution, None).map_err(error)?,
     };
-    let timed = interruptible(py, |_| {
-        pipeline::time(opened.setting(), &library.value, &solution, request)
+    let timed = interruptible(py, |stop| {
+        pipeline::time_unless(opened.setting(), &library.value, &solution, request, stop)
     })?
     .map_err(error)?;
     Ok((opened, solution, library, timed))

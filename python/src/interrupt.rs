@@ -42,8 +42,8 @@ pub(crate) fn interruptible<T: Send>(
             }
             if let Err(raised) = py.check_signals() {
                 stop.store(true, Ordering::Relaxed);
-                // The search polls the flag; joining takes at most one
-                // node's work (or the rest of a timing, well under a second).
+                // The search and the timing poll the flag; joining takes
+                // at most one node's work or a few thousand rows' timing.
                 let _ = py.detach(|| worker.join());
                 return Err(raised);
             }

@@ -160,8 +160,8 @@ pub(crate) fn retime<'py>(
     let opened = pipeline::reopen(&solution, task, scene).map_err(error)?;
     let request = self::timing(rate, acceleration, velocity);
     let lib = &library.library;
-    let timed = interruptible(py, |_| {
-        pipeline::time(opened.setting(), lib, &solution, &request)
+    let timed = interruptible(py, |stop| {
+        pipeline::time_unless(opened.setting(), lib, &solution, &request, stop)
     })?
     .map_err(error)?;
     let (scene, t) = (&opened.scene, &timed.timed);

@@ -73,7 +73,9 @@ fn time(
 ) -> Result<TimedSolution> {
     let (scene, name) = (setting.scene, &library.source.name);
     speeding_warnings(scene, &library.value, name);
-    pipeline::time(setting, &library.value, solution, &args.request()).map_err(|e| match e {
+    let stop = super::interrupt_flag();
+    let timed = pipeline::time_unless(setting, &library.value, solution, &args.request(), &stop);
+    timed.map_err(|e| match e {
         // The solution's ids, not a --sequence flag: say so.
         cgda::Error::InvalidParameter {
             field: cgda::error::Field::Sequence,

@@ -40,7 +40,7 @@ mod tests;
 
 pub use crate::task::{Inputs, Parameters, Solution, Source, Switch, TimedSolution};
 pub use reopen::{reopen, reopen_library};
-pub use run::{Run, Searched, time};
+pub use run::{Run, Searched, time, time_unless};
 
 /// The most worker threads a run accepts: a search splits a level into
 /// subtrees, so threads beyond the cores only add overhead; a thousand

@@ -210,6 +210,18 @@ impl Resolved<'_> {
         reference: &Input<TimeSeries>,
         searched: Searched,
     ) -> Result<Run> {
+        self.finish_unless(library, reference, searched, &AtomicBool::new(false))
+    }
+
+    /// As [`finish`](Self::finish), its timing stopped by `stop`
+    /// ([`time_unless`]).
+    fn finish_unless(
+        &self,
+        library: &Input<Library>,
+        reference: &Input<TimeSeries>,
+        searched: Searched,
+        stop: &AtomicBool,
+    ) -> Result<Run> {
         let scene = self.setting.scene;
         let outcome = &searched.outcome;
         let (plain, achieved) = task::replay(scene, &searched.motions, outcome)?;
@@ -238,7 +250,13 @@ impl Resolved<'_> {
         for (p, c) in solution.points.iter_mut().zip(corridor) {
             p.corridor_mm = c;
         }
-        let timed = time(self.setting, &library.value, &solution, &self.timing_limits)?;
+        let timed = time_unless(
+            self.setting,
+            &library.value,
+            &solution,
+            &self.timing_limits,
+            stop,
+        )?;
         timed.record(scene, &mut solution);
         if let Some(earliest) = &searched.earliest {
             solution.record_earliest(earliest);
@@ -271,7 +289,7 @@ impl Resolved<'_> {
             observer,
             stop,
         )?;
-        self.finish(library, reference, searched)
+        self.finish_unless(library, reference, searched, stop)
     }
 }
 
@@ -313,6 +331,21 @@ pub fn time(
     solution: &Solution,
     request: &TimingRequest,
 ) -> Result<TimedSolution> {
+    time_unless(setting, library, solution, request, &AtomicBool::new(false))
+}
+
+/// As [`time`], unless `stop` is set (Ctrl-C): the timing looks at it
+/// every few thousand rows ([`task::time_path_unless`]).
+///
+/// # Errors
+/// As [`time`]; [`Error::TimingInterrupted`] once `stop` is set.
+pub fn time_unless(
+    setting: Setting<'_>,
+    library: &Library,
+    solution: &Solution,
+    request: &TimingRequest,
+    stop: &AtomicBool,
+) -> Result<TimedSolution> {
     request.check()?;
     if let Some(t) = setting.task {
         t.limits
@@ -320,5 +353,12 @@ pub fn time(
     }
     let given = request.spec();
     let specs = specs(setting, &given, request.given_by);
-    task::time_solution(setting.scene, library, solution, &specs, request.rate_hz)
+    task::time_solution(
+        setting.scene,
+        library,
+        solution,
+        &specs,
+        request.rate_hz,
+        stop,
+    )
 }

@@ -95,7 +95,7 @@ pub use run::default_rate;
 pub use solution::{PointResult, Solution, Stats, TimingSummary};
 pub use timed::{
     PointPath, PointTiming, REMEASURE_TOLERANCE, TimedSolution, limit_specs, time_path,
-    time_solution,
+    time_path_unless, time_solution,
 };
 
 /// Task file format version.

@@ -13,8 +13,10 @@
 //! so a cell grazed by one sample only could be missed. Any difference is
 //! reported per point.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use super::{Solution, Task, TimingSummary};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::execute::{Execution, Motions, execute};
 use crate::primitives::Library;
 use crate::robot::{JointKind, kinematics};
@@ -159,16 +161,17 @@ pub struct PointPath<'a> {
     pub achieved: &'a [f64],
 }
 
-/// Times `solution`'s path: see [`time_path`].
+/// Times `solution`'s path: see [`time_path_unless`].
 ///
 /// # Errors
-/// As [`time_path`].
+/// As [`time_path_unless`].
 pub fn time_solution(
     scene: &Scene,
     library: &Library,
     solution: &Solution,
     specs: &[(String, &LimitSpec)],
     rate_hz: Option<f64>,
+    stop: &AtomicBool,
 ) -> Result<TimedSolution> {
     let points: Vec<PointPath<'_>> = solution
         .points
@@ -179,7 +182,7 @@ pub fn time_solution(
             achieved: &p.achieved,
         })
         .collect();
-    time_path(scene, library, &points, specs, rate_hz)
+    time_path_unless(scene, library, &points, specs, rate_hz, stop)
 }
 
 /// Times the path of `points` (their primitives in order) in `scene` with
@@ -196,6 +199,30 @@ pub fn time_path(
     points: &[PointPath<'_>],
     specs: &[(String, &LimitSpec)],
     rate_hz: Option<f64>,
+) -> Result<TimedSolution> {
+    time_path_unless(
+        scene,
+        library,
+        points,
+        specs,
+        rate_hz,
+        &AtomicBool::new(false),
+    )
+}
+
+/// As [`time_path`], unless `stop` is set (Ctrl-C): the timing
+/// ([`timing::retime_unless`]) and the features measured on its rows look
+/// at it every [`timing::STOP_CHECK_ROWS`] rows.
+///
+/// # Errors
+/// As [`time_path`]; [`Error::TimingInterrupted`] once `stop` is set.
+pub fn time_path_unless(
+    scene: &Scene,
+    library: &Library,
+    points: &[PointPath<'_>],
+    specs: &[(String, &LimitSpec)],
+    rate_hz: Option<f64>,
+    stop: &AtomicBool,
 ) -> Result<TimedSolution> {
     let motions = Motions::bind(scene, library, library.source())?;
     let resolved = limits::resolve(&scene.chain, scene.preset, specs, library)?;
@@ -225,14 +252,19 @@ pub fn time_path(
     // The library's rate comes from a recording's timestamps (50 Hz may be
     // 50.000000000001); rounded to 1 µHz, the output clock reads k/50.
     let rate = rate_hz.unwrap_or((motions.rate * 1e6).round() / 1e6);
-    let timed = timing::retime(&path, &resolved.limits, &waypoints, rate)?;
+    let timed = timing::retime_unless(&path, &resolved.limits, &waypoints, rate, stop)?;
     let names: Vec<String> = scene.chain.joint_names().map(String::from).collect();
     let joints = timed.to_series(&names)?;
 
     // The scene over the timed rows, and over the plain samples.
-    let tool_points: Vec<[f64; 3]> = (0..timed.len())
-        .map(|r| kinematics::tool_point(&scene.chain, timed.position(r)))
-        .collect();
+    let stopped = || stop.load(Ordering::Relaxed);
+    let mut tool_points: Vec<[f64; 3]> = Vec::with_capacity(timed.len());
+    for r in 0..timed.len() {
+        if r % timing::STOP_CHECK_ROWS == 0 && stopped() {
+            return Err(Error::TimingInterrupted);
+        }
+        tool_points.push(kinematics::tool_point(&scene.chain, timed.position(r)));
+    }
     let plain_points = plain
         .as_ref()
         .map_or_else(|| vec![tool_points[0]], |r| r.path.clone());
@@ -241,8 +273,9 @@ pub fn time_path(
         || vec![&scene.initial[..]],
         |r| r.joints.values().chunks(dof).collect(),
     );
-    let (features, timed_states, timed_changes) = measure_along(scene, &tool_points, &timed_q);
-    let (_, plain_states, plain_changes) = measure_along(scene, &plain_points, &plain_q);
+    let (features, timed_states, timed_changes) =
+        measure_along(scene, &tool_points, &timed_q, stop)?;
+    let (_, plain_states, plain_changes) = measure_along(scene, &plain_points, &plain_q, stop)?;
     let width = scene.width();
     let points = points
         .iter()
@@ -286,17 +319,21 @@ fn measure_along(
     scene: &Scene,
     tool_points: &[[f64; 3]],
     configurations: &[&[f64]],
-) -> (
+    stop: &AtomicBool,
+) -> Result<(
     Vec<f64>,
     Vec<[FeatureState; MAX_FEATURES]>,
     Vec<[FeatureState; MAX_FEATURES]>,
-) {
+)> {
     let width = scene.width();
     let mut state = scene.initial_state();
     let mut values = vec![0.0; tool_points.len() * width];
     let mut states = Vec::with_capacity(tool_points.len());
     let mut changes = vec![state.features];
     for (i, point) in tool_points.iter().enumerate() {
+        if i % timing::STOP_CHECK_ROWS == 0 && stop.load(Ordering::Relaxed) {
+            return Err(Error::TimingInterrupted);
+        }
         if i > 0 {
             state.point = *point;
             scene.observe(*point, &mut state.features);
@@ -311,5 +348,5 @@ fn measure_along(
         }
         states.push(state.features);
     }
-    (values, states, changes)
+    Ok((values, states, changes))
 }

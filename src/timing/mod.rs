@@ -79,6 +79,8 @@ pub use path::{Jet, Path};
 pub(crate) use path::{end_slope, interior_slope};
 pub use scaling::STEPS_PER_SEGMENT;
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use scaling::Grid;
 
 use crate::error::{Error, Field, Result};
@@ -377,6 +379,25 @@ pub fn peaks(
 /// finite, waypoints out of order or past the path's end, limits for
 /// another number of joints, or a trajectory longer than [`MAX_ROWS`].
 pub fn retime(path: &Path, limits: &Limits, waypoints: &[Waypoint], rate_hz: f64) -> Result<Timed> {
+    retime_unless(path, limits, waypoints, rate_hz, &AtomicBool::new(false))
+}
+
+/// Rows sampled between two looks at a stop flag: about a millisecond of
+/// work, so that Ctrl-C stops a long timing well within a second.
+pub const STOP_CHECK_ROWS: usize = 4096;
+
+/// As [`retime`], unless `stop` is set (Ctrl-C): it is checked before
+/// each verification round and every [`STOP_CHECK_ROWS`] rows sampled.
+///
+/// # Errors
+/// As [`retime`]; [`Error::TimingInterrupted`] once `stop` is set.
+pub fn retime_unless(
+    path: &Path,
+    limits: &Limits,
+    waypoints: &[Waypoint],
+    rate_hz: f64,
+    stop: &AtomicBool,
+) -> Result<Timed> {
     if !(rate_hz.is_finite() && rate_hz > 0.0) {
         return Err(Error::InvalidParameter {
             field: Field::Rate,
@@ -420,8 +441,11 @@ pub fn retime(path: &Path, limits: &Limits, waypoints: &[Waypoint], rate_hz: f64
         if round >= PLAIN_ROUNDS {
             shrink *= 0.99;
         }
+        if stop.load(Ordering::Relaxed) {
+            return Err(Error::TimingInterrupted);
+        }
         let grid = Grid::new(path, &planning.velocity, &planning.acceleration, &stops);
-        let timed = sample(path, &grid, waypoints, rate_hz)?;
+        let timed = sample(path, &grid, waypoints, rate_hz, stop)?;
         // Both the positions' differences and the written columns: the
         // columns are the spline's values at the rows, which lie between
         // the grid's constraint points, where the acceleration (quadratic
@@ -703,7 +727,13 @@ fn fit(grid: &Grid, from: usize, to: usize, x: f64, duration: f64) -> (f64, f64)
 const MAX_TICK_TRIES: usize = 4;
 
 /// Samples the scheduled path at the output clock.
-fn sample(path: &Path, grid: &Grid, waypoints: &[Waypoint], rate: f64) -> Result<Timed> {
+fn sample(
+    path: &Path,
+    grid: &Grid,
+    waypoints: &[Waypoint],
+    rate: f64,
+    stop: &AtomicBool,
+) -> Result<Timed> {
     let plan = schedule(grid, waypoints, rate)?;
     let steps = grid.steps();
     let end = plan.leave[steps];
@@ -729,6 +759,9 @@ fn sample(path: &Path, grid: &Grid, waypoints: &[Waypoint], rate: f64) -> Result
     let delta = grid.delta();
     let mut g = 0;
     for r in 0..rows {
+        if r % STOP_CHECK_ROWS == 0 && stop.load(Ordering::Relaxed) {
+            return Err(Error::TimingInterrupted);
+        }
         let t = r as f64 / rate;
         while g < steps && t >= plan.enter[g + 1] {
             g += 1;

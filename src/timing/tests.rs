@@ -441,3 +441,19 @@ fn bad_limits_rates_and_waypoints_are_refused() {
     );
     assert!(retime(&path, &limits_for(2, 0.5, 2.0), &[], RATE).is_err());
 }
+
+#[test]
+fn a_set_stop_flag_stops_the_timing() {
+    let speeds = vec![vec![1.2], vec![-1.2], vec![1.2]];
+    let path = primitive_path(&speeds, M, RATE);
+    let limits = limits_for(1, 0.5, 3.0);
+    let stop = AtomicBool::new(true);
+    assert!(matches!(
+        retime_unless(&path, &limits, &[], RATE, &stop),
+        Err(Error::TimingInterrupted)
+    ));
+    // Unset, it times as retime does, row for row.
+    stop.store(false, Ordering::Relaxed);
+    let timed = retime_unless(&path, &limits, &[], RATE, &stop).unwrap();
+    assert_eq!(timed, retime(&path, &limits, &[], RATE).unwrap());
+}
