@@ -3,9 +3,10 @@
 
 use std::sync::atomic::AtomicBool;
 
-use super::{Request, Setting};
+use super::{Input, Request, Run, Setting};
 use crate::error::Result;
 use crate::execute::Motions;
+use crate::format::VersionedFile as _;
 use crate::primitives::Library;
 use crate::search::{self, Observer, Outcome};
 use crate::task::Instance;
@@ -74,5 +75,42 @@ impl Instance {
             stop,
         )?;
         Ok((searched.motions, searched.outcome))
+    }
+
+    /// As [`search_timed`](Self::search_timed), then the run finished as
+    /// `cgda search` finishes it ([`Resolved::finish`](super::Resolved::finish)):
+    /// the replay, the solution, its path timed under the task's and the
+    /// scene's limits at the library's rate, and each point judged on
+    /// time. The one chain a sweep's row and a search's file come from.
+    ///
+    /// # Errors
+    /// As [`search_timed`](Self::search_timed) and
+    /// [`Resolved::finish`](super::Resolved::finish).
+    // The search's arguments, and the one switch.
+    #[allow(clippy::too_many_arguments)]
+    pub fn search_finished(
+        &self,
+        library: &Library,
+        library_name: &str,
+        engine: &str,
+        options: &search::Options,
+        timing: bool,
+        observer: &dyn Observer,
+        stop: &AtomicBool,
+    ) -> Result<Run> {
+        let request = Request {
+            epsilon: Some(options.epsilon),
+            depth: Some(options.depth),
+            timing: Some(timing),
+            engine: Some(engine.to_owned()),
+            options: *options,
+            ..Request::default()
+        };
+        let resolved = request.resolve(Setting::of_instance(self))?;
+        let searched = resolved.search(library, library_name, &self.reference, observer, stop)?;
+        // What the solution records of them: no file is written.
+        let library = Input::given(library.clone(), library_name, library.to_json().as_bytes());
+        let reference = Input::of_series(self.reference.clone(), "reference");
+        resolved.finish_unless(&library, &reference, searched, stop)
     }
 }

@@ -50,6 +50,8 @@ pub struct Run {
     pub points: ScenePoints,
     /// Points a time limit cut short.
     pub cut_short: usize,
+    /// The engine's outcome the solution was made of.
+    pub outcome: Outcome,
 }
 
 impl Resolved<'_> {
@@ -215,7 +217,7 @@ impl Resolved<'_> {
 
     /// As [`finish`](Self::finish), its timing stopped by `stop`
     /// ([`time_unless`]).
-    fn finish_unless(
+    pub(super) fn finish_unless(
         &self,
         library: &Input<Library>,
         reference: &Input<TimeSeries>,
@@ -268,6 +270,7 @@ impl Resolved<'_> {
             plain,
             points: searched.points,
             cut_short,
+            outcome: searched.outcome,
         })
     }
 

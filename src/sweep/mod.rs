@@ -886,14 +886,13 @@ impl Context<'_> {
         };
         let started = Instant::now();
         let searched = search_one(grid, instance, library, run, &options, self.stop);
-        let seconds = started.elapsed().as_secs_f64();
-        let searched = searched.and_then(|(motions, outcome, evolved)| {
-            let timed = timeliness(instance, library, &motions, &outcome, evolved.as_ref())?;
-            Ok((outcome, timed))
-        });
+        let mut seconds = started.elapsed().as_secs_f64();
         let (outcome, timed) = match searched {
-            Ok(found) => found,
-            Err(Error::Interrupted { .. }) => return Ok(None),
+            Ok((outcome, timed, search_s)) => {
+                seconds = search_s;
+                (outcome, timed)
+            }
+            Err(Error::Interrupted { .. } | Error::TimingInterrupted) => return Ok(None),
             Err(Error::BudgetExceeded {
                 nodes,
                 primitives,
@@ -945,7 +944,9 @@ impl Context<'_> {
 }
 
 /// Runs `run`'s engine: a search, or an evolutionary engine (which finds
-/// a trajectory, a library of its segments run in order: crate::evolve).
+/// a trajectory, a library of its segments run in order: crate::evolve);
+/// returns its outcome, what timing its path said of the points, and the
+/// search's wall time, seconds (the timing's not included).
 fn search_one(
     grid: &Grid,
     instance: &Instance,
@@ -953,23 +954,28 @@ fn search_one(
     run: &Run,
     options: &search::Options,
     stop: &AtomicBool,
-) -> Result<(crate::execute::Motions, search::Outcome, Option<Library>)> {
+) -> Result<(search::Outcome, Timeliness, f64)> {
     let engine = &grid.engines[run.engine];
     if crate::evolve::is_engine(engine) {
-        return evolve_run(grid, instance, library, run, options, stop);
+        let started = Instant::now();
+        let (motions, outcome, evolved) = evolve_run(grid, instance, library, run, options, stop)?;
+        let seconds = started.elapsed().as_secs_f64();
+        let timed = timeliness(instance, library, &motions, &outcome, evolved.as_ref())?;
+        return Ok((outcome, timed, seconds));
     }
     let task = &grid.tasks[run.task].task;
-    instance
-        .search_timed(
-            library,
-            library.source(),
-            engine,
-            options,
-            grid.timing.unwrap_or(task.search.timing),
-            &Silent,
-            stop,
-        )
-        .map(|(motions, outcome)| (motions, outcome, None))
+    // Searched, replayed and timed as `cgda search` does: one chain.
+    let finished = instance.search_finished(
+        library,
+        library.source(),
+        engine,
+        options,
+        grid.timing.unwrap_or(task.search.timing),
+        &Silent,
+        stop,
+    )?;
+    let timed = Timeliness::of_run(&finished);
+    Ok((finished.outcome, timed, finished.solution.stats.seconds))
 }
 
 /// Runs evolutionary engine `run`'s in `instance` with `library`'s shape,

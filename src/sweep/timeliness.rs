@@ -49,4 +49,23 @@ impl Timeliness {
         }
         Ok(out)
     }
+
+    /// What a finished run ([`crate::pipeline::Run`]) judged of its
+    /// points: the same counts as [`Timeliness::of`] its outcome, read
+    /// off the solution the run already timed.
+    #[must_use]
+    pub fn of_run(run: &crate::pipeline::Run) -> Self {
+        let tolerance = run.solution.late_tolerance_s.unwrap_or(0.0) * (1.0 + 1e-9);
+        let mut out = Self::default();
+        for p in &run.solution.points {
+            let late = p.lateness_s.unwrap_or(0.0);
+            if late > tolerance {
+                out.late_points += 1;
+                out.max_lateness_s = out.max_lateness_s.max(late);
+            } else if p.met {
+                out.met_on_time += 1;
+            }
+        }
+        out
+    }
 }
