@@ -311,6 +311,14 @@ pub fn time_path_unless(
     })
 }
 
+/// What [`measure_along`] returns: the values row by row, the feature
+/// states at each point, and the states at each change.
+type Measured = (
+    Vec<f64>,
+    Vec<[FeatureState; MAX_FEATURES]>,
+    Vec<[FeatureState; MAX_FEATURES]>,
+);
+
 /// The scene's features along tool points (the first is the initial
 /// configuration's) and the configurations they are the tool points of:
 /// the values row by row, the feature states at each point, and the states
@@ -320,11 +328,7 @@ fn measure_along(
     tool_points: &[[f64; 3]],
     configurations: &[&[f64]],
     stop: &AtomicBool,
-) -> Result<(
-    Vec<f64>,
-    Vec<[FeatureState; MAX_FEATURES]>,
-    Vec<[FeatureState; MAX_FEATURES]>,
-)> {
+) -> Result<Measured> {
     let width = scene.width();
     let mut state = scene.initial_state();
     let mut values = vec![0.0; tool_points.len() * width];
