@@ -615,10 +615,11 @@ pub enum Error {
     /// A file a solution records reads differently now than when it was
     /// searched.
     #[error(
-        "the {what} {name} changed since the solution was written (digest {recorded}, now {now}); search again, or name the {what} to use instead"
+        "the {what} {name} changed since the solution was written (digest {recorded}, now {now}); search again with it, or name the inputs to use instead"
     )]
     InputChanged {
-        /// What the input is (`task`, `scene`, `library`).
+        /// What the input is (`task`, `scene`, `library`, `scene's URDF`,
+        /// `scene's mesh`).
         what: String,
         /// Its path, or its embedded name.
         name: String,
@@ -665,6 +666,17 @@ pub enum Error {
         /// The set asked for.
         name: String,
         /// The sets there are, comma-separated.
+        available: String,
+    },
+    /// Ctrl-C came while a path was being timed.
+    #[error("interrupted while timing the path; nothing was written")]
+    TimingInterrupted,
+    /// No export format has this name.
+    #[error("no export format `{name}`; available: {available}")]
+    UnknownFormat {
+        /// The requested name.
+        name: String,
+        /// The registered formats' names, comma-separated.
         available: String,
     },
 }
@@ -745,6 +757,12 @@ pub enum Field {
     // Issue 31: what a library can reach before a search.
     /// The bin a reach walk merges configurations in.
     ReachBin,
+    /// The rows an export keeps (every N-th).
+    Every,
+    /// An exported goal's position tolerance at the end.
+    GoalTolerance,
+    /// An exported goal's time tolerance at the end.
+    GoalTimeTolerance,
 }
 
 impl Field {
@@ -783,6 +801,9 @@ impl Field {
         Self::Width,
         Self::Scene,
         Self::ReachBin,
+        Self::Every,
+        Self::GoalTolerance,
+        Self::GoalTimeTolerance,
     ];
 }
 
@@ -822,6 +843,9 @@ impl std::fmt::Display for Field {
             Self::Width => "beam width",
             Self::Scene => "scene",
             Self::ReachBin => "reach bin",
+            Self::Every => "rows kept",
+            Self::GoalTolerance => "goal tolerance",
+            Self::GoalTimeTolerance => "goal time tolerance",
         })
     }
 }

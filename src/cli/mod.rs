@@ -141,6 +141,9 @@ pub(crate) fn flag(field: Field) -> &'static str {
         Field::Width => "--width",
         Field::Scene => "--scene",
         Field::ReachBin => "--bin",
+        Field::Every => "--every",
+        Field::GoalTolerance => "--goal-tolerance",
+        Field::GoalTimeTolerance => "--goal-time-tolerance",
         // `Field` is non-exhaustive; a new field needs its flag above (the
         // test below fails until then).
         _ => "an option",

@@ -50,6 +50,8 @@ pub struct Run {
     pub points: ScenePoints,
     /// Points a time limit cut short.
     pub cut_short: usize,
+    /// The engine's outcome the solution was made of.
+    pub outcome: Outcome,
 }
 
 impl Resolved<'_> {
@@ -175,6 +177,7 @@ impl Resolved<'_> {
             scene: scene.clone(),
             library: library.source.clone(),
             reference: reference.source.clone(),
+            scene_files: s.scene_files.to_vec(),
         });
         let o = &self.options;
         Parameters {
@@ -220,6 +223,18 @@ impl Resolved<'_> {
         reference: &Input<TimeSeries>,
         searched: Searched,
     ) -> Result<Run> {
+        self.finish_unless(library, reference, searched, &AtomicBool::new(false))
+    }
+
+    /// As [`finish`](Self::finish), its timing stopped by `stop`
+    /// ([`time_unless`]).
+    pub(super) fn finish_unless(
+        &self,
+        library: &Input<Library>,
+        reference: &Input<TimeSeries>,
+        searched: Searched,
+        stop: &AtomicBool,
+    ) -> Result<Run> {
         let scene = self.setting.scene;
         let outcome = &searched.outcome;
         let (plain, achieved) = task::replay(scene, &searched.motions, outcome)?;
@@ -248,7 +263,13 @@ impl Resolved<'_> {
         for (p, c) in solution.points.iter_mut().zip(corridor) {
             p.corridor_mm = c;
         }
-        let timed = time(self.setting, &library.value, &solution, &self.timing_limits)?;
+        let timed = time_unless(
+            self.setting,
+            &library.value,
+            &solution,
+            &self.timing_limits,
+            stop,
+        )?;
         timed.record(scene, &mut solution);
         if let Some(earliest) = &searched.earliest {
             solution.record_earliest(earliest);
@@ -260,6 +281,7 @@ impl Resolved<'_> {
             plain,
             points: searched.points,
             cut_short,
+            outcome: searched.outcome,
         })
     }
 
@@ -281,7 +303,7 @@ impl Resolved<'_> {
             observer,
             stop,
         )?;
-        self.finish(library, reference, searched)
+        self.finish_unless(library, reference, searched, stop)
     }
 }
 
@@ -323,6 +345,21 @@ pub fn time(
     solution: &Solution,
     request: &TimingRequest,
 ) -> Result<TimedSolution> {
+    time_unless(setting, library, solution, request, &AtomicBool::new(false))
+}
+
+/// As [`time`], unless `stop` is set (Ctrl-C): the timing looks at it
+/// every few thousand rows ([`task::time_path_unless`]).
+///
+/// # Errors
+/// As [`time`]; [`Error::TimingInterrupted`] once `stop` is set.
+pub fn time_unless(
+    setting: Setting<'_>,
+    library: &Library,
+    solution: &Solution,
+    request: &TimingRequest,
+    stop: &AtomicBool,
+) -> Result<TimedSolution> {
     request.check()?;
     if let Some(t) = setting.task {
         t.limits
@@ -330,5 +367,12 @@ pub fn time(
     }
     let given = request.spec();
     let specs = specs(setting, &given, request.given_by);
-    task::time_solution(setting.scene, library, solution, &specs, request.rate_hz)
+    task::time_solution(
+        setting.scene,
+        library,
+        solution,
+        &specs,
+        request.rate_hz,
+        stop,
+    )
 }
