@@ -16,7 +16,10 @@
 //! timed, so it would make instruction counts vary from run to run) and
 //! `obstacles=no` (the same library searched in the scene without its
 //! obstacles and with the paper's paint rule, as `cargo bench --bench
-//! execute`'s `_no_obstacles` scenes). The thread count is rayon's
+//! execute`'s `_no_obstacles` scenes) or `body=radii` (the same library
+//! searched in the scene with the former body model, `[collision] body =
+//! "radii"` with `link_radius = 0.04`, the scenes' comment on it: the
+//! kernel's cost of the real body is measured against it). The thread count is rayon's
 //! (`RAYON_NUM_THREADS`). With a tiny ε nothing is met and every point walks its full tree (paint's
 //! targets are then left unsnapped, so that none is reachable exactly).
 //!
@@ -91,6 +94,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .ok_or("obstacles=no: the task's scene is not an embedded one")?
             .1;
         t.scene = Scene::parse(&kernel::without_obstacles(text), &t.task.scene, None)?;
+    }
+    if option("body") == Some("radii") {
+        let text = cgda::scene::EMBEDDED
+            .iter()
+            .find(|(n, _)| *n == t.task.scene)
+            .ok_or("body=radii: the task's scene is not an embedded one")?
+            .1;
+        let radii = text.replacen(
+            "[collision]\n",
+            "[collision]\nbody = \"radii\"\nlink_radius = 0.04\n",
+            1,
+        );
+        if radii == text {
+            return Err("body=radii: the scene has no [collision] table".into());
+        }
+        t.scene = Scene::parse(&radii, &t.task.scene, None)?;
     }
     let motions = Motions::bind(&t.scene, &library(&segments, xi, "guided")?, "library")?;
     let points = if epsilon < t.task.search.epsilon {

@@ -81,7 +81,13 @@
 //! cover might penetrate at some sample are the capsule's own ends
 //! computed (with the chain's unmoved last joints applied once,
 //! [`Body::tail_points`]) and tested from there: the same answer, bit for
-//! bit.
+//! bit. Between the two, a capsule fixed in the link the unmoved joints
+//! hang from (the forearm's, the wrist's and the hand's) is first placed
+//! from that link's frame, which three points the check computes anyway
+//! fix: a few products per end and sample, and the capsule so placed,
+//! 10⁻⁹ m larger, holds the capsule (its ends agree with the kinematics'
+//! to about 10⁻¹⁴ m), so only where it might penetrate are its own ends
+//! computed.
 //!
 //! ## Screening a primitive
 //! Most primitives run nowhere near an obstacle, so before its samples the
@@ -409,6 +415,10 @@ pub struct Body {
     /// The most joints a [`Point::Prefix`] spans: how far
     /// [`Body::locate`] walks the chain.
     deepest: usize,
+    /// The chain, tool point included, for a body of fitted capsules:
+    /// [`Body::tail_points`] places their ends in the frame the unmoved
+    /// last joints hang from (`obstacles::cover`'s frame coefficients).
+    arm: Option<Box<Chain>>,
 }
 
 impl Body {
@@ -527,6 +537,7 @@ impl Body {
             implied_by: Vec::new(),
             implies: Vec::new(),
             deepest: 0,
+            arm: None,
         };
         body.index();
         body
@@ -593,10 +604,12 @@ impl Body {
         self.pairs.is_empty()
     }
 
-    /// Buffer length [`Body::first_hit`] needs for `n` samples.
+    /// Buffer length [`Body::first_hit`] needs for `n` samples: x, y, z
+    /// rows per point, three more for a frame's vectors and another per
+    /// point for its ends placed from that frame (`obstacles::cover`).
     #[must_use]
     pub fn buffer_len(&self, n: usize) -> usize {
-        3 * n * self.points.len()
+        3 * n * (2 * self.points.len() + 3)
     }
 
     /// Number of (part, obstacle) pairs the fast check tests per sample.

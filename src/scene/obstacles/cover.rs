@@ -22,6 +22,19 @@
 //! the capsule's own ends, by the very arithmetic the batched kinematics
 //! uses, and tests them: the same answer, bit for bit, as testing the
 //! capsule at every sample (the brute-force property tests check it).
+//!
+//! ## Placed from the frame
+//! While the chain's last joints keep their values (the search's wrist),
+//! every point beyond them is fixed in the frame of the link they hang
+//! from, and three points the check computes anyway fix that frame: its
+//! origin o (the elbow), joint `head`'s origin (the wrist) and the tool
+//! point, with u and v leading to the last two from o. A capsule end p in
+//! that frame is o + α u + β v + γ (u × v), the coefficients computed once
+//! per bind ([`Body::tail_points`]). Where a cover might penetrate, the
+//! capsule so placed, [`FRAME_SLACK`] larger, is scanned before the
+//! capsule's own ends are computed: it holds the capsule, since the
+//! placed ends agree with the kinematics' to about 10⁻¹⁴ m (a test checks
+//! 10⁻¹² m), so the answer stays the same bit for bit.
 
 use super::{Body, Point, cross, dot, sub};
 use crate::robot::{Chain, JointKind, Transform, kinematics};
@@ -173,6 +186,58 @@ pub(super) fn cover_all<'a>(
     }
 }
 
+/// What the capsule ends placed from the frame of the link the unmoved
+/// joints hang from ([`Body::tail_points`]) add to their radius, metres:
+/// the ends agree with the kinematics' own to about 10⁻¹⁴ m (their
+/// coefficients amplify the points' rounding at most [`MAX_AMPLIFICATION`]
+/// times), so the capsule so placed, this much larger, holds the capsule.
+pub(super) const FRAME_SLACK: f64 = COVER_SLACK;
+
+/// The most a frame's coefficients may amplify its points' rounding
+/// (about 10⁻¹⁵ m), for the ends to be placed from it: beyond it, a
+/// capsule is checked from its cover as without a frame.
+const MAX_AMPLIFICATION: f64 = 1e3;
+
+/// The indices of the points that fix the frame of the link joint `head`
+/// hangs from (link `head`, 1-based): joint `head − 1`'s origin (the
+/// frame's origin, on that joint's axis), joint `head`'s origin, and the
+/// tool point; `None` when one of them is not a point of its own.
+pub(super) fn frame_points(
+    chain: &Chain,
+    points: &[Point],
+    head: usize,
+) -> Option<(usize, usize, usize)> {
+    // Joint k's origin: its own point, or where a zero offset puts it,
+    // joint k − 1's (on that joint's axis, so its motion keeps it). An
+    // exact zero: a point was left out only for one.
+    #[allow(clippy::float_cmp)]
+    let origin_of = |mut k: usize| loop {
+        let found = points.iter().position(|p| match p {
+            Point::Fixed(_) => k == 0,
+            Point::Prefix {
+                joints,
+                local: false,
+                ..
+            } => *joints == k,
+            Point::Prefix { local: true, .. } | Point::Tool => false,
+        });
+        if found.is_some() {
+            return found;
+        }
+        let zero = k > 0
+            && k < chain.dof()
+            && chain.joints()[k].origin().translation == [0.0; 3]
+            && chain.joints()[k - 1].kind() != JointKind::Prismatic;
+        if !zero {
+            return None;
+        }
+        k -= 1;
+    };
+    let tool = points.len().checked_sub(1)?;
+    let (o, w) = (origin_of(head.checked_sub(1)?)?, origin_of(head)?);
+    (o != w && w != tool && matches!(points[tool], Point::Tool)).then_some((o, w, tool))
+}
+
 impl Body {
     /// Per point, where the chain's joints from `head` on, at `initial`'s
     /// values (one per chain joint), put it in the frame of the link
@@ -182,13 +247,26 @@ impl Body {
     /// first `head` joints to those, per sample: the same bits while the
     /// others keep these values.
     ///
+    /// Then, for a body of fitted capsules, per point again, its
+    /// coefficients in that frame: for a capsule's end fixed in it (its
+    /// link `head` or beyond, the joints from `head` on unmoved), the
+    /// (α, β, γ) with p = o + α u + β v + γ (u × v), where o is the
+    /// frame's origin and u, v lead from it to joint `head`'s origin and
+    /// the tool point (points the check computes anyway,
+    /// `obstacles::cover::frame_points`); NaN for the others, and for all when those
+    /// points do not fix the frame well. [`Body::first_hit`] places those
+    /// ends from them per sample, a few products each, and runs the
+    /// kinematics for the ends themselves only where the capsule so placed
+    /// might penetrate.
+    ///
     /// # Panics
     /// If `initial` is shorter than the chain.
     #[must_use]
     pub fn tail_points(&self, head: usize, initial: &[f64]) -> Vec<[f64; 3]> {
         let (sin, cos): (Vec<f64>, Vec<f64>) =
             initial.iter().map(|v| kinematics::sin_cos(*v)).unzip();
-        self.points
+        let mut out: Vec<[f64; 3]> = self
+            .points
             .iter()
             .map(|point| match point {
                 Point::Prefix { chain, joints, .. } if *joints > head => {
@@ -197,15 +275,134 @@ impl Body {
                 }
                 _ => [0.0; 3],
             })
+            .collect();
+        if let Some(arm) = &self.arm {
+            out.extend(self.frame_coefficients(arm, head, initial, (&sin, &cos)));
+        }
+        out
+    }
+
+    /// [`Body::tail_points`]' coefficients, one per point.
+    fn frame_coefficients(
+        &self,
+        arm: &Chain,
+        head: usize,
+        initial: &[f64],
+        (sin, cos): (&[f64], &[f64]),
+    ) -> Vec<[f64; 3]> {
+        let none = vec![[f64::NAN; 3]; self.points.len()];
+        let dof = arm.dof();
+        if head >= dof || frame_points(arm, &self.points, head).is_none() {
+            return none;
+        }
+        // In the frame: o is its origin, u joint `head`'s origin, v the
+        // tool point where the unmoved joints hold it.
+        let u = arm.joints()[head].origin().translation;
+        let v = kinematics::tail_point(arm, head, &initial[..dof], &sin[..dof], &cos[..dof]);
+        let w = cross(u, v);
+        let det = dot(w, w);
+        if !(det.is_normal() && det > 0.0) {
+            return none;
+        }
+        let (vw, wu) = (cross(v, w), cross(w, u));
+        let (lu, lv) = (dot(u, u).sqrt(), dot(v, v).sqrt());
+        let covered: Vec<usize> = self
+            .parts
+            .iter()
+            .filter(|p| p.cover.is_some())
+            .flat_map(|p| [p.ends.0, p.ends.1])
+            .collect();
+        self.points
+            .iter()
+            .enumerate()
+            .map(|(i, point)| match point {
+                Point::Prefix {
+                    chain,
+                    joints,
+                    local: true,
+                } if *joints >= head && covered.contains(&i) => {
+                    let j = *joints;
+                    let p =
+                        kinematics::tail_point(chain, head, &initial[..j], &sin[..j], &cos[..j]);
+                    let c = [dot(p, vw) / det, dot(p, wu) / det, dot(p, w) / det];
+                    // Each point's rounding ε reaches the end as at most
+                    // ε (1 + 2|α| + 2|β| + 2|γ| (|u| + |v|)).
+                    let amplification =
+                        1.0 + 2.0 * (c[0].abs() + c[1].abs() + c[2].abs() * (lu + lv));
+                    if amplification <= MAX_AMPLIFICATION {
+                        c
+                    } else {
+                        [f64::NAN; 3]
+                    }
+                }
+                _ => [f64::NAN; 3],
+            })
             .collect()
     }
 }
 
 #[cfg(test)]
 mod tests {
-    use super::to_segment;
+    use super::{FRAME_SLACK, Point, frame_points, to_segment};
     use crate::robot::kinematics;
-    use crate::scene::{Scene, TEO_CLEAN};
+    use crate::scene::obstacles::scan::{affine, vectors};
+    use crate::scene::{Scene, TEO_CLEAN, TEO_PAINT};
+
+    /// On TEO's body, with the wrist at each scene's start and the
+    /// shoulder and elbow spread over their ranges, the capsule ends
+    /// placed from the frame (by the kernel's own arithmetic) agree with
+    /// the kinematics' ends to within a thousandth of the slack the check
+    /// adds for them; the forearm's, the wrist's and the hand's five
+    /// capsules are placed.
+    fn slices(p: &[Vec<f64>; 3]) -> [&[f64]; 3] {
+        [&p[0][..], &p[1][..], &p[2][..]]
+    }
+
+    #[test]
+    fn ends_placed_from_the_frame_agree_with_the_kinematics() {
+        for text in [TEO_CLEAN, TEO_PAINT] {
+            let scene = Scene::parse(text, "s.toml", None).unwrap();
+            let (body, chain) = (&scene.body, &scene.chain);
+            let head = 4;
+            let tail = body.tail_points(head, &scene.initial);
+            let count = body.points();
+            assert_eq!(tail.len(), 2 * count);
+            let placed: Vec<usize> = (0..count)
+                .filter(|i| tail[count + i][0].is_finite())
+                .collect();
+            assert_eq!(placed.len(), 10, "five capsules' ends");
+            let (o, w, t) = frame_points(chain, &body.points, head).unwrap();
+            let at = |q: &[f64], i: usize| match &body.points[i] {
+                Point::Fixed(p) => *p,
+                Point::Prefix { chain, joints, .. } => kinematics::tool_point(chain, &q[..*joints]),
+                Point::Tool => kinematics::tool_point(chain, q),
+            };
+            let mut worst: f64 = 0.0;
+            for s in 0..200u32 {
+                let mut q = scene.initial[..chain.dof()].to_vec();
+                for (j, joint) in chain.joints()[..head].iter().enumerate() {
+                    let j32 = u32::try_from(j).unwrap();
+                    let u = f64::from((s * (7 + 2 * j32) + 3 * j32) % 200) / 199.0;
+                    q[j] = joint.lower() + u * (joint.upper() - joint.lower());
+                }
+                let rows = |p: [f64; 3]| p.map(|v| vec![v]);
+                let (po, pw, pt) = (rows(at(&q, o)), rows(at(&q, w)), rows(at(&q, t)));
+                let mut frame = [0.0; 9];
+                vectors([slices(&po), slices(&pw), slices(&pt)], &mut frame);
+                for &i in &placed {
+                    let mut p = [0.0; 3];
+                    affine(slices(&po), &frame, tail[count + i], &mut p);
+                    let e = at(&q, i);
+                    let d = [0, 1, 2].map(|k| p[k] - e[k]);
+                    worst = worst.max((d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt());
+                }
+            }
+            assert!(
+                worst < FRAME_SLACK * 1e-3,
+                "a placed end is {worst} m from the kinematics' end"
+            );
+        }
+    }
 
     /// Every fitted capsule of TEO's body has a cover, and at
     /// configurations spread over the joints' ranges each capsule's ends,

@@ -131,8 +131,8 @@ impl Body {
             });
         }
         parts.extend(extra);
-        Ok(Self::assemble(
-            obstacles, margin, parts, points, &reach, first,
-        ))
+        let mut body = Self::assemble(obstacles, margin, parts, points, &reach, first);
+        body.arm = Some(Box::new(chain.clone()));
+        Ok(body)
     }
 }

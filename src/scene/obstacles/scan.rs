@@ -4,6 +4,7 @@
 
 use std::ops::Range;
 
+use super::cover::{FRAME_SLACK, frame_points};
 use super::{Body, CLEAR_CHUNK, Pair, Point, Shape, clear_dispatch, dot};
 use crate::robot::kinematics;
 
@@ -15,6 +16,20 @@ struct Samples<'a> {
     sin: &'a [f64],
     cos: &'a [f64],
     tail: Option<(usize, &'a [[f64; 3]])>,
+}
+
+/// What [`Body::first_hit`] has put in its buffer so far, besides the
+/// points `fill` computes: bit i for point i, the first 64 points.
+#[derive(Default)]
+struct Frame {
+    /// Points computed by kinematics (or filled, for a fixed one).
+    have: u64,
+    /// Whether the frame's vectors (u, v, u × v) are there.
+    ready: bool,
+    /// The frame's origin (a point's index), once `ready`.
+    origin: usize,
+    /// Capsule ends placed from the frame.
+    placed: u64,
 }
 
 /// The first sample in `range` that the cheap stage of `shape` (radius
@@ -49,6 +64,101 @@ fn scan(
         begin = stop;
     }
     None
+}
+
+/// From the frame's origin o and the points w, t (x, y, z rows of n
+/// samples each), writes u = w − o, v = t − o and u × v into `out` (nine
+/// rows), in a copy compiled for AVX2 where the CPU has it.
+fn vectors_dispatch(points: [[&[f64]; 3]; 3], out: &mut [f64]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2, as checked on the line above.
+        #[allow(unsafe_code)]
+        unsafe {
+            vectors_avx2(points, out);
+        }
+        return;
+    }
+    vectors(points, out);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn vectors_avx2(points: [[&[f64]; 3]; 3], out: &mut [f64]) {
+    vectors(points, out);
+}
+
+// Inlined whole into its AVX2 copy, on purpose.
+#[allow(clippy::inline_always)]
+#[inline(always)]
+pub(super) fn vectors([o, w, t]: [[&[f64]; 3]; 3], out: &mut [f64]) {
+    let n = out.len() / 9;
+    let (u, rest) = out.split_at_mut(3 * n);
+    let (v, x) = rest.split_at_mut(3 * n);
+    for j in 0..3 {
+        let (oj, wj, tj) = (&o[j][..n], &w[j][..n], &t[j][..n]);
+        let (uj, vj) = (&mut u[j * n..(j + 1) * n], &mut v[j * n..(j + 1) * n]);
+        for k in 0..n {
+            uj[k] = wj[k] - oj[k];
+            vj[k] = tj[k] - oj[k];
+        }
+    }
+    let (ux, uy, uz) = (&u[..n], &u[n..2 * n], &u[2 * n..3 * n]);
+    let (vx, vy, vz) = (&v[..n], &v[n..2 * n], &v[2 * n..3 * n]);
+    let (xx, rest) = x.split_at_mut(n);
+    let (xy, xz) = rest.split_at_mut(n);
+    let (xy, xz) = (&mut xy[..n], &mut xz[..n]);
+    for k in 0..n {
+        xx[k] = uy[k] * vz[k] - uz[k] * vy[k];
+        xy[k] = uz[k] * vx[k] - ux[k] * vz[k];
+        xz[k] = ux[k] * vy[k] - uy[k] * vx[k];
+    }
+}
+
+/// Writes o + a u + b v + g (u × v) (`vectors` as [`vectors`] writes
+/// them, coefficients `[a, b, g]`) into `out` (x, y, z rows), in a copy
+/// compiled for AVX2 where the CPU has it.
+fn affine_dispatch(o: [&[f64]; 3], vectors: &[f64], c: [f64; 3], out: &mut [f64]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU supports AVX2, as checked on the line above.
+        #[allow(unsafe_code)]
+        unsafe {
+            affine_avx2(o, vectors, c, out);
+        }
+        return;
+    }
+    affine(o, vectors, c, out);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn affine_avx2(o: [&[f64]; 3], vectors: &[f64], c: [f64; 3], out: &mut [f64]) {
+    affine(o, vectors, c, out);
+}
+
+// Inlined whole into its AVX2 copy, on purpose.
+#[allow(clippy::inline_always)]
+#[inline(always)]
+pub(super) fn affine(o: [&[f64]; 3], vectors: &[f64], [a, b, g]: [f64; 3], out: &mut [f64]) {
+    let n = out.len() / 3;
+    for j in 0..3 {
+        let oj = &o[j][..n];
+        let (uj, vj, xj) = (
+            &vectors[j * n..(j + 1) * n],
+            &vectors[(3 + j) * n..(4 + j) * n],
+            &vectors[(6 + j) * n..(7 + j) * n],
+        );
+        let pj = &mut out[j * n..(j + 1) * n];
+        for k in 0..n {
+            pj[k] = oj[k] + a * uj[k] + b * vj[k] + g * xj[k];
+        }
+    }
+}
+
+/// Bit i of a 64-point set (none for later points).
+fn bit(i: usize) -> u64 {
+    if i < 64 { 1 << i } else { 0 }
 }
 
 impl Body {
@@ -111,8 +221,10 @@ impl Body {
     /// ([`Body::first_hit`]'s arguments), from the tip towards the base:
     /// once a point is computed, the pairs of the links ending at it that
     /// it settles ([`Body::settle`]) no longer need their near end.
-    fn fill(&self, s: Samples<'_>, beyond: &[u8], active: &mut [bool], buffer: &mut [f64]) {
+    /// Returns which points it wrote (bit i for point i < 64).
+    fn fill(&self, s: Samples<'_>, beyond: &[u8], active: &mut [bool], buffer: &mut [f64]) -> u64 {
         let n = s.n;
+        let mut have = 0u64;
         for &i in self.computed.iter().rev() {
             let needed = self
                 .pairs
@@ -123,19 +235,92 @@ impl Body {
                 continue;
             }
             self.compute(i, s, buffer);
+            have |= bit(i);
             let [x, y, z] = self.coords(buffer, [&[]; 3], n, i);
             self.settle(i, [x, y, z], beyond, active);
         }
         for &i in &self.fixed {
-            if let Point::Fixed(p) = &self.points[i] {
-                for (c, v) in buffer[3 * n * i..3 * n * (i + 1)]
-                    .chunks_exact_mut(n)
-                    .zip(p)
-                {
-                    c.fill(*v);
-                }
+            self.fill_fixed(i, n, buffer);
+            have |= bit(i);
+        }
+        have
+    }
+
+    /// Writes fixed point i's coordinates over `n` samples into `buffer`.
+    fn fill_fixed(&self, i: usize, n: usize, buffer: &mut [f64]) {
+        if let Point::Fixed(p) = &self.points[i] {
+            for (c, v) in buffer[3 * n * i..3 * n * (i + 1)]
+                .chunks_exact_mut(n)
+                .zip(p)
+            {
+                c.fill(*v);
             }
         }
+    }
+
+    /// Point i's coefficients in the frame the unmoved joints hang from
+    /// ([`Body::tail_points`]), when `s` has them and i < 64.
+    fn coefficients(&self, s: Samples<'_>, i: usize) -> Option<[f64; 3]> {
+        let (_, from) = s.tail?;
+        let c = *from.get(self.points.len() + i)?;
+        (i < 64 && c[0].is_finite()).then_some(c)
+    }
+
+    /// Places point i (coefficients `c`) from the frame over the samples,
+    /// into its second slot in `buffer` ([`Body::buffer_len`]): first the
+    /// frame's origin o and the points u, v lead to, by kinematics where
+    /// not in `buffer` yet, and u, v, u × v.
+    #[allow(clippy::many_single_char_names)]
+    fn place(
+        &self,
+        s: Samples<'_>,
+        (i, c): (usize, [f64; 3]),
+        tool: [&[f64]; 3],
+        frame: &mut Frame,
+        buffer: &mut [f64],
+    ) {
+        if frame.placed & bit(i) != 0 {
+            return;
+        }
+        let n = s.n;
+        let count = self.points.len();
+        if !frame.ready {
+            let (Some((head, _)), Some(arm)) = (s.tail, self.arm.as_deref()) else {
+                return;
+            };
+            let (o, w, t) =
+                frame_points(arm, &self.points, head).expect("coefficients need the frame");
+            frame.origin = o;
+            for j in [o, w] {
+                if frame.have & bit(j) == 0 {
+                    if matches!(self.points[j], Point::Fixed(_)) {
+                        self.fill_fixed(j, n, buffer);
+                    } else {
+                        self.compute(j, s, buffer);
+                    }
+                    frame.have |= bit(j);
+                }
+            }
+            let (points, rest) = buffer.split_at_mut(3 * n * count);
+            let o = self.coords(points, tool, n, o);
+            let w = self.coords(points, tool, n, w);
+            let t = self.coords(points, tool, n, t);
+            vectors_dispatch([o, w, t], &mut rest[..9 * n]);
+            frame.ready = true;
+        }
+        let (points, rest) = buffer.split_at_mut(3 * n * count);
+        let o = self.coords(points, tool, n, frame.origin);
+        let (vectors, placed) = rest.split_at_mut(9 * n);
+        let out = &mut placed[3 * n * i..3 * n * (i + 1)];
+        affine_dispatch(o, &vectors[..9 * n], c, out);
+        frame.placed |= bit(i);
+    }
+
+    /// Point i placed from the frame ([`Body::place`]): x, y, z rows.
+    fn placed<'a>(&self, buffer: &'a [f64], n: usize, i: usize) -> [&'a [f64]; 3] {
+        let start = 3 * n * (self.points.len() + 3 + i);
+        let b = &buffer[start..start + 3 * n];
+        [&b[..n], &b[n..2 * n], &b[2 * n..]]
     }
 
     /// Whether the segment `a`–`b` of radius less margin `c` penetrates
@@ -163,13 +348,14 @@ impl Body {
         own_end: usize,
         tool: [&[f64]; 3],
         clear: &mut [bool; CLEAR_CHUNK],
-        done: &mut u64,
+        (done, frame): (&mut u64, &mut Frame),
         buffer: &mut [f64],
     ) -> Option<usize> {
         let n = s.n;
         let pair = &self.pairs[p];
         let at = |x: [&[f64]; 3], k: usize| [x[0][k], x[1][k], x[2][k]];
         let shape = &self.obstacles[pair.obstacle].shape;
+        let (ea, eb) = self.parts[pair.part].ends;
         let (ca, cb) = {
             let b: &[f64] = buffer;
             (
@@ -177,12 +363,25 @@ impl Body {
                 self.coords(b, tool, n, pair.ends.1),
             )
         };
-        let from = scan(shape, pair.c, ca, cb, 0..own_end, clear, |k| {
+        let mut from = scan(shape, pair.c, ca, cb, 0..own_end, clear, |k| {
             self.pair_hits(pair, at(ca, k), at(cb, k), pair.c)
         })?;
+        if let (Some(a), Some(b)) = (self.coefficients(s, ea), self.coefficients(s, eb)) {
+            // The cover might penetrate from sample `from`: the capsule
+            // placed from its frame, FRAME_SLACK larger, holds the
+            // capsule too, and tighter.
+            self.place(s, (ea, a), tool, frame, buffer);
+            self.place(s, (eb, b), tool, frame, buffer);
+            debug_assert!(frame.ready, "coefficients come with a tail");
+            let b: &[f64] = buffer;
+            let (pa, pb) = (self.placed(b, n, ea), self.placed(b, n, eb));
+            let c = exact + FRAME_SLACK;
+            from = scan(shape, c, pa, pb, from..own_end, clear, |k| {
+                shape.penetrates(at(pa, k), at(pb, k), c)
+            })?;
+        }
         // The cover might penetrate at sample `from`: the part's own ends,
         // from there.
-        let (ea, eb) = self.parts[pair.part].ends;
         for i in [ea, eb] {
             if i >= 64 || *done & (1 << i) == 0 {
                 self.compute(i, s, buffer);
@@ -234,7 +433,10 @@ impl Body {
             cos,
             tail,
         };
-        self.fill(s, beyond, active, buffer);
+        let mut frame = Frame {
+            have: self.fill(s, beyond, active, buffer),
+            ..Frame::default()
+        };
         let active: &[bool] = active;
         // The answer is the least (sample, pair) hit, pairs in their order:
         // the first sample hit, and at it the first pair, as a
@@ -256,9 +458,15 @@ impl Body {
             }
             if let Some(exact) = pair.exact {
                 let own_end = end(best, p);
-                if let Some(k) =
-                    self.covered_hit(s, (p, exact), own_end, tool, &mut clear, &mut done, buffer)
-                {
+                if let Some(k) = self.covered_hit(
+                    s,
+                    (p, exact),
+                    own_end,
+                    tool,
+                    &mut clear,
+                    (&mut done, &mut frame),
+                    buffer,
+                ) {
                     best = Some((k, p));
                 }
                 continue;

@@ -25,6 +25,26 @@ fn beyond_one_face(la: [f64; 3], lb: [f64; 3], h: [f64; 3]) -> bool {
 /// The world's axes, as a box's rows.
 const IDENTITY: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
 
+/// For a box whose axes are the world's, permuted and signed (a wall
+/// facing −x: rows −x, −y, z), per axis j the world coordinate m and the
+/// sign s with `axes[j] = s e_m`: then `axes[j]·d` is `s d[m]` (the other
+/// products are zeros, for finite values), so the same comparisons decide
+/// on one coordinate. `None` for any other axes. Exact comparisons: only
+/// exact zeros and units give the same bits.
+#[allow(clippy::float_cmp)]
+fn signed_permutation(axes: &[[f64; 3]; 3]) -> Option<[(usize, f64); 3]> {
+    let mut out = [(0, 0.0); 3];
+    for (row, out) in axes.iter().zip(&mut out) {
+        let m = row.iter().position(|v| *v != 0.0)?;
+        let unit = row[m].abs() == 1.0 && row.iter().filter(|v| **v != 0.0).count() == 1;
+        if !unit {
+            return None;
+        }
+        *out = (m, row[m]);
+    }
+    Some(out)
+}
+
 /// [`Shape::clear_samples`], in a copy compiled for AVX2 where the CPU
 /// has it (IEEE arithmetic without contraction: the same bits).
 pub(super) fn clear_dispatch(
@@ -388,17 +408,21 @@ impl Shape {
                 let j = bit / 2;
                 let h = half[j] + c;
                 let (a, plus) = (axes[j], bit.is_multiple_of(2));
-                let coord = [x, y, z][j];
-                let aligned = axes == IDENTITY;
-                for k in 0..n {
-                    // As the cheap stage computes it.
-                    let l = if aligned {
-                        coord[k] - center[j]
-                    } else {
-                        dot(a, sub([x[k], y[k], z[k]], center))
-                    };
-                    let beyond = if plus { l >= h } else { l <= -h };
-                    not_beyond += usize::from(!beyond);
+                if let Some(perm) = signed_permutation(&axes) {
+                    // As the cheap stage computes it: one coordinate.
+                    let (m, sign) = perm[j];
+                    let coord = [x, y, z][m];
+                    for &v in &coord[..n] {
+                        let l = sign * (v - center[m]);
+                        let beyond = if plus { l >= h } else { l <= -h };
+                        not_beyond += usize::from(!beyond);
+                    }
+                } else {
+                    for k in 0..n {
+                        let l = dot(a, sub([x[k], y[k], z[k]], center));
+                        let beyond = if plus { l >= h } else { l <= -h };
+                        not_beyond += usize::from(!beyond);
+                    }
                 }
             }
             Self::Box { center, axes, half } => {
@@ -417,6 +441,15 @@ impl Shape {
                     // As the cheap stage: the world's axes taken directly.
                     for k in 0..n {
                         let l = [x[k] - center[0], y[k] - center[1], z[k] - center[2]];
+                        not_beyond += usize::from(!beyond(l));
+                    }
+                } else if let Some([(m0, s0), (m1, s1), (m2, s2)]) = signed_permutation(&axes) {
+                    // As the cheap stage: one coordinate per axis.
+                    let p = [x, y, z];
+                    let (p0, p1, p2) = (&p[m0][..n], &p[m1][..n], &p[m2][..n]);
+                    let (c0, c1, c2) = (center[m0], center[m1], center[m2]);
+                    for k in 0..n {
+                        let l = [s0 * (p0[k] - c0), s1 * (p1[k] - c1), s2 * (p2[k] - c2)];
                         not_beyond += usize::from(!beyond(l));
                     }
                 } else {
@@ -464,6 +497,21 @@ impl Shape {
             }
             Self::Box { center, axes, half } => {
                 let h = half.map(|h| h + c);
+                if let Some([(m0, s0), (m1, s1), (m2, s2)]) = signed_permutation(&axes) {
+                    // The world's axes permuted and signed (a wall): each
+                    // axes[j]·d is s d[m] exactly, so the same tests decide
+                    // on one coordinate per axis.
+                    let (a, b) = ([ax, ay, az], [bx, by, bz]);
+                    let (a0, a1, a2) = (a[m0], a[m1], a[m2]);
+                    let (b0, b1, b2) = (b[m0], b[m1], b[m2]);
+                    let (c0, c1, c2) = (center[m0], center[m1], center[m2]);
+                    for k in 0..n {
+                        let la = [s0 * (a0[k] - c0), s1 * (a1[k] - c1), s2 * (a2[k] - c2)];
+                        let lb = [s0 * (b0[k] - c0), s1 * (b1[k] - c1), s2 * (b2[k] - c2)];
+                        clear[k] = beyond_one_face(la, lb, h);
+                    }
+                    return;
+                }
                 for k in 0..n {
                     let pa = [ax[k], ay[k], az[k]];
                     let pb = [bx[k], by[k], bz[k]];
