@@ -42,6 +42,19 @@ impl Instance {
         )
     }
 
+    /// The request a sweep's run makes: the engine and its options, with
+    /// time in the search or not.
+    fn request(engine: &str, options: &search::Options, timing: bool) -> Request {
+        Request {
+            epsilon: Some(options.epsilon),
+            depth: Some(options.depth),
+            timing: Some(timing),
+            engine: Some(engine.to_owned()),
+            options: *options,
+            ..Request::default()
+        }
+    }
+
     /// As [`search`](Self::search), with time in the search when `timing`
     /// whatever the task says.
     ///
@@ -59,21 +72,9 @@ impl Instance {
         observer: &dyn Observer,
         stop: &AtomicBool,
     ) -> Result<(Motions, Outcome)> {
-        let request = Request {
-            epsilon: Some(options.epsilon),
-            depth: Some(options.depth),
-            timing: Some(timing),
-            engine: Some(engine.to_owned()),
-            options: *options,
-            ..Request::default()
-        };
-        let searched = request.resolve(Setting::of_instance(self))?.search(
-            library,
-            library_name,
-            &self.reference,
-            observer,
-            stop,
-        )?;
+        let searched = Self::request(engine, options, timing)
+            .resolve(Setting::of_instance(self))?
+            .search(library, library_name, &self.reference, observer, stop)?;
         Ok((searched.motions, searched.outcome))
     }
 
@@ -98,15 +99,8 @@ impl Instance {
         observer: &dyn Observer,
         stop: &AtomicBool,
     ) -> Result<Run> {
-        let request = Request {
-            epsilon: Some(options.epsilon),
-            depth: Some(options.depth),
-            timing: Some(timing),
-            engine: Some(engine.to_owned()),
-            options: *options,
-            ..Request::default()
-        };
-        let resolved = request.resolve(Setting::of_instance(self))?;
+        let resolved =
+            Self::request(engine, options, timing).resolve(Setting::of_instance(self))?;
         let searched = resolved.search(library, library_name, &self.reference, observer, stop)?;
         // What the solution records of them: no file is written.
         let library = Input::given(library.clone(), library_name, library.to_json().as_bytes());
