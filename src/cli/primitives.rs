@@ -98,8 +98,9 @@ pub(crate) struct SimulateArgs {
     /// configurations of the scene's targets (paint cells, `[[reach]]`
     /// points), within 3° per joint, visited in an order drawn from the
     /// seed, from the start pose; same speeds, limits and pace (needs
-    /// --task or --scene; the ranges and --center do not apply).
-    #[arg(long)]
+    /// --task or --scene; the ranges and --center do not apply, and are
+    /// refused beside it).
+    #[arg(long, conflicts_with_all = ["range_deg", "joint_range", "center"])]
     cover: bool,
 }
 

@@ -680,6 +680,15 @@ fn covering_guidance_and_one_library_over_two_recordings() {
         &["--cover", "--task or --scene"],
         &dir.path().join("none.csv"),
     );
+    // What the random guide's via-points take does not apply to covering
+    // guidance: refused, not silently ignored.
+    for extra in [["--range-deg", "30"], ["--center", "start"]] {
+        let mut args = vec!["guide", "simulate", "--task", "teo-paint", "--cover"];
+        args.extend(extra);
+        args.extend(["-o", "none.csv"]);
+        let o = cgda(&args, dir.path());
+        assert_bad_input(&o, &["--cover", extra[0]], &dir.path().join("none.csv"));
+    }
     let o = cgda(
         &[
             "primitives",
