@@ -309,6 +309,12 @@ pub(crate) fn advise(args: &AdviseArgs) -> Result<()> {
         missed,
     } = checked(&args.check)?;
     let scene = &opened.scene;
+    // Files named inside the task (its scene, the scene's URDF and meshes).
+    super::check_read_through(
+        &[("-o", Some(&args.output)), ("--plot", Some(&plot))],
+        opened.task.as_ref(),
+        scene,
+    )?;
     let motions = Motions::bind(scene, &library.value, "--library")?;
     let targets = guidance_targets(scene, &motions, &check, missed.as_deref())?;
     if targets.is_empty() {

@@ -270,6 +270,17 @@ fn an_output_may_not_be_a_file_an_input_names() {
     )
     .unwrap();
     std::fs::write(d.join("paint.toml"), paint).unwrap();
+    // A paint task naming its scene file (TEO's, so a TEO library binds).
+    std::fs::write(
+        d.join("tp-scene.toml"),
+        include_str!("../../scenes/teo-paint.toml"),
+    )
+    .unwrap();
+    std::fs::write(
+        d.join("tp.toml"),
+        paint.replace("scene = \"teo-paint\"", "scene = \"tp-scene.toml\""),
+    )
+    .unwrap();
     let o = cgda(
         &[
             "search",
@@ -290,6 +301,21 @@ fn an_output_may_not_be_a_file_an_input_names() {
         (
             vec!["guide", "simulate", "--task", "t.toml", "-o", "scene.toml"],
             "scene.toml",
+        ),
+        (
+            vec![
+                "guide",
+                "advise",
+                "--task",
+                "tp.toml",
+                "--library",
+                "lib.json",
+                "--reference",
+                "paint.csv",
+                "-o",
+                "tp-scene.toml",
+            ],
+            "tp-scene.toml",
         ),
         (
             vec!["scene", "show", "ur5-scene.toml", "-o", "ur5.urdf"],
