@@ -72,25 +72,8 @@ fn matches_joints_csv(trajectory: &Yaml, header: &[String], rows: &[Vec<f64>], e
 
 #[test]
 fn export_writes_the_timed_trajectory_for_ros2_csv_mcap_bag_and_yarp() {
-    let dir = pipeline_dir();
+    let dir = super::solution_dir();
     let d = dir.path();
-    let o = cgda(
-        &[
-            "search",
-            "--task",
-            "teo-paint",
-            "--library",
-            "lib.json",
-            "--reference",
-            "paint.csv",
-            "-o",
-            "sol.json",
-            "--joints",
-            "joints.csv",
-        ],
-        d,
-    );
-    assert!(o.status.success(), "{}", stderr(&o));
     let export = |to: &str, output: &str, extra: &[&str]| {
         let mut args = vec![
             "export",
@@ -470,25 +453,8 @@ fn positions_read_back(format: &str, path: &Path) -> Vec<(f64, Vec<f64>)> {
 
 #[test]
 fn every_registered_format_round_trips_through_the_cli() {
-    let dir = pipeline_dir();
+    let dir = super::solution_dir();
     let d = dir.path();
-    let o = cgda(
-        &[
-            "search",
-            "--task",
-            "teo-paint",
-            "--library",
-            "lib.json",
-            "--reference",
-            "paint.csv",
-            "-o",
-            "sol.json",
-            "--joints",
-            "joints.csv",
-        ],
-        d,
-    );
-    assert!(o.status.success(), "{}", stderr(&o));
     let (header, rows) = read_csv(&d.join("joints.csv"));
     let dof = (header.len() - 1) / 3;
     for format in cgda::export::FORMATS {

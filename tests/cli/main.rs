@@ -65,8 +65,8 @@ fn pipeline_dir() -> tempfile::TempDir {
     dir
 }
 
-/// [`pipeline_dir`] with `sol.json`, the paint task searched on its
-/// library and reference.
+/// [`pipeline_dir`] with `sol.json` and its timed `joints.csv`, the paint
+/// task searched on its library and reference.
 fn solution_dir() -> tempfile::TempDir {
     let dir = pipeline_dir();
     let o = cgda(
@@ -80,6 +80,8 @@ fn solution_dir() -> tempfile::TempDir {
             "paint.csv",
             "-o",
             "sol.json",
+            "--joints",
+            "joints.csv",
         ],
         dir.path(),
     );
